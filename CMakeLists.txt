@@ -1,0 +1,110 @@
+cmake_minimum_required(VERSION 3.16)
+project(fieldline VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Real-time soccer field line detection and self-localization")
+
+# Settings that only make sense when fieldline is the top-level project (not when
+# it is consumed with add_subdirectory): tests, warnings as errors, the CLI.
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(FIELDLINE_TOP_LEVEL ON)
+else()
+  set(FIELDLINE_TOP_LEVEL OFF)
+endif()
+
+option(FIELDLINE_BUILD_TESTS "Build the GoogleTest suite" ${FIELDLINE_TOP_LEVEL})
+option(FIELDLINE_BUILD_TOOLS "Build the fieldline command-line tool" ${FIELDLINE_TOP_LEVEL})
+option(FIELDLINE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ${FIELDLINE_TOP_LEVEL})
+option(FIELDLINE_WERROR "Treat warnings as errors" ${FIELDLINE_TOP_LEVEL})
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+function(fieldline_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+  if(FIELDLINE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/fieldline/version.hpp @ONLY)
+
+# ---- fieldline::core: the detector. Standard library only. -------------------------
+add_library(fieldline_core
+  src/core/image.cpp
+  src/core/detection_lines.cpp
+  src/core/transitions.cpp
+  src/core/selection_grid.cpp
+  src/core/collinearity.cpp
+  src/core/paper_detector.cpp
+  src/core/debug_figures.cpp)
+add_library(fieldline::core ALIAS fieldline_core)
+set_target_properties(fieldline_core PROPERTIES EXPORT_NAME core OUTPUT_NAME fieldline_core
+                                                POSITION_INDEPENDENT_CODE ON)
+target_compile_features(fieldline_core PUBLIC cxx_std_17)
+target_include_directories(fieldline_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+fieldline_warnings(fieldline_core)
+
+# ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG). -----
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+add_library(fieldline_io
+  src/io/image_file.cpp
+  src/io/pnm.cpp
+  src/io/png.cpp
+  src/io/jpeg.cpp)
+add_library(fieldline::io ALIAS fieldline_io)
+set_target_properties(fieldline_io PROPERTIES EXPORT_NAME io OUTPUT_NAME fieldline_io
+                                              POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(fieldline_io PUBLIC fieldline_core PRIVATE PNG::PNG PkgConfig::TURBOJPEG)
+fieldline_warnings(fieldline_io)
+
+# ---- The command-line tool. ------------------------------------------------------------
+if(FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS)
+  find_package(CLI11 CONFIG REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  add_library(fieldline_cli_support STATIC
+    tools/fieldline/config.cpp
+    tools/fieldline/json_output.cpp
+    tools/fieldline/detect_command.cpp)
+  target_include_directories(fieldline_cli_support PUBLIC tools/fieldline)
+  target_link_libraries(fieldline_cli_support PUBLIC fieldline_io CLI11::CLI11
+                        nlohmann_json::nlohmann_json yaml-cpp)
+  fieldline_warnings(fieldline_cli_support)
+  add_executable(fieldline tools/fieldline/main.cpp)
+  target_link_libraries(fieldline PRIVATE fieldline_cli_support)
+  fieldline_warnings(fieldline)
+  install(TARGETS fieldline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---- Install and export: find_package(fieldline CONFIG) gives fieldline::core/io. ------
+install(TARGETS fieldline_core fieldline_io EXPORT fieldlineTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/fieldline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/include/fieldline/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldline)
+install(EXPORT fieldlineTargets NAMESPACE fieldline::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
+configure_package_config_file(cmake/fieldlineConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/fieldlineConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/fieldlineConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fieldlineConfig.cmake
+              ${PROJECT_BINARY_DIR}/fieldlineConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
+
+if(FIELDLINE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,83 @@
+#pragma once
+// Images: a non-owning view for the detector's input and an owning image for results
+// and decoded files. Pixels are 8 bit per channel, rows top to bottom.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace fieldline {
+
+enum class PixelFormat : std::uint8_t {
+  grey8,  ///< one byte per pixel, 0 = black
+  rgb8,   ///< three bytes per pixel: red, green, blue
+  bgr8,   ///< three bytes per pixel: blue, green, red (OpenCV's order)
+};
+
+/// Bytes one pixel occupies in `format` (1 or 3).
+int bytes_per_pixel(PixelFormat format);
+
+/// Largest width or height any fieldline stage accepts. Larger images are rejected by the
+/// file readers and by `validate_image`; the cap keeps every per-frame loop bounded.
+inline constexpr int kMaxImageSide = 16384;
+/// Largest pixel count accepted (64 Mpx), so that a 16384 x 16384 header cannot ask for 768 MB.
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t{1} << 26;
+
+/// A view on pixels owned elsewhere (a camera buffer, an OpenCV Mat, an `Image`).
+/// `stride` is the distance in bytes between the starts of two rows (>= width * bpp).
+struct ImageView {
+  const std::uint8_t* data = nullptr;
+  int width = 0;
+  int height = 0;
+  std::ptrdiff_t stride = 0;
+  PixelFormat format = PixelFormat::grey8;
+
+  const std::uint8_t* row(int y) const { return data + static_cast<std::ptrdiff_t>(y) * stride; }
+  bool empty() const { return width <= 0 || height <= 0; }
+};
+
+/// Throws std::invalid_argument when the view cannot be read safely: negative size, size
+/// over the caps above, null data with a non-zero size, or a stride shorter than a row.
+/// An empty view (width or height 0) with null data is valid.
+void validate_image(const ImageView& view);
+
+/// An image that owns its pixels; rows are packed (stride = width * bpp).
+class Image {
+ public:
+  Image() = default;
+  /// Allocates width x height pixels set to `fill`. Throws std::invalid_argument past the caps.
+  Image(int width, int height, PixelFormat format, std::uint8_t fill = 0);
+
+  /// Reallocates only when the byte size grows; contents are unspecified afterwards.
+  void resize(int width, int height, PixelFormat format);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  PixelFormat format() const { return format_; }
+  std::ptrdiff_t stride() const { return static_cast<std::ptrdiff_t>(width_) * bytes_per_pixel(format_); }
+  bool empty() const { return width_ <= 0 || height_ <= 0; }
+
+  std::uint8_t* data() { return pixels_.data(); }
+  const std::uint8_t* data() const { return pixels_.data(); }
+  std::uint8_t* row(int y) { return data() + static_cast<std::ptrdiff_t>(y) * stride(); }
+  const std::uint8_t* row(int y) const { return data() + static_cast<std::ptrdiff_t>(y) * stride(); }
+  ImageView view() const { return ImageView{data(), width_, height_, stride(), format_}; }
+
+ private:
+  std::vector<std::uint8_t> pixels_;
+  int width_ = 0;
+  int height_ = 0;
+  PixelFormat format_ = PixelFormat::grey8;
+};
+
+/// Integer luma of ITU-R BT.601: Y = (77 R + 150 G + 29 B + 128) >> 8. The weights are
+/// 0.299, 0.587, 0.114 scaled by 256 and rounded so that they sum to exactly 256, which
+/// keeps white at 255 and black at 0, with no floating point.
+inline std::uint8_t luma(std::uint8_t red, std::uint8_t green, std::uint8_t blue) {
+  return static_cast<std::uint8_t>((77u * red + 150u * green + 29u * blue + 128u) >> 8);
+}
+
+/// Converts any view to grey8 into `grey` (reusing its buffer). A grey8 view is copied.
+void to_grey(const ImageView& source, Image& grey);
+
+}  // namespace fieldline

@@ -1,0 +1,105 @@
+#include "fieldline/debug_figures.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <vector>
+
+namespace fieldline {
+
+void draw_pixel(Image& canvas, int x, int y, Rgb colour) {
+  if (x < 0 || y < 0 || x >= canvas.width() || y >= canvas.height()) return;
+  std::uint8_t* p = canvas.row(y) + 3 * x;
+  p[0] = colour.red;
+  p[1] = colour.green;
+  p[2] = colour.blue;
+}
+
+void draw_line(Image& canvas, PixelPoint from, PixelPoint to, Rgb colour) {
+  // Long lines from user data: clamp the span so that a wild coordinate cannot make this loop long.
+  const auto clamp = [](int v) { return std::clamp(v, -2 * kMaxImageSide, 2 * kMaxImageSide); };
+  std::vector<PixelPoint> pixels;
+  append_bresenham({clamp(from.x), clamp(from.y)}, {clamp(to.x), clamp(to.y)}, pixels);
+  for (const PixelPoint& p : pixels) draw_pixel(canvas, p.x, p.y, colour);
+}
+
+void draw_dot(Image& canvas, PixelPoint at, int radius, Rgb colour) {
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) draw_pixel(canvas, at.x + dx, at.y + dy, colour);
+}
+
+Image to_rgb_canvas(const ImageView& image) {
+  validate_image(image);
+  Image canvas(image.width, image.height, PixelFormat::rgb8);
+  for (int y = 0; y < image.height; ++y) {
+    const std::uint8_t* in = image.row(y);
+    std::uint8_t* out = canvas.row(y);
+    for (int x = 0; x < image.width; ++x, out += 3) {
+      switch (image.format) {
+        case PixelFormat::grey8:
+          out[0] = out[1] = out[2] = in[x];
+          break;
+        case PixelFormat::rgb8:
+          out[0] = in[3 * x], out[1] = in[3 * x + 1], out[2] = in[3 * x + 2];
+          break;
+        case PixelFormat::bgr8:
+          out[0] = in[3 * x + 2], out[1] = in[3 * x + 1], out[2] = in[3 * x];
+          break;
+      }
+    }
+  }
+  return canvas;
+}
+
+Rgb heat_colour(double value) {
+  const double v = std::clamp(value, 0.0, 1.0) * 4.0;
+  const auto byte = [](double f) { return static_cast<std::uint8_t>(std::clamp(f, 0.0, 1.0) * 255.0 + 0.5); };
+  if (v < 1) return {0, byte(v), 255};
+  if (v < 2) return {0, 255, byte(2 - v)};
+  if (v < 3) return {byte(v - 2), 255, 0};
+  return {255, byte(4 - v), 0};
+}
+
+namespace {
+constexpr Rgb kRay{0, 200, 255};
+constexpr Rgb kTransition{255, 40, 40};
+constexpr Rgb kGrid{255, 255, 0};
+constexpr Rgb kKept{255, 0, 255};
+}  // namespace
+
+Image draw_detection_lines_figure(const ImageView& image, const PaperResult& result) {
+  Image canvas = to_rgb_canvas(image);
+  for (const PixelPoint& end : result.ray_endpoints) draw_line(canvas, result.origin, end, kRay);
+  return canvas;
+}
+
+Image draw_transitions_figure(const ImageView& image, const PaperResult& result) {
+  Image canvas = to_rgb_canvas(image);
+  for (const ScanPoint& p : result.transitions) draw_dot(canvas, {p.x, p.y}, 1, kTransition);
+  return canvas;
+}
+
+Image draw_selection_grid_figure(const ImageView& image, const PaperResult& result, int cell_size) {
+  Image canvas = to_rgb_canvas(image);
+  if (cell_size >= 1) {
+    for (int x = 0; x < image.width; x += cell_size) draw_line(canvas, {x, 0}, {x, image.height - 1}, kGrid);
+    for (int y = 0; y < image.height; y += cell_size) draw_line(canvas, {0, y}, {image.width - 1, y}, kGrid);
+  }
+  for (const ScanPoint& p : result.points) draw_dot(canvas, {p.x, p.y}, 2, kKept);
+  return canvas;
+}
+
+Image draw_segments_figure(const ImageView& image, const PaperResult& result) {
+  Image canvas = to_rgb_canvas(image);
+  int highest = 1;
+  for (const Segment& s : result.segments) highest = std::max(highest, s.count);
+  // Ranked highest first: draw in reverse so the strongest end up on top.
+  for (auto it = result.segments.rbegin(); it != result.segments.rend(); ++it) {
+    const double value = highest > 1 ? (it->count - 1.0) / (highest - 1.0) : 1.0;
+    draw_line(canvas, it->start, it->end, heat_colour(value));
+    draw_dot(canvas, it->start, 1, heat_colour(value));
+    draw_dot(canvas, it->end, 1, heat_colour(value));
+  }
+  return canvas;
+}
+
+}  // namespace fieldline

@@ -1,0 +1,69 @@
+#include "fieldline/image.hpp"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace fieldline {
+
+int bytes_per_pixel(PixelFormat format) { return format == PixelFormat::grey8 ? 1 : 3; }
+
+namespace {
+void check_size(int width, int height) {
+  if (width < 0 || height < 0) {
+    throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                " is negative");
+  }
+  if (width > kMaxImageSide || height > kMaxImageSide ||
+      std::int64_t{width} * height > kMaxImagePixels) {
+    throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                                " exceeds the cap of " + std::to_string(kMaxImageSide) +
+                                " px per side and " + std::to_string(kMaxImagePixels) + " pixels");
+  }
+}
+}  // namespace
+
+void validate_image(const ImageView& view) {
+  check_size(view.width, view.height);
+  if (view.empty()) return;
+  if (view.data == nullptr) throw std::invalid_argument("image data is null");
+  if (view.stride < static_cast<std::ptrdiff_t>(view.width) * bytes_per_pixel(view.format)) {
+    throw std::invalid_argument("image stride " + std::to_string(view.stride) +
+                                " is shorter than a row of " + std::to_string(view.width) + " pixels");
+  }
+}
+
+Image::Image(int width, int height, PixelFormat format, std::uint8_t fill) {
+  resize(width, height, format);
+  std::memset(pixels_.data(), fill, pixels_.size());
+}
+
+void Image::resize(int width, int height, PixelFormat format) {
+  check_size(width, height);
+  width_ = width;
+  height_ = height;
+  format_ = format;
+  pixels_.resize(static_cast<std::size_t>(width) * height * bytes_per_pixel(format));
+}
+
+void to_grey(const ImageView& source, Image& grey) {
+  validate_image(source);
+  grey.resize(source.width, source.height, PixelFormat::grey8);
+  for (int y = 0; y < source.height; ++y) {
+    const std::uint8_t* in = source.row(y);
+    std::uint8_t* out = grey.row(y);
+    switch (source.format) {
+      case PixelFormat::grey8:
+        std::memcpy(out, in, static_cast<std::size_t>(source.width));
+        break;
+      case PixelFormat::rgb8:
+        for (int x = 0; x < source.width; ++x, in += 3) out[x] = luma(in[0], in[1], in[2]);
+        break;
+      case PixelFormat::bgr8:
+        for (int x = 0; x < source.width; ++x, in += 3) out[x] = luma(in[2], in[1], in[0]);
+        break;
+    }
+  }
+}
+
+}  // namespace fieldline

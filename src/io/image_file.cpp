@@ -1,0 +1,95 @@
+#include "fieldline/io/image_file.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+namespace fieldline::io {
+
+FileFormat sniff_format(const std::uint8_t* bytes, std::size_t size) {
+  static constexpr std::uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (size >= 8 && std::memcmp(bytes, kPngSignature, 8) == 0) return FileFormat::png;
+  if (size >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) return FileFormat::jpeg;
+  if (size >= 3 && bytes[0] == 'P' && std::strchr("2356", bytes[1]) != nullptr && bytes[1] != 0 &&
+      std::strchr(" \t\r\n#", bytes[2]) != nullptr && bytes[2] != 0) {
+    return FileFormat::pnm;
+  }
+  return FileFormat::unknown;
+}
+
+Image decode_image(const std::uint8_t* bytes, std::size_t size) {
+  if (size == 0) throw ImageFileError("file is empty");
+  switch (sniff_format(bytes, size)) {
+    case FileFormat::pnm:
+      return detail::decode_pnm(bytes, size);
+    case FileFormat::png:
+      return detail::decode_png(bytes, size);
+    case FileFormat::jpeg:
+      return detail::decode_jpeg(bytes, size);
+    case FileFormat::unknown:
+      break;
+  }
+  throw ImageFileError("unknown image format (not PGM/PPM, PNG or JPEG by its first bytes)");
+}
+
+std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    throw ImageFileError(errno == ENOENT ? "no such file" : std::string("cannot open: ") + std::strerror(errno));
+  }
+  if (S_ISDIR(info.st_mode)) throw ImageFileError("is a directory, not an image file");
+  if (!S_ISREG(info.st_mode)) throw ImageFileError("is not a regular file");
+  // Far above any valid image: 64 Mpx of 16-bit RGB PPM is 384 MiB.
+  constexpr long long kMaxFileBytes = 512LL << 20;
+  if (static_cast<long long>(info.st_size) > kMaxFileBytes) throw ImageFileError("file is larger than 512 MiB");
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw ImageFileError(std::string("cannot open: ") + std::strerror(errno));
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  if (file.bad()) throw ImageFileError("read error");
+  return bytes;
+}
+
+Image read_image(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = read_file_bytes(path);
+  return decode_image(bytes.data(), bytes.size());
+}
+
+namespace detail {
+
+void check_decoded_size(long long width, long long height) {
+  if (width <= 0 || height <= 0) {
+    throw ImageFileError("image has zero width or height (" + std::to_string(width) + "x" +
+                         std::to_string(height) + ")");
+  }
+  if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels) {
+    throw ImageFileError("image size " + std::to_string(width) + "x" + std::to_string(height) +
+                         " exceeds the cap of " + std::to_string(kMaxImageSide) + " px per side and " +
+                         std::to_string(kMaxImagePixels) + " pixels");
+  }
+}
+
+Image packed_copy(const ImageView& image) {
+  validate_image(image);
+  const PixelFormat format = image.format == PixelFormat::grey8 ? PixelFormat::grey8 : PixelFormat::rgb8;
+  Image packed(image.width, image.height, format);
+  for (int y = 0; y < image.height; ++y) {
+    const std::uint8_t* in = image.row(y);
+    std::uint8_t* out = packed.row(y);
+    if (image.format == PixelFormat::bgr8) {
+      for (int x = 0; x < image.width; ++x) {
+        out[3 * x] = in[3 * x + 2];
+        out[3 * x + 1] = in[3 * x + 1];
+        out[3 * x + 2] = in[3 * x];
+      }
+    } else {
+      std::memcpy(out, in, static_cast<std::size_t>(packed.stride()));
+    }
+  }
+  return packed;
+}
+
+}  // namespace detail
+}  // namespace fieldline::io

@@ -1,0 +1,170 @@
+#include "detect_command.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "config.hpp"
+#include "exit_codes.hpp"
+#include "fieldline/debug_figures.hpp"
+#include "fieldline/io/image_file.hpp"
+#include "json_output.hpp"
+
+namespace fieldline::cli {
+
+namespace {
+
+// An output that cannot be written (kExitOutput).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Writes to a temporary name and renames, so that a failed write never leaves a partial file
+// under the final name.
+void write_file(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
+  const std::filesystem::path temporary = path.string() + ".partial";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) throw OutputError(path.string() + ": cannot write: " + std::strerror(errno));
+    file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!file.flush()) throw OutputError(path.string() + ": write failed");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) throw OutputError(path.string() + ": cannot write: " + error.message());
+}
+
+void write_figures(const std::filesystem::path& dir, const std::string& stem, const Image& image,
+                   const PaperResult& result, const PaperParams& params) {
+  const ImageView view = image.view();
+  write_file(dir / (stem + ".fig3_detection_lines.png"), io::encode_png(draw_detection_lines_figure(view, result).view()));
+  write_file(dir / (stem + ".fig4_transitions.png"), io::encode_png(draw_transitions_figure(view, result).view()));
+  write_file(dir / (stem + ".fig5_selection_grid.png"),
+             io::encode_png(draw_selection_grid_figure(view, result, params.selection_grid.cell_size).view()));
+  write_file(dir / (stem + ".fig8_segments.png"), io::encode_png(draw_segments_figure(view, result).view()));
+}
+
+}  // namespace
+
+void add_param_flags(CLI::App& command, ParamFlags& flags) {
+  command.add_option("--config", flags.config_file, "YAML file whose keys mirror the params structs")
+      ->check(CLI::ExistingFile);
+  flags.ray_count_option = command.add_option("--rays", flags.ray_count, "number of detection lines N (2..4096; 64)");
+  command.add_option("--origin", flags.origin, "ray origin: bottom, centre (full circle) or X,Y (bottom)");
+  flags.trigger_option = command.add_option("--trigger", flags.trigger, "transition when |A-B| > T (0..255; 50)");
+  flags.cell_size_option = command.add_option("--cell", flags.cell_size, "selection grid cell size in px (1..4096; 20)");
+  flags.tolerance_option =
+      command.add_option("--tolerance", flags.tolerance, "collinear when |determinant| < D (0..1e9; 5)");
+  flags.max_search_points_option = command.add_option(
+      "--max-search-points", flags.max_search_points, "cap on points in the triple search, 0 = none (0..4096; 256)");
+}
+
+PaperParams effective_params(const ParamFlags& flags) {
+  PaperParams params;
+  if (!flags.config_file.empty()) apply_config_file(flags.config_file, params);
+  if (flags.ray_count_option && flags.ray_count_option->count()) params.detection_lines.ray_count = flags.ray_count;
+  if (!flags.origin.empty()) {
+    try {
+      parse_origin(flags.origin, params.detection_lines);
+    } catch (const ConfigError& error) {
+      throw ConfigError(std::string("--origin: ") + error.what());
+    }
+  }
+  if (flags.trigger_option && flags.trigger_option->count()) params.transitions.trigger = flags.trigger;
+  if (flags.cell_size_option && flags.cell_size_option->count()) params.selection_grid.cell_size = flags.cell_size;
+  if (flags.tolerance_option && flags.tolerance_option->count()) params.collinearity.tolerance = flags.tolerance;
+  if (flags.max_search_points_option && flags.max_search_points_option->count()) {
+    params.collinearity.max_search_points = flags.max_search_points;
+  }
+  try {
+    validate(params);
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError(std::string("command line: ") + error.what());
+  }
+  return params;
+}
+
+int run_config(const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+  try {
+    out << params_to_yaml(effective_params(flags));
+    return kExitOk;
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+}
+
+int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+  PaperParams params;
+  try {
+    params = effective_params(flags);
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+
+  std::ofstream json_file;
+  std::ostream* json = &out;
+  if (options.json_path != "-") {
+    json_file.open(options.json_path, std::ios::trunc);
+    if (!json_file) {
+      err << "fieldline: " << options.json_path << ": cannot write the JSON output: " << std::strerror(errno) << "\n";
+      return kExitOutput;
+    }
+    json = &json_file;
+  }
+  const std::filesystem::path debug_dir = options.debug_dir;
+  if (!options.debug_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(debug_dir, error);
+    if (error || !std::filesystem::is_directory(debug_dir)) {
+      err << "fieldline: " << options.debug_dir << ": cannot create the debug folder"
+          << (error ? ": " + error.message() : std::string()) << "\n";
+      return kExitOutput;
+    }
+  }
+
+  PaperDetector detector(params);
+  PaperResult result;
+  std::map<std::string, int> stems_used;
+  int exit_code = kExitOk;
+  const auto note_failure = [&exit_code](int code) {
+    // The most serious failure wins: internal > output > input.
+    const auto rank = [](int c) { return c == kExitInternal ? 3 : c == kExitOutput ? 2 : c == kExitInput ? 1 : 0; };
+    if (rank(code) > rank(exit_code)) exit_code = code;
+  };
+  for (const std::string& path : options.images) {
+    try {
+      const Image image = io::read_image(path);
+      detector.detect(image.view(), result);
+      // Serialised whole before writing: a failure cannot leave half an object behind.
+      const std::string line = result_to_json(path, params, result).dump();
+      *json << line << "\n";
+      json->flush();
+      if (!*json) throw OutputError(options.json_path + ": cannot write the JSON output");
+      if (!options.debug_dir.empty()) {
+        std::string stem = std::filesystem::path(path).stem().string();
+        if (const int seen = stems_used[stem]++; seen > 0) stem += "-" + std::to_string(seen + 1);
+        write_figures(debug_dir, stem, image, result, params);
+      }
+    } catch (const io::ImageFileError& error) {
+      err << "fieldline: " << path << ": " << error.what() << "\n";
+      note_failure(kExitInput);
+    } catch (const std::invalid_argument& error) {
+      err << "fieldline: " << path << ": " << error.what() << "\n";
+      note_failure(kExitInput);
+    } catch (const OutputError& error) {
+      err << "fieldline: " << error.what() << "\n";
+      note_failure(kExitOutput);
+    } catch (const std::exception& error) {
+      err << "fieldline: " << path << ": internal error: " << error.what() << "\n";
+      note_failure(kExitInternal);
+    }
+  }
+  return exit_code;
+}
+
+}  // namespace fieldline::cli

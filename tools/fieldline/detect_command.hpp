@@ -1,0 +1,48 @@
+#pragma once
+// `fieldline detect` and `fieldline config`, separated from main() so that tests can drive them.
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fieldline/paper_detector.hpp"
+
+namespace fieldline::cli {
+
+/// Parameter flags shared by `detect` and `config`; unset flags leave the file's values.
+struct ParamFlags {
+  std::string config_file;
+  int ray_count = 0;
+  std::string origin;
+  int trigger = 0;
+  int cell_size = 0;
+  double tolerance = 0;
+  int max_search_points = 0;
+  CLI::Option* ray_count_option = nullptr;
+  CLI::Option* trigger_option = nullptr;
+  CLI::Option* cell_size_option = nullptr;
+  CLI::Option* tolerance_option = nullptr;
+  CLI::Option* max_search_points_option = nullptr;
+};
+
+void add_param_flags(CLI::App& command, ParamFlags& flags);
+
+/// defaults < config file < flags, validated. Throws ConfigError naming the source.
+PaperParams effective_params(const ParamFlags& flags);
+
+struct DetectOptions {
+  std::vector<std::string> images;
+  std::string json_path = "-";  ///< "-" = stdout
+  std::string debug_dir;        ///< empty = no figures
+};
+
+/// Runs detection over every image; returns the exit code. JSON goes to `out` (or the file),
+/// one line per image; one-line diagnostics go to `err`.
+int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err);
+
+/// Prints the effective configuration as YAML; returns the exit code.
+int run_config(const ParamFlags& flags, std::ostream& out, std::ostream& err);
+
+}  // namespace fieldline::cli

@@ -1,0 +1,9 @@
+#pragma once
+// The command's exit codes, documented in the README and in `fieldline --help`.
+namespace fieldline::cli {
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitUsage = 2;     ///< bad flags, bad config file or parameter out of range
+inline constexpr int kExitInput = 3;     ///< at least one input image could not be read or used
+inline constexpr int kExitInternal = 4;  ///< a bug: an unexpected exception
+inline constexpr int kExitOutput = 5;    ///< an output file or folder could not be written
+}  // namespace fieldline::cli

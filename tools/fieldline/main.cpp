@@ -1,0 +1,54 @@
+// The fieldline command: parses flags and hands over to the commands; all printing is here
+// and in the command functions, never in the library.
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "detect_command.hpp"
+#include "exit_codes.hpp"
+#include "fieldline/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace fieldline::cli;
+  CLI::App app{"fieldline: finds the lines of a soccer field in camera images (Ribeiro & Lopes' method).\n"
+               "Exit codes: 0 ok, 2 usage or config error, 3 an input image failed, 4 internal error,\n"
+               "5 an output could not be written.",
+               "fieldline"};
+  app.set_version_flag("--version", std::string("fieldline ") + fieldline::kVersion);
+  app.require_subcommand(1);
+
+  ParamFlags detect_flags;
+  DetectOptions detect_options;
+  CLI::App* detect = app.add_subcommand("detect", "detect field-line segments in images (paper mode)");
+  detect->add_option("images", detect_options.images, "image files (PGM/PPM, PNG, JPEG)")->required();
+  add_param_flags(*detect, detect_flags);
+  detect->add_option("--json", detect_options.json_path, "write JSON here, one object per line; - = stdout (default)");
+  detect->add_option("--debug-dir", detect_options.debug_dir, "write the paper's figures 3, 4, 5, 8 as PNG here");
+
+  ParamFlags config_flags;
+  CLI::App* config = app.add_subcommand("config", "print the effective configuration as YAML");
+  add_param_flags(*config, config_flags);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "fieldline: " << e.what() << " (see fieldline --help)\n";
+    return kExitUsage;
+  }
+
+  try {
+    if (*detect) return run_detect(detect_options, detect_flags, std::cout, std::cerr);
+    if (*config) return run_config(config_flags, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "fieldline: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return kExitInternal;
+}
