@@ -1,1 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# Shared helpers: synthetic images with fixed seeds.
+add_library(fieldline_test_support STATIC support/synthetic.cpp)
+target_include_directories(fieldline_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fieldline_test_support PUBLIC fieldline_core)
+
+function(fieldline_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fieldline_test_support GTest::gtest GTest::gtest_main)
+  fieldline_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+fieldline_test(test_image core/test_image.cpp)
+fieldline_test(test_detection_lines core/test_detection_lines.cpp)
+fieldline_test(test_transitions core/test_transitions.cpp)
+fieldline_test(test_selection_grid core/test_selection_grid.cpp)
+fieldline_test(test_collinearity core/test_collinearity.cpp)
+fieldline_test(test_paper_detector core/test_paper_detector.cpp)
+fieldline_test(test_no_allocation core/test_no_allocation.cpp)
+
+fieldline_test(test_image_file io/test_image_file.cpp)
+target_link_libraries(test_image_file PRIVATE fieldline_io)
+
+fieldline_test(test_cli cli/test_cli.cpp)
+target_link_libraries(test_cli PRIVATE fieldline_cli_support)
+target_compile_definitions(test_cli PRIVATE
+  FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
+  FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_dependencies(test_cli fieldline)

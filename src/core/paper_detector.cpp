@@ -56,6 +56,11 @@ void PaperDetector::detect(const ImageView& image, PaperResult& result) {
   }
   result.origin = lines_.origin;
   result.ray_endpoints.assign(lines_.endpoints.begin(), lines_.endpoints.end());
+  // Worst cases, so that no later frame of this size grows them: a transition per ray pixel,
+  // a kept point per grid cell. (Segments grow with the frames' content and keep their memory.)
+  result.transitions.reserve(lines_.pixels.size());
+  const auto cells = [&](int side) { return (side + params_.selection_grid.cell_size - 1) / params_.selection_grid.cell_size; };
+  result.points.reserve(static_cast<std::size_t>(cells(image.width)) * cells(image.height));
   find_transitions(grey, lines_, params_.transitions, result.transitions);
   const Clock::time_point scanned = Clock::now();
 

@@ -30,6 +30,8 @@ Image decode_jpeg(const std::uint8_t* bytes, std::size_t size) {
                           &colourspace) != 0) {
     throw ImageFileError("malformed or truncated JPEG: " + tj_message(handle.get()));
   }
+  // TurboJPEG 2.1 reports success with a 0x0 size when the data ends before the frame header.
+  if (width == 0 || height == 0) throw ImageFileError("malformed or truncated JPEG: no frame header");
   check_decoded_size(width, height);
   const bool grey = colourspace == TJCS_GRAY;
   Image image(width, height, grey ? PixelFormat::grey8 : PixelFormat::rgb8);

@@ -18,6 +18,19 @@ struct PngImageFree {
 };
 }  // namespace
 
+namespace {
+// libpng's simplified reader stops after the last image row and does not miss a lost IEND
+// chunk; a file without one was cut short, so it is refused like any other truncation.
+bool has_iend_chunk(const std::uint8_t* bytes, std::size_t size) {
+  static constexpr std::uint8_t kIend[8] = {0, 0, 0, 0, 'I', 'E', 'N', 'D'};
+  for (std::size_t at = size >= 12 ? size - 12 : 0; at + 12 <= size && at >= 8; --at) {
+    if (std::memcmp(bytes + at, kIend, 8) == 0) return true;
+    if (at == 8) break;
+  }
+  return false;
+}
+}  // namespace
+
 Image decode_png(const std::uint8_t* bytes, std::size_t size) {
   png_image png;
   std::memset(&png, 0, sizeof png);
@@ -49,6 +62,7 @@ Image decode_png(const std::uint8_t* bytes, std::size_t size) {
   }
   if (!ok) throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
   if (PNG_IMAGE_FAILED(png)) throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
+  if (!has_iend_chunk(bytes, size)) throw ImageFileError("malformed or truncated PNG: the IEND chunk is missing");
   return image;
 }
 

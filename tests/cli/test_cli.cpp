@@ -1,0 +1,287 @@
+// The fieldline command, run as a user runs it: exit codes, stdout JSON, one-line stderr.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "fieldline/io/image_file.hpp"
+#include "support/synthetic.hpp"
+
+namespace fieldline {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+int count_lines(const std::string& text) {
+  int lines = 0;
+  for (char c : text) lines += c == '\n';
+  return lines;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / (std::string("fieldline_cli_") + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const Image rectangle = test::rectangle_image(320, 200, 60, 40, 259, 159, 40, 200);
+    write_bytes("good.png", io::encode_png(rectangle.view()));
+    write_bytes("good.pgm", io::encode_pnm(rectangle.view()));
+    write_bytes("good.jpg", io::encode_jpeg(rectangle.view(), 95));
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  void write_bytes(const std::string& name, const std::vector<std::uint8_t>& bytes) const {
+    std::ofstream(dir_ / name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  void write_text(const std::string& name, const std::string& text) const { std::ofstream(dir_ / name) << text; }
+  void write_truncated(const std::string& name, const std::vector<std::uint8_t>& bytes, std::size_t keep) const {
+    write_bytes(name, std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(keep)));
+  }
+
+  CliRun run(const std::string& arguments) const {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string command = std::string(FIELDLINE_EXE) + " " + arguments + " > " + out.string() + " 2> " +
+                                err.string() + " < /dev/null";
+    const int status = std::system(command.c_str());
+    CliRun result;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.out = slurp(out);
+    result.err = slurp(err);
+    return result;
+  }
+
+  // A bad input gives exit `code`, exactly one stderr line naming `what`, and no stdout.
+  void expect_one_line_error(const std::string& arguments, int code, const std::string& what) const {
+    const CliRun r = run(arguments);
+    EXPECT_EQ(r.exit_code, code) << arguments << "\n" << r.err;
+    EXPECT_EQ(count_lines(r.err), 1) << arguments << "\n" << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << arguments << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << arguments << "\n" << r.out;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, JsonShapeForOneImage) {
+  const CliRun r = run("detect " + path("good.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty());
+  ASSERT_EQ(count_lines(r.out), 1);
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["image"], path("good.png"));
+  EXPECT_EQ(json["width"], 320);
+  EXPECT_EQ(json["height"], 200);
+  EXPECT_EQ(json["mode"], "paper");
+  EXPECT_EQ(json["params"]["transitions"]["trigger"], 50);
+  EXPECT_EQ(json["params"]["detection_lines"]["ray_count"], 64);
+  EXPECT_EQ(json["params"]["selection_grid"]["cell_size"], 20);
+  EXPECT_EQ(json["params"]["collinearity"]["tolerance"], 5.0);
+  ASSERT_FALSE(json["points"].empty());
+  for (const auto& p : json["points"]) {
+    EXPECT_TRUE(p.contains("x") && p.contains("y") && p.contains("ray"));
+  }
+  ASSERT_FALSE(json["segments"].empty());
+  const auto& top = json["segments"][0];
+  EXPECT_EQ(top["start"].size(), 2u);
+  EXPECT_EQ(top["end"].size(), 2u);
+  EXPECT_GE(top["count"].get<int>(), json["segments"].back()["count"].get<int>());
+  EXPECT_GT(json["transitions"].get<int>(), 0);
+  for (const char* stage : {"scan", "select", "collinear", "total"}) EXPECT_TRUE(json["timing_us"].contains(stage));
+}
+
+TEST_F(Cli, FormatsAgreeAndSeveralImagesGiveOneLineEach) {
+  const CliRun r = run("detect " + path("good.png") + " " + path("good.pgm") + " " + path("good.jpg"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(count_lines(r.out), 3);
+  std::istringstream lines(r.out);
+  std::string png_line, pgm_line, jpg_line;
+  std::getline(lines, png_line);
+  std::getline(lines, pgm_line);
+  std::getline(lines, jpg_line);
+  const auto png = nlohmann::json::parse(png_line), pgm = nlohmann::json::parse(pgm_line);
+  EXPECT_EQ(png["segments"], pgm["segments"]);
+  EXPECT_EQ(nlohmann::json::parse(jpg_line)["width"], 320);
+}
+
+TEST_F(Cli, GoodImagesStillProduceResultsBesideBadOnes) {
+  const CliRun r = run("detect " + path("missing.png") + " " + path("good.png") + " " + dir_.string());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(count_lines(r.out), 1);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["image"], path("good.png"));
+  EXPECT_EQ(count_lines(r.err), 2) << r.err;
+  EXPECT_NE(r.err.find(path("missing.png") + ": no such file"), std::string::npos);
+  EXPECT_NE(r.err.find(dir_.string() + ": is a directory"), std::string::npos);
+}
+
+TEST_F(Cli, EveryBadImageIsAOneLineInputError) {
+  const Image small = test::noise_image(32, 32, 5);
+  const auto png = io::encode_png(small.view());
+  const auto jpeg = io::encode_jpeg(small.view());
+  const auto pgm = io::encode_pnm(small.view());
+  write_text("empty.png", "");
+  write_text("unknown.img", "GIF89a and then some");
+  write_truncated("cut.png", png, png.size() / 2);
+  write_truncated("cut.jpg", jpeg, jpeg.size() / 2);
+  write_truncated("cut.pgm", pgm, pgm.size() - 10);
+  write_text("maxval0.pgm", "P5 2 2 0\nabcd");
+  write_text("liar.pgm", "P5 100 100 255\nonly a few bytes");
+  write_text("zero.pgm", "P5 0 10 255\n");
+  write_text("huge.pgm", "P5 100000 10 255\n");
+  expect_one_line_error("detect " + path("missing.png"), 3, "no such file");
+  expect_one_line_error("detect " + dir_.string(), 3, "is a directory");
+  expect_one_line_error("detect " + path("empty.png"), 3, "empty.png: file is empty");
+  expect_one_line_error("detect " + path("unknown.img"), 3, "unknown image format");
+  expect_one_line_error("detect " + path("cut.png"), 3, "cut.png: malformed or truncated PNG");
+  expect_one_line_error("detect " + path("cut.jpg"), 3, "cut.jpg: malformed or truncated JPEG");
+  expect_one_line_error("detect " + path("cut.pgm"), 3, "cut.pgm: truncated PNM");
+  expect_one_line_error("detect " + path("maxval0.pgm"), 3, "maxval 0");
+  expect_one_line_error("detect " + path("liar.pgm"), 3, "truncated PNM: header says 100x100");
+  expect_one_line_error("detect " + path("zero.pgm"), 3, "zero width or height");
+  expect_one_line_error("detect " + path("huge.pgm"), 3, "exceeds the cap");
+}
+
+TEST_F(Cli, EveryParameterOutOfRangeFromFlagsIsAUsageError) {
+  const std::string image = " " + path("good.png");
+  expect_one_line_error("detect --rays 1" + image, 2, "detection_lines.ray_count");
+  expect_one_line_error("detect --rays -5" + image, 2, "detection_lines.ray_count");
+  expect_one_line_error("detect --rays 5000" + image, 2, "detection_lines.ray_count");
+  expect_one_line_error("detect --trigger 256" + image, 2, "transitions.trigger");
+  expect_one_line_error("detect --trigger -1" + image, 2, "transitions.trigger");
+  expect_one_line_error("detect --cell 0" + image, 2, "selection_grid.cell_size");
+  expect_one_line_error("detect --cell -20" + image, 2, "selection_grid.cell_size");
+  expect_one_line_error("detect --tolerance -1" + image, 2, "collinearity.tolerance");
+  expect_one_line_error("detect --tolerance nan" + image, 2, "collinearity.tolerance");
+  expect_one_line_error("detect --tolerance inf" + image, 2, "collinearity.tolerance");
+  expect_one_line_error("detect --max-search-points -1" + image, 2, "collinearity.max_search_points");
+  expect_one_line_error("detect --origin middle" + image, 2, "--origin");
+  expect_one_line_error("detect --origin -3,5" + image, 2, "detection_lines.origin");
+  expect_one_line_error("detect --rays abc" + image, 2, "--rays");
+  expect_one_line_error("detect --no-such-flag" + image, 2, "no-such-flag");
+  expect_one_line_error("detect", 2, "images");
+  expect_one_line_error("", 2, "subcommand");
+  // An origin outside this image is a problem of this image, not of the flags.
+  expect_one_line_error("detect --origin 400,10" + image, 3, "lies outside the 320x200 image");
+}
+
+TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
+  const std::string image = " " + path("good.png");
+  const auto yaml_error = [&](const std::string& yaml, const std::string& what) {
+    write_text("config.yaml", yaml);
+    expect_one_line_error("detect --config " + path("config.yaml") + image, 2, what);
+  };
+  yaml_error("detection_lines: {ray_count: 1}", "config.yaml: detection_lines.ray_count must be in 2..4096, got 1");
+  yaml_error("detection_lines: {ray_count: -64}", "detection_lines.ray_count");
+  yaml_error("detection_lines: {ray_count: 2.5}", "detection_lines.ray_count: expected an integer, got '2.5'");
+  yaml_error("detection_lines: {origin: sideways}", "detection_lines.origin");
+  yaml_error("transitions: {trigger: 300}", "transitions.trigger must be in 0..255, got 300");
+  yaml_error("transitions: {trigger: -2}", "transitions.trigger");
+  yaml_error("selection_grid: {cell_size: 0}", "selection_grid.cell_size");
+  yaml_error("collinearity: {tolerance: .nan}", "collinearity.tolerance");
+  yaml_error("collinearity: {tolerance: -0.5}", "collinearity.tolerance");
+  yaml_error("collinearity: {tolerance: five}", "collinearity.tolerance: expected a number, got 'five'");
+  yaml_error("collinearity: {max_search_points: -3}", "collinearity.max_search_points");
+  yaml_error("transitions: {trigger: 50, triger: 3}", "config.yaml: transitions.triger: unknown key");
+  yaml_error("detection_line: {ray_count: 64}", "detection_line: unknown key");
+  yaml_error("transitions: 50", "transitions: expected a mapping");
+  yaml_error("transitions: {trigger: [1, 2]}", "transitions.trigger: expected a single value");
+  yaml_error("transitions: {trigger: 50\nselection_grid: [", "malformed YAML");
+  yaml_error("mode: robust", "mode: only 'paper'");
+  expect_one_line_error("detect --config " + path("none.yaml") + image, 2, "none.yaml");
+}
+
+TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
+  write_text("config.yaml", "transitions:\n  trigger: 30\nselection_grid:\n  cell_size: 10\n");
+  const CliRun defaults = run("config");
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
+  EXPECT_NE(defaults.out.find("trigger: 50"), std::string::npos) << defaults.out;
+  EXPECT_NE(defaults.out.find("ray_count: 64"), std::string::npos);
+  const CliRun file = run("config --config " + path("config.yaml"));
+  EXPECT_NE(file.out.find("trigger: 30"), std::string::npos) << file.out;
+  EXPECT_NE(file.out.find("cell_size: 10"), std::string::npos);
+  const CliRun flags = run("config --config " + path("config.yaml") + " --trigger 70 --origin centre");
+  EXPECT_NE(flags.out.find("trigger: 70"), std::string::npos) << flags.out;
+  EXPECT_NE(flags.out.find("cell_size: 10"), std::string::npos);
+  EXPECT_NE(flags.out.find("origin: centre"), std::string::npos);
+  // The printed config is itself a valid config that reproduces the same result.
+  write_text("printed.yaml", flags.out);
+  const CliRun again = run("config --config " + path("printed.yaml"));
+  EXPECT_EQ(again.out, flags.out);
+  // detect reports what it used.
+  const CliRun detect = run("detect --config " + path("config.yaml") + " --rays 33 " + path("good.png"));
+  const auto json = nlohmann::json::parse(detect.out);
+  EXPECT_EQ(json["params"]["transitions"]["trigger"], 30);
+  EXPECT_EQ(json["params"]["detection_lines"]["ray_count"], 33);
+  const CliRun pixel = run("config --origin 10,20");
+  EXPECT_NE(pixel.out.find("origin: [10, 20]"), std::string::npos) << pixel.out;
+}
+
+TEST_F(Cli, JsonFileAndDebugFigures) {
+  const CliRun r = run("detect " + path("good.png") + " " + path("good.pgm") + " --json " + path("out.json") +
+                    " --debug-dir " + path("figures"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(count_lines(slurp(dir_ / "out.json")), 2);
+  // good.png and good.pgm share the stem "good": the second gets "good-2".
+  for (const char* stem : {"good", "good-2"}) {
+    for (const char* figure : {"fig3_detection_lines", "fig4_transitions", "fig5_selection_grid", "fig8_segments"}) {
+      const fs::path png = dir_ / "figures" / (std::string(stem) + "." + figure + ".png");
+      ASSERT_TRUE(fs::exists(png)) << png;
+      const Image image = io::read_image(png.string());
+      EXPECT_EQ(image.width(), 320);
+      EXPECT_EQ(image.format(), PixelFormat::rgb8);
+    }
+  }
+}
+
+TEST_F(Cli, UnwritableOutputsAreOutputErrors) {
+  write_text("file", "x");
+  expect_one_line_error("detect " + path("good.png") + " --json " + path("file") + "/out.json", 5, "cannot write");
+  expect_one_line_error("detect " + path("good.png") + " --debug-dir " + path("file") + "/figs", 5, "debug folder");
+}
+
+TEST_F(Cli, HelpAndVersion) {
+  for (const char* arguments : {"--help", "detect --help", "config --help"}) {
+    const CliRun r = run(arguments);
+    EXPECT_EQ(r.exit_code, 0) << arguments;
+    EXPECT_NE(r.out.find("--"), std::string::npos) << arguments;
+  }
+  EXPECT_NE(run("detect --help").out.find("--trigger"), std::string::npos);
+  const CliRun version = run("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.out.find("fieldline 0."), std::string::npos) << version.out;
+}
+
+TEST_F(Cli, BundledSampleRuns) {
+  const CliRun r = run(std::string("detect ") + FIELDLINE_DATA_DIR + "/samples/torso21_1.png");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["width"], 800);
+  EXPECT_FALSE(json["segments"].empty());
+}
+
+}  // namespace
+}  // namespace fieldline

@@ -1,0 +1,61 @@
+// Frames 2..N of the same size must not touch the heap: a replaced global operator new counts
+// every allocation made while counting is switched on.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "fieldline/paper_detector.hpp"
+#include "support/synthetic.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace fieldline {
+namespace {
+
+TEST(NoAllocation, CountingWorks) {
+  counting = true;
+  allocations = 0;
+  auto* probe = new int(3);
+  counting = false;
+  delete probe;
+  EXPECT_EQ(allocations.load(), 1);
+}
+
+TEST(NoAllocation, PaperModeFramesAfterTheFirstAllocateNothing) {
+  // Frames differ (noise, rectangles, colour) but share a size. Buffers grow to the largest
+  // frame seen, so the warm-up shows the detector each kind once; then nothing may allocate.
+  std::vector<Image> frames;
+  frames.push_back(test::noise_image(320, 200, 1));
+  for (int i = 0; i < 10; ++i) frames.push_back(test::rectangle_image(320, 200, 20 + i, 30, 250 - i, 150, 40, 220));
+  frames.push_back(test::noise_image(320, 200, 2));
+  PaperDetector detector;
+  PaperResult result;
+  for (const Image& frame : frames) detector.detect(frame.view(), result);
+  Image colour(320, 200, PixelFormat::rgb8, 90);
+  detector.detect(colour.view(), result);  // sizes the grey buffer too
+  counting = true;
+  allocations = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (const Image& frame : frames) detector.detect(frame.view(), result);
+    detector.detect(colour.view(), result);
+  }
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+}
+
+}  // namespace
+}  // namespace fieldline
