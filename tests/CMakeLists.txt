@@ -30,3 +30,8 @@ target_compile_definitions(test_cli PRIVATE
   FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
   FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_dependencies(test_cli fieldline)
+
+# find_package(fieldline CONFIG) from an installed tree, in a downstream project.
+add_test(NAME package.find_package_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.find_package_consumer PROPERTIES PASS_REGULAR_EXPRESSION "segments" TIMEOUT 300)

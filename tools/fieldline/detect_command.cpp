@@ -106,16 +106,6 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     return kExitUsage;
   }
 
-  std::ofstream json_file;
-  std::ostream* json = &out;
-  if (options.json_path != "-") {
-    json_file.open(options.json_path, std::ios::trunc);
-    if (!json_file) {
-      err << "fieldline: " << options.json_path << ": cannot write the JSON output: " << std::strerror(errno) << "\n";
-      return kExitOutput;
-    }
-    json = &json_file;
-  }
   const std::filesystem::path debug_dir = options.debug_dir;
   if (!options.debug_dir.empty()) {
     std::error_code error;
@@ -127,6 +117,19 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     }
   }
 
+  std::ofstream json_file;
+  std::ostream* json = &out;
+  if (options.json_path != "-") {
+    const std::filesystem::path parent = std::filesystem::path(options.json_path).parent_path();
+    std::error_code ignored;  // a failure shows when the file is opened
+    if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
+    json_file.open(options.json_path, std::ios::trunc);
+    if (!json_file) {
+      err << "fieldline: " << options.json_path << ": cannot write the JSON output: " << std::strerror(errno) << "\n";
+      return kExitOutput;
+    }
+    json = &json_file;
+  }
   PaperDetector detector(params);
   PaperResult result;
   std::map<std::string, int> stems_used;

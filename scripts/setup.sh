@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs fieldline's build dependencies (Debian 12 packages) and builds it into ./build.
+# Run as root on a fresh machine (or as a user with sudo). Nothing is downloaded at build time.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake pkg-config     # toolchain
+  libpng-dev libturbojpeg0-dev         # fieldline::io: PNG and JPEG files
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev   # the fieldline command
+  libgtest-dev libbenchmark-dev        # tests and benchmarks
+)
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if [ "${CI:-}" = "true" ] || [ "${#missing[@]}" -gt 0 ]; then
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release ${FIELDLINE_CMAKE_ARGS:-}
+cmake --build build -j"$(nproc)"
