@@ -51,6 +51,29 @@ target_include_directories(fieldline_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 fieldline_warnings(fieldline_core)
 
+# ---- fieldline::geometry: field and camera models. Standard library only. ----------------
+add_library(fieldline_geometry
+  src/geometry/field_model.cpp
+  src/geometry/camera.cpp)
+add_library(fieldline::geometry ALIAS fieldline_geometry)
+set_target_properties(fieldline_geometry PROPERTIES EXPORT_NAME geometry OUTPUT_NAME fieldline_geometry
+                                                    POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(fieldline_geometry PUBLIC fieldline_core)
+fieldline_warnings(fieldline_geometry)
+
+# ---- fieldline::truth: scene renderer, ground truth and scoring. Standard library only. --
+add_library(fieldline_truth
+  src/truth/scene.cpp
+  src/truth/renderer.cpp
+  src/truth/suite.cpp
+  src/truth/scoring.cpp
+  src/truth/mask_scoring.cpp)
+add_library(fieldline::truth ALIAS fieldline_truth)
+set_target_properties(fieldline_truth PROPERTIES EXPORT_NAME truth OUTPUT_NAME fieldline_truth
+                                                 POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(fieldline_truth PUBLIC fieldline_geometry)
+fieldline_warnings(fieldline_truth)
+
 # ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG). -----
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -73,10 +96,14 @@ if(FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS)
   find_package(yaml-cpp REQUIRED)
   add_library(fieldline_cli_support STATIC
     tools/fieldline/config.cpp
+    tools/fieldline/yaml_helpers.cpp
+    tools/fieldline/scene_config.cpp
+    tools/fieldline/render_command.cpp
+    tools/fieldline/eval_command.cpp
     tools/fieldline/json_output.cpp
     tools/fieldline/detect_command.cpp)
   target_include_directories(fieldline_cli_support PUBLIC tools/fieldline)
-  target_link_libraries(fieldline_cli_support PUBLIC fieldline_io CLI11::CLI11
+  target_link_libraries(fieldline_cli_support PUBLIC fieldline_io fieldline_truth CLI11::CLI11
                         nlohmann_json::nlohmann_json yaml-cpp)
   fieldline_warnings(fieldline_cli_support)
   add_executable(fieldline tools/fieldline/main.cpp)
@@ -86,7 +113,7 @@ if(FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS)
 endif()
 
 # ---- Install and export: find_package(fieldline CONFIG) gives fieldline::core/io. ------
-install(TARGETS fieldline_core fieldline_io EXPORT fieldlineTargets
+install(TARGETS fieldline_core fieldline_geometry fieldline_truth fieldline_io EXPORT fieldlineTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

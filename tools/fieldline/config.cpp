@@ -1,6 +1,6 @@
 #include "config.hpp"
 
-#include <yaml-cpp/yaml.h>
+#include "yaml_helpers.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -13,50 +13,8 @@ namespace fieldline::cli {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem) {
-  throw ConfigError(source + ": " + path + ": " + problem);
-}
-
-std::string scalar_text(const YAML::Node& node, const std::string& source, const std::string& path) {
-  if (!node.IsScalar()) fail(source, path, "expected a single value");
-  return node.Scalar();
-}
-
-int read_int(const YAML::Node& node, const std::string& source, const std::string& path) {
-  const std::string text = scalar_text(node, source, path);
-  errno = 0;
-  char* end = nullptr;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0') fail(source, path, "expected an integer, got '" + text + "'");
-  if (errno == ERANGE || value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
-    fail(source, path, "integer '" + text + "' is out of range");
-  }
-  return static_cast<int>(value);
-}
-
-double read_double(const YAML::Node& node, const std::string& source, const std::string& path) {
-  std::string text = scalar_text(node, source, path);
-  // YAML 1.2 spellings of the special values; validate() rejects them with a clear message.
-  if (text == ".nan" || text == ".NaN" || text == ".NAN") return std::numeric_limits<double>::quiet_NaN();
-  if (text == ".inf" || text == "+.inf" || text == ".Inf") return std::numeric_limits<double>::infinity();
-  if (text == "-.inf" || text == "-.Inf") return -std::numeric_limits<double>::infinity();
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0') fail(source, path, "expected a number, got '" + text + "'");
-  return value;
-}
-
-// Calls `handle(key, value, path)` for each entry of a mapping; `handle` returns false for an
-// unknown key, which is then reported with its full path.
-template <typename Handler>
-void for_each_key(const YAML::Node& map, const std::string& source, const std::string& prefix, Handler handle) {
-  if (!map.IsMap()) fail(source, prefix.empty() ? std::string("(top level)") : prefix, "expected a mapping of keys");
-  for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
-    const std::string path = prefix.empty() ? key : prefix + "." + key;
-    if (!handle(key, entry.second, path)) fail(source, path, "unknown key");
-  }
-}
+using yaml::fail;
+using yaml::for_each_key;
 
 template <typename Params>
 void check(const Params& params, const std::string& source) {
@@ -110,33 +68,25 @@ std::string origin_text(const DetectionLineParams& params) {
 }
 
 void apply_yaml_config(const std::string& yaml_text, const std::string& source, PaperParams& params) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& error) {
-    // error.what() already carries "yaml-cpp: error at line L, column C: ...".
-    std::string what = error.what();
-    for (char& c : what) if (c == '\n') c = ' ';
-    throw ConfigError(source + ": malformed YAML: " + what);
-  }
+  const YAML::Node root = yaml::parse(yaml_text, source);
   if (root.IsNull()) return;  // an empty file changes nothing
   PaperParams updated = params;
   for_each_key(root, source, "", [&](const std::string& key, const YAML::Node& section, const std::string& path) {
     if (key == "mode") {
-      const std::string mode = scalar_text(section, source, path);
+      const std::string mode = yaml::text(section, source, path);
       if (mode != "paper") fail(source, path, "only 'paper' is available, got '" + mode + "'");
       return true;
     }
     if (key == "detection_lines") {
       for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
         if (k == "ray_count") {
-          updated.detection_lines.ray_count = read_int(v, source, p);
+          updated.detection_lines.ray_count = yaml::integer(v, source, p);
         } else if (k == "origin") {
           try {
             if (v.IsSequence() && v.size() == 2) {
-              parse_origin(scalar_text(v[0], source, p) + "," + scalar_text(v[1], source, p), updated.detection_lines);
+              parse_origin(yaml::text(v[0], source, p) + "," + yaml::text(v[1], source, p), updated.detection_lines);
             } else {
-              parse_origin(scalar_text(v, source, p), updated.detection_lines);
+              parse_origin(yaml::text(v, source, p), updated.detection_lines);
             }
           } catch (const ConfigError& error) {
             if (std::string(error.what()).rfind(source, 0) == 0) throw;
@@ -152,7 +102,7 @@ void apply_yaml_config(const std::string& yaml_text, const std::string& source, 
     if (key == "transitions") {
       for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
         if (k != "trigger") return false;
-        updated.transitions.trigger = read_int(v, source, p);
+        updated.transitions.trigger = yaml::integer(v, source, p);
         return true;
       });
       return true;
@@ -160,7 +110,7 @@ void apply_yaml_config(const std::string& yaml_text, const std::string& source, 
     if (key == "selection_grid") {
       for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
         if (k != "cell_size") return false;
-        updated.selection_grid.cell_size = read_int(v, source, p);
+        updated.selection_grid.cell_size = yaml::integer(v, source, p);
         return true;
       });
       return true;
@@ -168,9 +118,9 @@ void apply_yaml_config(const std::string& yaml_text, const std::string& source, 
     if (key == "collinearity") {
       for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
         if (k == "tolerance") {
-          updated.collinearity.tolerance = read_double(v, source, p);
+          updated.collinearity.tolerance = yaml::number(v, source, p);
         } else if (k == "max_search_points") {
-          updated.collinearity.max_search_points = read_int(v, source, p);
+          updated.collinearity.max_search_points = yaml::integer(v, source, p);
         } else {
           return false;
         }
@@ -187,9 +137,9 @@ void apply_yaml_config(const std::string& yaml_text, const std::string& source, 
 void apply_config_file(const std::string& path, PaperParams& params) {
   std::ifstream file(path);
   if (!file) throw ConfigError(path + ": cannot open the config file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  apply_yaml_config(text.str(), path, params);
+  std::ostringstream content;
+  content << file.rdbuf();
+  apply_yaml_config(content.str(), path, params);
 }
 
 nlohmann::json params_to_json(const PaperParams& params) {

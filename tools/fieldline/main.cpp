@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "detect_command.hpp"
+#include "eval_command.hpp"
+#include "render_command.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/version.hpp"
 
@@ -30,6 +32,15 @@ int main(int argc, char** argv) {
   CLI::App* config = app.add_subcommand("config", "print the effective configuration as YAML");
   add_param_flags(*config, config_flags);
 
+  RenderCommandOptions render_options;
+  CLI::App* render = app.add_subcommand("render", "render synthetic field images with ground truth");
+  add_render_options(*render, render_options);
+
+  ParamFlags eval_flags;
+  EvalOptions eval_options;
+  CLI::App* eval = app.add_subcommand("eval", "score detections against ground truth, or run a whole suite");
+  add_eval_options(*eval, eval_options, eval_flags);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -46,6 +57,8 @@ int main(int argc, char** argv) {
   try {
     if (*detect) return run_detect(detect_options, detect_flags, std::cout, std::cerr);
     if (*config) return run_config(config_flags, std::cout, std::cerr);
+    if (*render) return run_render(render_options, std::cout, std::cerr);
+    if (*eval) return run_eval(eval_options, eval_flags, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "fieldline: internal error: " << e.what() << "\n";
     return kExitInternal;

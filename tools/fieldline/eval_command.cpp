@@ -1,0 +1,266 @@
+#include "eval_command.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "config.hpp"
+#include "exit_codes.hpp"
+#include "fieldline/io/image_file.hpp"
+#include "fieldline/paper_detector.hpp"
+#include "fieldline/truth/suite.hpp"
+#include "scene_config.hpp"
+
+namespace fieldline::cli {
+
+namespace {
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw ConfigError(path + ": cannot open");
+  std::vector<nlohmann::json> objects;
+  std::string line;
+  std::ostringstream all;
+  all << file.rdbuf();
+  try {
+    // One JSON value, or JSON Lines holding exactly one object.
+    std::istringstream lines(all.str());
+    while (std::getline(lines, line)) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      objects.push_back(nlohmann::json::parse(line));
+    }
+  } catch (const nlohmann::json::exception&) {
+    try {
+      return nlohmann::json::parse(all.str());
+    } catch (const nlohmann::json::exception& error) {
+      throw ConfigError(path + ": malformed JSON: " + error.what());
+    }
+  }
+  if (objects.size() != 1) {
+    throw ConfigError(path + ": expected one JSON object, found " + std::to_string(objects.size()));
+  }
+  return objects.front();
+}
+
+std::string quote_for_shell(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// Runs the user's detector command on one image; returns its first output line as JSON.
+nlohmann::json run_detector_command(const std::string& command_template, const std::string& image) {
+  std::string command = command_template;
+  const std::size_t at = command.find("{image}");
+  if (at == std::string::npos) {
+    command += " " + quote_for_shell(image);
+  } else {
+    command.replace(at, 7, quote_for_shell(image));
+  }
+  FILE* pipe = ::popen((command + " 2>/dev/null").c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot start the detector command");
+  std::string output;
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  if (status != 0) throw std::runtime_error("the detector command failed on " + image);
+  const std::string first = output.substr(0, output.find('\n'));
+  try {
+    return nlohmann::json::parse(first);
+  } catch (const nlohmann::json::exception&) {
+    throw std::runtime_error("the detector command printed no JSON for " + image);
+  }
+}
+
+std::string fixed(double value, int digits) {
+  if (!std::isfinite(value)) return "-";
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(digits) << value;
+  return text.str();
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return std::nan("");
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
+}
+
+int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+  SuiteSpec suite;
+  FieldModel field;
+  PaperParams params;
+  try {
+    suite = load_suite(options.suite);
+    field = load_field(suite.field);
+    params = effective_params(flags);
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  PinholeCamera base(PinholeIntrinsics{}, CameraMount{});
+  try {
+    base = load_pinhole_camera(suite.camera);
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  std::filesystem::path image_dir = options.keep_dir;
+  const bool temporary = options.keep_dir.empty();
+  if (temporary) image_dir = std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(image_dir);
+  const bool external = !options.command.empty();
+  PaperDetector detector(params);
+  PaperResult result;
+  struct Row {
+    Score score;
+    int scenes = 0;
+    std::vector<double> times_us;
+  };
+  std::map<std::pair<int, int>, Row> rows;  // (size index, look index)
+  int failures = 0;
+  for (std::size_t l = 0; l < suite.looks.size(); ++l) {
+    const Look look = suite.looks[l];
+    for (int i = 0; i < suite.scenes_per_look; ++i) {
+      const std::uint64_t seed = suite_scene_seed(suite.seed, static_cast<int>(look), i);
+      // The pose is chosen at the first size and kept for the others, so sizes compare like for like.
+      const auto [w0, h0] = suite.sizes.front();
+      const SuiteScene chosen = random_scene(field, base.resized(w0, h0), look, seed, suite.min_visible_line_px);
+      for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
+        const auto [w, h] = suite.sizes[s];
+        Scene scene = chosen.scene;
+        scene.camera = base.resized(w, h);
+        const GroundTruth truth = s == 0 ? chosen.truth : ground_truth(scene);
+        fieldline::RenderOptions render;
+        render.colour = suite.colour;
+        const Image image = render_scene(scene, render);
+        std::vector<DetectedSegment> segments;
+        Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
+        try {
+          if (external) {
+            const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) +
+                                     "_" + std::to_string(1000 + i).substr(1) + ".png";
+            const std::filesystem::path path = image_dir / name;
+            const auto png = io::encode_png(image.view());
+            std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
+                                                        static_cast<std::streamsize>(png.size()));
+            segments = segments_from_json(run_detector_command(options.command, path.string()), name);
+          } else {
+            detector.detect(image.view(), result);
+            row.times_us.push_back(result.timing.total_us);
+            for (const Segment& seg : result.segments) {
+              segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
+            }
+          }
+        } catch (const std::exception& error) {
+          err << "fieldline: " << options.suite << ": " << look_name(look) << " scene " << i << ": " << error.what()
+              << "\n";
+          ++failures;
+          continue;
+        }
+        row.score += score_segments(truth, segments);
+        ++row.scenes;
+      }
+    }
+  }
+  if (temporary) std::filesystem::remove_all(image_dir);
+
+  nlohmann::json json_rows = nlohmann::json::array();
+  std::ostringstream table;
+  table << "| look | size | scenes | precision | recall | F1 | endpoint error (px) | fragmentation |"
+        << (external ? "" : " median time (us) |") << "\n";
+  table << "|---|---|---|---|---|---|---|---|" << (external ? "" : "---|") << "\n";
+  for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
+    for (std::size_t l = 0; l < suite.looks.size(); ++l) {
+      const Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
+      const std::string size = std::to_string(suite.sizes[s].first) + "x" + std::to_string(suite.sizes[s].second);
+      table << "| " << look_name(suite.looks[l]) << " | " << size << " | " << row.scenes << " | "
+            << fixed(row.score.precision(), 3) << " | " << fixed(row.score.recall(), 3) << " | "
+            << fixed(row.score.f1(), 3) << " | " << fixed(row.score.endpoint_error(), 1) << " | "
+            << fixed(row.score.fragmentation(), 2) << " |";
+      if (!external) table << " " << fixed(median(row.times_us), 0) << " |";
+      table << "\n";
+      nlohmann::json entry = score_to_json(row.score);
+      entry["look"] = look_name(suite.looks[l]);
+      entry["size"] = size;
+      entry["scenes"] = row.scenes;
+      if (!external && !row.times_us.empty()) entry["median_time_us"] = median(row.times_us);
+      json_rows.push_back(entry);
+    }
+  }
+  if (options.format == "json") {
+    out << nlohmann::json{{"suite", suite.name}, {"detector", external ? options.command : "fieldline paper mode (built in)"},
+                          {"rows", json_rows}}
+               .dump()
+        << "\n";
+  } else {
+    out << table.str();
+  }
+  return failures > 0 ? kExitInput : kExitOk;
+}
+
+}  // namespace
+
+void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
+  command.add_option("--truth", o.truth, "ground-truth JSON written by fieldline render");
+  command.add_option("--mask", o.mask, "per-pixel label mask (TORSO-21 format: 0 outside, line value, field)");
+  command.add_option("--line-value", o.line_value, "mask value of line pixels (127)")->check(CLI::Range(0, 255));
+  command.add_option("--detections", o.detections, "JSON written by fieldline detect (one image)");
+  command.add_option("--suite", o.suite, "suite YAML (bench/standard_suite.yaml): render, detect and score");
+  command.add_option("--cmd", o.command,
+                     "detector command for --suite, {image} replaced by the image path; prints detect's JSON "
+                     "(default: the built-in paper mode with the parameter flags)");
+  command.add_option("--format", o.format, "suite output: table (markdown) or json")->check(CLI::IsMember({"table", "json"}));
+  command.add_option("--keep-dir", o.keep_dir, "keep the suite's rendered images here (with --cmd)");
+  add_param_flags(command, flags);
+}
+
+int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+  const int modes = !o.truth.empty() + !o.mask.empty() + !o.suite.empty();
+  if (modes != 1) {
+    err << "fieldline: eval needs exactly one of --truth, --mask or --suite\n";
+    return kExitUsage;
+  }
+  if (!o.suite.empty()) return run_suite(o, flags, out, err);
+  if (o.detections.empty()) {
+    err << "fieldline: eval --truth/--mask needs --detections\n";
+    return kExitUsage;
+  }
+  try {
+    const std::vector<DetectedSegment> segments = segments_from_json(read_json_file(o.detections), o.detections);
+    Score score;
+    if (!o.truth.empty()) {
+      score = score_segments(truth_from_json(read_json_file(o.truth), o.truth), segments);
+    } else {
+      Image mask;
+      try {
+        mask = io::read_image(o.mask);
+      } catch (const io::ImageFileError& error) {
+        err << "fieldline: " << o.mask << ": " << error.what() << "\n";
+        return kExitInput;
+      }
+      Image grey;
+      to_grey(mask.view(), grey);
+      try {
+        score = score_against_mask(mask_truth(grey.view(), o.line_value), segments);
+      } catch (const std::invalid_argument& error) {
+        err << "fieldline: " << o.mask << ": " << error.what() << "\n";
+        return kExitInput;
+      }
+    }
+    out << score_to_json(score).dump() << "\n";
+    return kExitOk;
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitInput;
+  }
+}
+
+}  // namespace fieldline::cli

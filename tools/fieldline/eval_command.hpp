@@ -1,0 +1,27 @@
+#pragma once
+// `fieldline eval`: scores detections against ground truth (a rendered scene's truth file, a
+// per-pixel mask), or runs a detector over a whole suite of rendered scenes.
+
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+
+#include "detect_command.hpp"
+
+namespace fieldline::cli {
+
+struct EvalOptions {
+  std::string truth;
+  std::string mask;
+  int line_value = 127;
+  std::string detections;
+  std::string suite;
+  std::string command;  ///< detector command with {image}; empty = the built-in paper mode
+  std::string format = "table";
+  std::string keep_dir;
+};
+
+void add_eval_options(CLI::App& command, EvalOptions& options, ParamFlags& flags);
+int run_eval(const EvalOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err);
+
+}  // namespace fieldline::cli

@@ -1,0 +1,70 @@
+#include "yaml_helpers.hpp"
+
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace fieldline::cli::yaml {
+
+[[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem) {
+  throw ConfigError(source + ": " + path + ": " + problem);
+}
+
+std::string text(const YAML::Node& node, const std::string& source, const std::string& path) {
+  if (!node.IsScalar()) fail(source, path, "expected a single value");
+  return node.Scalar();
+}
+
+int integer(const YAML::Node& node, const std::string& source, const std::string& path) {
+  const std::string value_text = text(node, source, path);
+  errno = 0;
+  char* end = nullptr;
+  const long value = std::strtol(value_text.c_str(), &end, 10);
+  if (value_text.empty() || *end != '\0') fail(source, path, "expected an integer, got '" + value_text + "'");
+  if (errno == ERANGE || value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
+    fail(source, path, "integer '" + value_text + "' is out of range");
+  }
+  return static_cast<int>(value);
+}
+
+double number(const YAML::Node& node, const std::string& source, const std::string& path) {
+  const std::string value_text = text(node, source, path);
+  // YAML 1.2 spellings of the special values; validate() rejects them with a clear message.
+  if (value_text == ".nan" || value_text == ".NaN" || value_text == ".NAN") return std::numeric_limits<double>::quiet_NaN();
+  if (value_text == ".inf" || value_text == "+.inf" || value_text == ".Inf") return std::numeric_limits<double>::infinity();
+  if (value_text == "-.inf" || value_text == "-.Inf") return -std::numeric_limits<double>::infinity();
+  char* end = nullptr;
+  const double value = std::strtod(value_text.c_str(), &end);
+  if (value_text.empty() || *end != '\0') fail(source, path, "expected a number, got '" + value_text + "'");
+  return value;
+}
+
+bool boolean(const YAML::Node& node, const std::string& source, const std::string& path) {
+  const std::string value = text(node, source, path);
+  if (value == "true" || value == "yes" || value == "on") return true;
+  if (value == "false" || value == "no" || value == "off") return false;
+  fail(source, path, "expected true or false, got '" + value + "'");
+}
+
+YAML::Node parse(const std::string& yaml_text, const std::string& source) {
+  try {
+    return YAML::Load(yaml_text);
+  } catch (const YAML::Exception& error) {
+    // error.what() already carries "yaml-cpp: error at line L, column C: ...".
+    std::string what = error.what();
+    for (char& c : what) if (c == '\n') c = ' ';
+    throw ConfigError(source + ": malformed YAML: " + what);
+  }
+}
+
+YAML::Node load_file(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw ConfigError(path + ": cannot open the file");
+  std::ostringstream content;
+  content << file.rdbuf();
+  return parse(content.str(), path);
+}
+
+}  // namespace fieldline::cli::yaml

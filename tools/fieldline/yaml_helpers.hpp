@@ -1,0 +1,36 @@
+#pragma once
+// Strict YAML reading shared by every config file of the command: exact types, full key paths
+// in messages, unknown keys rejected.
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "config.hpp"
+
+namespace fieldline::cli::yaml {
+
+[[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem);
+std::string text(const YAML::Node& node, const std::string& source, const std::string& path);
+int integer(const YAML::Node& node, const std::string& source, const std::string& path);
+/// Accepts YAML's .nan/.inf spellings (range checks reject them later, with a clear message).
+double number(const YAML::Node& node, const std::string& source, const std::string& path);
+bool boolean(const YAML::Node& node, const std::string& source, const std::string& path);
+/// Parses `yaml_text`; malformed YAML becomes a one-line ConfigError naming `source`.
+YAML::Node parse(const std::string& yaml_text, const std::string& source);
+/// Reads and parses a file.
+YAML::Node load_file(const std::string& path);
+
+/// Calls `handle(key, value, path)` for each entry of a mapping; `handle` returns false for an
+/// unknown key, which is then reported with its full path.
+template <typename Handler>
+void for_each_key(const YAML::Node& map, const std::string& source, const std::string& prefix, Handler handle) {
+  if (!map.IsMap()) fail(source, prefix.empty() ? std::string("(top level)") : prefix, "expected a mapping of keys");
+  for (const auto& entry : map) {
+    const std::string key = entry.first.as<std::string>();
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    if (!handle(key, entry.second, path)) fail(source, path, "unknown key");
+  }
+}
+
+}  // namespace fieldline::cli::yaml
