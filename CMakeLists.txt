@@ -54,7 +54,8 @@ fieldline_warnings(fieldline_core)
 # ---- fieldline::geometry: field and camera models. Standard library only. ----------------
 add_library(fieldline_geometry
   src/geometry/field_model.cpp
-  src/geometry/camera.cpp)
+  src/geometry/camera.cpp
+  src/geometry/omni_calibration.cpp)
 add_library(fieldline::geometry ALIAS fieldline_geometry)
 set_target_properties(fieldline_geometry PROPERTIES EXPORT_NAME geometry OUTPUT_NAME fieldline_geometry
                                                     POSITION_INDEPENDENT_CODE ON)

@@ -39,6 +39,7 @@ struct CentreGeometry {
   double circle_radius;
   double corner_radius;  // 0 = none
   double border;
+  bool border_from_outer_edge;  // MSL: L from the outer line edge; SPL/KidSize: from the line centre
   double goal_width, goal_depth, goal_height, post_diameter;
 };
 
@@ -55,8 +56,9 @@ FieldModel build(const CentreGeometry& g, const std::string& name) {
   field.line_width = g.line_width;
   field.length = g.length;
   field.width = g.width;
-  field.carpet_half_length = g.length / 2 + g.line_width / 2 + g.border;
-  field.carpet_half_width = g.width / 2 + g.line_width / 2 + g.border;
+  const double border = g.border + (g.border_from_outer_edge ? g.line_width / 2 : 0.0);
+  field.carpet_half_length = g.length / 2 + border;
+  field.carpet_half_width = g.width / 2 + border;
   field.goal_width = g.goal_width;
   field.goal_depth = g.goal_depth;
   field.goal_height = g.goal_height;
@@ -135,6 +137,7 @@ FieldModel make_field(const FieldLetters& field, const std::string& name) {
     g.corner_radius = letter(field, "G") - edge_to_centre / 2;
     g.circle_radius = (letter(field, "H") - edge_to_centre) / 2;
     g.border = letter(field, "L");
+    g.border_from_outer_edge = field.measured_to == MeasuredTo::outer_line_edge;
     g.goal_width = 2.0 + 0.125;  // MSL goal: 2.0 m inside the posts, 1.0 m high, 0.5 m deep
     g.goal_depth = 0.5;
     g.goal_height = 1.0;
@@ -162,6 +165,7 @@ FieldModel make_field(const FieldLetters& field, const std::string& name) {
     g.circle_radius = letter(field, "J") / 2;
     g.corner_radius = 0;
     g.border = letter(field, "K");
+    g.border_from_outer_edge = false;
     const auto goal = field.letters.find("goal_width");
     g.goal_width = goal != field.letters.end() ? goal->second : 1.6;  // SPL: posts at y = +-0.8 m
     g.goal_depth = 0.5;

@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fieldline/truth/scoring.hpp"
+
+namespace fieldline {
+namespace {
+
+// Two straight lines: a horizontal one at v = 100 (half-width 4) and a vertical one at u = 300
+// (half-width 2), plus a limit along v = 20.
+GroundTruth two_lines() {
+  GroundTruth truth;
+  truth.width = 640;
+  truth.height = 480;
+  TruthPiece horizontal{"horizontal", {}};
+  for (int u = 50; u <= 250; u += 2) horizontal.samples.push_back({double(u), 100, 4});
+  TruthPiece vertical{"vertical", {}};
+  for (int v = 150; v <= 450; v += 2) vertical.samples.push_back({300, double(v), 2});
+  truth.lines = {horizontal, vertical};
+  TruthPiece limit{"carpet edge", {}};
+  for (int u = 0; u <= 600; u += 2) limit.samples.push_back({double(u), 20, 0});
+  truth.limits = {limit};
+  return truth;
+}
+
+std::vector<DetectedSegment> truth_as_detection(const GroundTruth& truth, double shift_u = 0, double shift_v = 0) {
+  std::vector<DetectedSegment> segments;
+  for (const TruthPiece& piece : truth.lines)
+    for (std::size_t i = 1; i < piece.samples.size(); ++i)
+      segments.push_back({piece.samples[i - 1].u + shift_u, piece.samples[i - 1].v + shift_v,
+                          piece.samples[i].u + shift_u, piece.samples[i].v + shift_v});
+  return segments;
+}
+
+TEST(Scoring, GroundTruthAsDetectionIsPerfect) {
+  const GroundTruth truth = two_lines();
+  const Score score = score_segments(truth, truth_as_detection(truth));
+  EXPECT_DOUBLE_EQ(score.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(score.recall(), 1.0);
+  EXPECT_DOUBLE_EQ(score.f1(), 1.0);
+  EXPECT_NEAR(score.endpoint_error(), 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(score.truth_length, 200 + 300);
+}
+
+TEST(Scoring, OneSegmentPerLineIsUnfragmented) {
+  const GroundTruth truth = two_lines();
+  const Score score = score_segments(truth, {{50, 101, 250, 99}, {300, 150, 301, 450}});
+  EXPECT_NEAR(score.precision(), 1.0, 1e-12);
+  EXPECT_NEAR(score.recall(), 1.0, 1e-12);
+  EXPECT_DOUBLE_EQ(score.fragmentation(), 1.0);
+  // Endpoints: (50,101) and (250,99) are 1 px off; (300,150) on, (301,450) 1 px off.
+  EXPECT_NEAR(score.endpoint_error(), 0.75, 1e-9);
+  // Half of the horizontal line: the segment covers the 2 px true edges whose midpoints (51, 53,
+  // ...) lie within half-width + 3 = 7 px of it, up to 157: 54 edges, so (108 + 300) / 500.
+  const Score half = score_segments(truth, {{50, 100, 150, 100}, {300, 150, 300, 450}});
+  EXPECT_NEAR(half.recall(), 0.816, 1e-9);
+  // Three pieces of the vertical line: fragmentation (1 + 3) / 2.
+  const Score pieces = score_segments(truth, {{50, 100, 250, 100}, {300, 150, 300, 240}, {300, 250, 300, 340},
+                                              {300, 350, 300, 450}});
+  EXPECT_DOUBLE_EQ(pieces.fragmentation(), 2.0);
+}
+
+TEST(Scoring, ShiftedTenPixelsOffIsWrong) {
+  const GroundTruth truth = two_lines();
+  // Off by 10 px, beyond half-width + 3 for both lines (4 + 3 and 2 + 3).
+  const Score score = score_segments(truth, truth_as_detection(truth, 10, 10));
+  EXPECT_LT(score.precision(), 0.05);
+  EXPECT_LT(score.recall(), 0.05);
+  // Within half-width + 3 still counts.
+  const Score close = score_segments(truth, {{50, 106.5, 250, 106.5}});
+  EXPECT_DOUBLE_EQ(close.precision(), 1.0);
+}
+
+TEST(Scoring, AnglesLimitsAndEmptyInput) {
+  const GroundTruth truth = two_lines();
+  const Score none = score_segments(truth, {});
+  EXPECT_DOUBLE_EQ(none.recall(), 0.0);
+  EXPECT_TRUE(std::isnan(none.precision()));
+  EXPECT_DOUBLE_EQ(none.f1(), 0.0);
+  // Along the limit: correct for precision, no recall, no line identity.
+  const Score limit = score_segments(truth, {{100, 21, 500, 21}});
+  EXPECT_DOUBLE_EQ(limit.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(limit.recall(), 0.0);
+  EXPECT_TRUE(std::isnan(limit.fragmentation()));
+  // A segment crossing the horizontal line at 45 degrees: a few pixels near it are correct,
+  // and it covers nothing (angle over 15 degrees).
+  const Score crossing = score_segments(truth, {{100, 50, 200, 150}});
+  EXPECT_DOUBLE_EQ(crossing.covered_length, 0.0);
+  EXPECT_LT(crossing.precision(), 0.2);
+  // Thin true lines (width under 2 px) are not required.
+  GroundTruth thin = truth;
+  for (TruthSample& s : thin.lines[1].samples) s.half_width = 0.5;
+  EXPECT_DOUBLE_EQ(score_segments(thin, {}).truth_length, 200);
+  // Totals add up over images (a micro average): the first image finds its 200 px of 500, the
+  // second its 300 px of 500, so the pair's recall is 500 / 1000.
+  Score sum = score_segments(truth, {{50, 100, 250, 100}});
+  sum += score_segments(truth, {{300, 150, 300, 450}});
+  EXPECT_DOUBLE_EQ(sum.truth_length, 1000);
+  EXPECT_NEAR(sum.recall(), 0.5, 1e-12);
+}
+
+Image synthetic_mask() {
+  // 100x100: outside the field above row 10 (0), field (255) below, a line band (127) at
+  // rows 48..52, columns 10..89: a 5 px wide, 80 px long line centred on row 50.
+  Image mask(100, 100, PixelFormat::grey8, 255);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 100; ++x) mask.row(y)[x] = 0;
+  for (int y = 48; y <= 52; ++y)
+    for (int x = 10; x <= 89; ++x) mask.row(y)[x] = 127;
+  return mask;
+}
+
+TEST(MaskScoring, SyntheticMaskWithAKnownAnswer) {
+  const Image mask = synthetic_mask();
+  const MaskTruth truth = mask_truth(mask.view(), 127);
+  ASSERT_FALSE(truth.centre.empty());
+  for (const auto& c : truth.centre) {
+    EXPECT_NEAR(c.v, 50, 0.01);
+    EXPECT_NEAR(c.half_width, 2.5, 0.01);
+  }
+  const double centre_length = static_cast<double>(truth.centre.size());
+  EXPECT_NEAR(centre_length, 76, 6);  // thinning shortens the band's ends a little
+  const Score full = score_against_mask(truth, {{10, 50, 89, 50}});
+  EXPECT_DOUBLE_EQ(full.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(full.recall(), 1.0);
+  // A segment to x = 49.5 covers the centre pixels up to x = 49.5 + half-width 2.5 + 3 = 55.
+  const Score half = score_against_mask(truth, {{10, 50, 49.5, 50}});
+  double expected = 0;
+  for (const auto& c : truth.centre) expected += c.u <= 55.0;
+  EXPECT_DOUBLE_EQ(half.covered_length, expected);
+  EXPECT_NEAR(half.recall(), 0.55, 0.06);
+  const Score off = score_against_mask(truth, {{10, 80, 89, 80}});
+  EXPECT_DOUBLE_EQ(off.precision(), 0.0);
+  EXPECT_DOUBLE_EQ(off.recall(), 0.0);
+  // Along the field boundary (row 10 is the first field row): correct, but no recall.
+  const Score boundary = score_against_mask(truth, {{20, 10, 80, 10}});
+  EXPECT_DOUBLE_EQ(boundary.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(boundary.recall(), 0.0);
+  // Perpendicular through the line: the part within 3 px of line pixels is correct.
+  const Score across = score_against_mask(truth, {{50, 30, 50, 70}});
+  EXPECT_NEAR(across.precision(), (5.0 + 6.0) / 40.0, 0.03);
+  EXPECT_DOUBLE_EQ(across.recall(), 0.0);
+  EXPECT_THROW(mask_truth(mask.view(), 99), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fieldline
