@@ -283,5 +283,97 @@ TEST_F(Cli, BundledSampleRuns) {
   EXPECT_FALSE(json["segments"].empty());
 }
 
+
+std::string camera_file() { return std::string(FIELDLINE_DATA_DIR) + "/cameras/msl_front.yaml"; }
+
+TEST_F(Cli, RenderWritesImagesWithTruthThatEvalReads) {
+  const CliRun render = run("render --camera " + camera_file() + " --pose -3,0.5,0.2 --size 320x200 --look noisy --seed 4 --count 2 --out " +
+                            path("scenes"));
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  EXPECT_EQ(count_lines(render.out), 2);
+  const auto truth = nlohmann::json::parse(slurp(dir_ / "scenes" / "render_0000.truth.json"));
+  EXPECT_EQ(truth["width"], 320);
+  EXPECT_EQ(truth["look"], "noisy");
+  EXPECT_EQ(truth["camera"]["type"], "pinhole");
+  EXPECT_FALSE(truth["lines"].empty());
+  EXPECT_FALSE(truth["limits"].empty());
+  EXPECT_EQ(truth["lines"][0]["samples"][0].size(), 3u);
+  const Image image = io::read_image((dir_ / "scenes" / "render_0000.png").string());
+  EXPECT_EQ(image.width(), 320);
+  EXPECT_EQ(image.format(), PixelFormat::grey8);
+
+  const CliRun detect = run("detect " + path("scenes/render_0000.png") + " --json " + path("det.json"));
+  ASSERT_EQ(detect.exit_code, 0) << detect.err;
+  const CliRun eval = run("eval --truth " + path("scenes/render_0000.truth.json") + " --detections " + path("det.json"));
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const auto score = nlohmann::json::parse(eval.out);
+  for (const char* key : {"precision", "recall", "f1", "endpoint_error_px", "fragmentation"}) EXPECT_TRUE(score.contains(key));
+  EXPECT_GT(score["truth_length_px"].get<double>(), 0);
+}
+
+TEST_F(Cli, RenderSequenceHasPosesAndOdometry) {
+  const CliRun r = run("render --camera " + camera_file() + " --size 160x120 --sequence 3 --out " + path("seq"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto sequence = nlohmann::json::parse(slurp(dir_ / "seq" / "sequence.json"));
+  ASSERT_EQ(sequence["steps"].size(), 3u);
+  EXPECT_TRUE(sequence["steps"][1]["odometry"].contains("dx"));
+  EXPECT_TRUE(sequence["steps"][2]["pose"].contains("theta"));
+  EXPECT_TRUE(fs::exists(dir_ / "seq" / "step_0002.png"));
+}
+
+TEST_F(Cli, RenderAndEvalBadInputs) {
+  const std::string camera = " --camera " + camera_file() + " --out " + path("x");
+  expect_one_line_error("render" + camera + " --look foggy", 2, "unknown look 'foggy'");
+  expect_one_line_error("render" + camera + " --pose 1,2", 2, "--pose");
+  expect_one_line_error("render" + camera + " --size 0x10", 2, "size");
+  expect_one_line_error("render" + camera + " --field rugby", 2, "rugby");
+  expect_one_line_error("render --camera " + path("none.yaml") + " --out " + path("x"), 2, "none.yaml");
+  write_text("cam.yaml", "type: pinhole\nfx: -3\n");
+  expect_one_line_error("render --camera " + path("cam.yaml") + " --out " + path("x"), 2, "fx and fy must be positive");
+  write_text("cam2.yaml", "type: pinhole\nfocal: 3\n");
+  expect_one_line_error("render --camera " + path("cam2.yaml") + " --out " + path("x"), 2, "focal: unknown key");
+  write_text("det.json", "{\"segments\": []}");
+  write_text("bad.json", "{\"width\": 10");
+  expect_one_line_error("eval --truth " + path("bad.json") + " --detections " + path("det.json"), 3, "malformed JSON");
+  expect_one_line_error("eval --truth " + path("det.json") + " --detections " + path("det.json"), 3, "not a ground-truth file");
+  expect_one_line_error("eval --detections " + path("det.json"), 2, "exactly one of");
+  expect_one_line_error("eval --mask " + path("missing.png") + " --detections " + path("det.json"), 3, "no such file");
+}
+
+TEST_F(Cli, EvalAgainstAMask) {
+  Image mask(60, 40, PixelFormat::grey8, 255);
+  for (int y = 19; y <= 21; ++y)
+    for (int x = 5; x < 55; ++x) mask.row(y)[x] = 127;
+  write_bytes("mask.png", io::encode_png(mask.view()));
+  write_text("det.json", "{\"segments\": [{\"start\": [5, 20], \"end\": [54, 20], \"count\": 3}]}");
+  const CliRun r = run("eval --mask " + path("mask.png") + " --line-value 127 --detections " + path("det.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto score = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(score["precision"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(score["recall"].get<double>(), 1.0);
+}
+
+TEST_F(Cli, SuiteRunsBuiltInAndExternalDetectorsAlike) {
+  write_text("suite.yaml", "name: tiny\nfield: msl\ncamera: " + camera_file() +
+                               "\nseed: 3\nscenes_per_look: 2\nlooks: [clean, dim]\nsizes: [160x100]\n");
+  const CliRun table = run("eval --suite " + path("suite.yaml"));
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("| clean | 160x100 | 2 |"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("| dim | 160x100 | 2 |"), std::string::npos) << table.out;
+  const CliRun builtin = run("eval --suite " + path("suite.yaml") + " --format json");
+  const CliRun external = run("eval --suite " + path("suite.yaml") + " --format json --cmd '" +
+                              std::string(FIELDLINE_EXE) + " detect {image}'");
+  ASSERT_EQ(external.exit_code, 0) << external.err;
+  const auto a = nlohmann::json::parse(builtin.out), b = nlohmann::json::parse(external.out);
+  ASSERT_EQ(a["rows"].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a["rows"][i]["f1"], b["rows"][i]["f1"]);
+    EXPECT_EQ(a["rows"][i]["segments"], b["rows"][i]["segments"]);
+  }
+  // Absolute paths in a suite file are kept; a missing camera is a usage error.
+  write_text("broken.yaml", "camera: nowhere.yaml\nsizes: [160x100]\n");
+  expect_one_line_error("eval --suite " + path("broken.yaml"), 2, "nowhere.yaml");
+}
+
 }  // namespace
 }  // namespace fieldline
