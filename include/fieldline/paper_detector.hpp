@@ -36,8 +36,8 @@ void validate(const PaperParams& params);
 
 /// Wall time of each stage of the last frame, in microseconds. Always measured.
 struct StageTimings {
-  double convert_us = 0;    ///< colour to grey (0 work for grey8 input, which is read in place)
-  double scan_us = 0;       ///< detection lines (cached per image size) and transitions
+  double scan_us = 0;       ///< detection lines (cached per image layout) and transitions; colour is
+                            ///< converted to grey only on the rays' pixels, inside the scan
   double select_us = 0;     ///< selection grid and sort
   double collinear_us = 0;  ///< triple search, segments and ranking
   double total_us = 0;      ///< the whole frame, from input to ranked segments
@@ -66,7 +66,7 @@ class PaperDetector {
   /// Throws std::invalid_argument for out-of-range parameters.
   explicit PaperDetector(const PaperParams& params = {});
 
-  /// Detects segments in `image` (grey8, rgb8 or bgr8; colour is converted with `luma`).
+  /// Detects segments in `image` (grey8, rgb8 or bgr8; colour is read through `luma`).
   /// `result` is overwritten; pass the same object every frame to reuse its memory.
   void detect(const ImageView& image, PaperResult& result);
 
@@ -77,8 +77,8 @@ class PaperDetector {
  private:
   PaperParams params_;
   DetectionLines lines_;
+  RayOffsets offsets_;
   SelectionGrid grid_;
-  Image grey_;
   CollinearitySearch search_;
   std::vector<Segment> rank_scratch_;
 };

@@ -37,10 +37,34 @@ inline int grey_step(int previous, int current) {
   return t1 | t2;
 }
 
+/// Byte offsets of every ray pixel in one image layout (size, stride, pixel format), so that the
+/// scan reads pixels without multiplying, and colour is converted only where the rays pass.
+struct RayOffsets {
+  int width = 0;
+  int height = 0;
+  std::ptrdiff_t stride = 0;
+  PixelFormat format = PixelFormat::grey8;
+  std::vector<std::ptrdiff_t> offsets;  ///< parallel to DetectionLines::pixels
+
+  bool matches(const DetectionLines& lines, const ImageView& image) const {
+    return width == lines.width && height == lines.height && width == image.width && height == image.height &&
+           stride == image.stride && format == image.format && offsets.size() == lines.pixels.size();
+  }
+};
+
+/// Fills `offsets` for `image`'s layout (reusing its memory). `image` must have the size `lines`
+/// was built for (else std::invalid_argument).
+void make_ray_offsets(const DetectionLines& lines, const ImageView& image, RayOffsets& offsets);
+
 /// Appends to `points` (cleared first) every transition on every ray of `lines`, rays in index
-/// order, each from the origin outwards. The point is the current pixel B. `grey` must be a
-/// grey8 image of the size `lines` was built for (else std::invalid_argument).
-void find_transitions(const ImageView& grey, const DetectionLines& lines, const TransitionParams& params,
+/// order, each from the origin outwards. The point is the current pixel B. Colour pixels are read
+/// as their `luma`, exactly as `to_grey` would convert them. `offsets` must match the image's
+/// layout (see RayOffsets::matches; else std::invalid_argument).
+void find_transitions(const ImageView& image, const DetectionLines& lines, const RayOffsets& offsets,
+                      const TransitionParams& params, std::vector<ScanPoint>& points);
+
+/// Convenience overload that builds the offsets on the fly (allocates).
+void find_transitions(const ImageView& image, const DetectionLines& lines, const TransitionParams& params,
                       std::vector<ScanPoint>& points);
 
 }  // namespace fieldline

@@ -42,18 +42,12 @@ void PaperDetector::detect(const ImageView& image, PaperResult& result) {
     return;
   }
 
-  // Stage 0: grey. A grey8 view is read in place.
-  ImageView grey = image;
-  if (image.format != PixelFormat::grey8) {
-    to_grey(image, grey_);
-    grey = grey_.view();
-  }
-  const Clock::time_point converted = Clock::now();
-
-  // Stages 1-2: detection lines (rebuilt only when the size changes) and transitions.
+  // Stages 1-2: detection lines (rebuilt only when the size changes; their byte offsets when the
+  // layout changes) and transitions.
   if (lines_.width != image.width || lines_.height != image.height) {
     make_detection_lines(image.width, image.height, params_.detection_lines, lines_);
   }
+  if (!offsets_.matches(lines_, image)) make_ray_offsets(lines_, image, offsets_);
   result.origin = lines_.origin;
   result.ray_endpoints.assign(lines_.endpoints.begin(), lines_.endpoints.end());
   // Worst cases, so that no later frame of this size grows them: a transition per ray pixel,
@@ -61,7 +55,7 @@ void PaperDetector::detect(const ImageView& image, PaperResult& result) {
   result.transitions.reserve(lines_.pixels.size());
   const auto cells = [&](int side) { return (side + params_.selection_grid.cell_size - 1) / params_.selection_grid.cell_size; };
   result.points.reserve(static_cast<std::size_t>(cells(image.width)) * cells(image.height));
-  find_transitions(grey, lines_, params_.transitions, result.transitions);
+  find_transitions(image, lines_, offsets_, params_.transitions, result.transitions);
   const Clock::time_point scanned = Clock::now();
 
   // Stages 3-4: one point per grid cell, then sorted by y, x.
@@ -77,8 +71,7 @@ void PaperDetector::detect(const ImageView& image, PaperResult& result) {
   rank_segments(result.segments, rank_scratch_);
   const Clock::time_point finished = Clock::now();
 
-  result.timing.convert_us = microseconds(start, converted);
-  result.timing.scan_us = microseconds(converted, scanned);
+  result.timing.scan_us = microseconds(start, scanned);
   result.timing.select_us = microseconds(scanned, selected);
   result.timing.collinear_us = microseconds(selected, finished);
   result.timing.total_us = microseconds(start, finished);

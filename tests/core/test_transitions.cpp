@@ -66,12 +66,34 @@ TEST(Transitions, Guards) {
   EXPECT_THROW(validate(TransitionParams{256}), std::invalid_argument);
   EXPECT_NO_THROW(validate(TransitionParams{0}));
   EXPECT_NO_THROW(validate(TransitionParams{255}));
-  const std::uint8_t rgb[18] = {};
+  const std::uint8_t grey[6] = {};
   std::vector<ScanPoint> points;
-  EXPECT_THROW(find_transitions(ImageView{rgb, 6, 1, 18, PixelFormat::rgb8}, single_row_ray(6), {}, points),
+  EXPECT_THROW(find_transitions(ImageView{grey, 5, 1, 5, PixelFormat::grey8}, single_row_ray(6), {}, points),
                std::invalid_argument);
-  EXPECT_THROW(find_transitions(ImageView{rgb, 5, 1, 5, PixelFormat::grey8}, single_row_ray(6), {}, points),
+  // Offsets built for one layout refuse another (here: another stride).
+  RayOffsets offsets;
+  const DetectionLines lines = single_row_ray(6);
+  make_ray_offsets(lines, ImageView{grey, 6, 1, 6, PixelFormat::grey8}, offsets);
+  EXPECT_THROW(find_transitions(ImageView{grey, 6, 1, 8, PixelFormat::grey8}, lines, offsets, {}, points),
                std::invalid_argument);
+}
+
+TEST(Transitions, ColourIsReadThroughLumaOnTheRaysOnly) {
+  // RGB pixels whose lumas are 0, 50, 101, 101, 50, 51 (see the grey test above): pure grey
+  // values (v, v, v) have luma v, and a padded stride must not matter.
+  std::uint8_t rgb[24] = {};
+  const int values[6] = {0, 50, 101, 101, 50, 51};
+  for (int x = 0; x < 6; ++x) rgb[3 * x] = rgb[3 * x + 1] = rgb[3 * x + 2] = static_cast<std::uint8_t>(values[x]);
+  std::vector<ScanPoint> points;
+  find_transitions(ImageView{rgb, 6, 1, 24, PixelFormat::rgb8}, single_row_ray(6), TransitionParams{50}, points);
+  EXPECT_EQ(points, (std::vector<ScanPoint>{{2, 0, 0}, {4, 0, 0}}));
+  // Pure red 255 has luma 77; next to black that is a step of 77 in RGB, and in BGR order the
+  // same bytes read as pure blue, luma 29: below the trigger.
+  std::uint8_t red[6] = {0, 0, 0, 255, 0, 0};
+  find_transitions(ImageView{red, 2, 1, 6, PixelFormat::rgb8}, single_row_ray(2), TransitionParams{50}, points);
+  EXPECT_EQ(points.size(), 1u);
+  find_transitions(ImageView{red, 2, 1, 6, PixelFormat::bgr8}, single_row_ray(2), TransitionParams{50}, points);
+  EXPECT_TRUE(points.empty());
 }
 
 }  // namespace
