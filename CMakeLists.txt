@@ -132,6 +132,10 @@ install(FILES ${PROJECT_BINARY_DIR}/fieldlineConfig.cmake
               ${PROJECT_BINARY_DIR}/fieldlineConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
 
+if(FIELDLINE_BUILD_BENCH AND (FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS))
+  add_subdirectory(bench)
+endif()
+
 if(FIELDLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -112,10 +112,12 @@ struct CollinearityStats {
 void find_segments_reference(const std::vector<ScanPoint>& sorted_points, const CollinearityParams& params,
                              std::vector<Segment>& segments, CollinearityStats* stats = nullptr);
 
-/// The same search with the same result, faster: points in structure-of-arrays form, the inner
-/// loop computes d for a whole run of k in 32-bit integers (exact: coordinates are capped at
-/// 16384), and the rule (b) lookup is O(1) because only segments inserted for the current i can
-/// start at p_i. Buffers live in the object and are reused across frames.
+/// The same search with the same result, faster: points in structure-of-arrays form; per i the
+/// offsets of later points from p_i as 16-bit pairs, so that the inner loop computes four
+/// determinants with one SSE2 multiply-add (exact: coordinates are capped at 16384, so |d| < 2^30)
+/// and tests them with one mask; a portable scalar loop elsewhere. The rule (b) lookup is O(1)
+/// because only segments inserted for the current i can start at p_i. Buffers live in the object
+/// and are reused across frames.
 class CollinearitySearch {
  public:
   explicit CollinearitySearch(const CollinearityParams& params = {});
@@ -127,7 +129,8 @@ class CollinearitySearch {
  private:
   CollinearityParams params_;
   std::int32_t max_abs_determinant_;
-  std::vector<std::int32_t> xs_, ys_, rays_, determinants_;
+  std::vector<std::int32_t> xs_, ys_, rays_;
+  std::vector<std::int16_t> relative_;
   CollinearityStats stats_;
 };
 

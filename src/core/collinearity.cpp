@@ -1,5 +1,9 @@
 #include "fieldline/collinearity.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -99,7 +103,6 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
   xs_.resize(n);
   ys_.resize(n);
   rays_.resize(n);
-  determinants_.resize(n);
   for (std::size_t p = 0; p < n; ++p) {
     // The 32-bit determinant below is exact only for coordinates within the image caps.
     if (sorted_points[p].x < 0 || sorted_points[p].y < 0 || sorted_points[p].x > kMaxImageSide ||
@@ -121,32 +124,63 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
     distinct_sorted = a.y < b.y || (a.y == b.y && a.x < b.x);
   }
   const CollinearityTest collinear(params_.tolerance);
-  const std::int32_t bound = max_abs_determinant_;
+  // |d| <= bound; kept below INT32_MAX so that -bound is representable (|d| < 2^30 anyway).
+  const std::int32_t bound = std::min(max_abs_determinant_, INT32_MAX - 1);
   const std::int32_t* xs = xs_.data();
   const std::int32_t* ys = ys_.data();
   const std::int32_t* rays = rays_.data();
-  std::int32_t* dets = determinants_.data();
+  // Per i, the offsets of every later point from p_i as 16-bit pairs (dy, dx): exact, since
+  // coordinates are at most 16384. Padded so that the vector loop may read 4 pairs past the end.
+  relative_.assign(2 * (n + 4), 0);
+  std::int16_t* relative = relative_.data();
 
   for (std::size_t i = 0; i + 2 < n; ++i) {
     const std::int32_t xi = xs[i], yi = ys[i], ri = rays[i];
+    for (std::size_t k = i + 1; k < n; ++k) {
+      relative[2 * k] = static_cast<std::int16_t>(ys[k] - yi);
+      relative[2 * k + 1] = static_cast<std::int16_t>(xs[k] - xi);
+    }
     // With distinct points, every segment inserted from here on starts at p_i and none inserted
     // earlier does (starts never change): rule (b) needs to look only from `first_of_i`, O(1).
     const std::size_t first_of_i = segments.size();
+    const auto merge = [&](std::size_t k) {
+      ++stats_.collinear_triples;
+      merge_triple(segments, {xi, yi}, {xs[k], ys[k]}, collinear, distinct_sorted ? first_of_i : 0);
+    };
     for (std::size_t j = i + 1; j + 1 < n; ++j) {
       const std::int32_t rj = rays[j];
       if (rj == ri) continue;
+      // d(i, j, k) = vx * (yk - yi) - vy * (xk - xi): the Sarrus determinant rearranged.
       const std::int32_t vx = xs[j] - xi, vy = ys[j] - yi;
-      // d(i, j, k) = vx * (yk - yi) - vy * (xk - xi), the Sarrus determinant rearranged. A branch-free
-      // loop the compiler vectorises; the tests below then touch only the few small |d|.
-      for (std::size_t k = j + 1; k < n; ++k) dets[k] = vx * (ys[k] - yi) - vy * (xs[k] - xi);
-      for (std::size_t k = j + 1; k < n; ++k) {
-        const std::int32_t d = dets[k];
-        if (d > bound || d < -bound) continue;
-        const std::int32_t rk = rays[k];
-        if (rk == ri || rk == rj) continue;
-        ++stats_.collinear_triples;
-        merge_triple(segments, {xi, yi}, {xs[k], ys[k]}, collinear, distinct_sorted ? first_of_i : 0);
+      std::size_t k = j + 1;
+#if defined(__SSE2__)
+      // Four determinants per multiply-add (pmaddwd: dy * vx + dx * (-vy) in 32 bits), then one
+      // mask of the lanes outside the tolerance; only the rare small |d| go on to the scalar tests.
+      const __m128i coefficients = _mm_set1_epi32(static_cast<int>(
+          static_cast<std::uint32_t>(static_cast<std::uint16_t>(vx)) |
+          (static_cast<std::uint32_t>(static_cast<std::uint16_t>(-vy)) << 16)));
+      const __m128i upper = _mm_set1_epi32(bound), lower = _mm_set1_epi32(-bound);
+      for (; k < n; k += 4) {
+        const __m128i pairs = _mm_loadu_si128(reinterpret_cast<const __m128i*>(relative + 2 * k));
+        const __m128i d = _mm_madd_epi16(pairs, coefficients);
+        const __m128i outside = _mm_or_si128(_mm_cmpgt_epi32(d, upper), _mm_cmplt_epi32(d, lower));
+        int inside = ~_mm_movemask_ps(_mm_castsi128_ps(outside)) & 0xF;
+        while (inside) {
+          const std::size_t lane = k + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(inside)));
+          inside &= inside - 1;
+          if (lane >= n) break;
+          if (rays[lane] == ri || rays[lane] == rj) continue;
+          merge(lane);
+        }
       }
+#else
+      for (; k < n; ++k) {
+        const std::int32_t d = vx * relative[2 * k] - vy * relative[2 * k + 1];
+        if (d > bound || d < -bound) continue;
+        if (rays[k] == ri || rays[k] == rj) continue;
+        merge(k);
+      }
+#endif
     }
   }
 }

@@ -1,0 +1,26 @@
+# Benchmarks. Speed is judged here, never by timed assertions in tests.
+find_package(benchmark REQUIRED)
+
+add_library(fieldline_bench_support STATIC bench_support.cpp)
+target_include_directories(fieldline_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fieldline_bench_support PUBLIC fieldline_truth fieldline_cli_support)
+fieldline_warnings(fieldline_bench_support)
+
+add_executable(fieldline_bench_stages bench_stages.cpp)
+target_link_libraries(fieldline_bench_stages PRIVATE fieldline_bench_support benchmark::benchmark)
+target_compile_definitions(fieldline_bench_stages PRIVATE FIELDLINE_SUITE="${PROJECT_SOURCE_DIR}/bench/standard_suite.yaml")
+fieldline_warnings(fieldline_bench_stages)
+
+# Side by side with OpenCV's line detectors, only when OpenCV with contrib (ximgproc) is found.
+find_package(OpenCV 4 QUIET COMPONENTS core imgproc ximgproc)
+if(OpenCV_FOUND)
+  add_executable(fieldline_compare_peers compare_peers.cpp)
+  target_link_libraries(fieldline_compare_peers PRIVATE fieldline_bench_support ${OpenCV_LIBS})
+  target_include_directories(fieldline_compare_peers SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(fieldline_compare_peers PRIVATE
+    FIELDLINE_SUITE="${PROJECT_SOURCE_DIR}/bench/standard_suite.yaml")
+  fieldline_warnings(fieldline_compare_peers)
+  message(STATUS "fieldline: OpenCV ${OpenCV_VERSION} found, building fieldline_compare_peers")
+else()
+  message(STATUS "fieldline: OpenCV with ximgproc not found, fieldline_compare_peers is not built")
+endif()

@@ -1,0 +1,244 @@
+// Per-stage benchmarks of the paper mode on the standard suite's images (rendered at start-up),
+// at 320x200, 640x480 and 1280x960, plus the worst case (uniform noise) and the collinearity
+// search against its naive reference. Every benchmark also reports per-frame median and 99th
+// percentile in microseconds (counters median_us, p99_us): Google Benchmark's own columns are means.
+//
+//   build/bench/fieldline_bench_stages [--scenes N] [google benchmark flags]
+
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstring>
+#include <map>
+#include <random>
+
+#include "bench_support.hpp"
+#include "fieldline/paper_detector.hpp"
+
+namespace fieldline::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<BenchImage>& images() {
+  static std::vector<BenchImage> all;
+  return all;
+}
+
+std::vector<const BenchImage*> of_size(int width, int height) {
+  std::vector<const BenchImage*> out;
+  for (const BenchImage& image : images())
+    if (image.width == width && image.height == height) out.push_back(&image);
+  return out;
+}
+
+// Times `frame(i)` once per iteration, cycling i over `count` inputs; adds median/p99 counters.
+template <typename Frame>
+void run_frames(benchmark::State& state, std::size_t count, Frame frame) {
+  std::vector<double> times;
+  times.reserve(1 << 16);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Clock::time_point start = Clock::now();
+    frame(i);
+    times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    if (++i == count) i = 0;
+  }
+  state.counters["median_us"] = percentile(times, 50);
+  state.counters["p99_us"] = percentile(times, 99);
+}
+
+void BM_PaperFrame(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  PaperDetector detector;
+  PaperResult result;
+  double points = 0;
+  run_frames(state, inputs.size(), [&](std::size_t i) {
+    detector.detect(inputs[i]->grey.view(), result);
+    points += static_cast<double>(result.points.size());
+  });
+  state.counters["kept_points"] = points / static_cast<double>(state.iterations());
+}
+
+void BM_PaperFrameColour(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  PaperDetector detector;
+  PaperResult result;
+  run_frames(state, inputs.size(), [&](std::size_t i) { detector.detect(inputs[i]->colour.view(), result); });
+}
+
+// The stages one by one, on the intermediate results of each input.
+struct StageInputs {
+  DetectionLines lines;
+  RayOffsets offsets;
+  std::vector<std::vector<ScanPoint>> transitions, points;
+};
+
+StageInputs stage_inputs(const std::vector<const BenchImage*>& inputs) {
+  StageInputs s;
+  const PaperParams params;
+  make_detection_lines(inputs.front()->width, inputs.front()->height, params.detection_lines, s.lines);
+  make_ray_offsets(s.lines, inputs.front()->grey.view(), s.offsets);
+  SelectionGrid grid;
+  for (const BenchImage* image : inputs) {
+    std::vector<ScanPoint> transitions, points;
+    find_transitions(image->grey.view(), s.lines, s.offsets, params.transitions, transitions);
+    select_points(transitions, image->width, image->height, params.selection_grid, grid, points);
+    sort_points(points);
+    s.transitions.push_back(transitions);
+    s.points.push_back(points);
+  }
+  return s;
+}
+
+void BM_Scan(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const StageInputs s = stage_inputs(inputs);
+  std::vector<ScanPoint> out;
+  out.reserve(s.lines.pixels.size());
+  run_frames(state, inputs.size(), [&](std::size_t i) {
+    find_transitions(inputs[i]->grey.view(), s.lines, s.offsets, TransitionParams{}, out);
+    benchmark::DoNotOptimize(out.data());
+  });
+}
+
+void BM_Select(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const StageInputs s = stage_inputs(inputs);
+  SelectionGrid grid;
+  std::vector<ScanPoint> kept;
+  kept.reserve(1 << 16);
+  run_frames(state, inputs.size(), [&](std::size_t i) {
+    select_points(s.transitions[i], inputs[i]->width, inputs[i]->height, SelectionGridParams{}, grid, kept);
+    sort_points(kept);
+    benchmark::DoNotOptimize(kept.data());
+  });
+}
+
+void BM_Collinear(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const StageInputs s = stage_inputs(inputs);
+  CollinearitySearch search;
+  std::vector<Segment> segments, scratch;
+  segments.reserve(1 << 16);
+  run_frames(state, inputs.size(), [&](std::size_t i) {
+    search.run(s.points[i], segments);
+    rank_segments(segments, scratch);
+    benchmark::DoNotOptimize(segments.data());
+  });
+}
+
+// Worst case: uniform noise fires on nearly every ray pixel and fills every cell the rays reach.
+std::vector<Image> noise_frames(int width, int height) {
+  std::vector<Image> frames;
+  std::mt19937 engine(12345);
+  for (int f = 0; f < 8; ++f) {
+    Image image(width, height, PixelFormat::grey8);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) image.row(y)[x] = static_cast<std::uint8_t>(engine() & 0xFF);
+    frames.push_back(std::move(image));
+  }
+  return frames;
+}
+
+void BM_UniformNoiseFrame(benchmark::State& state) {
+  const auto frames = noise_frames(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  PaperDetector detector;
+  PaperResult result;
+  double points = 0;
+  run_frames(state, frames.size(), [&](std::size_t i) {
+    detector.detect(frames[i].view(), result);
+    points += result.search_points;
+  });
+  state.counters["search_points"] = points / static_cast<double>(state.iterations());
+}
+
+// The collinearity search on the kept points of uniform-noise frames (the paper's 320x200 grid
+// full where the rays reach), fast against the naive reference.
+std::vector<std::vector<ScanPoint>> noise_points() {
+  std::vector<std::vector<ScanPoint>> sets;
+  PaperDetector detector;
+  PaperResult result;
+  for (const Image& frame : noise_frames(320, 200)) {
+    detector.detect(frame.view(), result);
+    sets.push_back(result.points);
+  }
+  return sets;
+}
+
+void BM_CollinearNoiseFast(benchmark::State& state) {
+  const auto sets = noise_points();
+  CollinearitySearch search;
+  std::vector<Segment> segments;
+  segments.reserve(1 << 16);
+  run_frames(state, sets.size(), [&](std::size_t i) {
+    search.run(sets[i], segments);
+    benchmark::DoNotOptimize(segments.data());
+  });
+  state.counters["points"] = static_cast<double>(sets.front().size());
+}
+
+void BM_CollinearNoiseReference(benchmark::State& state) {
+  const auto sets = noise_points();
+  std::vector<Segment> segments;
+  run_frames(state, sets.size(), [&](std::size_t i) {
+    find_segments_reference(sets[i], CollinearityParams{}, segments);
+    benchmark::DoNotOptimize(segments.data());
+  });
+}
+
+// Growth with the number of points entering the search (random points, 320x200, 64 rays).
+void BM_CollinearPoints(benchmark::State& state) {
+  std::mt19937 engine(7);
+  std::vector<ScanPoint> points;
+  std::map<std::pair<int, int>, bool> used;
+  while (static_cast<long>(points.size()) < state.range(0)) {
+    const ScanPoint p{static_cast<int>(engine() % 320), static_cast<int>(engine() % 200), static_cast<int>(engine() % 64)};
+    if (used.emplace(std::pair{p.x, p.y}, true).second) points.push_back(p);
+  }
+  sort_points(points);
+  CollinearityParams params;
+  params.max_search_points = 0;
+  CollinearitySearch search(params);
+  std::vector<Segment> segments;
+  segments.reserve(1 << 20);
+  run_frames(state, 1, [&](std::size_t) {
+    search.run(points, segments);
+    benchmark::DoNotOptimize(segments.data());
+  });
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (const auto& [w, h] : {std::pair{320, 200}, std::pair{640, 480}, std::pair{1280, 960}}) b->Args({w, h});
+}
+
+BENCHMARK(BM_PaperFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Scan)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Select)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Collinear)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_UniformNoiseFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CollinearNoiseFast)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CollinearNoiseReference)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CollinearPoints)->RangeMultiplier(2)->Range(20, 320)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace fieldline::bench
+
+int main(int argc, char** argv) {
+  int scenes = 5;
+  std::vector<char*> rest;
+  for (int a = 0; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--scenes") == 0 && a + 1 < argc) {
+      scenes = std::max(1, std::atoi(argv[++a]));
+    } else {
+      rest.push_back(argv[a]);
+    }
+  }
+  int rest_count = static_cast<int>(rest.size());
+  benchmark::Initialize(&rest_count, rest.data());
+  fieldline::bench::images() = fieldline::bench::suite_images(FIELDLINE_SUITE, scenes, {{320, 200}, {640, 480}, {1280, 960}});
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
