@@ -24,3 +24,7 @@ if(OpenCV_FOUND)
 else()
   message(STATUS "fieldline: OpenCV with ximgproc not found, fieldline_compare_peers is not built")
 endif()
+
+add_executable(fieldline_instruction_count instruction_count.cpp)
+target_link_libraries(fieldline_instruction_count PRIVATE fieldline_io)
+fieldline_warnings(fieldline_instruction_count)

@@ -1,1 +1,266 @@
-int main(){}
+// fieldline's paper mode side by side with OpenCV's line detectors on the standard suite: the same
+// grey images, interleaved (the order of detectors rotates from image to image), single-threaded,
+// several hundred runs each. Speed: median and 99th percentile per image and the ratio to fieldline;
+// accuracy: precision, recall and F1 from the ground-truth scorer, per look and size. Writes a
+// Markdown report (docs/BENCHMARKS.md) and prints it.
+//
+//   build/bench/fieldline_compare_peers [--rounds 4] [--scenes 25] [--out docs/BENCHMARKS.md]
+
+#include <chrono>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc.hpp>
+
+#include "bench_support.hpp"
+#include "fieldline/paper_detector.hpp"
+#include "fieldline/truth/scoring.hpp"
+
+namespace fieldline::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Peer {
+  std::string name;
+  std::string parameters;
+  std::function<void(const cv::Mat& grey, std::vector<DetectedSegment>& segments)> detect;
+};
+
+std::vector<Peer> make_peers() {
+  std::vector<Peer> peers;
+  auto detector = std::make_shared<PaperDetector>();
+  auto result = std::make_shared<PaperResult>();
+  peers.push_back({"fieldline paper mode", "the paper's: 64 rays, trigger 50, cell 20, tolerance 5",
+                   [detector, result](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+                     detector->detect(ImageView{grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step),
+                                                PixelFormat::grey8},
+                                      *result);
+                     out.clear();
+                     for (const Segment& s : result->segments)
+                       out.push_back({double(s.start.x), double(s.start.y), double(s.end.x), double(s.end.y)});
+                   }});
+  peers.push_back({"OpenCV Canny + HoughLinesP",
+                   "Canny(50, 150, aperture 3); HoughLinesP(rho 1 px, theta 1 deg, threshold 40, "
+                   "minLineLength 4 % of the width, maxLineGap 5 px)",
+                   [](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+                     thread_local cv::Mat edges;
+                     thread_local std::vector<cv::Vec4i> lines;
+                     cv::Canny(grey, edges, 50, 150, 3);
+                     cv::HoughLinesP(edges, lines, 1, CV_PI / 180, 40, 0.04 * grey.cols, 5);
+                     out.clear();
+                     for (const auto& l : lines) out.push_back({double(l[0]), double(l[1]), double(l[2]), double(l[3])});
+                   }});
+  auto lsd = std::shared_ptr<cv::LineSegmentDetector>(cv::createLineSegmentDetector(cv::LSD_REFINE_STD));
+  peers.push_back({"OpenCV LSD", "createLineSegmentDetector(LSD_REFINE_STD), OpenCV's defaults (scale 0.8, "
+                                 "sigma 0.6, quant 2, ang_th 22.5, log_eps 0, density 0.7)",
+                   [lsd](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+                     thread_local std::vector<cv::Vec4f> lines;
+                     lsd->detect(grey, lines);
+                     out.clear();
+                     for (const auto& l : lines) out.push_back({l[0], l[1], l[2], l[3]});
+                   }});
+  auto fld = cv::ximgproc::createFastLineDetector(10, 1.41421356f, 50, 50, 3, false);
+  peers.push_back({"OpenCV ximgproc FLD", "createFastLineDetector(length 10, distance 1.414, canny 50/50, "
+                                          "aperture 3, no merge): OpenCV's defaults",
+                   [fld](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+                     thread_local std::vector<cv::Vec4f> lines;
+                     fld->detect(grey, lines);
+                     out.clear();
+                     for (const auto& l : lines) out.push_back({l[0], l[1], l[2], l[3]});
+                   }});
+  auto ed = cv::ximgproc::createEdgeDrawing();
+  peers.push_back({"OpenCV ximgproc EdgeDrawing", "createEdgeDrawing() with its defaults (Prewitt, gradient "
+                                                  "threshold 20, anchor threshold 0, min path 10, line fit error 1)",
+                   [ed](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+                     thread_local std::vector<cv::Vec4f> lines;
+                     ed->detectEdges(grey);
+                     ed->detectLines(lines);
+                     out.clear();
+                     for (const auto& l : lines) out.push_back({l[0], l[1], l[2], l[3]});
+                   }});
+  return peers;
+}
+
+std::string fixed(double value, int digits) {
+  if (!std::isfinite(value)) return "-";
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(digits) << value;
+  return text.str();
+}
+
+std::string size_name(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+}  // namespace
+}  // namespace fieldline::bench
+
+int main(int argc, char** argv) {
+  using namespace fieldline;
+  using namespace fieldline::bench;
+  int rounds = 4, scenes = 25;
+  std::string out_path = "docs/BENCHMARKS.md";
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--rounds") == 0 && a + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++a]));
+    } else if (std::strcmp(argv[a], "--scenes") == 0 && a + 1 < argc) {
+      scenes = std::max(1, std::atoi(argv[++a]));
+    } else if (std::strcmp(argv[a], "--out") == 0 && a + 1 < argc) {
+      out_path = argv[++a];
+    } else {
+      std::cerr << "usage: fieldline_compare_peers [--rounds N] [--scenes N] [--out FILE]\n";
+      return 2;
+    }
+  }
+  cv::setNumThreads(1);
+  std::cerr << "rendering the standard suite (" << scenes << " scenes per look)...\n";
+  const std::vector<BenchImage> images = suite_images(FIELDLINE_SUITE, scenes);
+  std::vector<Peer> peers = make_peers();
+  const std::size_t p_count = peers.size();
+
+  std::map<std::pair<std::string, std::size_t>, std::vector<double>> times;  // (size, peer)
+  std::map<std::tuple<std::string, std::string, std::size_t>, Score> scores;    // (size, look, peer)
+  std::map<std::string, std::vector<double>> scan_us, select_us, collinear_us;  // fieldline stages per size
+  std::vector<std::string> size_order;
+  std::vector<DetectedSegment> segments;
+  PaperDetector stage_detector;
+  PaperResult stage_result;
+  for (int round = 0; round < rounds; ++round) {
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      const BenchImage& image = images[i];
+      const std::string size = size_name(image.width, image.height);
+      if (std::find(size_order.begin(), size_order.end(), size) == size_order.end()) size_order.push_back(size);
+      const cv::Mat grey(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.grey.data()),
+                         static_cast<std::size_t>(image.grey.stride()));
+      for (std::size_t step = 0; step < p_count; ++step) {
+        const std::size_t p = (step + i + static_cast<std::size_t>(round)) % p_count;  // rotate the order
+        const Clock::time_point start = Clock::now();
+        peers[p].detect(grey, segments);
+        times[{size, p}].push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+        if (round == 0) scores[{size, look_name(image.look), p}] += score_segments(image.truth, segments);
+      }
+      stage_detector.detect(image.grey.view(), stage_result);
+      scan_us[size].push_back(stage_result.timing.scan_us);
+      select_us[size].push_back(stage_result.timing.select_us);
+      collinear_us[size].push_back(stage_result.timing.collinear_us);
+    }
+  }
+
+  // Worst case: uniform noise, and the collinearity search against the naive reference on it.
+  std::mt19937 engine(12345);
+  std::ostringstream worst;
+  worst << "| size | median (us) | p99 (us) | points searched |\n|---|---|---|---|\n";
+  std::vector<std::vector<ScanPoint>> noise_points;
+  for (const auto& [w, h] : {std::pair{320, 200}, std::pair{640, 480}, std::pair{1280, 960}}) {
+    std::vector<Image> frames;
+    for (int f = 0; f < 8; ++f) {
+      Image frame(w, h, PixelFormat::grey8);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) frame.row(y)[x] = static_cast<std::uint8_t>(engine() & 0xFF);
+      frames.push_back(std::move(frame));
+    }
+    PaperDetector detector;
+    PaperResult result;
+    std::vector<double> noise_times;
+    for (int run = 0; run < 200; ++run) {
+      const Clock::time_point start = Clock::now();
+      detector.detect(frames[static_cast<std::size_t>(run) % frames.size()].view(), result);
+      noise_times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+      if (w == 320 && run < 8) noise_points.push_back(result.points);
+    }
+    worst << "| " << size_name(w, h) << " | " << fixed(percentile(noise_times, 50), 0) << " | "
+          << fixed(percentile(noise_times, 99), 0) << " | " << result.search_points << " |\n";
+  }
+  std::vector<double> fast_times, reference_times;
+  CollinearitySearch search;
+  std::vector<Segment> fast, reference;
+  bool identical = true;
+  for (int run = 0; run < 400; ++run) {
+    const auto& points = noise_points[static_cast<std::size_t>(run) % noise_points.size()];
+    Clock::time_point start = Clock::now();
+    search.run(points, fast);
+    fast_times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    start = Clock::now();
+    find_segments_reference(points, CollinearityParams{}, reference);
+    reference_times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    identical = identical && fast == reference;
+  }
+
+  std::ostringstream report;
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::gmtime(&now));
+  report << "# Benchmarks\n\n"
+         << "Produced by `build/bench/fieldline_compare_peers --rounds " << rounds << " --scenes " << scenes
+         << "` (after `bash scripts/setup.sh` with `FIELDLINE_WITH_OPENCV=1`), " << date << ".\n\n"
+         << "- Machine: " << machine_description() << "; OpenCV " << CV_VERSION << ", `cv::setNumThreads(1)`.\n"
+         << "- Images: the standard suite (`bench/standard_suite.yaml`): " << scenes
+         << " rendered scenes per look (clean, noisy, hard, dim, sun) at each size, grey, the same for every "
+            "detector. Colour-to-grey conversion is not timed.\n"
+         << "- Timing: every detector runs on every image " << rounds
+         << " times, interleaved (the order of detectors rotates from image to image), single-threaded; "
+            "medians and 99th percentiles per image. This is a shared, noisy machine: compare the ratios, "
+            "which are measured in the same run, rather than absolute times.\n"
+         << "- Accuracy: each detector's segments on each image, scored by `score_segments` (precision: "
+            "detected length within half-width + 3 px of a painted line or the field limits; recall: "
+            "visible line length at least 2 px wide covered within that distance and 15 degrees), summed "
+            "over the scenes of a look.\n\n## Peers and their parameters\n\n";
+  for (const Peer& peer : peers) report << "- **" << peer.name << "**: " << peer.parameters << "\n";
+  report << "\nThe OpenCV parameters are OpenCV's defaults (LSD, FLD, EdgeDrawing) or the usual ones for "
+            "HoughLinesP on 8-bit images (Canny 50/150, a vote threshold of 40, segments of at least 4 % "
+            "of the width); none was tuned against this suite, and neither was fieldline's paper mode.\n";
+  for (const std::string& size : size_order) {
+    const double reference_median = percentile(times[{size, 0}], 50);
+    report << "\n## " << size << ": speed\n\n| detector | runs | median (us) | p99 (us) | median / fieldline's |\n"
+           << "|---|---|---|---|---|\n";
+    for (std::size_t p = 0; p < p_count; ++p) {
+      const auto& t = times[{size, p}];
+      report << "| " << peers[p].name << " | " << t.size() << " | " << fixed(percentile(t, 50), 1) << " | "
+             << fixed(percentile(t, 99), 1) << " | " << fixed(percentile(t, 50) / reference_median, 1) << "x |\n";
+    }
+    report << "\nfieldline's stages (always-on timing, same images): scan median " << fixed(percentile(scan_us[size], 50), 1)
+           << " us (p99 " << fixed(percentile(scan_us[size], 99), 1) << "), select "
+           << fixed(percentile(select_us[size], 50), 1) << " us (p99 " << fixed(percentile(select_us[size], 99), 1)
+           << "), collinear " << fixed(percentile(collinear_us[size], 50), 1) << " us (p99 "
+           << fixed(percentile(collinear_us[size], 99), 1) << ").\n";
+    report << "\n## " << size << ": accuracy (precision / recall / F1)\n\n| look |";
+    for (const Peer& peer : peers) report << " " << peer.name << " |";
+    report << "\n|---|";
+    for (std::size_t p = 0; p < p_count; ++p) report << "---|";
+    report << "\n";
+    for (fieldline::Look look : all_looks()) {
+      report << "| " << look_name(look) << " |";
+      for (std::size_t p = 0; p < p_count; ++p) {
+        const Score& s = scores[{size, look_name(look), p}];
+        report << " " << fixed(s.precision(), 2) << " / " << fixed(s.recall(), 2) << " / " << fixed(s.f1(), 2) << " |";
+      }
+      report << "\n";
+    }
+  }
+  report << "\n## Worst case: uniform noise\n\nEvery ray pixel is a transition and every cell the rays reach "
+            "keeps a point; `collinearity.max_search_points` (default 256) caps the cubic search, so no frame "
+            "can take unbounded time. 200 runs over 8 noise frames per size.\n\n"
+         << worst.str()
+         << "\nCollinearity search on the kept points of the 320x200 noise frames (400 runs): fast "
+         << fixed(percentile(fast_times, 50), 1) << " us median, naive reference " << fixed(percentile(reference_times, 50), 1)
+         << " us: " << fixed(percentile(reference_times, 50) / percentile(fast_times, 50), 1) << "x faster, results "
+         << (identical ? "identical" : "DIFFERENT (a bug)") << ".\n";
+
+  std::ofstream file(out_path);
+  if (!file) {
+    std::cerr << "fieldline_compare_peers: " << out_path << ": cannot write\n";
+    return 5;
+  }
+  file << report.str();
+  std::cout << report.str();
+  return identical ? 0 : 1;
+}

@@ -9,7 +9,12 @@ packages=(
   libpng-dev libturbojpeg0-dev         # fieldline::io: PNG and JPEG files
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev   # the fieldline command
   libgtest-dev libbenchmark-dev        # tests and benchmarks
+  valgrind                             # the instruction-count regression test (callgrind)
 )
+# Peers for bench/compare_peers.cpp (OpenCV's line detectors), only when asked for: they are large.
+if [ "${FIELDLINE_WITH_OPENCV:-0}" = "1" ]; then
+  packages+=(libopencv-dev libopencv-contrib-dev)
+fi
 
 sudo=""
 if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi

@@ -47,3 +47,12 @@ fieldline_test(test_renderer truth/test_renderer.cpp)
 target_link_libraries(test_renderer PRIVATE fieldline_truth)
 fieldline_test(test_scoring truth/test_scoring.cpp)
 target_link_libraries(test_scoring PRIVATE fieldline_truth)
+
+# Instruction-count regression (callgrind): stable on a noisy machine, unlike a timed assertion.
+if(TARGET fieldline_instruction_count)
+  add_test(NAME perf.callgrind_instructions
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perf/check_instructions.sh
+                   $<TARGET_FILE:fieldline_instruction_count> ${PROJECT_SOURCE_DIR}/bench/data/noisy_320x200.png
+                   ${PROJECT_SOURCE_DIR}/bench/instruction_baseline.txt)
+  set_tests_properties(perf.callgrind_instructions PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

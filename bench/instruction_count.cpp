@@ -1,0 +1,40 @@
+// A fixed workload for `valgrind --tool=callgrind`: the paper mode on one bundled image, ten
+// frames after a warm-up. Callgrind counts instructions, not seconds, so the figure is stable on a
+// noisy machine; tests/perf/check_instructions.sh compares it with bench/instruction_baseline.txt.
+//
+//   valgrind --tool=callgrind --toggle-collect=fieldline_measured_frames
+//            build/bench/fieldline_instruction_count bench/data/noisy_320x200.png
+
+#include <cstdio>
+
+#include "fieldline/io/image_file.hpp"
+#include "fieldline/paper_detector.hpp"
+
+extern "C" __attribute__((noinline)) std::size_t fieldline_measured_frames(fieldline::PaperDetector& detector,
+                                                                          const fieldline::Image& image,
+                                                                          fieldline::PaperResult& result) {
+  std::size_t segments = 0;
+  for (int frame = 0; frame < 10; ++frame) {
+    detector.detect(image.view(), result);
+    segments += result.segments.size();
+  }
+  return segments;
+}
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: fieldline_instruction_count IMAGE\n");
+    return 2;
+  }
+  try {
+    const fieldline::Image image = fieldline::io::read_image(argv[1]);
+    fieldline::PaperDetector detector;
+    fieldline::PaperResult result;
+    detector.detect(image.view(), result);  // warm-up: buffers sized, rays built
+    std::printf("%zu segments in 10 frames\n", fieldline_measured_frames(detector, image, result));
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "fieldline_instruction_count: %s: %s\n", argv[1], error.what());
+    return 3;
+  }
+  return 0;
+}
