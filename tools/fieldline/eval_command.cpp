@@ -86,13 +86,6 @@ std::string fixed(double value, int digits) {
   return text.str();
 }
 
-double median(std::vector<double> values) {
-  if (values.empty()) return std::nan("");
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : (values[n / 2 - 1] + values[n / 2]) / 2;
-}
-
 int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
   SuiteSpec suite;
   FieldModel field;
@@ -122,7 +115,6 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   struct Row {
     Score score;
     int scenes = 0;
-    std::vector<double> times_us;
   };
   std::map<std::pair<int, int>, Row> rows;  // (size index, look index)
   int failures = 0;
@@ -154,7 +146,6 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
             segments = segments_from_json(run_detector_command(options.command, path.string()), name);
           } else {
             detector.detect(image.view(), result);
-            row.times_us.push_back(result.timing.total_us);
             for (const Segment& seg : result.segments) {
               segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
             }
@@ -174,9 +165,10 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
 
   nlohmann::json json_rows = nlohmann::json::array();
   std::ostringstream table;
-  table << "| look | size | scenes | precision | recall | F1 | endpoint error (px) | fragmentation |"
-        << (external ? "" : " median time (us) |") << "\n";
-  table << "|---|---|---|---|---|---|---|---|" << (external ? "" : "---|") << "\n";
+  // No times here: each frame runs cold, right after its scene was rendered. Speed is measured by
+  // the benchmarks (bench/), in interleaved runs.
+  table << "| look | size | scenes | precision | recall | F1 | endpoint error (px) | fragmentation |\n";
+  table << "|---|---|---|---|---|---|---|---|\n";
   for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
       const Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
@@ -185,13 +177,11 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
             << fixed(row.score.precision(), 3) << " | " << fixed(row.score.recall(), 3) << " | "
             << fixed(row.score.f1(), 3) << " | " << fixed(row.score.endpoint_error(), 1) << " | "
             << fixed(row.score.fragmentation(), 2) << " |";
-      if (!external) table << " " << fixed(median(row.times_us), 0) << " |";
       table << "\n";
       nlohmann::json entry = score_to_json(row.score);
       entry["look"] = look_name(suite.looks[l]);
       entry["size"] = size;
       entry["scenes"] = row.scenes;
-      if (!external && !row.times_us.empty()) entry["median_time_us"] = median(row.times_us);
       json_rows.push_back(entry);
     }
   }
