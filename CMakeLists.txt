@@ -40,7 +40,12 @@ add_library(fieldline_core
   src/core/selection_grid.cpp
   src/core/collinearity.cpp
   src/core/paper_detector.cpp
-  src/core/debug_figures.cpp)
+  src/core/debug_figures.cpp
+  src/robust/scan_lines.cpp
+  src/robust/field_boundary.cpp
+  src/robust/stripes.cpp
+  src/robust/line_grouping.cpp
+  src/robust/robust_detector.cpp)
 add_library(fieldline::core ALIAS fieldline_core)
 set_target_properties(fieldline_core PROPERTIES EXPORT_NAME core OUTPUT_NAME fieldline_core
                                                 POSITION_INDEPENDENT_CODE ON)

@@ -24,6 +24,7 @@
 
 #include "bench_support.hpp"
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/robust_detector.hpp"
 #include "fieldline/truth/scoring.hpp"
 
 namespace fieldline::bench {
@@ -34,6 +35,7 @@ using Clock = std::chrono::steady_clock;
 struct Peer {
   std::string name;
   std::string parameters;
+  bool colour = false;  // gets the RGB image (robust mode uses colour); the others get grey
   std::function<void(const cv::Mat& grey, std::vector<DetectedSegment>& segments)> detect;
 };
 
@@ -41,7 +43,7 @@ std::vector<Peer> make_peers() {
   std::vector<Peer> peers;
   auto detector = std::make_shared<PaperDetector>();
   auto result = std::make_shared<PaperResult>();
-  peers.push_back({"fieldline paper mode", "the paper's: 64 rays, trigger 50, cell 20, tolerance 5",
+  peers.push_back({"fieldline paper mode", "the paper's: 64 rays, trigger 50, cell 20, tolerance 5", false,
                    [detector, result](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      detector->detect(ImageView{grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step),
                                                 PixelFormat::grey8},
@@ -50,9 +52,19 @@ std::vector<Peer> make_peers() {
                      for (const Segment& s : result->segments)
                        out.push_back({double(s.start.x), double(s.start.y), double(s.end.x), double(s.end.y)});
                    }});
+  auto robust = std::make_shared<RobustDetector>();
+  auto robust_result = std::make_shared<RobustResult>();
+  peers.push_back({"fieldline robust mode", "its defaults (RobustParams{}), RGB input", true,
+                   [robust, robust_result](const cv::Mat& image, std::vector<DetectedSegment>& out) {
+                     robust->detect(ImageView{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step),
+                                              image.channels() == 3 ? PixelFormat::rgb8 : PixelFormat::grey8},
+                                    *robust_result);
+                     out.clear();
+                     for (const RobustSegment& s : robust_result->segments) out.push_back({s.start.x, s.start.y, s.end.x, s.end.y});
+                   }});
   peers.push_back({"OpenCV Canny + HoughLinesP",
                    "Canny(50, 150, aperture 3); HoughLinesP(rho 1 px, theta 1 deg, threshold 40, "
-                   "minLineLength 4 % of the width, maxLineGap 5 px)",
+                   "minLineLength 4 % of the width, maxLineGap 5 px)", false,
                    [](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local cv::Mat edges;
                      thread_local std::vector<cv::Vec4i> lines;
@@ -63,7 +75,7 @@ std::vector<Peer> make_peers() {
                    }});
   auto lsd = std::shared_ptr<cv::LineSegmentDetector>(cv::createLineSegmentDetector(cv::LSD_REFINE_STD));
   peers.push_back({"OpenCV LSD", "createLineSegmentDetector(LSD_REFINE_STD), OpenCV's defaults (scale 0.8, "
-                                 "sigma 0.6, quant 2, ang_th 22.5, log_eps 0, density 0.7)",
+                                 "sigma 0.6, quant 2, ang_th 22.5, log_eps 0, density 0.7)", false,
                    [lsd](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local std::vector<cv::Vec4f> lines;
                      lsd->detect(grey, lines);
@@ -72,7 +84,7 @@ std::vector<Peer> make_peers() {
                    }});
   auto fld = cv::ximgproc::createFastLineDetector(10, 1.41421356f, 50, 50, 3, false);
   peers.push_back({"OpenCV ximgproc FLD", "createFastLineDetector(length 10, distance 1.414, canny 50/50, "
-                                          "aperture 3, no merge): OpenCV's defaults",
+                                          "aperture 3, no merge): OpenCV's defaults", false,
                    [fld](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local std::vector<cv::Vec4f> lines;
                      fld->detect(grey, lines);
@@ -81,7 +93,7 @@ std::vector<Peer> make_peers() {
                    }});
   auto ed = cv::ximgproc::createEdgeDrawing();
   peers.push_back({"OpenCV ximgproc EdgeDrawing", "createEdgeDrawing() with its defaults (Prewitt, gradient "
-                                                  "threshold 20, anchor threshold 0, min path 10, line fit error 1)",
+                                                  "threshold 20, anchor threshold 0, min path 10, line fit error 1)", false,
                    [ed](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local std::vector<cv::Vec4f> lines;
                      ed->detectEdges(grey);
@@ -108,7 +120,7 @@ int main(int argc, char** argv) {
   using namespace fieldline;
   using namespace fieldline::bench;
   int rounds = 4, scenes = 25;
-  std::string out_path = "docs/BENCHMARKS.md";
+  std::string out_path = "docs/BENCHMARKS.md", only;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--rounds") == 0 && a + 1 < argc) {
       rounds = std::max(1, std::atoi(argv[++a]));
@@ -116,8 +128,10 @@ int main(int argc, char** argv) {
       scenes = std::max(1, std::atoi(argv[++a]));
     } else if (std::strcmp(argv[a], "--out") == 0 && a + 1 < argc) {
       out_path = argv[++a];
+    } else if (std::strcmp(argv[a], "--only") == 0 && a + 1 < argc) {
+      only = argv[++a];  // keep only detectors whose name starts with this (for quick checks)
     } else {
-      std::cerr << "usage: fieldline_compare_peers [--rounds N] [--scenes N] [--out FILE]\n";
+      std::cerr << "usage: fieldline_compare_peers [--rounds N] [--scenes N] [--out FILE] [--only NAME_PREFIX]\n";
       return 2;
     }
   }
@@ -125,6 +139,10 @@ int main(int argc, char** argv) {
   std::cerr << "rendering the standard suite (" << scenes << " scenes per look)...\n";
   const std::vector<BenchImage> images = suite_images(FIELDLINE_SUITE, scenes);
   std::vector<Peer> peers = make_peers();
+  if (!only.empty()) {
+    peers.erase(std::remove_if(peers.begin(), peers.end(), [&](const Peer& p) { return p.name.rfind(only, 0) != 0; }),
+                peers.end());
+  }
   const std::size_t p_count = peers.size();
 
   std::map<std::pair<std::string, std::size_t>, std::vector<double>> times;  // (size, peer)
@@ -141,10 +159,12 @@ int main(int argc, char** argv) {
       if (std::find(size_order.begin(), size_order.end(), size) == size_order.end()) size_order.push_back(size);
       const cv::Mat grey(image.height, image.width, CV_8UC1, const_cast<std::uint8_t*>(image.grey.data()),
                          static_cast<std::size_t>(image.grey.stride()));
+      const cv::Mat colour(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.colour.data()),
+                           static_cast<std::size_t>(image.colour.stride()));
       for (std::size_t step = 0; step < p_count; ++step) {
         const std::size_t p = (step + i + static_cast<std::size_t>(round)) % p_count;  // rotate the order
         const Clock::time_point start = Clock::now();
-        peers[p].detect(grey, segments);
+        peers[p].detect(peers[p].colour ? colour : grey, segments);
         times[{size, p}].push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
         if (round == 0) scores[{size, look_name(image.look), p}] += score_segments(image.truth, segments);
       }
@@ -205,7 +225,8 @@ int main(int argc, char** argv) {
          << "- Machine: " << machine_description() << "; OpenCV " << CV_VERSION << ", `cv::setNumThreads(1)`.\n"
          << "- Images: the standard suite (`bench/standard_suite.yaml`): " << scenes
          << " rendered scenes per look (clean, noisy, hard, dim, sun) at each size, grey, the same for every "
-            "detector. Colour-to-grey conversion is not timed.\n"
+            "detector except robust mode, which reads the RGB image (its colour tests need it); "
+            "colour-to-grey conversion is not timed.\n"
          << "- Timing: every detector runs on every image " << rounds
          << " times, interleaved (the order of detectors rotates from image to image), single-threaded; "
             "medians and 99th percentiles per image. This is a shared, noisy machine: compare the ratios, "

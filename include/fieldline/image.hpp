@@ -12,9 +12,11 @@ enum class PixelFormat : std::uint8_t {
   grey8,  ///< one byte per pixel, 0 = black
   rgb8,   ///< three bytes per pixel: red, green, blue
   bgr8,   ///< three bytes per pixel: blue, green, red (OpenCV's order)
+  yuyv8,  ///< YUV 4:2:2 packed as Y0 U Y1 V for each pair of pixels (NAO robots' cameras), full
+          ///< range (JPEG/JFIF convention); the width must be even
 };
 
-/// Bytes one pixel occupies in `format` (1 or 3).
+/// Bytes one pixel occupies in `format` (1, 2 or 3).
 int bytes_per_pixel(PixelFormat format);
 
 /// Largest width or height any fieldline stage accepts. Larger images are rejected by the
@@ -37,7 +39,8 @@ struct ImageView {
 };
 
 /// Throws std::invalid_argument when the view cannot be read safely: negative size, size
-/// over the caps above, null data with a non-zero size, or a stride shorter than a row.
+/// over the caps above, null data with a non-zero size, a stride shorter than a row, or an odd
+/// width for yuyv8.
 /// An empty view (width or height 0) with null data is valid.
 void validate_image(const ImageView& view);
 
@@ -77,7 +80,18 @@ inline std::uint8_t luma(std::uint8_t red, std::uint8_t green, std::uint8_t blue
   return static_cast<std::uint8_t>((77u * red + 150u * green + 29u * blue + 128u) >> 8);
 }
 
-/// Converts any view to grey8 into `grey` (reusing its buffer). A grey8 view is copied.
+/// Full-range BT.601 YUV to RGB (the JFIF equations), in integers: R = Y + 1.402 (V - 128),
+/// G = Y - 0.344 (U - 128) - 0.714 (V - 128), B = Y + 1.772 (U - 128), clamped to 0..255.
+inline void yuv_to_rgb(int y, int u, int v, std::uint8_t& red, std::uint8_t& green, std::uint8_t& blue) {
+  const auto clamp = [](int c) { return static_cast<std::uint8_t>(c < 0 ? 0 : c > 255 ? 255 : c); };
+  const int du = u - 128, dv = v - 128;
+  red = clamp(y + ((359 * dv + 128) >> 8));
+  green = clamp(y - ((88 * du + 183 * dv + 128) >> 8));
+  blue = clamp(y + ((454 * du + 128) >> 8));
+}
+
+/// Converts any view to grey8 into `grey` (reusing its buffer). A grey8 view is copied; yuyv8
+/// gives its Y channel.
 void to_grey(const ImageView& source, Image& grey);
 
 }  // namespace fieldline

@@ -44,6 +44,11 @@ Image to_rgb_canvas(const ImageView& image) {
         case PixelFormat::bgr8:
           out[0] = in[3 * x + 2], out[1] = in[3 * x + 1], out[2] = in[3 * x];
           break;
+        case PixelFormat::yuyv8: {
+          const std::uint8_t* pair = in + 4 * (x / 2);
+          yuv_to_rgb(in[2 * x], pair[1], pair[3], out[0], out[1], out[2]);
+          break;
+        }
       }
     }
   }

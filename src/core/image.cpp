@@ -6,7 +6,15 @@
 
 namespace fieldline {
 
-int bytes_per_pixel(PixelFormat format) { return format == PixelFormat::grey8 ? 1 : 3; }
+int bytes_per_pixel(PixelFormat format) {
+  switch (format) {
+    case PixelFormat::grey8: return 1;
+    case PixelFormat::yuyv8: return 2;
+    case PixelFormat::rgb8:
+    case PixelFormat::bgr8: break;
+  }
+  return 3;
+}
 
 namespace {
 void check_size(int width, int height) {
@@ -27,6 +35,9 @@ void validate_image(const ImageView& view) {
   check_size(view.width, view.height);
   if (view.empty()) return;
   if (view.data == nullptr) throw std::invalid_argument("image data is null");
+  if (view.format == PixelFormat::yuyv8 && view.width % 2 != 0) {
+    throw std::invalid_argument("a yuyv8 image needs an even width, got " + std::to_string(view.width));
+  }
   if (view.stride < static_cast<std::ptrdiff_t>(view.width) * bytes_per_pixel(view.format)) {
     throw std::invalid_argument("image stride " + std::to_string(view.stride) +
                                 " is shorter than a row of " + std::to_string(view.width) + " pixels");
@@ -61,6 +72,9 @@ void to_grey(const ImageView& source, Image& grey) {
         break;
       case PixelFormat::bgr8:
         for (int x = 0; x < source.width; ++x, in += 3) out[x] = luma(in[2], in[1], in[0]);
+        break;
+      case PixelFormat::yuyv8:
+        for (int x = 0; x < source.width; ++x) out[x] = in[2 * x];
         break;
     }
   }

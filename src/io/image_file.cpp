@@ -78,7 +78,12 @@ Image packed_copy(const ImageView& image) {
   for (int y = 0; y < image.height; ++y) {
     const std::uint8_t* in = image.row(y);
     std::uint8_t* out = packed.row(y);
-    if (image.format == PixelFormat::bgr8) {
+    if (image.format == PixelFormat::yuyv8) {
+      for (int x = 0; x < image.width; ++x) {
+        const std::uint8_t* pair = in + 4 * (x / 2);
+        yuv_to_rgb(in[2 * x], pair[1], pair[3], out[3 * x], out[3 * x + 1], out[3 * x + 2]);
+      }
+    } else if (image.format == PixelFormat::bgr8) {
       for (int x = 0; x < image.width; ++x) {
         out[3 * x] = in[3 * x + 2];
         out[3 * x + 1] = in[3 * x + 1];

@@ -1,0 +1,59 @@
+#pragma once
+// What robust mode needs of a pixel: its luma, how green it is, and how colourful, for every
+// input format (grey has no colour: greenness and chroma are 0 and colour tests are skipped).
+
+#include <algorithm>
+#include <cstdint>
+
+#include "fieldline/image.hpp"
+
+namespace fieldline {
+
+struct PixelColour {
+  std::uint8_t luma = 0;
+  std::int16_t greenness = 0;  ///< G - max(R, B): positive on the carpet, ~0 on white, negative on red
+  std::uint8_t chroma = 0;     ///< max(R, G, B) - min(R, G, B): ~0 on white lines and black robots
+};
+
+inline PixelColour colour_of_rgb(int r, int g, int b) {
+  PixelColour c;
+  c.luma = luma(static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(b));
+  c.greenness = static_cast<std::int16_t>(g - std::max(r, b));
+  c.chroma = static_cast<std::uint8_t>(std::max({r, g, b}) - std::min({r, g, b}));
+  return c;
+}
+
+/// The pixel at byte offset `offset` of a pixel whose x is `x` (yuyv8 shares chroma per pair).
+inline PixelColour read_colour(const std::uint8_t* data, std::ptrdiff_t offset, int x, PixelFormat format) {
+  const std::uint8_t* p = data + offset;
+  switch (format) {
+    case PixelFormat::grey8: {
+      PixelColour c;
+      c.luma = p[0];
+      return c;
+    }
+    case PixelFormat::rgb8:
+      return colour_of_rgb(p[0], p[1], p[2]);
+    case PixelFormat::bgr8:
+      return colour_of_rgb(p[2], p[1], p[0]);
+    case PixelFormat::yuyv8: {
+      const std::uint8_t* pair = p - (x & 1) * 2;  // Y0 U Y1 V
+      std::uint8_t r, g, b;
+      yuv_to_rgb(p[0], pair[1], pair[3], r, g, b);
+      PixelColour c = colour_of_rgb(r, g, b);
+      c.luma = p[0];
+      return c;
+    }
+  }
+  return {};
+}
+
+/// Luma at (x, y), clamped into the image.
+inline int luma_at(const ImageView& image, int x, int y) {
+  x = std::clamp(x, 0, image.width - 1);
+  y = std::clamp(y, 0, image.height - 1);
+  const std::ptrdiff_t offset = static_cast<std::ptrdiff_t>(y) * image.stride + static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format);
+  return read_colour(image.data, offset, x, image.format).luma;
+}
+
+}  // namespace fieldline

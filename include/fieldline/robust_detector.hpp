@@ -1,0 +1,158 @@
+#pragma once
+// Robust mode: the paper's skeleton (scan lines, candidates, selection, collinear grouping,
+// segments with support counts), fixed where real venues break it.
+//
+//   1. scan lines      (robust/scan_lines.hpp)  a grid of columns and rows, or the paper's rays
+//   2. field boundary  the top of the green carpet along each column; the lower convex hull of
+//                      those points (robots standing on the field do not dent it); candidates
+//                      above it (people, furniture, goals' surroundings) are ignored
+//   3. trigger         adaptive: a multiple of the carpet's own gradient noise (a robust sigma
+//                      from the median absolute gradient below the boundary), clamped
+//   4. candidates      two-sided: a rising then a falling edge within the expected line width
+//                      give one candidate at the stripe's centre (sub-pixel), with its width, its
+//                      contrast against both sides and its direction from the image gradient;
+//                      with colour, the centre must be whitish and both sides green
+//   5. grouping        deterministic hypotheses from the strongest free candidate: inliers by
+//                      point-to-line distance in pixels and direction agreement, found through a
+//                      grid of cells along the line; least-squares fit; split at gaps; endpoints
+//                      from the extreme inliers; bounded by caps
+//   6. merging         collinear pieces across small gaps (a robot's foot on a line)
+//
+// Degenerate input: images smaller than 8x8 give an empty result. Output coordinates are pixel
+// centres of the painted line's centre line.
+
+#include <cstdint>
+#include <vector>
+
+#include "fieldline/image.hpp"
+#include "fieldline/robust/pixel_colour.hpp"
+#include "fieldline/robust/scan_lines.hpp"
+
+namespace fieldline {
+
+struct StripeParams {
+  /// Trigger = clamp(noise_factor * sigma, trigger_min, trigger_max), sigma the carpet's robust
+  /// gradient noise (gradient = Y[i+1] - Y[i-1] along a scan line).
+  double noise_factor = 4.0;
+  int trigger_min = 10;   ///< grey levels
+  int trigger_max = 60;   ///< grey levels
+  /// Expected line width along a scan line, in pixels, from the top row to the bottom row
+  /// (linear in between); a stripe wider than this is not a line.
+  double max_width_top = 8.0;
+  double max_width_bottom_fraction = 0.12;  ///< of the image height, at the bottom row
+  int flank_px = 2;  ///< how far beyond each edge the sides are sampled
+  /// Colour tests (colour input only): the centre's chroma at most this fraction of the carpet's
+  /// median chroma (whitish), and both sides at least this fraction of its median greenness.
+  double white_chroma_fraction = 0.7;
+  double green_side_fraction = 0.3;
+  bool use_colour = true;
+  int max_candidates = 4096;  ///< cap per frame
+};
+
+struct BoundaryParams {
+  bool enabled = true;        ///< needs colour input; grey input has no boundary
+  double run_fraction = 0.04; ///< non-green run (fraction of the height) that ends the carpet
+  double margin_px = 4;       ///< candidates may lie this far above the boundary
+};
+
+struct GroupingParams {
+  double distance_px = 1.5;           ///< inlier distance from the line: this + width_factor * width
+  double width_factor = 0.25;
+  double angle_deg = 15;              ///< inlier direction agreement
+  int min_support = 4;                ///< candidates per segment
+  double max_gap_px = 40;             ///< a larger gap between neighbouring inliers splits a segment
+  double min_length_px = 10;
+  int max_segments = 128;             ///< cap per frame
+  int max_hypotheses = 2048;          ///< cap per frame
+  double merge_angle_deg = 3;         ///< merging collinear pieces: direction agreement,
+  double merge_distance_px = 3;       ///< endpoint distance from the other piece's line,
+  double merge_gap_px = 30;           ///< and gap along it
+};
+
+struct RobustParams {
+  ScanLineParams scan;
+  StripeParams stripes;
+  BoundaryParams boundary;
+  GroupingParams grouping;
+};
+
+/// Throws std::invalid_argument naming the first offending field.
+void validate(const RobustParams& params);
+
+struct SubpixelPoint {
+  double x = 0, y = 0;
+};
+
+struct LineCandidate {
+  SubpixelPoint at;       ///< centre of the stripe
+  double width = 0;       ///< along the scan line, pixels
+  double dx = 1, dy = 0;  ///< unit direction of the line (perpendicular to the image gradient)
+  int contrast = 0;       ///< centre luma above the brighter side
+  int scan = 0;           ///< scan line index
+};
+
+enum class RejectReason : std::uint8_t {
+  above_field_boundary,
+  too_wide,
+  low_contrast,
+  not_white,
+  sides_not_green,
+  not_on_a_line,  ///< a good stripe that no segment took
+};
+const char* reject_reason_name(RejectReason reason);
+
+struct RejectedCandidate {
+  SubpixelPoint at;
+  RejectReason reason = RejectReason::not_on_a_line;
+};
+
+/// A detected painted line, by its centre line (soccer_vision_2d_msgs/MarkingSegment style).
+struct RobustSegment {
+  SubpixelPoint start, end;
+  double width = 0;       ///< median inlier stripe width, pixels
+  int support = 0;        ///< candidates on it
+  double confidence = 0;  ///< in [0, 1]: from support and fit residual
+};
+
+struct RobustTimings {
+  double scan_us = 0;        ///< reading scan lines, boundary, trigger
+  double candidates_us = 0;  ///< stripes and their tests
+  double grouping_us = 0;    ///< hypotheses, fits, merging
+  double total_us = 0;
+};
+
+struct RobustResult {
+  int width = 0, height = 0;
+  int trigger = 0;                            ///< the adaptive trigger of this frame
+  std::vector<SubpixelPoint> field_boundary;  ///< polyline, left to right (empty without colour)
+  std::vector<LineCandidate> candidates;      ///< accepted candidates
+  std::vector<RejectedCandidate> rejected;    ///< with reasons (debug data), capped like candidates
+  std::vector<RobustSegment> segments;        ///< by support, highest first
+  RobustTimings timing;
+};
+
+/// Robust mode as one object: params validated in the constructor, buffers reused across frames.
+/// Input grey8, rgb8, bgr8 or yuyv8. Not thread-safe; use one per thread.
+class RobustDetector {
+ public:
+  explicit RobustDetector(const RobustParams& params = {});
+  void detect(const ImageView& image, RobustResult& result);
+  const RobustParams& params() const { return params_; }
+
+ private:
+  RobustParams params_;
+  ScanLines lines_;
+  std::vector<PixelColour> colours_;            // one scan line's pixels
+  std::vector<std::uint32_t> gradient_histogram_;
+  std::vector<int> column_boundary_;            // per vertical scan line: boundary y
+  std::vector<SubpixelPoint> boundary_points_;
+  std::vector<float> boundary_by_x_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_stamp_;
+  std::vector<std::uint32_t> order_, inliers_, run_;
+  std::vector<std::uint8_t> used_;
+  std::vector<double> projections_;
+  std::vector<RobustSegment> pieces_;
+  std::uint32_t stamp_ = 0;
+};
+
+}  // namespace fieldline

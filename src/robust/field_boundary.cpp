@@ -1,0 +1,62 @@
+// Robust mode: the field boundary (the paper's "game field limits") from the vertical scan lines.
+
+#include <algorithm>
+#include <cmath>
+
+#include "robust_stages.hpp"
+
+namespace fieldline::robust {
+
+int column_boundary(const PixelColour* colours, int count, int run_limit) {
+  int top_green = -1, run = 0;
+  for (int i = 0; i < count; ++i) {
+    const PixelColour& c = colours[i];
+    const bool green = c.greenness > 8 && c.greenness * 4 > c.chroma;  // clearly greener than red and blue
+    const bool white = c.chroma < 40 && c.luma > 120;                  // lines are part of the carpet
+    if (green) {
+      top_green = i;
+      run = 0;
+    } else if (!white && ++run >= run_limit) {
+      break;
+    }
+  }
+  return top_green;
+}
+
+void lower_hull(std::vector<SubpixelPoint>& points) {
+  // Andrew's monotone chain, the chain with the smallest y (the top of the carpet region, which
+  // the camera sees as a convex shape); dents where robots hide the carpet fall below it.
+  std::size_t size = 0;
+  for (const SubpixelPoint& p : points) {
+    while (size >= 2) {
+      const SubpixelPoint& o = points[size - 2];
+      const SubpixelPoint& a = points[size - 1];
+      const double cross = (a.x - o.x) * (p.y - o.y) - (a.y - o.y) * (p.x - o.x);
+      if (cross > 0) break;  // a stays only if o -> a -> p turns the right way
+      --size;
+    }
+    points[size++] = p;
+  }
+  points.resize(size);
+}
+
+void boundary_by_column(const std::vector<SubpixelPoint>& hull, int width, std::vector<float>& by_x) {
+  by_x.assign(static_cast<std::size_t>(width), hull.empty() ? 0.0f : static_cast<float>(hull.front().y));
+  if (hull.empty()) return;
+  std::size_t segment = 0;
+  for (int x = 0; x < width; ++x) {
+    while (segment + 1 < hull.size() && hull[segment + 1].x < x) ++segment;
+    if (x <= hull.front().x) {
+      by_x[static_cast<std::size_t>(x)] = static_cast<float>(hull.front().y);
+    } else if (segment + 1 >= hull.size()) {
+      by_x[static_cast<std::size_t>(x)] = static_cast<float>(hull.back().y);
+    } else {
+      const SubpixelPoint& a = hull[segment];
+      const SubpixelPoint& b = hull[segment + 1];
+      const double t = b.x > a.x ? (x - a.x) / (b.x - a.x) : 0.0;
+      by_x[static_cast<std::size_t>(x)] = static_cast<float>(a.y + t * (b.y - a.y));
+    }
+  }
+}
+
+}  // namespace fieldline::robust

@@ -1,0 +1,185 @@
+#include "fieldline/robust_detector.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "robust_stages.hpp"
+
+namespace fieldline {
+
+const char* reject_reason_name(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::above_field_boundary: return "above_field_boundary";
+    case RejectReason::too_wide: return "too_wide";
+    case RejectReason::low_contrast: return "low_contrast";
+    case RejectReason::not_white: return "not_white";
+    case RejectReason::sides_not_green: return "sides_not_green";
+    case RejectReason::not_on_a_line: return "not_on_a_line";
+  }
+  return "unknown";
+}
+
+namespace {
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+std::string num(double v) { return std::to_string(v); }
+
+using Clock = std::chrono::steady_clock;
+double microseconds(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::micro>(to - from).count();
+}
+
+// Median of a histogram of values 0..size-1; 0 when empty.
+int histogram_median(const std::uint32_t* histogram, int size) {
+  std::uint64_t total = 0;
+  for (int i = 0; i < size; ++i) total += histogram[i];
+  if (total == 0) return 0;
+  std::uint64_t seen = 0;
+  for (int i = 0; i < size; ++i) {
+    seen += histogram[i];
+    if (2 * seen >= total) return i;
+  }
+  return size - 1;
+}
+
+}  // namespace
+
+void validate(const RobustParams& p) {
+  validate(p.scan);
+  const StripeParams& s = p.stripes;
+  require(s.noise_factor >= 0 && s.noise_factor <= 100, "stripes.noise_factor must be in 0..100, got " + num(s.noise_factor));
+  require(s.trigger_min >= 1 && s.trigger_min <= 255, "stripes.trigger_min must be in 1..255, got " + num(s.trigger_min));
+  require(s.trigger_max >= s.trigger_min && s.trigger_max <= 255,
+          "stripes.trigger_max must be in trigger_min..255, got " + num(s.trigger_max));
+  require(s.max_width_top >= 1 && s.max_width_top <= 4096, "stripes.max_width_top must be in 1..4096, got " + num(s.max_width_top));
+  require(s.max_width_bottom_fraction > 0 && s.max_width_bottom_fraction <= 1,
+          "stripes.max_width_bottom_fraction must be in (0, 1], got " + num(s.max_width_bottom_fraction));
+  require(s.flank_px >= 0 && s.flank_px <= 64, "stripes.flank_px must be in 0..64, got " + num(s.flank_px));
+  require(s.white_chroma_fraction >= 0 && s.white_chroma_fraction <= 4,
+          "stripes.white_chroma_fraction must be in 0..4, got " + num(s.white_chroma_fraction));
+  require(s.green_side_fraction >= 0 && s.green_side_fraction <= 4,
+          "stripes.green_side_fraction must be in 0..4, got " + num(s.green_side_fraction));
+  require(s.max_candidates >= 1 && s.max_candidates <= 1 << 20,
+          "stripes.max_candidates must be in 1..1048576, got " + num(s.max_candidates));
+  const BoundaryParams& b = p.boundary;
+  require(b.run_fraction > 0 && b.run_fraction <= 1, "boundary.run_fraction must be in (0, 1], got " + num(b.run_fraction));
+  require(b.margin_px >= 0 && b.margin_px <= 4096, "boundary.margin_px must be in 0..4096, got " + num(b.margin_px));
+  const GroupingParams& g = p.grouping;
+  require(g.distance_px > 0 && g.distance_px <= 100, "grouping.distance_px must be in (0, 100], got " + num(g.distance_px));
+  require(g.width_factor >= 0 && g.width_factor <= 10, "grouping.width_factor must be in 0..10, got " + num(g.width_factor));
+  require(g.angle_deg > 0 && g.angle_deg <= 90, "grouping.angle_deg must be in (0, 90], got " + num(g.angle_deg));
+  require(g.min_support >= 2 && g.min_support <= 10000, "grouping.min_support must be in 2..10000, got " + num(g.min_support));
+  require(g.max_gap_px > 0 && g.max_gap_px <= 1e5, "grouping.max_gap_px must be in (0, 1e5], got " + num(g.max_gap_px));
+  require(g.min_length_px >= 0 && g.min_length_px <= 1e5, "grouping.min_length_px must be in 0..1e5, got " + num(g.min_length_px));
+  require(g.max_segments >= 1 && g.max_segments <= 4096, "grouping.max_segments must be in 1..4096, got " + num(g.max_segments));
+  require(g.max_hypotheses >= 1 && g.max_hypotheses <= 1 << 20,
+          "grouping.max_hypotheses must be in 1..1048576, got " + num(g.max_hypotheses));
+  require(g.merge_angle_deg >= 0 && g.merge_angle_deg <= 90, "grouping.merge_angle_deg must be in 0..90, got " + num(g.merge_angle_deg));
+  require(g.merge_distance_px >= 0 && g.merge_distance_px <= 1e5,
+          "grouping.merge_distance_px must be in 0..1e5, got " + num(g.merge_distance_px));
+  require(g.merge_gap_px >= 0 && g.merge_gap_px <= 1e5, "grouping.merge_gap_px must be in 0..1e5, got " + num(g.merge_gap_px));
+}
+
+namespace {
+const RobustParams& validated(const RobustParams& params) {
+  validate(params);
+  return params;
+}
+}  // namespace
+
+RobustDetector::RobustDetector(const RobustParams& params) : params_(validated(params)) {}
+
+void RobustDetector::detect(const ImageView& image, RobustResult& result) {
+  const Clock::time_point start = Clock::now();
+  validate_image(image);
+  result.width = image.width;
+  result.height = image.height;
+  result.trigger = 0;
+  result.field_boundary.clear();
+  result.candidates.clear();
+  result.rejected.clear();
+  result.segments.clear();
+  result.timing = {};
+  if (image.width < 8 || image.height < 8) {
+    result.timing.total_us = microseconds(start, Clock::now());
+    return;
+  }
+  if (!lines_.matches(image)) make_scan_lines(image, params_.scan, lines_);
+
+  // Read every scan line's pixels once.
+  colours_.resize(lines_.pixels.size());
+  for (std::size_t p = 0; p < lines_.pixels.size(); ++p) {
+    colours_[p] = read_colour(image.data, lines_.offsets[p], lines_.pixels[p].x, image.format);
+  }
+
+  // The field boundary along the vertical scan lines, and the carpet's statistics below it.
+  robust::CarpetStats carpet;
+  carpet.colour = image.format != PixelFormat::grey8;
+  const bool use_boundary = carpet.colour && params_.boundary.enabled;
+  const int run_limit = std::max(3, static_cast<int>(params_.boundary.run_fraction * image.height));
+  gradient_histogram_.assign(256 * 3, 0);
+  std::uint32_t* gradients = gradient_histogram_.data();
+  std::uint32_t* chromas = gradients + 256;
+  std::uint32_t* greens = gradients + 512;
+  boundary_points_.clear();
+  for (int s = 0; s < lines_.count(); ++s) {
+    if (!lines_.vertical[static_cast<std::size_t>(s)] && use_boundary) continue;
+    const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
+    const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
+    const PixelColour* c = colours_.data() + first;
+    int field_end = count;  // pixels [0, field_end) of this line lie on the carpet
+    if (use_boundary) {
+      const int top = robust::column_boundary(c, count, run_limit);
+      const PixelPoint column = lines_.pixels[first];
+      boundary_points_.push_back({double(column.x), top < 0 ? double(image.height - 1) : double(lines_.pixels[first + static_cast<std::uint32_t>(top)].y)});
+      field_end = top + 1;
+    }
+    for (int i = 1; i + 1 < field_end; ++i) {
+      ++gradients[std::min(255, std::abs(int{c[i + 1].luma} - int{c[i - 1].luma}))];
+      if (c[i].greenness > 8) {
+        ++chromas[c[i].chroma];
+        ++greens[std::min(255, int{c[i].greenness})];
+      }
+    }
+  }
+  if (use_boundary && !boundary_points_.empty()) {
+    robust::lower_hull(boundary_points_);
+    robust::boundary_by_column(boundary_points_, image.width, boundary_by_x_);
+    result.field_boundary.assign(boundary_points_.begin(), boundary_points_.end());
+  } else {
+    boundary_by_x_.clear();
+  }
+  const double sigma = 1.4826 * histogram_median(gradients, 256);
+  carpet.trigger = std::clamp(static_cast<int>(std::lround(params_.stripes.noise_factor * sigma)),
+                              params_.stripes.trigger_min, params_.stripes.trigger_max);
+  carpet.chroma = histogram_median(chromas, 256);
+  carpet.greenness = histogram_median(greens, 256);
+  result.trigger = carpet.trigger;
+  const Clock::time_point scanned = Clock::now();
+
+  // Two-sided candidates on every scan line.
+  const robust::StripeContext context{&image, &lines_, &params_.stripes, &carpet, &boundary_by_x_, params_.boundary.margin_px};
+  for (int s = 0; s < lines_.count(); ++s) {
+    const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
+    const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
+    robust::find_stripes(context, s, colours_.data() + first, count, result.candidates, result.rejected);
+  }
+  const Clock::time_point found = Clock::now();
+
+  robust::GroupingBuffers buffers{cell_start_, cell_items_, cell_stamp_, order_, inliers_, run_, used_, projections_, pieces_, stamp_};
+  robust::group_candidates(result.candidates, image.width, image.height, params_.grouping, buffers, result.segments,
+                           result.rejected);
+  const Clock::time_point grouped = Clock::now();
+  result.timing.scan_us = microseconds(start, scanned);
+  result.timing.candidates_us = microseconds(scanned, found);
+  result.timing.grouping_us = microseconds(found, grouped);
+  result.timing.total_us = microseconds(start, grouped);
+}
+
+}  // namespace fieldline

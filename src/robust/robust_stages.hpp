@@ -1,0 +1,58 @@
+#pragma once
+// Robust mode's stages as free functions over one frame's buffers (private to the library).
+
+#include <cstdint>
+#include <vector>
+
+#include "fieldline/robust_detector.hpp"
+
+namespace fieldline::robust {
+
+/// Carpet statistics of one frame, from the vertical scan lines below the boundary.
+struct CarpetStats {
+  int trigger = 0;
+  int chroma = 0;      ///< median chroma of green pixels
+  int greenness = 0;   ///< median greenness of green pixels
+  bool colour = false;
+};
+
+/// Index (from the start of a bottom-to-top column) of the topmost carpet pixel before a run of
+/// `run_limit` pixels that are neither green nor white; -1 if the column starts off the carpet.
+int column_boundary(const PixelColour* colours, int count, int run_limit);
+
+/// Lower convex hull (smallest y) of boundary points sorted by x, in place.
+void lower_hull(std::vector<SubpixelPoint>& points);
+
+/// Fills `by_x[x]` with the hull's y at each column (linear between hull points, flat beyond).
+void boundary_by_column(const std::vector<SubpixelPoint>& hull, int width, std::vector<float>& by_x);
+
+/// Stripe detection along one scan line's pixels; appends candidates and rejections.
+struct StripeContext {
+  const ImageView* image;
+  const ScanLines* lines;
+  const StripeParams* params;
+  const CarpetStats* carpet;
+  const std::vector<float>* boundary_by_x;  ///< empty: no boundary
+  double boundary_margin;
+};
+void find_stripes(const StripeContext& context, int scan, const PixelColour* colours, int count,
+                  std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
+
+/// Groups candidates into segments (deterministic, bounded), then merges collinear pieces.
+struct GroupingBuffers {
+  std::vector<std::uint32_t>& cell_start;
+  std::vector<std::uint32_t>& cell_items;
+  std::vector<std::uint32_t>& cell_stamp;
+  std::vector<std::uint32_t>& order;
+  std::vector<std::uint32_t>& inliers;
+  std::vector<std::uint32_t>& run;
+  std::vector<std::uint8_t>& used;
+  std::vector<double>& projections;
+  std::vector<RobustSegment>& pieces;
+  std::uint32_t& stamp;
+};
+void group_candidates(const std::vector<LineCandidate>& candidates, int width, int height, const GroupingParams& params,
+                      GroupingBuffers& buffers, std::vector<RobustSegment>& segments,
+                      std::vector<RejectedCandidate>& rejected);
+
+}  // namespace fieldline::robust

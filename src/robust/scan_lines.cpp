@@ -1,0 +1,78 @@
+#include "fieldline/robust/scan_lines.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace fieldline {
+
+void validate(const ScanLineParams& params) {
+  if (params.column_spacing < 0 || params.column_spacing > 1024) {
+    throw std::invalid_argument("scan.column_spacing must be in 0..1024 (0 = automatic), got " +
+                                std::to_string(params.column_spacing));
+  }
+  if (params.row_spacing < 0 || params.row_spacing > 1024) {
+    throw std::invalid_argument("scan.row_spacing must be in 0..1024 (0 = automatic), got " +
+                                std::to_string(params.row_spacing));
+  }
+  if (!(params.top_row_spacing_fraction >= 0.1 && params.top_row_spacing_fraction <= 1.0)) {
+    throw std::invalid_argument("scan.top_row_spacing_fraction must be in 0.1..1, got " +
+                                std::to_string(params.top_row_spacing_fraction));
+  }
+  validate(params.radial);
+}
+
+int ScanLines::longest() const {
+  int longest = 0;
+  for (int i = 0; i < count(); ++i) longest = std::max<int>(longest, static_cast<int>(begin[i + 1] - begin[i]));
+  return longest;
+}
+
+void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanLines& lines) {
+  validate(params);
+  const int w = image.width, h = image.height;
+  lines.width = w;
+  lines.height = h;
+  lines.stride = image.stride;
+  lines.format = image.format;
+  lines.pixels.clear();
+  lines.begin.clear();
+  lines.vertical.clear();
+  const auto close_line = [&](bool vertical) {
+    lines.vertical.push_back(vertical ? 1 : 0);
+    lines.begin.push_back(static_cast<std::uint32_t>(lines.pixels.size()));
+  };
+  lines.begin.push_back(0);
+  if (params.pattern == ScanPattern::radial) {
+    DetectionLines rays;
+    make_detection_lines(w, h, params.radial, rays);
+    for (int r = 0; r < rays.ray_count(); ++r) {
+      for (std::uint32_t p = rays.ray_begin[r]; p < rays.ray_begin[r + 1]; ++p) lines.pixels.push_back(rays.pixels[p]);
+      close_line(false);
+    }
+  } else {
+    const int column_spacing = params.column_spacing > 0 ? params.column_spacing : std::max(4, w / 80);
+    for (int x = column_spacing / 2; x < w; x += column_spacing) {
+      for (int y = h - 1; y >= 0; --y) lines.pixels.push_back({x, y});
+      close_line(true);
+    }
+    const double bottom = params.row_spacing > 0 ? params.row_spacing : std::max(4, h / 60);
+    double y = h - 1 - bottom / 2;
+    while (y >= 0) {
+      const int row = static_cast<int>(std::lround(y));
+      for (int x = 0; x < w; ++x) lines.pixels.push_back({x, row});
+      close_line(false);
+      // Spacing shrinks linearly from `bottom` at the bottom row to the fraction at the top.
+      const double t = h > 1 ? y / (h - 1) : 1.0;
+      y -= std::max(1.0, bottom * (params.top_row_spacing_fraction + (1 - params.top_row_spacing_fraction) * t));
+    }
+  }
+  const std::ptrdiff_t bpp = bytes_per_pixel(image.format);
+  lines.offsets.resize(lines.pixels.size());
+  for (std::size_t p = 0; p < lines.pixels.size(); ++p) {
+    lines.offsets[p] = lines.pixels[p].y * image.stride + lines.pixels[p].x * bpp;
+  }
+}
+
+}  // namespace fieldline

@@ -1,0 +1,131 @@
+// Robust mode: two-sided line candidates along one scan line.
+
+#include <algorithm>
+#include <cmath>
+
+#include "robust_stages.hpp"
+
+namespace fieldline::robust {
+
+namespace {
+
+// Sub-pixel offset of a peak from the parabola through three samples.
+double parabola_offset(int left, int centre, int right) {
+  const double denominator = left - 2.0 * centre + right;
+  if (denominator == 0) return 0;
+  return std::clamp(0.5 * (left - right) / denominator, -0.5, 0.5);
+}
+
+// Position along the scan line (fractional index) to image coordinates.
+SubpixelPoint position_of(const ScanLines& lines, std::uint32_t first, int count, double index) {
+  const int i = std::clamp(static_cast<int>(std::floor(index)), 0, count - 1);
+  const int j = std::min(i + 1, count - 1);
+  const double f = std::clamp(index - i, 0.0, 1.0);
+  const PixelPoint a = lines.pixels[first + static_cast<std::uint32_t>(i)];
+  const PixelPoint b = lines.pixels[first + static_cast<std::uint32_t>(j)];
+  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+}
+
+// Image gradient (Sobel on luma) at a pixel.
+void sobel(const ImageView& image, int x, int y, double& gx, double& gy) {
+  const auto L = [&](int dx, int dy) { return luma_at(image, x + dx, y + dy); };
+  gx = (L(1, -1) + 2 * L(1, 0) + L(1, 1)) - (L(-1, -1) + 2 * L(-1, 0) + L(-1, 1));
+  gy = (L(-1, 1) + 2 * L(0, 1) + L(1, 1)) - (L(-1, -1) + 2 * L(0, -1) + L(1, -1));
+}
+
+}  // namespace
+
+void find_stripes(const StripeContext& context, int scan, const PixelColour* c, int count,
+                  std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected) {
+  const StripeParams& params = *context.params;
+  const ScanLines& lines = *context.lines;
+  const CarpetStats& carpet = *context.carpet;
+  const std::uint32_t first = lines.begin[static_cast<std::size_t>(scan)];
+  const int trigger = carpet.trigger;
+  const int height = lines.height;
+  const double bottom_width = params.max_width_bottom_fraction * height;
+  const bool colour = carpet.colour && params.use_colour;
+  const int white_chroma = std::max(12, static_cast<int>(params.white_chroma_fraction * carpet.chroma));
+  const int green_side = std::max(3, static_cast<int>(params.green_side_fraction * carpet.greenness));
+  const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
+  const auto gradient = [&](int i) { return int{c[i + 1].luma} - int{c[i - 1].luma}; };
+  const auto reject = [&](double index, RejectReason reason) {
+    if (rejected.size() < cap) rejected.push_back({position_of(lines, first, count, index), reason});
+  };
+
+  for (int i = 2; i + 2 < count && candidates.size() < cap; ++i) {
+    const int g = gradient(i);
+    if (g <= trigger || g < gradient(i - 1) || g <= gradient(i + 1)) continue;  // a rising edge's peak
+    const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
+    const PixelPoint at = lines.pixels[first + static_cast<std::uint32_t>(i)];
+    const double max_width = params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
+    // The falling edge: the first gradient valley below -trigger within the width allowed here.
+    int j = i + 1;
+    const int limit = std::min(count - 3, i + static_cast<int>(std::ceil(max_width)) + 1);
+    bool found = false;
+    for (; j <= limit; ++j) {
+      const int f = gradient(j);
+      if (f < -trigger && f <= gradient(j - 1) && f < gradient(j + 1)) {
+        found = true;
+        break;
+      }
+      if (f > gradient(i)) break;  // a stronger rise first: this one was a step, not a stripe
+    }
+    if (!found) {
+      if (j > limit) reject(rise, RejectReason::too_wide);
+      continue;
+    }
+    const double fall = j + parabola_offset(gradient(j - 1), gradient(j), gradient(j + 1));
+    const double centre = (rise + fall) / 2;
+    const int middle = std::clamp(static_cast<int>(std::lround(centre)), 0, count - 1);
+    const int before = std::max(0, i - 1 - params.flank_px), after = std::min(count - 1, j + 1 + params.flank_px);
+    const int contrast = int{c[middle].luma} - std::max(int{c[before].luma}, int{c[after].luma});
+    const SubpixelPoint where = position_of(lines, first, count, centre);
+    i = j;  // continue after this stripe
+    if (!context.boundary_by_x->empty()) {
+      const int x = std::clamp(static_cast<int>(std::lround(where.x)), 0, lines.width - 1);
+      if (where.y < (*context.boundary_by_x)[static_cast<std::size_t>(x)] - context.boundary_margin) {
+        reject(centre, RejectReason::above_field_boundary);
+        continue;
+      }
+    }
+    if (contrast < trigger) {
+      reject(centre, RejectReason::low_contrast);
+      continue;
+    }
+    if (colour) {
+      if (c[middle].chroma > white_chroma) {
+        reject(centre, RejectReason::not_white);
+        continue;
+      }
+      if (c[before].greenness < green_side || c[after].greenness < green_side) {
+        reject(centre, RejectReason::sides_not_green);
+        continue;
+      }
+    }
+    // Direction: perpendicular to the gradient, from both edges (their gradients are opposite).
+    const PixelPoint fall_pixel = lines.pixels[first + static_cast<std::uint32_t>(j)];
+    double gx1, gy1, gx2, gy2;
+    const PixelPoint rise_pixel = lines.pixels[first + static_cast<std::uint32_t>(std::lround(rise))];
+    sobel(*context.image, rise_pixel.x, rise_pixel.y, gx1, gy1);
+    sobel(*context.image, fall_pixel.x, fall_pixel.y, gx2, gy2);
+    double gx = gx1 - gx2, gy = gy1 - gy2;
+    double norm = std::hypot(gx, gy);
+    if (norm < 1e-9) {  // no gradient: take the scan line's normal
+      const PixelPoint b = lines.pixels[first + static_cast<std::uint32_t>(std::min(count - 1, middle + 1))];
+      gx = b.x - rise_pixel.x;
+      gy = b.y - rise_pixel.y;
+      norm = std::hypot(gx, gy);
+    }
+    LineCandidate candidate;
+    candidate.at = where;
+    candidate.width = fall - rise;
+    candidate.dx = -gy / norm;
+    candidate.dy = gx / norm;
+    candidate.contrast = contrast;
+    candidate.scan = scan;
+    candidates.push_back(candidate);
+  }
+}
+
+}  // namespace fieldline::robust
