@@ -33,7 +33,7 @@ namespace fieldline {
 struct StripeParams {
   /// Trigger = clamp(noise_factor * sigma, trigger_min, trigger_max), sigma the carpet's robust
   /// gradient noise (gradient = Y[i+1] - Y[i-1] along a scan line).
-  double noise_factor = 4.0;
+  double noise_factor = 3.0;
   int trigger_min = 10;   ///< grey levels
   int trigger_max = 60;   ///< grey levels
   /// Expected line width along a scan line, in pixels, from the top row to the bottom row
@@ -41,17 +41,20 @@ struct StripeParams {
   double max_width_top = 8.0;
   double max_width_bottom_fraction = 0.12;  ///< of the image height, at the bottom row
   int flank_px = 2;  ///< how far beyond each edge the sides are sampled
-  /// Colour tests (colour input only): the centre's chroma at most this fraction of the carpet's
-  /// median chroma (whitish), and both sides at least this fraction of its median greenness.
-  double white_chroma_fraction = 0.7;
+  /// The stripe's centre must be this fraction of the trigger brighter than its brighter side.
+  double contrast_fraction = 0.5;
+  /// Colour tests (colour input only): both sides at least this fraction of the carpet's median
+  /// greenness (G - max(R, B)), and the centre's chroma (max - min of R, G, B) at most this ratio
+  /// of the sides' mean chroma, plus 8.
   double green_side_fraction = 0.3;
+  double white_chroma_ratio = 1.2;
   bool use_colour = true;
   int max_candidates = 4096;  ///< cap per frame
 };
 
 struct BoundaryParams {
   bool enabled = true;        ///< needs colour input; grey input has no boundary
-  double run_fraction = 0.04; ///< non-green run (fraction of the height) that ends the carpet
+  double run_fraction = 0.08; ///< non-green run (fraction of the height) that ends the carpet
   double margin_px = 4;       ///< candidates may lie this far above the boundary
 };
 
@@ -62,6 +65,7 @@ struct GroupingParams {
   int min_support = 4;                ///< candidates per segment
   double max_gap_px = 40;             ///< a larger gap between neighbouring inliers splits a segment
   double min_length_px = 10;
+  double extend_px = 5;               ///< each end is extended this far beyond the extreme inlier
   int max_segments = 128;             ///< cap per frame
   int max_hypotheses = 2048;          ///< cap per frame
   double merge_angle_deg = 3;         ///< merging collinear pieces: direction agreement,
@@ -142,7 +146,10 @@ class RobustDetector {
  private:
   RobustParams params_;
   ScanLines lines_;
-  std::vector<PixelColour> colours_;            // one scan line's pixels
+  std::vector<std::uint8_t> luma_;              // every scan line's luma
+  std::vector<PixelColour> colours_;            // the columns' colours (boundary, statistics)
+  std::vector<int> column_index_;               // scan line index of each column
+  std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels
   std::vector<std::uint32_t> gradient_histogram_;
   std::vector<int> column_boundary_;            // per vertical scan line: boundary y
   std::vector<SubpixelPoint> boundary_points_;

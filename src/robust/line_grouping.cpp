@@ -96,7 +96,9 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
       return t0 <= t1;
     };
     if (!clip(line.px, line.dx, 0, width - 1) || !clip(line.py, line.dy, 0, height - 1)) return;
-    for (double t = t0; t <= t1 + kCell / 2.0; t += kCell / 2.0) {
+    // Steps of one cell: the 3x3 blocks of consecutive steps overlap, so the band of +-1 cell
+    // (wider than any inlier tolerance) is covered.
+    for (double t = t0; t <= t1 + kCell; t += kCell) {
       const double x = line.px + std::min(t, t1) * line.dx, y = line.py + std::min(t, t1) * line.dy;
       const int cx = std::clamp(static_cast<int>(x) / kCell, 0, columns - 1), cy = std::clamp(static_cast<int>(y) / kCell, 0, rows - 1);
       for (int oy = std::max(0, cy - 1); oy <= std::min(rows - 1, cy + 1); ++oy) {
@@ -124,6 +126,25 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
     if (b.used[seed]) continue;
     if (hypotheses++ >= params.max_hypotheses || static_cast<int>(b.pieces.size()) >= params.max_segments) break;
     Line line{c[seed].at.x, c[seed].at.y, c[seed].dx, c[seed].dy};
+    // Most seeds that fail are isolated: count agreeing free neighbours in the seed's 5x5 cells
+    // first, and walk the whole line only if there could be enough.
+    {
+      const int cx = std::clamp(static_cast<int>(c[seed].at.x) / kCell, 0, columns - 1);
+      const int cy = std::clamp(static_cast<int>(c[seed].at.y) / kCell, 0, rows - 1);
+      std::size_t near = 0;
+      for (int oy = std::max(0, cy - 2); oy <= std::min(rows - 1, cy + 2) && near + 1 < min_support; ++oy) {
+        for (int ox = std::max(0, cx - 2); ox <= std::min(columns - 1, cx + 2); ++ox) {
+          const std::size_t cell = static_cast<std::size_t>(oy) * columns + ox;
+          for (std::uint32_t k = b.cell_start[cell]; k < b.cell_start[cell + 1]; ++k) {
+            const std::uint32_t i = b.cell_items[k];
+            if (i == seed || b.used[i]) continue;
+            const double distance = std::abs((c[i].at.x - line.px) * -line.dy + (c[i].at.y - line.py) * line.dx);
+            if (distance <= tolerance(c[i]) && std::abs(c[i].dx * line.dx + c[i].dy * line.dy) >= cos_angle) ++near;
+          }
+        }
+      }
+      if (near + 1 < std::min<std::size_t>(min_support, 3)) continue;
+    }
     gather(line);
     if (b.inliers.size() < min_support) continue;
     double rms = 0;
@@ -160,6 +181,10 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
         // Median width, by a partial sort of the run's indices.
         std::nth_element(b.run.begin(), b.run.begin() + static_cast<std::ptrdiff_t>(b.run.size() / 2), b.run.end(),
                          [&](std::uint32_t a, std::uint32_t d) { return c[a].width < c[d].width; });
+        // The extreme inliers lie on scan lines; the painted line goes on to the next scan line at
+        // most, so the ends are extended by a part of that spacing.
+        lo -= params.extend_px;
+        hi += params.extend_px;
         RobustSegment segment;
         segment.start = {run_line.px + lo * run_line.dx, run_line.py + lo * run_line.dy};
         segment.end = {run_line.px + hi * run_line.dx, run_line.py + hi * run_line.dy};

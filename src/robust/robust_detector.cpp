@@ -24,6 +24,74 @@ const char* reject_reason_name(RejectReason reason) {
 
 namespace {
 
+// The columns' colours, read row by row (memory order) rather than column by column, with the
+// pixel format fixed outside the loops. Column k's i-th pixel from the bottom goes to
+// colours[k * h + i] and its luma to luma[first[k] + i].
+constexpr int kColourStep = 4;  // column pixels between two colour samples
+
+template <typename Read, typename Luma>
+void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int h,
+                     std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma, Read read, Luma read_luma) {
+  const std::size_t columns = first.size();
+  for (int i = 0; i < h; ++i) {
+    const std::uint8_t* row = image.row(h - 1 - i);
+    // Colour on every fourth row is enough for the boundary and the carpet's statistics; the
+    // stripes need luma on every row.
+    if (i % kColourStep == 0) {
+      for (std::size_t k = 0; k < columns; ++k) {
+        const std::uint32_t p = first[k] + static_cast<std::uint32_t>(i);
+        const PixelColour c = read(row, lines.pixels[first[k]].x);
+        colours[k * static_cast<std::size_t>(h) + static_cast<std::size_t>(i / kColourStep)] = c;
+        luma[p] = c.luma;
+      }
+    } else {
+      for (std::size_t k = 0; k < columns; ++k) {
+        const std::uint32_t p = first[k] + static_cast<std::uint32_t>(i);
+        luma[p] = read_luma(row, lines.pixels[first[k]].x);
+      }
+    }
+  }
+}
+
+void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int h,
+                  std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma) {
+  switch (image.format) {
+    case PixelFormat::rgb8:
+      read_columns_as(
+          image, lines, first, h, colours, luma,
+          [](const std::uint8_t* row, int x) {
+            const std::uint8_t* p = row + 3 * x;
+            return colour_of_rgb(p[0], p[1], p[2]);
+          },
+          [](const std::uint8_t* row, int x) {
+            const std::uint8_t* p = row + 3 * x;
+            return fieldline::luma(p[0], p[1], p[2]);
+          });
+      break;
+    case PixelFormat::bgr8:
+      read_columns_as(
+          image, lines, first, h, colours, luma,
+          [](const std::uint8_t* row, int x) {
+            const std::uint8_t* p = row + 3 * x;
+            return colour_of_rgb(p[2], p[1], p[0]);
+          },
+          [](const std::uint8_t* row, int x) {
+            const std::uint8_t* p = row + 3 * x;
+            return fieldline::luma(p[2], p[1], p[0]);
+          });
+      break;
+    case PixelFormat::yuyv8:
+    case PixelFormat::grey8:
+      read_columns_as(
+          image, lines, first, h, colours, luma,
+          [&image](const std::uint8_t* row, int x) {
+            return read_colour(row, static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format), x, image.format);
+          },
+          [&image](const std::uint8_t* row, int x) { return row[static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format)]; });
+      break;
+  }
+}
+
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
@@ -61,8 +129,10 @@ void validate(const RobustParams& p) {
   require(s.max_width_bottom_fraction > 0 && s.max_width_bottom_fraction <= 1,
           "stripes.max_width_bottom_fraction must be in (0, 1], got " + num(s.max_width_bottom_fraction));
   require(s.flank_px >= 0 && s.flank_px <= 64, "stripes.flank_px must be in 0..64, got " + num(s.flank_px));
-  require(s.white_chroma_fraction >= 0 && s.white_chroma_fraction <= 4,
-          "stripes.white_chroma_fraction must be in 0..4, got " + num(s.white_chroma_fraction));
+  require(s.contrast_fraction >= 0 && s.contrast_fraction <= 10,
+          "stripes.contrast_fraction must be in 0..10, got " + num(s.contrast_fraction));
+  require(s.white_chroma_ratio >= 0 && s.white_chroma_ratio <= 10,
+          "stripes.white_chroma_ratio must be in 0..10, got " + num(s.white_chroma_ratio));
   require(s.green_side_fraction >= 0 && s.green_side_fraction <= 4,
           "stripes.green_side_fraction must be in 0..4, got " + num(s.green_side_fraction));
   require(s.max_candidates >= 1 && s.max_candidates <= 1 << 20,
@@ -77,6 +147,7 @@ void validate(const RobustParams& p) {
   require(g.min_support >= 2 && g.min_support <= 10000, "grouping.min_support must be in 2..10000, got " + num(g.min_support));
   require(g.max_gap_px > 0 && g.max_gap_px <= 1e5, "grouping.max_gap_px must be in (0, 1e5], got " + num(g.max_gap_px));
   require(g.min_length_px >= 0 && g.min_length_px <= 1e5, "grouping.min_length_px must be in 0..1e5, got " + num(g.min_length_px));
+  require(g.extend_px >= 0 && g.extend_px <= 1000, "grouping.extend_px must be in 0..1000, got " + num(g.extend_px));
   require(g.max_segments >= 1 && g.max_segments <= 4096, "grouping.max_segments must be in 1..4096, got " + num(g.max_segments));
   require(g.max_hypotheses >= 1 && g.max_hypotheses <= 1 << 20,
           "grouping.max_hypotheses must be in 1..1048576, got " + num(g.max_hypotheses));
@@ -112,13 +183,9 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   }
   if (!lines_.matches(image)) make_scan_lines(image, params_.scan, lines_);
 
-  // Read every scan line's pixels once.
-  colours_.resize(lines_.pixels.size());
-  for (std::size_t p = 0; p < lines_.pixels.size(); ++p) {
-    colours_[p] = read_colour(image.data, lines_.offsets[p], lines_.pixels[p].x, image.format);
-  }
-
-  // The field boundary along the vertical scan lines, and the carpet's statistics below it.
+  // The field boundary along the vertical scan lines (colour read there only), and the carpet's
+  // statistics below it; every other scan line needs only luma.
+  luma_.resize(lines_.pixels.size());
   robust::CarpetStats carpet;
   carpet.colour = image.format != PixelFormat::grey8;
   const bool use_boundary = carpet.colour && params_.boundary.enabled;
@@ -128,24 +195,43 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   std::uint32_t* chromas = gradients + 256;
   std::uint32_t* greens = gradients + 512;
   boundary_points_.clear();
-  for (int s = 0; s < lines_.count(); ++s) {
-    if (!lines_.vertical[static_cast<std::size_t>(s)] && use_boundary) continue;
-    const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
-    const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
-    const PixelColour* c = colours_.data() + first;
-    int field_end = count;  // pixels [0, field_end) of this line lie on the carpet
-    if (use_boundary) {
-      const int top = robust::column_boundary(c, count, run_limit);
-      const PixelPoint column = lines_.pixels[first];
-      boundary_points_.push_back({double(column.x), top < 0 ? double(image.height - 1) : double(lines_.pixels[first + static_cast<std::uint32_t>(top)].y)});
-      field_end = top + 1;
+  if (use_boundary) {
+    // The columns' colours, read row by row (memory order) rather than column by column.
+    column_index_.clear();
+    for (int s = 0; s < lines_.count(); ++s) {
+      if (lines_.vertical[static_cast<std::size_t>(s)]) column_index_.push_back(s);
     }
-    for (int i = 1; i + 1 < field_end; ++i) {
-      ++gradients[std::min(255, std::abs(int{c[i + 1].luma} - int{c[i - 1].luma}))];
-      if (c[i].greenness > 8) {
-        ++chromas[c[i].chroma];
-        ++greens[std::min(255, int{c[i].greenness})];
+    const std::size_t columns = column_index_.size();
+    const int h = image.height;
+    colours_.resize(columns * static_cast<std::size_t>(h));
+    column_first_.resize(columns);
+    for (std::size_t k = 0; k < columns; ++k) column_first_[k] = lines_.begin[static_cast<std::size_t>(column_index_[k])];
+    read_columns(image, lines_, column_first_, h, colours_, luma_);
+    const int samples = (h + kColourStep - 1) / kColourStep;  // colour samples per column, from the bottom
+    for (std::size_t k = 0; k < columns; ++k) {
+      const std::uint32_t first = column_first_[k];
+      const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(h);
+      const std::uint8_t* y = luma_.data() + first;
+      const int top_sample = robust::column_boundary(c, samples, std::max(2, run_limit / kColourStep));
+      const int top = top_sample < 0 ? -1 : std::min(h - 1, kColourStep * top_sample + kColourStep - 1);
+      const PixelPoint column = lines_.pixels[first];
+      boundary_points_.push_back({double(column.x), top < 0 ? double(h - 1) : double(lines_.pixels[first + static_cast<std::uint32_t>(top)].y)});
+      // Statistics from every fourth carpet pixel: plenty for a median.
+      for (int i = 1; i + 1 <= top; i += 4) ++gradients[std::abs(int{y[i + 1]} - int{y[i - 1]})];
+      for (int i = 1; i <= top_sample; ++i) {
+        if (c[i].greenness > 8) {
+          ++chromas[c[i].chroma];
+          ++greens[std::min(255, int{c[i].greenness})];
+        }
       }
+    }
+  } else {
+    for (int s = 0; s < lines_.count(); ++s) {
+      const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
+      const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
+      std::uint8_t* y = luma_.data() + first;
+      robust::read_luma(image, lines_, s, y);
+      for (int i = 1; i + 1 < count; ++i) ++gradients[std::abs(int{y[i + 1]} - int{y[i - 1]})];
     }
   }
   if (use_boundary && !boundary_points_.empty()) {
@@ -163,12 +249,18 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   result.trigger = carpet.trigger;
   const Clock::time_point scanned = Clock::now();
 
-  // Two-sided candidates on every scan line.
+  // Two-sided candidates on every scan line; rows entirely above the boundary are not read.
+  float highest_field = 0;
+  if (!boundary_by_x_.empty()) highest_field = *std::min_element(boundary_by_x_.begin(), boundary_by_x_.end());
   const robust::StripeContext context{&image, &lines_, &params_.stripes, &carpet, &boundary_by_x_, params_.boundary.margin_px};
   for (int s = 0; s < lines_.count(); ++s) {
     const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
     const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
-    robust::find_stripes(context, s, colours_.data() + first, count, result.candidates, result.rejected);
+    if (use_boundary && !lines_.vertical[static_cast<std::size_t>(s)]) {
+      if (lines_.pixels[first].y < highest_field - params_.boundary.margin_px) continue;
+      robust::read_luma(image, lines_, s, luma_.data() + first);
+    }
+    robust::find_stripes(context, s, luma_.data() + first, count, result.candidates, result.rejected);
   }
   const Clock::time_point found = Clock::now();
 

@@ -35,8 +35,12 @@ struct StripeContext {
   const std::vector<float>* boundary_by_x;  ///< empty: no boundary
   double boundary_margin;
 };
-void find_stripes(const StripeContext& context, int scan, const PixelColour* colours, int count,
+/// `luma` holds the scan line's `count` pixels' luma; colour is read from the image where needed.
+void find_stripes(const StripeContext& context, int scan, const std::uint8_t* luma, int count,
                   std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
+
+/// Reads one scan line's luma into `out` (specialised per format; rows are contiguous).
+void read_luma(const ImageView& image, const ScanLines& lines, int scan, std::uint8_t* out);
 
 /// Groups candidates into segments (deterministic, bounded), then merges collinear pieces.
 struct GroupingBuffers {

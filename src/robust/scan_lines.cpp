@@ -52,12 +52,12 @@ void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanL
       close_line(false);
     }
   } else {
-    const int column_spacing = params.column_spacing > 0 ? params.column_spacing : std::max(4, w / 80);
+    const int column_spacing = params.column_spacing > 0 ? params.column_spacing : std::max(4, w / 64);
     for (int x = column_spacing / 2; x < w; x += column_spacing) {
       for (int y = h - 1; y >= 0; --y) lines.pixels.push_back({x, y});
       close_line(true);
     }
-    const double bottom = params.row_spacing > 0 ? params.row_spacing : std::max(4, h / 60);
+    const double bottom = params.row_spacing > 0 ? params.row_spacing : std::max(4, h / 30);
     double y = h - 1 - bottom / 2;
     while (y >= 0) {
       const int row = static_cast<int>(std::lround(y));

@@ -35,7 +35,52 @@ void sobel(const ImageView& image, int x, int y, double& gx, double& gy) {
 
 }  // namespace
 
-void find_stripes(const StripeContext& context, int scan, const PixelColour* c, int count,
+void read_luma(const ImageView& image, const ScanLines& lines, int scan, std::uint8_t* out) {
+  const std::uint32_t first = lines.begin[static_cast<std::size_t>(scan)];
+  const std::uint32_t count = lines.begin[static_cast<std::size_t>(scan) + 1] - first;
+  const std::ptrdiff_t* offsets = lines.offsets.data() + first;
+  const std::uint8_t* data = image.data;
+  // A whole row, left to right: contiguous bytes, a loop the compiler vectorises.
+  const bool whole_row = count == static_cast<std::uint32_t>(image.width) && lines.pixels[first].x == 0 &&
+                         lines.pixels[first + count - 1].y == lines.pixels[first].y;
+  if (whole_row && image.format != PixelFormat::grey8) {
+    const std::uint8_t* row = data + offsets[0];
+    if (image.format == PixelFormat::rgb8) {
+      for (std::uint32_t i = 0; i < count; ++i) out[i] = luma(row[3 * i], row[3 * i + 1], row[3 * i + 2]);
+      return;
+    }
+    if (image.format == PixelFormat::bgr8) {
+      for (std::uint32_t i = 0; i < count; ++i) out[i] = luma(row[3 * i + 2], row[3 * i + 1], row[3 * i]);
+      return;
+    }
+    for (std::uint32_t i = 0; i < count; ++i) out[i] = row[2 * i];  // yuyv8
+    return;
+  }
+  if (whole_row) {
+    std::copy(data + offsets[0], data + offsets[0] + count, out);
+    return;
+  }
+  switch (image.format) {
+    case PixelFormat::grey8:
+    case PixelFormat::yuyv8:  // Y sits at each pixel's own offset
+      for (std::uint32_t i = 0; i < count; ++i) out[i] = data[offsets[i]];
+      break;
+    case PixelFormat::rgb8:
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const std::uint8_t* p = data + offsets[i];
+        out[i] = luma(p[0], p[1], p[2]);
+      }
+      break;
+    case PixelFormat::bgr8:
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const std::uint8_t* p = data + offsets[i];
+        out[i] = luma(p[2], p[1], p[0]);
+      }
+      break;
+  }
+}
+
+void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y, int count,
                   std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected) {
   const StripeParams& params = *context.params;
   const ScanLines& lines = *context.lines;
@@ -45,17 +90,25 @@ void find_stripes(const StripeContext& context, int scan, const PixelColour* c, 
   const int height = lines.height;
   const double bottom_width = params.max_width_bottom_fraction * height;
   const bool colour = carpet.colour && params.use_colour;
-  const int white_chroma = std::max(12, static_cast<int>(params.white_chroma_fraction * carpet.chroma));
   const int green_side = std::max(3, static_cast<int>(params.green_side_fraction * carpet.greenness));
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
-  const auto gradient = [&](int i) { return int{c[i + 1].luma} - int{c[i - 1].luma}; };
+  const auto gradient = [&](int i) { return int{y[i + 1]} - int{y[i - 1]}; };
+  // Colour only where a stripe is tested: read from the image itself.
+  const auto colour_at = [&](int i) {
+    const std::uint32_t p = first + static_cast<std::uint32_t>(i);
+    return read_colour(context.image->data, lines.offsets[p], lines.pixels[p].x, context.image->format);
+  };
   const auto reject = [&](double index, RejectReason reason) {
     if (rejected.size() < cap) rejected.push_back({position_of(lines, first, count, index), reason});
   };
 
-  for (int i = 2; i + 2 < count && candidates.size() < cap; ++i) {
-    const int g = gradient(i);
-    if (g <= trigger || g < gradient(i - 1) || g <= gradient(i + 1)) continue;  // a rising edge's peak
+  for (int i = 2; i + 2 < count; ++i) {
+    // The hot path: skip to the next gradient above the trigger (almost every pixel is skipped).
+    while (i + 2 < count && int{y[i + 1]} - int{y[i - 1]} <= trigger) ++i;
+    if (i + 2 >= count) break;
+    const int g = int{y[i + 1]} - int{y[i - 1]};
+    if (g < gradient(i - 1) || g <= gradient(i + 1)) continue;  // not a rising edge's peak
+    if (candidates.size() >= cap) break;
     const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
     const PixelPoint at = lines.pixels[first + static_cast<std::uint32_t>(i)];
     const double max_width = params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
@@ -79,7 +132,7 @@ void find_stripes(const StripeContext& context, int scan, const PixelColour* c, 
     const double centre = (rise + fall) / 2;
     const int middle = std::clamp(static_cast<int>(std::lround(centre)), 0, count - 1);
     const int before = std::max(0, i - 1 - params.flank_px), after = std::min(count - 1, j + 1 + params.flank_px);
-    const int contrast = int{c[middle].luma} - std::max(int{c[before].luma}, int{c[after].luma});
+    const int contrast = int{y[middle]} - std::max(int{y[before]}, int{y[after]});
     const SubpixelPoint where = position_of(lines, first, count, centre);
     i = j;  // continue after this stripe
     if (!context.boundary_by_x->empty()) {
@@ -89,17 +142,20 @@ void find_stripes(const StripeContext& context, int scan, const PixelColour* c, 
         continue;
       }
     }
-    if (contrast < trigger) {
+    if (contrast < params.contrast_fraction * trigger) {
       reject(centre, RejectReason::low_contrast);
       continue;
     }
     if (colour) {
-      if (c[middle].chroma > white_chroma) {
-        reject(centre, RejectReason::not_white);
+      const PixelColour side_a = colour_at(before), side_b = colour_at(after);
+      if (side_a.greenness < green_side || side_b.greenness < green_side) {
+        reject(centre, RejectReason::sides_not_green);
         continue;
       }
-      if (c[before].greenness < green_side || c[after].greenness < green_side) {
-        reject(centre, RejectReason::sides_not_green);
+      // Whitish: brighter than its sides without being more colourful (a white line's chroma is
+      // at most the carpet's, mixed with grass at its edges; a sun patch is brighter and greener).
+      if (colour_at(middle).chroma > params.white_chroma_ratio * 0.5 * (side_a.chroma + side_b.chroma) + 8) {
+        reject(centre, RejectReason::not_white);
         continue;
       }
     }

@@ -19,9 +19,9 @@ enum class ScanPattern : std::uint8_t {
 
 struct ScanLineParams {
   ScanPattern pattern = ScanPattern::grid;
-  /// Pixels between vertical scan lines; 0 = automatic, max(4, W / 80) (8 px at 640 wide).
+  /// Pixels between vertical scan lines; 0 = automatic, max(4, W / 64) (10 px at 640 wide).
   int column_spacing = 0;
-  /// Pixels between horizontal scan lines at the bottom row; 0 = automatic, max(4, H / 60).
+  /// Pixels between horizontal scan lines at the bottom row; 0 = automatic, max(4, H / 30).
   int row_spacing = 0;
   /// Spacing at the top row as a fraction of the bottom spacing (0.1..1): denser near the horizon.
   double top_row_spacing_fraction = 0.5;
