@@ -4,6 +4,7 @@
 
 #include "fieldline/image.hpp"
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/robust_detector.hpp"
 
 namespace fieldline {
 
@@ -29,6 +30,14 @@ Image draw_selection_grid_figure(const ImageView& image, const PaperResult& resu
 /// Fig. 8: the segments, coloured from blue (counter 1) to red (the highest counter), the
 /// highest drawn last so that they stay on top.
 Image draw_segments_figure(const ImageView& image, const PaperResult& result);
+
+/// Robust mode's candidates: accepted in yellow, rejected coloured by reason (reject_colour), and
+/// the field boundary in blue.
+Image draw_robust_candidates_figure(const ImageView& image, const RobustResult& result);
+/// Robust mode's segments, coloured by confidence (heat_colour), over the field boundary.
+Image draw_robust_segments_figure(const ImageView& image, const RobustResult& result);
+/// The colour each rejection reason is drawn in (grey for "not on a line").
+Rgb reject_colour(RejectReason reason);
 
 /// Colour ramp for a value in [0, 1]: blue, cyan, green, yellow, red.
 Rgb heat_colour(double value);

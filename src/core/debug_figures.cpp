@@ -1,6 +1,7 @@
 #include "fieldline/debug_figures.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <vector>
 
@@ -103,6 +104,60 @@ Image draw_segments_figure(const ImageView& image, const PaperResult& result) {
     draw_line(canvas, it->start, it->end, heat_colour(value));
     draw_dot(canvas, it->start, 1, heat_colour(value));
     draw_dot(canvas, it->end, 1, heat_colour(value));
+  }
+  return canvas;
+}
+
+Rgb reject_colour(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::above_field_boundary: return {60, 60, 255};
+    case RejectReason::too_wide: return {255, 140, 0};
+    case RejectReason::low_contrast: return {90, 90, 90};
+    case RejectReason::not_white: return {255, 0, 255};
+    case RejectReason::sides_not_green: return {0, 230, 230};
+    case RejectReason::not_on_a_line: return {170, 170, 170};
+  }
+  return {0, 0, 0};
+}
+
+namespace {
+void draw_boundary(Image& canvas, const RobustResult& result) {
+  const auto pixel = [](const SubpixelPoint& p) {
+    return PixelPoint{static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+  };
+  for (std::size_t i = 1; i < result.field_boundary.size(); ++i) {
+    draw_line(canvas, pixel(result.field_boundary[i - 1]), pixel(result.field_boundary[i]), Rgb{0, 0, 255});
+  }
+}
+}  // namespace
+
+Image draw_robust_candidates_figure(const ImageView& image, const RobustResult& result) {
+  Image canvas = to_rgb_canvas(image);
+  draw_boundary(canvas, result);
+  for (const RejectedCandidate& r : result.rejected) {
+    draw_dot(canvas, {static_cast<int>(std::lround(r.at.x)), static_cast<int>(std::lround(r.at.y))}, 1, reject_colour(r.reason));
+  }
+  for (const LineCandidate& c : result.candidates) {
+    draw_dot(canvas, {static_cast<int>(std::lround(c.at.x)), static_cast<int>(std::lround(c.at.y))}, 1, Rgb{255, 255, 0});
+  }
+  return canvas;
+}
+
+Image draw_robust_segments_figure(const ImageView& image, const RobustResult& result) {
+  Image canvas = to_rgb_canvas(image);
+  draw_boundary(canvas, result);
+  for (auto it = result.segments.rbegin(); it != result.segments.rend(); ++it) {
+    const PixelPoint a{static_cast<int>(std::lround(it->start.x)), static_cast<int>(std::lround(it->start.y))};
+    const PixelPoint b{static_cast<int>(std::lround(it->end.x)), static_cast<int>(std::lround(it->end.y))};
+    const Rgb colour = heat_colour(it->confidence);
+    // Three pixels wide, so that thin lines stay visible in the figure.
+    for (int offset = -1; offset <= 1; ++offset) {
+      const bool steep = std::abs(b.y - a.y) > std::abs(b.x - a.x);
+      const PixelPoint shift = steep ? PixelPoint{offset, 0} : PixelPoint{0, offset};
+      draw_line(canvas, {a.x + shift.x, a.y + shift.y}, {b.x + shift.x, b.y + shift.y}, colour);
+    }
+    draw_dot(canvas, a, 2, colour);
+    draw_dot(canvas, b, 2, colour);
   }
   return canvas;
 }

@@ -87,7 +87,7 @@ class Cli : public ::testing::Test {
 };
 
 TEST_F(Cli, JsonShapeForOneImage) {
-  const CliRun r = run("detect " + path("good.png"));
+  const CliRun r = run("detect --mode paper " + path("good.png"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty());
   ASSERT_EQ(count_lines(r.out), 1);
@@ -113,6 +113,36 @@ TEST_F(Cli, JsonShapeForOneImage) {
   for (const char* stage : {"scan", "select", "collinear", "total"}) EXPECT_TRUE(json["timing_us"].contains(stage));
 }
 
+TEST_F(Cli, RobustModeIsTheDefaultAndItsJsonShape) {
+  const CliRun r = run("detect " + path("good.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["mode"], "robust");
+  EXPECT_EQ(json["params"]["grouping"]["min_support"], 4);
+  EXPECT_TRUE(json["trigger"].is_number_integer());
+  EXPECT_TRUE(json["field_boundary"].is_array());
+  EXPECT_TRUE(json["rejected"].is_object());
+  for (const char* stage : {"scan", "candidates", "grouping", "total"}) EXPECT_TRUE(json["timing_us"].contains(stage));
+  // The rectangle's outline is a step, not a stripe: a grey rectangle holds no painted line.
+  EXPECT_TRUE(json["segments"].empty());
+  // A white line on green: one segment with its width, support and confidence.
+  Image line(200, 120, PixelFormat::rgb8);
+  for (int y = 0; y < 120; ++y)
+    for (int x = 0; x < 200; ++x) {
+      std::uint8_t* p = line.row(y) + 3 * x;
+      const bool white = y >= 58 && y <= 62;
+      p[0] = white ? 230 : 40, p[1] = white ? 230 : 130, p[2] = white ? 230 : 45;
+    }
+  write_bytes("line.png", io::encode_png(line.view()));
+  const auto segments = nlohmann::json::parse(run("detect " + path("line.png")).out)["segments"];
+  ASSERT_EQ(segments.size(), 1u);
+  EXPECT_NEAR(segments[0]["start"][1].get<double>(), 60, 0.5);
+  EXPECT_NEAR(segments[0]["width"].get<double>(), 5, 1.5);
+  EXPECT_GT(segments[0]["support"].get<int>(), 10);
+  EXPECT_GT(segments[0]["confidence"].get<double>(), 0.5);
+  EXPECT_LE(segments[0]["confidence"].get<double>(), 1.0);
+}
+
 TEST_F(Cli, FormatsAgreeAndSeveralImagesGiveOneLineEach) {
   const CliRun r = run("detect " + path("good.png") + " " + path("good.pgm") + " " + path("good.jpg"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -128,7 +158,7 @@ TEST_F(Cli, FormatsAgreeAndSeveralImagesGiveOneLineEach) {
 }
 
 TEST_F(Cli, GoodImagesStillProduceResultsBesideBadOnes) {
-  const CliRun r = run("detect " + path("missing.png") + " " + path("good.png") + " " + dir_.string());
+  const CliRun r = run("detect --mode paper " + path("missing.png") + " " + path("good.png") + " " + dir_.string());
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(count_lines(r.out), 1);
   EXPECT_EQ(nlohmann::json::parse(r.out)["image"], path("good.png"));
@@ -165,7 +195,7 @@ TEST_F(Cli, EveryBadImageIsAOneLineInputError) {
 }
 
 TEST_F(Cli, EveryParameterOutOfRangeFromFlagsIsAUsageError) {
-  const std::string image = " " + path("good.png");
+  const std::string image = " --mode paper " + path("good.png");
   expect_one_line_error("detect --rays 1" + image, 2, "detection_lines.ray_count");
   expect_one_line_error("detect --rays -5" + image, 2, "detection_lines.ray_count");
   expect_one_line_error("detect --rays 5000" + image, 2, "detection_lines.ray_count");
@@ -183,12 +213,16 @@ TEST_F(Cli, EveryParameterOutOfRangeFromFlagsIsAUsageError) {
   expect_one_line_error("detect --no-such-flag" + image, 2, "no-such-flag");
   expect_one_line_error("detect", 2, "images");
   expect_one_line_error("", 2, "subcommand");
+  expect_one_line_error("detect --mode fancy " + path("good.png"), 2, "--mode");
+  // The paper's flags do not silently do nothing in robust mode.
+  expect_one_line_error("detect --trigger 40 " + path("good.png"), 2, "--trigger applies to --mode paper");
+  expect_one_line_error("detect --origin centre " + path("good.png"), 2, "--origin applies to --mode paper");
   // An origin outside this image is a problem of this image, not of the flags.
   expect_one_line_error("detect --origin 400,10" + image, 3, "lies outside the 320x200 image");
 }
 
 TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
-  const std::string image = " " + path("good.png");
+  const std::string image = " --mode paper " + path("good.png");
   const auto yaml_error = [&](const std::string& yaml, const std::string& what) {
     write_text("config.yaml", yaml);
     expect_one_line_error("detect --config " + path("config.yaml") + image, 2, what);
@@ -209,13 +243,28 @@ TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
   yaml_error("transitions: 50", "transitions: expected a mapping");
   yaml_error("transitions: {trigger: [1, 2]}", "transitions.trigger: expected a single value");
   yaml_error("transitions: {trigger: 50\nselection_grid: [", "malformed YAML");
-  yaml_error("mode: robust", "mode: only 'paper'");
+  yaml_error("mode: fancy", "mode: mode must be robust or paper, got 'fancy'");
+  yaml_error("grouping: {min_support: 1}", "grouping.min_support must be in 2..10000, got 1");
+  yaml_error("stripes: {trigger_min: 300}", "stripes.trigger_min must be in 1..255");
+  yaml_error("stripes: {noise_factor: .nan}", "stripes.noise_factor");
+  yaml_error("scan: {pattern: spiral}", "scan.pattern: expected grid or radial, got 'spiral'");
+  yaml_error("scan: {column_spacing: -4}", "scan.column_spacing");
+  yaml_error("boundary: {enabled: maybe}", "boundary.enabled: expected true or false");
+  yaml_error("grouping: {min_supprt: 3}", "grouping.min_supprt: unknown key");
   expect_one_line_error("detect --config " + path("none.yaml") + image, 2, "none.yaml");
 }
 
 TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
   write_text("config.yaml", "transitions:\n  trigger: 30\nselection_grid:\n  cell_size: 10\n");
-  const CliRun defaults = run("config");
+  const CliRun robust = run("config");
+  ASSERT_EQ(robust.exit_code, 0) << robust.err;
+  EXPECT_NE(robust.out.find("mode: robust"), std::string::npos) << robust.out;
+  EXPECT_NE(robust.out.find("min_support: 4"), std::string::npos) << robust.out;
+  EXPECT_NE(robust.out.find("run_fraction: 0.08\n"), std::string::npos) << robust.out;
+  write_text("robust.yaml", robust.out);
+  EXPECT_EQ(run("config --config " + path("robust.yaml")).out, robust.out);
+  write_text("config.yaml", "mode: paper\ntransitions:\n  trigger: 30\nselection_grid:\n  cell_size: 10\n");
+  const CliRun defaults = run("config --mode paper");
   ASSERT_EQ(defaults.exit_code, 0) << defaults.err;
   EXPECT_NE(defaults.out.find("trigger: 50"), std::string::npos) << defaults.out;
   EXPECT_NE(defaults.out.find("ray_count: 64"), std::string::npos);
@@ -235,12 +284,12 @@ TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
   const auto json = nlohmann::json::parse(detect.out);
   EXPECT_EQ(json["params"]["transitions"]["trigger"], 30);
   EXPECT_EQ(json["params"]["detection_lines"]["ray_count"], 33);
-  const CliRun pixel = run("config --origin 10,20");
+  const CliRun pixel = run("config --mode paper --origin 10,20");
   EXPECT_NE(pixel.out.find("origin: [10, 20]"), std::string::npos) << pixel.out;
 }
 
 TEST_F(Cli, JsonFileAndDebugFigures) {
-  const CliRun r = run("detect " + path("good.png") + " " + path("good.pgm") + " --json " + path("out.json") +
+  const CliRun r = run("detect --mode paper " + path("good.png") + " " + path("good.pgm") + " --json " + path("out.json") +
                     " --debug-dir " + path("figures"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
@@ -254,6 +303,11 @@ TEST_F(Cli, JsonFileAndDebugFigures) {
       EXPECT_EQ(image.width(), 320);
       EXPECT_EQ(image.format(), PixelFormat::rgb8);
     }
+  }
+  const CliRun robust = run("detect " + path("good.png") + " --json " + path("robust.json") + " --debug-dir " + path("robust"));
+  ASSERT_EQ(robust.exit_code, 0) << robust.err;
+  for (const char* figure : {"robust_candidates", "robust_segments"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "robust" / (std::string("good.") + figure + ".png"))) << figure;
   }
 }
 
@@ -367,9 +421,15 @@ TEST_F(Cli, SuiteRunsBuiltInAndExternalDetectorsAlike) {
   const auto a = nlohmann::json::parse(builtin.out), b = nlohmann::json::parse(external.out);
   ASSERT_EQ(a["rows"].size(), 2u);
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(a["rows"][i]["f1"], b["rows"][i]["f1"]);
+    // The external run reads detect's JSON, whose coordinates are rounded to 1/1000 px.
+    EXPECT_NEAR(a["rows"][i]["f1"].get<double>(), b["rows"][i]["f1"].get<double>(), 1e-4);
     EXPECT_EQ(a["rows"][i]["segments"], b["rows"][i]["segments"]);
   }
+  // Robust mode is the default and finds nearly every line of the clean scenes; paper mode
+  // finds none in the dim ones.
+  EXPECT_GT(a["rows"][0]["f1"].get<double>(), 0.9);
+  const auto paper = nlohmann::json::parse(run("eval --suite " + path("suite.yaml") + " --format json --mode paper").out);
+  EXPECT_EQ(paper["rows"][1]["f1"].get<double>(), 0.0);
   // Absolute paths in a suite file are kept; a missing camera is a usage error.
   write_text("broken.yaml", "camera: nowhere.yaml\nsizes: [160x100]\n");
   expect_one_line_error("eval --suite " + path("broken.yaml"), 2, "nowhere.yaml");

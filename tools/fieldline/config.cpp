@@ -16,6 +16,86 @@ namespace {
 using yaml::fail;
 using yaml::for_each_key;
 
+// Robust mode's parameters, one entry per field: the YAML path, and how to read and write it.
+struct RobustField {
+  const char* section;
+  const char* key;
+  enum Kind { integer, number, flag } kind;
+  int* i = nullptr;
+  double* d = nullptr;
+  bool* b = nullptr;
+};
+
+std::vector<RobustField> robust_fields(RobustParams& p) {
+  using F = RobustField;
+  return {
+      {"scan", "column_spacing", F::integer, &p.scan.column_spacing},
+      {"scan", "row_spacing", F::integer, &p.scan.row_spacing},
+      {"scan", "top_row_spacing_fraction", F::number, nullptr, &p.scan.top_row_spacing_fraction},
+      {"stripes", "noise_factor", F::number, nullptr, &p.stripes.noise_factor},
+      {"stripes", "trigger_min", F::integer, &p.stripes.trigger_min},
+      {"stripes", "trigger_max", F::integer, &p.stripes.trigger_max},
+      {"stripes", "max_width_top", F::number, nullptr, &p.stripes.max_width_top},
+      {"stripes", "max_width_bottom_fraction", F::number, nullptr, &p.stripes.max_width_bottom_fraction},
+      {"stripes", "flank_px", F::integer, &p.stripes.flank_px},
+      {"stripes", "contrast_fraction", F::number, nullptr, &p.stripes.contrast_fraction},
+      {"stripes", "green_side_fraction", F::number, nullptr, &p.stripes.green_side_fraction},
+      {"stripes", "white_chroma_ratio", F::number, nullptr, &p.stripes.white_chroma_ratio},
+      {"stripes", "use_colour", F::flag, nullptr, nullptr, &p.stripes.use_colour},
+      {"stripes", "max_candidates", F::integer, &p.stripes.max_candidates},
+      {"boundary", "enabled", F::flag, nullptr, nullptr, &p.boundary.enabled},
+      {"boundary", "run_fraction", F::number, nullptr, &p.boundary.run_fraction},
+      {"boundary", "margin_px", F::number, nullptr, &p.boundary.margin_px},
+      {"grouping", "distance_px", F::number, nullptr, &p.grouping.distance_px},
+      {"grouping", "width_factor", F::number, nullptr, &p.grouping.width_factor},
+      {"grouping", "angle_deg", F::number, nullptr, &p.grouping.angle_deg},
+      {"grouping", "min_support", F::integer, &p.grouping.min_support},
+      {"grouping", "max_gap_px", F::number, nullptr, &p.grouping.max_gap_px},
+      {"grouping", "min_length_px", F::number, nullptr, &p.grouping.min_length_px},
+      {"grouping", "extend_px", F::number, nullptr, &p.grouping.extend_px},
+      {"grouping", "max_segments", F::integer, &p.grouping.max_segments},
+      {"grouping", "max_hypotheses", F::integer, &p.grouping.max_hypotheses},
+      {"grouping", "merge_angle_deg", F::number, nullptr, &p.grouping.merge_angle_deg},
+      {"grouping", "merge_distance_px", F::number, nullptr, &p.grouping.merge_distance_px},
+      {"grouping", "merge_gap_px", F::number, nullptr, &p.grouping.merge_gap_px},
+  };
+}
+
+bool is_robust_section(const std::string& key) {
+  return key == "scan" || key == "stripes" || key == "boundary" || key == "grouping";
+}
+
+// Reads one robust section; the scan pattern and the radial rays are handled here too.
+void read_robust_section(const YAML::Node& section, const std::string& source, const std::string& name,
+                         RobustParams& params) {
+  std::vector<RobustField> fields = robust_fields(params);
+  for_each_key(section, source, name, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
+    if (name == "scan" && k == "pattern") {
+      const std::string pattern = yaml::text(v, source, p);
+      if (pattern == "grid") {
+        params.scan.pattern = ScanPattern::grid;
+      } else if (pattern == "radial") {
+        params.scan.pattern = ScanPattern::radial;
+      } else {
+        fail(source, p, "expected grid or radial, got '" + pattern + "'");
+      }
+      return true;
+    }
+    if (name == "scan" && k == "rays") {
+      params.scan.radial.ray_count = yaml::integer(v, source, p);
+      return true;
+    }
+    for (RobustField& field : fields) {
+      if (name != field.section || k != field.key) continue;
+      if (field.kind == RobustField::integer) *field.i = yaml::integer(v, source, p);
+      if (field.kind == RobustField::number) *field.d = yaml::number(v, source, p);
+      if (field.kind == RobustField::flag) *field.b = yaml::boolean(v, source, p);
+      return true;
+    }
+    return false;
+  });
+}
+
 template <typename Params>
 void check(const Params& params, const std::string& source) {
   try {
@@ -67,14 +147,31 @@ std::string origin_text(const DetectionLineParams& params) {
   return std::to_string(params.origin_x) + "," + std::to_string(params.origin_y);
 }
 
-void apply_yaml_config(const std::string& yaml_text, const std::string& source, PaperParams& params) {
+const char* mode_name(DetectorMode mode) { return mode == DetectorMode::paper ? "paper" : "robust"; }
+
+DetectorMode mode_from_name(const std::string& name) {
+  if (name == "paper") return DetectorMode::paper;
+  if (name == "robust") return DetectorMode::robust;
+  throw ConfigError("mode must be robust or paper, got '" + name + "'");
+}
+
+void apply_yaml_config(const std::string& yaml_text, const std::string& source, DetectorConfig& config) {
   const YAML::Node root = yaml::parse(yaml_text, source);
   if (root.IsNull()) return;  // an empty file changes nothing
-  PaperParams updated = params;
+  PaperParams updated = config.paper;
+  RobustParams robust = config.robust;
+  DetectorMode mode = config.mode;
   for_each_key(root, source, "", [&](const std::string& key, const YAML::Node& section, const std::string& path) {
     if (key == "mode") {
-      const std::string mode = yaml::text(section, source, path);
-      if (mode != "paper") fail(source, path, "only 'paper' is available, got '" + mode + "'");
+      try {
+        mode = mode_from_name(yaml::text(section, source, path));
+      } catch (const ConfigError& error) {
+        fail(source, path, error.what());
+      }
+      return true;
+    }
+    if (is_robust_section(key)) {
+      read_robust_section(section, source, key, robust);
       return true;
     }
     if (key == "detection_lines") {
@@ -131,15 +228,18 @@ void apply_yaml_config(const std::string& yaml_text, const std::string& source, 
     return false;
   });
   check(updated, source);
-  params = updated;
+  check(robust, source);
+  config.paper = updated;
+  config.robust = robust;
+  config.mode = mode;
 }
 
-void apply_config_file(const std::string& path, PaperParams& params) {
+void apply_config_file(const std::string& path, DetectorConfig& config) {
   std::ifstream file(path);
   if (!file) throw ConfigError(path + ": cannot open the config file");
   std::ostringstream content;
   content << file.rdbuf();
-  apply_yaml_config(content.str(), path, params);
+  apply_yaml_config(content.str(), path, config);
 }
 
 nlohmann::json params_to_json(const PaperParams& params) {
@@ -150,7 +250,6 @@ nlohmann::json params_to_json(const PaperParams& params) {
     origin = origin_text(params.detection_lines);
   }
   return {
-      {"mode", "paper"},
       {"detection_lines", {{"ray_count", params.detection_lines.ray_count}, {"origin", origin}}},
       {"transitions", {{"trigger", params.transitions.trigger}}},
       {"selection_grid", {{"cell_size", params.selection_grid.cell_size}}},
@@ -159,27 +258,62 @@ nlohmann::json params_to_json(const PaperParams& params) {
   };
 }
 
-std::string params_to_yaml(const PaperParams& params) {
-  YAML::Emitter out;
-  out << YAML::BeginMap;
-  out << YAML::Key << "mode" << YAML::Value << "paper";
-  out << YAML::Key << "detection_lines" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "ray_count" << YAML::Value << params.detection_lines.ray_count;
-  out << YAML::Key << "origin" << YAML::Value;
-  if (params.detection_lines.origin == RayOrigin::pixel) {
-    out << YAML::Flow << YAML::BeginSeq << params.detection_lines.origin_x << params.detection_lines.origin_y
-        << YAML::EndSeq;
-  } else {
-    out << origin_text(params.detection_lines);
+nlohmann::json params_to_json(const RobustParams& params) {
+  RobustParams copy = params;
+  nlohmann::json json;
+  json["scan"]["pattern"] = copy.scan.pattern == ScanPattern::radial ? "radial" : "grid";
+  json["scan"]["rays"] = copy.scan.radial.ray_count;
+  for (const RobustField& field : robust_fields(copy)) {
+    nlohmann::json& value = json[field.section][field.key];
+    if (field.kind == RobustField::integer) value = *field.i;
+    if (field.kind == RobustField::number) value = *field.d;
+    if (field.kind == RobustField::flag) value = *field.b;
   }
-  out << YAML::EndMap;
-  out << YAML::Key << "transitions" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "trigger" << YAML::Value << params.transitions.trigger << YAML::EndMap;
-  out << YAML::Key << "selection_grid" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "cell_size" << YAML::Value << params.selection_grid.cell_size << YAML::EndMap;
-  out << YAML::Key << "collinearity" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "tolerance" << YAML::Value << params.collinearity.tolerance;
-  out << YAML::Key << "max_search_points" << YAML::Value << params.collinearity.max_search_points << YAML::EndMap;
+  return json;
+}
+
+nlohmann::json params_to_json(const DetectorConfig& config) {
+  nlohmann::json json = config.mode == DetectorMode::paper ? params_to_json(config.paper) : params_to_json(config.robust);
+  json["mode"] = mode_name(config.mode);
+  return json;
+}
+
+namespace {
+// JSON scalars and objects as YAML, keys in the JSON's (sorted) order; origin pairs stay flow lists.
+void emit_yaml(YAML::Emitter& out, const nlohmann::json& value) {
+  if (value.is_object()) {
+    out << YAML::BeginMap;
+    for (const auto& [key, item] : value.items()) {
+      out << YAML::Key << key << YAML::Value;
+      emit_yaml(out, item);
+    }
+    out << YAML::EndMap;
+  } else if (value.is_array()) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const auto& item : value) emit_yaml(out, item);
+    out << YAML::EndSeq;
+  } else if (value.is_boolean()) {
+    out << value.get<bool>();
+  } else if (value.is_number_integer()) {
+    out << value.get<long long>();
+  } else if (value.is_number()) {
+    out << value.get<double>();
+  } else {
+    out << value.get<std::string>();
+  }
+}
+}  // namespace
+
+std::string params_to_yaml(const DetectorConfig& config) {
+  nlohmann::json json = params_to_json(config);
+  YAML::Emitter out;
+  out.SetDoublePrecision(10);
+  out << YAML::BeginMap << YAML::Key << "mode" << YAML::Value << mode_name(config.mode);
+  for (const auto& [key, item] : json.items()) {
+    if (key == "mode") continue;
+    out << YAML::Key << key << YAML::Value;
+    emit_yaml(out, item);
+  }
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
 }

@@ -1,10 +1,17 @@
 #pragma once
 // The YAML configuration: sections mirror the params structs one to one.
 //
+//   mode: robust                                         # robust (default) | paper
+//   # paper mode (PaperParams)
 //   detection_lines: {ray_count: 64, origin: bottom}     # origin: bottom | centre | [x, y]
 //   transitions:     {trigger: 50}
 //   selection_grid:  {cell_size: 20}
 //   collinearity:    {tolerance: 5, max_search_points: 256}
+//   # robust mode (RobustParams)
+//   scan:     {pattern: grid, column_spacing: 0, row_spacing: 0, ...}
+//   stripes:  {noise_factor: 3, trigger_min: 10, ...}
+//   boundary: {enabled: true, run_fraction: 0.08, margin_px: 4}
+//   grouping: {distance_px: 1.5, angle_deg: 15, min_support: 4, ...}
 //
 // Unknown keys are rejected with their full path. Precedence: defaults < file < flags.
 
@@ -14,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/robust_detector.hpp"
 
 namespace fieldline::cli {
 
@@ -23,13 +31,25 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Overwrites the fields of `params` that `yaml_text` sets. `source` names the text in messages
+enum class DetectorMode { robust, paper };
+const char* mode_name(DetectorMode mode);
+/// "robust" or "paper"; throws ConfigError.
+DetectorMode mode_from_name(const std::string& name);
+
+/// Everything `fieldline detect` can be configured with.
+struct DetectorConfig {
+  DetectorMode mode = DetectorMode::robust;
+  PaperParams paper;
+  RobustParams robust;
+};
+
+/// Overwrites the fields of `config` that `yaml_text` sets. `source` names the text in messages
 /// (a file name). Throws ConfigError for malformed YAML, unknown keys, wrong types and
 /// out-of-range values (the last via the library's validate()).
-void apply_yaml_config(const std::string& yaml_text, const std::string& source, PaperParams& params);
+void apply_yaml_config(const std::string& yaml_text, const std::string& source, DetectorConfig& config);
 
 /// Reads `path` and applies it. Throws ConfigError (also for an unreadable file).
-void apply_config_file(const std::string& path, PaperParams& params);
+void apply_config_file(const std::string& path, DetectorConfig& config);
 
 /// Parses the --origin value: "bottom", "centre"/"center" or "X,Y". Throws ConfigError.
 void parse_origin(const std::string& text, DetectionLineParams& params);
@@ -37,8 +57,10 @@ void parse_origin(const std::string& text, DetectionLineParams& params);
 std::string origin_text(const DetectionLineParams& params);
 
 /// The effective configuration as YAML text (what `fieldline config` prints) and as JSON (the
-/// "params" object of detect's output): same tree, same keys.
-std::string params_to_yaml(const PaperParams& params);
+/// "params" object of detect's output): the mode and its sections, same tree, same keys.
+std::string params_to_yaml(const DetectorConfig& config);
+nlohmann::json params_to_json(const DetectorConfig& config);
 nlohmann::json params_to_json(const PaperParams& params);
+nlohmann::json params_to_json(const RobustParams& params);
 
 }  // namespace fieldline::cli

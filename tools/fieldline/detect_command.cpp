@@ -37,6 +37,13 @@ void write_file(const std::filesystem::path& path, const std::vector<std::uint8_
   if (error) throw OutputError(path.string() + ": cannot write: " + error.message());
 }
 
+void write_robust_figures(const std::filesystem::path& dir, const std::string& stem, const Image& image,
+                          const RobustResult& result) {
+  const ImageView view = image.view();
+  write_file(dir / (stem + ".robust_candidates.png"), io::encode_png(draw_robust_candidates_figure(view, result).view()));
+  write_file(dir / (stem + ".robust_segments.png"), io::encode_png(draw_robust_segments_figure(view, result).view()));
+}
+
 void write_figures(const std::filesystem::path& dir, const std::string& stem, const Image& image,
                    const PaperResult& result, const PaperParams& params) {
   const ImageView view = image.view();
@@ -52,6 +59,8 @@ void write_figures(const std::filesystem::path& dir, const std::string& stem, co
 void add_param_flags(CLI::App& command, ParamFlags& flags) {
   command.add_option("--config", flags.config_file, "YAML file whose keys mirror the params structs")
       ->check(CLI::ExistingFile);
+  command.add_option("--mode", flags.mode, "robust (default) or paper (the paper's method, exactly)")
+      ->check(CLI::IsMember({"robust", "paper"}));
   flags.ray_count_option = command.add_option("--rays", flags.ray_count, "number of detection lines N (2..4096; 64)");
   command.add_option("--origin", flags.origin, "ray origin: bottom, centre (full circle) or X,Y (bottom)");
   flags.trigger_option = command.add_option("--trigger", flags.trigger, "transition when |A-B| > T (0..255; 50)");
@@ -62,9 +71,24 @@ void add_param_flags(CLI::App& command, ParamFlags& flags) {
       "--max-search-points", flags.max_search_points, "cap on points in the triple search, 0 = none (0..4096; 256)");
 }
 
-PaperParams effective_params(const ParamFlags& flags) {
-  PaperParams params;
-  if (!flags.config_file.empty()) apply_config_file(flags.config_file, params);
+DetectorConfig effective_params(const ParamFlags& flags) {
+  DetectorConfig config;
+  if (!flags.config_file.empty()) apply_config_file(flags.config_file, config);
+  if (!flags.mode.empty()) config.mode = mode_from_name(flags.mode);
+  PaperParams& params = config.paper;
+  const std::pair<CLI::Option*, const char*> paper_only[] = {
+      {flags.ray_count_option, "--rays"}, {flags.trigger_option, "--trigger"}, {flags.cell_size_option, "--cell"},
+      {flags.tolerance_option, "--tolerance"}, {flags.max_search_points_option, "--max-search-points"}};
+  if (config.mode == DetectorMode::robust) {
+    for (const auto& [option, name] : paper_only) {
+      if (option && option->count()) {
+        throw ConfigError(std::string(name) + " applies to --mode paper; robust mode is set in its config sections "
+                                              "(its trigger is adaptive: stripes.trigger_min/max)");
+      }
+    }
+    if (!flags.origin.empty()) throw ConfigError("--origin applies to --mode paper");
+    return config;
+  }
   if (flags.ray_count_option && flags.ray_count_option->count()) params.detection_lines.ray_count = flags.ray_count;
   if (!flags.origin.empty()) {
     try {
@@ -84,7 +108,7 @@ PaperParams effective_params(const ParamFlags& flags) {
   } catch (const std::invalid_argument& error) {
     throw ConfigError(std::string("command line: ") + error.what());
   }
-  return params;
+  return config;
 }
 
 int run_config(const ParamFlags& flags, std::ostream& out, std::ostream& err) {
@@ -98,13 +122,14 @@ int run_config(const ParamFlags& flags, std::ostream& out, std::ostream& err) {
 }
 
 int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
-  PaperParams params;
+  DetectorConfig config;
   try {
-    params = effective_params(flags);
+    config = effective_params(flags);
   } catch (const ConfigError& error) {
     err << "fieldline: " << error.what() << "\n";
     return kExitUsage;
   }
+  const PaperParams& params = config.paper;
 
   const std::filesystem::path debug_dir = options.debug_dir;
   if (!options.debug_dir.empty()) {
@@ -132,6 +157,9 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
   }
   PaperDetector detector(params);
   PaperResult result;
+  RobustDetector robust(config.robust);
+  RobustResult robust_result;
+  const bool paper = config.mode == DetectorMode::paper;
   std::map<std::string, int> stems_used;
   int exit_code = kExitOk;
   const auto note_failure = [&exit_code](int code) {
@@ -142,16 +170,26 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
   for (const std::string& path : options.images) {
     try {
       const Image image = io::read_image(path);
-      detector.detect(image.view(), result);
       // Serialised whole before writing: a failure cannot leave half an object behind.
-      const std::string line = result_to_json(path, params, result).dump();
+      std::string line;
+      if (paper) {
+        detector.detect(image.view(), result);
+        line = result_to_json(path, config, result).dump();
+      } else {
+        robust.detect(image.view(), robust_result);
+        line = result_to_json(path, config, robust_result).dump();
+      }
       *json << line << "\n";
       json->flush();
       if (!*json) throw OutputError(options.json_path + ": cannot write the JSON output");
       if (!options.debug_dir.empty()) {
         std::string stem = std::filesystem::path(path).stem().string();
         if (const int seen = stems_used[stem]++; seen > 0) stem += "-" + std::to_string(seen + 1);
-        write_figures(debug_dir, stem, image, result, params);
+        if (paper) {
+          write_figures(debug_dir, stem, image, result, params);
+        } else {
+          write_robust_figures(debug_dir, stem, image, robust_result);
+        }
       }
     } catch (const io::ImageFileError& error) {
       err << "fieldline: " << path << ": " << error.what() << "\n";

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "config.hpp"
 #include "fieldline/paper_detector.hpp"
 
 namespace fieldline::cli {
@@ -14,6 +15,7 @@ namespace fieldline::cli {
 /// Parameter flags shared by `detect` and `config`; unset flags leave the file's values.
 struct ParamFlags {
   std::string config_file;
+  std::string mode;  ///< empty: the file's, else robust
   int ray_count = 0;
   std::string origin;
   int trigger = 0;
@@ -29,8 +31,9 @@ struct ParamFlags {
 
 void add_param_flags(CLI::App& command, ParamFlags& flags);
 
-/// defaults < config file < flags, validated. Throws ConfigError naming the source.
-PaperParams effective_params(const ParamFlags& flags);
+/// defaults < config file < flags, validated. Throws ConfigError naming the source; the paper
+/// mode's flags (--rays, --trigger, ...) in robust mode are an error, not silently ignored.
+DetectorConfig effective_params(const ParamFlags& flags);
 
 struct DetectOptions {
   std::vector<std::string> images;

@@ -89,11 +89,11 @@ std::string fixed(double value, int digits) {
 int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
   SuiteSpec suite;
   FieldModel field;
-  PaperParams params;
+  DetectorConfig config;
   try {
     suite = load_suite(options.suite);
     field = load_field(suite.field);
-    params = effective_params(flags);
+    config = effective_params(flags);
   } catch (const ConfigError& error) {
     err << "fieldline: " << error.what() << "\n";
     return kExitUsage;
@@ -110,8 +110,10 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   if (temporary) image_dir = std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()));
   std::filesystem::create_directories(image_dir);
   const bool external = !options.command.empty();
-  PaperDetector detector(params);
+  PaperDetector detector(config.paper);
   PaperResult result;
+  RobustDetector robust(config.robust);
+  RobustResult robust_result;
   struct Row {
     Score score;
     int scenes = 0;
@@ -144,10 +146,15 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
             std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
                                                         static_cast<std::streamsize>(png.size()));
             segments = segments_from_json(run_detector_command(options.command, path.string()), name);
-          } else {
+          } else if (config.mode == DetectorMode::paper) {
             detector.detect(image.view(), result);
             for (const Segment& seg : result.segments) {
               segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
+            }
+          } else {
+            robust.detect(image.view(), robust_result);
+            for (const RobustSegment& seg : robust_result.segments) {
+              segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
             }
           }
         } catch (const std::exception& error) {
@@ -186,7 +193,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     }
   }
   if (options.format == "json") {
-    out << nlohmann::json{{"suite", suite.name}, {"detector", external ? options.command : "fieldline paper mode (built in)"},
+    out << nlohmann::json{{"suite", suite.name}, {"detector", external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)"},
                           {"rows", json_rows}}
                .dump()
         << "\n";

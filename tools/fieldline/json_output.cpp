@@ -1,10 +1,12 @@
 #include "json_output.hpp"
 
+#include <cmath>
+
 #include "config.hpp"
 
 namespace fieldline::cli {
 
-nlohmann::json result_to_json(const std::string& image_path, const PaperParams& params, const PaperResult& result) {
+nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const PaperResult& result) {
   nlohmann::json points = nlohmann::json::array();
   for (const ScanPoint& p : result.points) points.push_back({{"x", p.x}, {"y", p.y}, {"ray", p.ray}});
   nlohmann::json segments = nlohmann::json::array();
@@ -16,7 +18,7 @@ nlohmann::json result_to_json(const std::string& image_path, const PaperParams& 
       {"width", result.width},
       {"height", result.height},
       {"mode", "paper"},
-      {"params", params_to_json(params)},
+      {"params", params_to_json(config)},
       {"points", points},
       {"segments", segments},
       {"transitions", result.transitions.size()},
@@ -24,6 +26,45 @@ nlohmann::json result_to_json(const std::string& image_path, const PaperParams& 
        {{"scan", result.timing.scan_us},
         {"select", result.timing.select_us},
         {"collinear", result.timing.collinear_us},
+        {"total", result.timing.total_us}}},
+  };
+}
+
+namespace {
+double rounded(double value) { return std::round(value * 1000) / 1000; }
+}  // namespace
+
+nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const RobustResult& result) {
+  nlohmann::json boundary = nlohmann::json::array();
+  for (const SubpixelPoint& p : result.field_boundary) boundary.push_back({rounded(p.x), rounded(p.y)});
+  nlohmann::json segments = nlohmann::json::array();
+  for (const RobustSegment& s : result.segments) {
+    segments.push_back({{"start", {rounded(s.start.x), rounded(s.start.y)}},
+                        {"end", {rounded(s.end.x), rounded(s.end.y)}},
+                        {"width", rounded(s.width)},
+                        {"support", s.support},
+                        {"confidence", rounded(s.confidence)}});
+  }
+  nlohmann::json rejected = nlohmann::json::object();
+  for (const RejectedCandidate& r : result.rejected) {
+    nlohmann::json& count = rejected[reject_reason_name(r.reason)];
+    count = count.is_null() ? 1 : count.get<int>() + 1;
+  }
+  return {
+      {"image", image_path},
+      {"width", result.width},
+      {"height", result.height},
+      {"mode", "robust"},
+      {"params", params_to_json(config)},
+      {"trigger", result.trigger},
+      {"field_boundary", boundary},
+      {"segments", segments},
+      {"candidates", result.candidates.size()},
+      {"rejected", rejected},
+      {"timing_us",
+       {{"scan", result.timing.scan_us},
+        {"candidates", result.timing.candidates_us},
+        {"grouping", result.timing.grouping_us},
         {"total", result.timing.total_us}}},
   };
 }

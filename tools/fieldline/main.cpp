@@ -22,11 +22,11 @@ int main(int argc, char** argv) {
 
   ParamFlags detect_flags;
   DetectOptions detect_options;
-  CLI::App* detect = app.add_subcommand("detect", "detect field-line segments in images (paper mode)");
+  CLI::App* detect = app.add_subcommand("detect", "detect field-line segments in images (robust mode; --mode paper for the paper's method)");
   detect->add_option("images", detect_options.images, "image files (PGM/PPM, PNG, JPEG)")->required();
   add_param_flags(*detect, detect_flags);
   detect->add_option("--json", detect_options.json_path, "write JSON here, one object per line; - = stdout (default)");
-  detect->add_option("--debug-dir", detect_options.debug_dir, "write the paper's figures 3, 4, 5, 8 as PNG here");
+  detect->add_option("--debug-dir", detect_options.debug_dir, "write figures as PNG here (paper mode: the paper's Fig. 3, 4, 5, 8; robust mode: candidates with rejection reasons, segments)");
 
   ParamFlags config_flags;
   CLI::App* config = app.add_subcommand("config", "print the effective configuration as YAML");
