@@ -56,3 +56,6 @@ if(TARGET fieldline_instruction_count)
                    ${PROJECT_SOURCE_DIR}/bench/instruction_baseline.txt)
   set_tests_properties(perf.callgrind_instructions PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+fieldline_test(test_robust robust/test_robust.cpp)
+target_link_libraries(test_robust PRIVATE fieldline_truth)

@@ -70,7 +70,7 @@ struct GroupingParams {
   int max_hypotheses = 2048;          ///< cap per frame
   double merge_angle_deg = 3;         ///< merging collinear pieces: direction agreement,
   double merge_distance_px = 3;       ///< endpoint distance from the other piece's line,
-  double merge_gap_px = 30;           ///< and gap along it
+  double merge_gap_px = 60;           ///< and gap along it (a robot standing on a line)
 };
 
 struct RobustParams {

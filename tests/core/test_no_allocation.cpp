@@ -8,6 +8,7 @@
 #include <new>
 
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/robust_detector.hpp"
 #include "support/synthetic.hpp"
 
 namespace {
@@ -52,6 +53,34 @@ TEST(NoAllocation, PaperModeFramesAfterTheFirstAllocateNothing) {
   for (int round = 0; round < 3; ++round) {
     for (const Image& frame : frames) detector.detect(frame.view(), result);
     detector.detect(colour.view(), result);
+  }
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+}
+
+TEST(NoAllocation, RobustModeFramesAfterTheFirstAllocateNothing) {
+  // Green frames with white lines at several positions, and a noisy one; colour and grey.
+  std::vector<Image> frames;
+  for (int i = 0; i < 6; ++i) {
+    Image frame(320, 200, PixelFormat::rgb8);
+    for (int y = 0; y < 200; ++y)
+      for (int x = 0; x < 320; ++x) {
+        std::uint8_t* p = frame.row(y) + 3 * x;
+        const bool line = std::abs(y - (40 + 20 * i)) <= 2 || std::abs(x - (50 + 30 * i) - y / 3) <= 2;
+        p[0] = line ? 230 : 40, p[1] = line ? 230 : 130, p[2] = line ? 230 : 45;
+      }
+    frames.push_back(std::move(frame));
+  }
+  Image noise = test::noise_image(320, 200, 5);
+  RobustDetector detector;
+  RobustResult result;
+  for (const Image& frame : frames) detector.detect(frame.view(), result);
+  detector.detect(noise.view(), result);
+  for (const Image& frame : frames) detector.detect(frame.view(), result);  // back to colour
+  counting = true;
+  allocations = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (const Image& frame : frames) detector.detect(frame.view(), result);
   }
   counting = false;
   EXPECT_EQ(allocations.load(), 0);

@@ -1,0 +1,287 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "fieldline/robust_detector.hpp"
+#include "fieldline/truth/scoring.hpp"
+#include "fieldline/truth/suite.hpp"
+
+namespace fieldline {
+namespace {
+
+constexpr std::uint8_t kCarpet[3] = {40, 130, 45};
+constexpr std::uint8_t kWhite[3] = {230, 232, 228};
+
+// A green carpet; `paint(x, y)` returns the share of white in the pixel (0..1).
+template <typename Paint>
+Image field_image(int width, int height, Paint paint, double contrast = 1.0) {
+  Image image(width, height, PixelFormat::rgb8);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const double w = std::clamp(paint(x, y), 0.0, 1.0);
+      std::uint8_t* p = image.row(y) + 3 * x;
+      for (int c = 0; c < 3; ++c) {
+        const double value = kCarpet[c] + w * (kWhite[c] - kCarpet[c]);
+        p[c] = static_cast<std::uint8_t>(std::lround(contrast * value));
+      }
+    }
+  }
+  return image;
+}
+
+// Coverage of pixel [v - 0.5, v + 0.5] by the band [centre - half, centre + half].
+double coverage(double v, double centre, double half) {
+  return std::max(0.0, std::min(v + 0.5, centre + half) - std::max(v - 0.5, centre - half));
+}
+
+// Distance from a point to the line through a and b.
+double line_distance(SubpixelPoint p, double ax, double ay, double bx, double by) {
+  const double dx = bx - ax, dy = by - ay;
+  return std::abs((p.x - ax) * dy - (p.y - ay) * dx) / std::hypot(dx, dy);
+}
+
+RobustResult detect(const Image& image, const RobustParams& params = {}) {
+  RobustDetector detector(params);
+  RobustResult result;
+  detector.detect(image.view(), result);
+  return result;
+}
+
+TEST(Stripes, WidthAndSubPixelCentreOfAHorizontalLine) {
+  // A 5 px line with its centre at y = 32.3, anti-aliased: the stripe's edges are the gradient
+  // peaks, and its centre their midpoint.
+  const Image image = field_image(160, 80, [](int, int y) { return coverage(y, 32.3, 2.5); });
+  const RobustResult result = detect(image);
+  ASSERT_FALSE(result.candidates.empty());
+  for (const LineCandidate& c : result.candidates) {
+    EXPECT_NEAR(c.at.y, 32.3, 0.25) << c.at.x;
+    EXPECT_NEAR(c.width, 5.0, 0.5);
+    EXPECT_NEAR(std::abs(c.dx), 1.0, 0.02);  // the line runs along x
+  }
+  ASSERT_EQ(result.segments.size(), 1u);
+  const RobustSegment& s = result.segments[0];
+  EXPECT_NEAR(s.start.y, 32.3, 0.25);
+  EXPECT_NEAR(s.end.y, 32.3, 0.25);
+  EXPECT_NEAR(s.width, 5.0, 0.5);
+  EXPECT_GT(std::abs(s.end.x - s.start.x), 140);  // nearly the whole width
+  EXPECT_GT(s.confidence, 0.7);
+  EXPECT_LE(s.confidence, 1.0);
+}
+
+TEST(Stripes, StepsWideBandsAndGreenStripesAreNotLines) {
+  // A bright step (a sun patch's edge), a band wider than any line, and a bright *green* stripe.
+  Image image = field_image(160, 120, [](int, int y) { return y >= 100 ? 1.0 : 0.0; });
+  for (int y = 10; y < 70; ++y)
+    for (int x = 0; x < 160; ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      if (y < 20) p[0] = 76, p[1] = 240, p[2] = 80;  // sun-lit carpet: brighter, greener
+    }
+  const RobustResult result = detect(image);
+  EXPECT_TRUE(result.segments.empty());
+  bool not_white = false;
+  for (const RejectedCandidate& r : result.rejected) not_white = not_white || r.reason == RejectReason::not_white;
+  EXPECT_TRUE(not_white);
+}
+
+TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
+  const auto paint = [](int x, int y) {
+    return std::max(coverage(y, 40.0, 2.0), coverage(x, 0.6 * y + 70, 2.0));  // two crossing lines
+  };
+  const RobustResult full = detect(field_image(200, 120, paint, 1.0));
+  const RobustResult dim = detect(field_image(200, 120, paint, 0.4));
+  EXPECT_LT(dim.trigger, full.trigger + 1);
+  ASSERT_EQ(full.segments.size(), dim.segments.size());
+  ASSERT_GE(full.segments.size(), 2u);
+  for (std::size_t i = 0; i < full.segments.size(); ++i) {
+    EXPECT_NEAR(full.segments[i].start.x, dim.segments[i].start.x, 1.5);
+    EXPECT_NEAR(full.segments[i].start.y, dim.segments[i].start.y, 1.5);
+    EXPECT_NEAR(full.segments[i].end.x, dim.segments[i].end.x, 1.5);
+    EXPECT_NEAR(full.segments[i].end.y, dim.segments[i].end.y, 1.5);
+  }
+}
+
+TEST(Grouping, TwoCrossingLines) {
+  // y = 0.5 x + 20 and y = -0.8 x + 150, 5 px wide, crossing near (100, 70).
+  const Image image = field_image(200, 140, [](int x, int y) {
+    const double a = std::abs(y - (0.5 * x + 20)) / std::sqrt(1.25);
+    const double b = std::abs(y - (-0.8 * x + 150)) / std::sqrt(1.64);
+    return (a <= 2.5 || b <= 2.5) ? 1.0 : 0.0;
+  });
+  const RobustResult result = detect(image);
+  int on_a = 0, on_b = 0;
+  double length_a = 0, length_b = 0;
+  for (const RobustSegment& s : result.segments) {
+    const double length = std::hypot(s.end.x - s.start.x, s.end.y - s.start.y);
+    if (line_distance(s.start, 0, 20, 200, 120) < 2 && line_distance(s.end, 0, 20, 200, 120) < 2) {
+      ++on_a, length_a += length;
+    } else if (line_distance(s.start, 0, 150, 100, 70) < 2 && line_distance(s.end, 0, 150, 100, 70) < 2) {
+      ++on_b, length_b += length;
+    } else {
+      ADD_FAILURE() << "segment off both lines: " << s.start.x << "," << s.start.y << " " << s.end.x << "," << s.end.y;
+    }
+  }
+  EXPECT_GE(on_a, 1);
+  EXPECT_GE(on_b, 1);
+  EXPECT_LE(on_a + on_b, 4);  // the crossing may split a line, nothing more
+  EXPECT_GT(length_a, 170);   // of 224 px
+  EXPECT_GT(length_b, 140);   // of ~178 px inside the image
+}
+
+TEST(Grouping, TJunction) {
+  // A horizontal line across and a vertical one ending on it from below.
+  const Image image = field_image(200, 140, [](int x, int y) {
+    return (std::abs(y - 40) <= 2 || (std::abs(x - 100) <= 2 && y >= 40)) ? 1.0 : 0.0;
+  });
+  const RobustResult result = detect(image);
+  bool horizontal = false, vertical = false;
+  for (const RobustSegment& s : result.segments) {
+    if (std::abs(s.start.y - 40) < 1.5 && std::abs(s.end.y - 40) < 1.5 && std::abs(s.end.x - s.start.x) > 150) horizontal = true;
+    if (std::abs(s.start.x - 100) < 1.5 && std::abs(s.end.x - 100) < 1.5 && std::abs(s.end.y - s.start.y) > 70) {
+      vertical = true;
+      EXPECT_GT(std::min(s.start.y, s.end.y), 30);  // it does not run on past the junction
+    }
+  }
+  EXPECT_TRUE(horizontal);
+  EXPECT_TRUE(vertical);
+}
+
+TEST(Grouping, LineInterruptedByARobotIsMergedAcrossTheGap) {
+  // A horizontal line with a dark robot (50 px wide, wider than grouping.max_gap_px) on it.
+  Image image = field_image(240, 100, [](int, int y) { return std::abs(y - 50) <= 2 ? 1.0 : 0.0; });
+  for (int y = 20; y < 60; ++y)
+    for (int x = 95; x < 145; ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      p[0] = p[1] = p[2] = 25;
+    }
+  const RobustResult merged = detect(image);
+  ASSERT_EQ(merged.segments.size(), 1u);
+  EXPECT_LT(std::min(merged.segments[0].start.x, merged.segments[0].end.x), 20);
+  EXPECT_GT(std::max(merged.segments[0].start.x, merged.segments[0].end.x), 220);
+  RobustParams no_merge;
+  no_merge.grouping.merge_gap_px = 0;
+  EXPECT_EQ(detect(image, no_merge).segments.size(), 2u);
+}
+
+TEST(Grouping, ACircleGivesShortChordsOnIt) {
+  // A circle of radius 60 px, 5 px wide: every segment is a short chord; its middle lies on the
+  // circle (no long false chords), its ends within the end extension (grouping.extend_px) of it.
+  const Image image = field_image(200, 160, [](int x, int y) {
+    return std::abs(std::hypot(x - 100.0, y - 80.0) - 60.0) <= 2.5 ? 1.0 : 0.0;
+  });
+  const RobustResult result = detect(image);
+  ASSERT_GE(result.segments.size(), 4u);
+  double total = 0;
+  for (const RobustSegment& s : result.segments) {
+    const SubpixelPoint middle{(s.start.x + s.end.x) / 2, (s.start.y + s.end.y) / 2};
+    EXPECT_NEAR(std::hypot(middle.x - 100, middle.y - 80), 60.0, 3.0) << middle.x << "," << middle.y;
+    for (const SubpixelPoint& p : {s.start, s.end}) {
+      EXPECT_NEAR(std::hypot(p.x - 100, p.y - 80), 60.0, 5.0) << p.x << "," << p.y;
+    }
+    total += std::hypot(s.end.x - s.start.x, s.end.y - s.start.y);
+  }
+  EXPECT_GT(total, 0.5 * 2 * 3.14159 * 60);  // more than half of the circumference
+}
+
+TEST(RobustDetector, YuyvInputGivesTheSameSegmentsAsRgb) {
+  const Image rgb = field_image(160, 100, [](int x, int y) { return coverage(y, 0.3 * x + 30, 2.5); });
+  // RGB to full-range YUV (JFIF), packed as Y0 U Y1 V with the pair's mean chroma.
+  Image yuyv(160, 100, PixelFormat::yuyv8);
+  for (int y = 0; y < 100; ++y) {
+    for (int x = 0; x < 160; x += 2) {
+      double u = 0, v = 0;
+      for (int k = 0; k < 2; ++k) {
+        const std::uint8_t* p = rgb.row(y) + 3 * (x + k);
+        yuyv.row(y)[2 * (x + k)] = luma(p[0], p[1], p[2]);
+        u += 128 - 0.168736 * p[0] - 0.331264 * p[1] + 0.5 * p[2];
+        v += 128 + 0.5 * p[0] - 0.418688 * p[1] - 0.081312 * p[2];
+      }
+      yuyv.row(y)[2 * x + 1] = static_cast<std::uint8_t>(std::lround(u / 2));
+      yuyv.row(y)[2 * x + 3] = static_cast<std::uint8_t>(std::lround(v / 2));
+    }
+  }
+  const RobustResult a = detect(rgb), b = detect(yuyv);
+  ASSERT_EQ(a.segments.size(), 1u);
+  ASSERT_EQ(b.segments.size(), 1u);
+  EXPECT_NEAR(a.segments[0].start.y, b.segments[0].start.y, 1.0);
+  EXPECT_NEAR(a.segments[0].end.y, b.segments[0].end.y, 1.0);
+}
+
+TEST(RobustDetector, FieldBoundaryIgnoresWhatIsAboveTheCarpet) {
+  // The top 30 rows are a grey hall with a white stripe (a wall marking): not the field.
+  Image image = field_image(200, 120, [](int, int y) { return std::abs(y - 80) <= 2 ? 1.0 : 0.0; });
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 200; ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      const bool stripe = y >= 12 && y <= 16;
+      p[0] = p[1] = p[2] = stripe ? 240 : 110;
+    }
+  const RobustResult result = detect(image);
+  ASSERT_FALSE(result.field_boundary.empty());
+  for (const SubpixelPoint& p : result.field_boundary) EXPECT_NEAR(p.y, 30, 4);
+  ASSERT_EQ(result.segments.size(), 1u);
+  EXPECT_NEAR(result.segments[0].start.y, 80, 1);
+  bool above = false;
+  for (const RejectedCandidate& r : result.rejected) above = above || r.reason == RejectReason::above_field_boundary;
+  EXPECT_TRUE(above);
+}
+
+TEST(RobustDetector, RenderedScenesMeetPrecisionAndRecallFloors) {
+  // Three fixed-seed scenes per look at 320x200 from the standard suite's camera.
+  PinholeIntrinsics k;
+  k.fx = k.fy = 320;
+  k.k1 = -0.05;
+  k.k2 = 0.01;
+  CameraMount mount;
+  mount.height = 0.75;
+  mount.pitch = 0.349;
+  const PinholeCamera camera = PinholeCamera(k, mount).resized(320, 200);
+  const FieldModel field = field_preset("msl");
+  RobustDetector detector;
+  RobustResult result;
+  for (Look look : all_looks()) {
+    Score score;
+    for (int i = 0; i < 3; ++i) {
+      const SuiteScene scene = random_scene(field, camera, look, suite_scene_seed(2026, static_cast<int>(look), i), 100);
+      detector.detect(render_scene(scene.scene).view(), result);
+      std::vector<DetectedSegment> segments;
+      for (const RobustSegment& s : result.segments) segments.push_back({s.start.x, s.start.y, s.end.x, s.end.y});
+      score += score_segments(scene.truth, segments);
+    }
+    EXPECT_GE(score.precision(), 0.95) << look_name(look);
+    EXPECT_GE(score.recall(), 0.80) << look_name(look);
+  }
+}
+
+TEST(RobustParams, Guards) {
+  RobustParams p;
+  EXPECT_NO_THROW(validate(p));
+  p.grouping.min_support = 1;
+  EXPECT_THROW(RobustDetector{p}, std::invalid_argument);
+  p = {};
+  p.stripes.trigger_max = 5;  // below trigger_min
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.stripes.noise_factor = std::nan("");
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.scan.column_spacing = -1;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.boundary.run_fraction = 0;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.grouping.angle_deg = 0;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  // Degenerate images: empty results, no throw; unreadable views throw.
+  RobustDetector detector;
+  RobustResult result;
+  const std::uint8_t pixels[12] = {};
+  detector.detect(ImageView{pixels, 2, 2, 6, PixelFormat::rgb8}, result);
+  EXPECT_TRUE(result.segments.empty());
+  EXPECT_THROW(detector.detect(ImageView{nullptr, 20, 20, 60, PixelFormat::rgb8}, result), std::invalid_argument);
+  EXPECT_THROW(detector.detect(ImageView{pixels, 3, 2, 6, PixelFormat::yuyv8}, result), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace fieldline
