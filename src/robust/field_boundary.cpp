@@ -16,7 +16,9 @@ int column_boundary(const PixelColour* colours, int count, int run_limit) {
     if (green) {
       top_green = i;
       run = 0;
-    } else if (!white && ++run >= run_limit) {
+    } else if (!white && top_green >= 0 && ++run >= run_limit) {
+      // Only after the carpet began: the bottom rows may be off it (the robot's own body, a
+      // vignetted, colourless corner) without ending it.
       break;
     }
   }

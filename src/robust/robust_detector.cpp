@@ -92,6 +92,18 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
   }
 }
 
+// In-place [1 2 1] / 4 smoothing along a scan line: grass blades and sensor noise make many tiny
+// gradient peaks inside a painted line; smoothing keeps its two edges the strongest.
+void smooth_121(std::uint8_t* y, int count) {
+  if (count < 3) return;
+  int previous = y[0];
+  for (int i = 1; i + 1 < count; ++i) {
+    const int current = y[i];
+    y[i] = static_cast<std::uint8_t>((previous + 2 * current + y[i + 1] + 2) >> 2);
+    previous = current;
+  }
+}
+
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
@@ -211,11 +223,14 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     for (std::size_t k = 0; k < columns; ++k) {
       const std::uint32_t first = column_first_[k];
       const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(h);
-      const std::uint8_t* y = luma_.data() + first;
+      std::uint8_t* y = luma_.data() + first;
+      if (params_.stripes.smoothing) smooth_121(y, h);
       const int top_sample = robust::column_boundary(c, samples, std::max(2, run_limit / kColourStep));
       const int top = top_sample < 0 ? -1 : std::min(h - 1, kColourStep * top_sample + kColourStep - 1);
       const PixelPoint column = lines_.pixels[first];
-      boundary_points_.push_back({double(column.x), top < 0 ? double(h - 1) : double(lines_.pixels[first + static_cast<std::uint32_t>(top)].y)});
+      // A column without any green (a vignetted corner, a robot filling it) says nothing about
+      // where the carpet ends; the hull interpolates across it.
+      if (top >= 0) boundary_points_.push_back({double(column.x), double(lines_.pixels[first + static_cast<std::uint32_t>(top)].y)});
       // Statistics from every fourth carpet pixel: plenty for a median.
       for (int i = 1; i + 1 <= top; i += 4) ++gradients[std::abs(int{y[i + 1]} - int{y[i - 1]})];
       for (int i = 1; i <= top_sample; ++i) {
@@ -231,6 +246,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
       std::uint8_t* y = luma_.data() + first;
       robust::read_luma(image, lines_, s, y);
+      if (params_.stripes.smoothing) smooth_121(y, count);
       for (int i = 1; i + 1 < count; ++i) ++gradients[std::abs(int{y[i + 1]} - int{y[i - 1]})];
     }
   }
@@ -259,6 +275,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     if (use_boundary && !lines_.vertical[static_cast<std::size_t>(s)]) {
       if (lines_.pixels[first].y < highest_field - params_.boundary.margin_px) continue;
       robust::read_luma(image, lines_, s, luma_.data() + first);
+      if (params_.stripes.smoothing) smooth_121(luma_.data() + first, count);
     }
     robust::find_stripes(context, s, luma_.data() + first, count, result.candidates, result.rejected);
   }

@@ -17,7 +17,8 @@ struct CarpetStats {
 };
 
 /// Index (from the start of a bottom-to-top column) of the topmost carpet pixel before a run of
-/// `run_limit` pixels that are neither green nor white; -1 if the column starts off the carpet.
+/// `run_limit` pixels that are neither green nor white, counted from the first green pixel on;
+/// -1 if the column has no green pixel.
 int column_boundary(const PixelColour* colours, int count, int run_limit);
 
 /// Lower convex hull (smallest y) of boundary points sorted by x, in place.
