@@ -1,6 +1,7 @@
 #include "fieldline/paper_detector.hpp"
 
-#include <chrono>
+#include "stage_clock.hpp"
+
 
 namespace fieldline {
 
@@ -12,10 +13,8 @@ void validate(const PaperParams& params) {
 }
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double microseconds(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double, std::micro>(to - from).count();
-}
+using Clock = detail::StageClock;
+using detail::microseconds;
 const PaperParams& validated(const PaperParams& params) {
   validate(params);
   return params;

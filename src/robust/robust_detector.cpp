@@ -1,11 +1,11 @@
 #include "fieldline/robust_detector.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
+#include "../core/stage_clock.hpp"
 #include "robust_stages.hpp"
 
 namespace fieldline {
@@ -110,10 +110,8 @@ void require(bool ok, const std::string& message) {
 
 std::string num(double v) { return std::to_string(v); }
 
-using Clock = std::chrono::steady_clock;
-double microseconds(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double, std::micro>(to - from).count();
-}
+using Clock = detail::StageClock;
+using detail::microseconds;
 
 // Median of a histogram of values 0..size-1; 0 when empty.
 int histogram_median(const std::uint32_t* histogram, int size) {
