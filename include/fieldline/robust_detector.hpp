@@ -40,6 +40,10 @@ struct StripeParams {
   /// (linear in between); a stripe wider than this is not a line.
   double max_width_top = 8.0;
   double max_width_bottom_fraction = 0.12;  ///< of the image height, at the bottom row
+  /// With a camera model: the largest stripe width per image row, in pixels (one entry per row;
+  /// see expected_stripe_widths in geometry/camera.hpp). Replaces the linear rule above when its
+  /// size equals the image height.
+  std::vector<float> max_width_by_row;
   int flank_px = 2;  ///< how far beyond each edge the sides are sampled
   bool smoothing = true;  ///< [1 2 1] smoothing of luma along each scan line before the edges
   /// The stripe's centre must be this fraction of the trigger brighter than its brighter side.

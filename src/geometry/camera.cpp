@@ -211,4 +211,30 @@ std::optional<FieldPoint> OmniCamera::pixel_to_ground(const RobotPose& pose, Ima
   return robot_to_field(pose, {*distance * std::cos(angle), *distance * std::sin(angle)});
 }
 
+std::vector<float> expected_stripe_widths(const PinholeCamera& camera, double line_width, double slack) {
+  const int h = camera.height();
+  std::vector<float> widths(static_cast<std::size_t>(h), 0.0f);
+  const RobotPose pose{};
+  const double u = camera.intrinsics().cx;
+  int highest_ground = -1;
+  for (int v = h - 1; v >= 0; --v) {
+    const auto ground = camera.pixel_to_ground(pose, ImagePoint{u, double(v)});
+    if (!ground) break;
+    const Projection here = camera.project(pose, *ground);
+    // Away from the camera (the image's vertical) and across (its horizontal), on the ground.
+    const double range = std::hypot(ground->x, ground->y);
+    const double fx = ground->x / range, fy = ground->y / range;
+    const Projection along = camera.project(pose, FieldPoint{ground->x + fx * line_width, ground->y + fy * line_width});
+    const Projection across = camera.project(pose, FieldPoint{ground->x - fy * line_width, ground->y + fx * line_width});
+    double width = 0;
+    if (along.pixel.v == along.pixel.v) width = std::max(width, std::abs(along.pixel.v - here.pixel.v));
+    if (across.pixel.u == across.pixel.u) width = std::max(width, std::abs(across.pixel.u - here.pixel.u));
+    widths[static_cast<std::size_t>(v)] = static_cast<float>(std::min(4096.0, std::max(1.0, width * slack + 2)));
+    highest_ground = v;
+  }
+  const float top = highest_ground >= 0 ? widths[static_cast<std::size_t>(highest_ground)] : 4.0f;
+  for (int v = 0; v < (highest_ground >= 0 ? highest_ground : h); ++v) widths[static_cast<std::size_t>(v)] = top;
+  return widths;
+}
+
 }  // namespace fieldline

@@ -138,6 +138,9 @@ void validate(const RobustParams& p) {
   require(s.max_width_top >= 1 && s.max_width_top <= 4096, "stripes.max_width_top must be in 1..4096, got " + num(s.max_width_top));
   require(s.max_width_bottom_fraction > 0 && s.max_width_bottom_fraction <= 1,
           "stripes.max_width_bottom_fraction must be in (0, 1], got " + num(s.max_width_bottom_fraction));
+  for (float w : s.max_width_by_row) {
+    require(std::isfinite(w) && w >= 1 && w <= 4096, "stripes.max_width_by_row entries must be in 1..4096 px");
+  }
   require(s.flank_px >= 0 && s.flank_px <= 64, "stripes.flank_px must be in 0..64, got " + num(s.flank_px));
   require(s.contrast_fraction >= 0 && s.contrast_fraction <= 10,
           "stripes.contrast_fraction must be in 0..10, got " + num(s.contrast_fraction));

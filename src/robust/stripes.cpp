@@ -111,7 +111,9 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     if (candidates.size() >= cap) break;
     const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
     const PixelPoint at = lines.pixels[first + static_cast<std::uint32_t>(i)];
-    const double max_width = params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
+    const double max_width = params.max_width_by_row.size() == static_cast<std::size_t>(height)
+                                 ? params.max_width_by_row[static_cast<std::size_t>(at.y)]
+                                 : params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
     // The falling edge: the first gradient valley below -trigger within the width allowed here.
     int j = i + 1;
     const int limit = std::min(count - 3, i + static_cast<int>(std::ceil(max_width)) + 1);

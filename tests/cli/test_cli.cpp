@@ -365,6 +365,16 @@ TEST_F(Cli, RenderWritesImagesWithTruthThatEvalReads) {
   EXPECT_GT(score["truth_length_px"].get<double>(), 0);
 }
 
+TEST_F(Cli, RobustModeTakesACameraForTheExpectedWidths) {
+  const CliRun r = run("render --camera " + camera_file() + " --pose -3,0.5,0.2 --size 320x200 --look clean --colour --out " + path("s"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CliRun with = run("detect --camera " + camera_file() + " " + path("s/render_0000.png"));
+  ASSERT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_FALSE(nlohmann::json::parse(with.out)["segments"].empty());
+  expect_one_line_error("detect --mode paper --camera " + camera_file() + " " + path("s/render_0000.png"), 2,
+                        "--camera applies to robust mode");
+}
+
 TEST_F(Cli, RenderSequenceHasPosesAndOdometry) {
   const CliRun r = run("render --camera " + camera_file() + " --size 160x120 --sequence 3 --out " + path("seq"));
   ASSERT_EQ(r.exit_code, 0) << r.err;

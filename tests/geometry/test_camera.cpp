@@ -122,6 +122,19 @@ TEST(PinholeCamera, ResizedKeepsTheViewAndGuardsHold) {
   EXPECT_THROW(PinholeCamera(PinholeIntrinsics{}, below), std::invalid_argument);
 }
 
+TEST(PinholeCamera, ExpectedStripeWidthsPerRow) {
+  const PinholeCamera camera = simple_camera();
+  const std::vector<float> widths = expected_stripe_widths(camera, 0.125);
+  ASSERT_EQ(widths.size(), 101u);
+  // Row 50 sees the ground 1 m ahead. A 0.125 m line across the view spans
+  // 100 * 0.125 / sqrt(2) = 8.84 px horizontally (more than the 5.88 px of one along the view,
+  // at (1.125, 0): v = 50 - 100 * 0.0884 / 1.5026); times the slack 2.5, plus 2 px.
+  EXPECT_NEAR(widths[50], 8.8388 * 2.5 + 2, 0.01);
+  // Nearer rows are wider; rows at the horizon and above take the highest ground row's value.
+  for (std::size_t v = 1; v < widths.size(); ++v) EXPECT_GE(widths[v], widths[v - 1]) << v;
+  EXPECT_EQ(widths[0], widths[1]);
+}
+
 TEST(OmniCamera, TableInterpolationAndRoundTrip) {
   OmniCalibration c;
   c.centre_u = 100;

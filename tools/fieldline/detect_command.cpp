@@ -5,16 +5,21 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 
 #include "config.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/debug_figures.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "json_output.hpp"
+#include "scene_config.hpp"
 
 namespace fieldline::cli {
 
 namespace {
+
+// The widest painted line of the leagues (MSL's 0.125 m); a narrower one only tightens nothing.
+constexpr double kLineWidthMetres = 0.125;
 
 // An output that cannot be written (kExitOutput).
 class OutputError : public std::runtime_error {
@@ -69,6 +74,18 @@ void add_param_flags(CLI::App& command, ParamFlags& flags) {
       command.add_option("--tolerance", flags.tolerance, "collinear when |determinant| < D (0..1e9; 5)");
   flags.max_search_points_option = command.add_option(
       "--max-search-points", flags.max_search_points, "cap on points in the triple search, 0 = none (0..4096; 256)");
+}
+
+RobustDetector& RobustDetectors::for_size(int width, int height) {
+  std::unique_ptr<RobustDetector>& detector = detectors_[{width, height}];
+  if (!detector) {
+    RobustParams params = params_;
+    if (camera_ && width >= 2 && height >= 2) {
+      params.stripes.max_width_by_row = expected_stripe_widths(camera_->resized(width, height), kLineWidthMetres);
+    }
+    detector = std::make_unique<RobustDetector>(params);
+  }
+  return *detector;
 }
 
 DetectorConfig effective_params(const ParamFlags& flags) {
@@ -155,9 +172,22 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     }
     json = &json_file;
   }
+  std::optional<PinholeCamera> camera;
+  if (!options.camera.empty()) {
+    if (config.mode == DetectorMode::paper) {
+      err << "fieldline: --camera applies to robust mode\n";
+      return kExitUsage;
+    }
+    try {
+      camera = load_pinhole_camera(options.camera);
+    } catch (const ConfigError& error) {
+      err << "fieldline: " << error.what() << "\n";
+      return kExitUsage;
+    }
+  }
   PaperDetector detector(params);
   PaperResult result;
-  RobustDetector robust(config.robust);
+  RobustDetectors robust(config.robust, camera ? &*camera : nullptr);
   RobustResult robust_result;
   const bool paper = config.mode == DetectorMode::paper;
   std::map<std::string, int> stems_used;
@@ -176,7 +206,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
         detector.detect(image.view(), result);
         line = result_to_json(path, config, result).dump();
       } else {
-        robust.detect(image.view(), robust_result);
+        robust.for_size(image.width(), image.height()).detect(image.view(), robust_result);
         line = result_to_json(path, config, robust_result).dump();
       }
       *json << line << "\n";

@@ -6,6 +6,10 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <map>
+#include <memory>
+
+#include "fieldline/geometry/camera.hpp"
 
 #include "config.hpp"
 #include "fieldline/paper_detector.hpp"
@@ -39,11 +43,25 @@ struct DetectOptions {
   std::vector<std::string> images;
   std::string json_path = "-";  ///< "-" = stdout
   std::string debug_dir;        ///< empty = no figures
+  std::string camera;           ///< robust mode: a pinhole camera file for the expected line widths
 };
 
 /// Runs detection over every image; returns the exit code. JSON goes to `out` (or the file),
 /// one line per image; one-line diagnostics go to `err`.
 int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err);
+
+/// Robust detectors per image size, each with the expected stripe widths of `camera` (rescaled to
+/// that size) when a camera is given: a camera model sets how wide a line may be in each row.
+class RobustDetectors {
+ public:
+  RobustDetectors(const RobustParams& params, const PinholeCamera* camera) : params_(params), camera_(camera) {}
+  RobustDetector& for_size(int width, int height);
+
+ private:
+  RobustParams params_;
+  const PinholeCamera* camera_;
+  std::map<std::pair<int, int>, std::unique_ptr<RobustDetector>> detectors_;
+};
 
 /// Prints the effective configuration as YAML; returns the exit code.
 int run_config(const ParamFlags& flags, std::ostream& out, std::ostream& err);

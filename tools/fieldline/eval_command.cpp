@@ -112,7 +112,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   const bool external = !options.command.empty();
   PaperDetector detector(config.paper);
   PaperResult result;
-  RobustDetector robust(config.robust);
+  RobustDetectors robust(config.robust, options.camera_widths ? &base : nullptr);
   RobustResult robust_result;
   struct Row {
     Score score;
@@ -152,7 +152,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
               segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
             }
           } else {
-            robust.detect(image.view(), robust_result);
+            robust.for_size(image.width(), image.height()).detect(image.view(), robust_result);
             for (const RobustSegment& seg : robust_result.segments) {
               segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
             }
@@ -216,6 +216,8 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
                      "(default: the built-in paper mode with the parameter flags)");
   command.add_option("--format", o.format, "suite output: table (markdown) or json")->check(CLI::IsMember({"table", "json"}));
   command.add_option("--keep-dir", o.keep_dir, "keep the suite's rendered images here (with --cmd)");
+  command.add_flag("--camera-widths", o.camera_widths,
+                   "robust mode: take the expected line widths from the suite's camera model");
   add_param_flags(command, flags);
 }
 

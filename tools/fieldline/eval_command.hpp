@@ -19,6 +19,7 @@ struct EvalOptions {
   std::string command;  ///< detector command with {image}; empty = the built-in paper mode
   std::string format = "table";
   std::string keep_dir;
+  bool camera_widths = false;  ///< robust mode: expected line widths from the suite's camera
 };
 
 void add_eval_options(CLI::App& command, EvalOptions& options, ParamFlags& flags);

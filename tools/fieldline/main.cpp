@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   detect->add_option("images", detect_options.images, "image files (PGM/PPM, PNG, JPEG)")->required();
   add_param_flags(*detect, detect_flags);
   detect->add_option("--json", detect_options.json_path, "write JSON here, one object per line; - = stdout (default)");
+  detect->add_option("--camera", detect_options.camera,
+                     "robust mode: pinhole camera YAML; sets the expected line width per image row")
+      ->check(CLI::ExistingFile);
   detect->add_option("--debug-dir", detect_options.debug_dir, "write figures as PNG here (paper mode: the paper's Fig. 3, 4, 5, 8; robust mode: candidates with rejection reasons, segments)");
 
   ParamFlags config_flags;

@@ -130,6 +130,13 @@ class OmniCamera {
   OmniCalibration calibration_;
 };
 
+/// The widest stripe a painted line of `line_width` metres can make along a scan line, per image
+/// row (camera.height() entries): the line's projected width across the image's rows and columns
+/// at the image's central column, times `slack` (oblique crossings, blur), plus 2 px. Rows at or
+/// above the horizon get the value of the highest row that sees the ground. For
+/// RobustParams::stripes.max_width_by_row. The robot's pose does not matter on a flat field.
+std::vector<float> expected_stripe_widths(const PinholeCamera& camera, double line_width, double slack = 2.5);
+
 /// Field point to robot frame and back (ground plane).
 FieldPoint field_to_robot(const RobotPose& pose, const FieldPoint& field_point);
 FieldPoint robot_to_field(const RobotPose& pose, const FieldPoint& robot_point);
