@@ -130,9 +130,17 @@ TEST(PinholeCamera, ExpectedStripeWidthsPerRow) {
   // 100 * 0.125 / sqrt(2) = 8.84 px horizontally (more than the 5.88 px of one along the view,
   // at (1.125, 0): v = 50 - 100 * 0.0884 / 1.5026); times the slack 2.5, plus 2 px.
   EXPECT_NEAR(widths[50], 8.8388 * 2.5 + 2, 0.01);
-  // Nearer rows are wider; rows at the horizon and above take the highest ground row's value.
+  // Nearer rows are wider.
   for (std::size_t v = 1; v < widths.size(); ++v) EXPECT_GE(widths[v], widths[v - 1]) << v;
-  EXPECT_EQ(widths[0], widths[1]);
+  // Pitched 0.2 rad down, the horizon is at v = 50 - 100 tan 0.2 = 29.7: rows 0..29 see no ground
+  // and take the value of row 30, the highest that does.
+  PinholeIntrinsics k = camera.intrinsics();
+  CameraMount mount = camera.mount();
+  mount.pitch = 0.2;
+  const std::vector<float> level = expected_stripe_widths(PinholeCamera(k, mount), 0.125);
+  EXPECT_EQ(level[0], level[30]);
+  EXPECT_EQ(level[29], level[30]);
+  EXPECT_LT(level[30], level[31]);
 }
 
 TEST(OmniCamera, TableInterpolationAndRoundTrip) {
