@@ -66,14 +66,14 @@ void add_param_flags(CLI::App& command, ParamFlags& flags) {
       ->check(CLI::ExistingFile);
   command.add_option("--mode", flags.mode, "robust (default) or paper (the paper's method, exactly)")
       ->check(CLI::IsMember({"robust", "paper"}));
-  flags.ray_count_option = command.add_option("--rays", flags.ray_count, "number of detection lines N (2..4096; 64)");
-  command.add_option("--origin", flags.origin, "ray origin: bottom, centre (full circle) or X,Y (bottom)");
-  flags.trigger_option = command.add_option("--trigger", flags.trigger, "transition when |A-B| > T (0..255; 50)");
-  flags.cell_size_option = command.add_option("--cell", flags.cell_size, "selection grid cell size in px (1..4096; 20)");
+  flags.ray_count_option = command.add_option("--rays", flags.ray_count, "paper mode: number of detection lines N (2..4096; 64)");
+  command.add_option("--origin", flags.origin, "paper mode: ray origin: bottom, centre (full circle) or X,Y (bottom)");
+  flags.trigger_option = command.add_option("--trigger", flags.trigger, "paper mode: transition when |A-B| > T (0..255; 50)");
+  flags.cell_size_option = command.add_option("--cell", flags.cell_size, "paper mode: selection grid cell size in px (1..4096; 20)");
   flags.tolerance_option =
-      command.add_option("--tolerance", flags.tolerance, "collinear when |determinant| < D (0..1e9; 5)");
+      command.add_option("--tolerance", flags.tolerance, "paper mode: collinear when |determinant| < D (0..1e9; 5)");
   flags.max_search_points_option = command.add_option(
-      "--max-search-points", flags.max_search_points, "cap on points in the triple search, 0 = none (0..4096; 256)");
+      "--max-search-points", flags.max_search_points, "paper mode: cap on points in the triple search, 0 = none (0..4096; 256)");
 }
 
 RobustDetector& RobustDetectors::for_size(int width, int height) {
