@@ -29,19 +29,23 @@ namespace {
 // colours[k * h + i] and its luma to luma[first[k] + i].
 constexpr int kColourStep = 4;  // column pixels between two colour samples
 
+// Column k's i-th sample from the bottom is pixel row h - 1 - i * step; its luma goes to
+// luma[first[k] + i] and, every `colour_every` samples, its colour to colours[k * n + i / colour_every].
 template <typename Read, typename Luma>
-void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int h,
-                     std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma, Read read, Luma read_luma) {
+void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
+                     int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma, Read read,
+                     Luma read_luma) {
   const std::size_t columns = first.size();
-  for (int i = 0; i < h; ++i) {
-    const std::uint8_t* row = image.row(h - 1 - i);
-    // Colour on every fourth row is enough for the boundary and the carpet's statistics; the
-    // stripes need luma on every row.
-    if (i % kColourStep == 0) {
+  const int h = image.height, step = lines.column_step;
+  for (int i = 0; i < n; ++i) {
+    const std::uint8_t* row = image.row(h - 1 - i * step);
+    // Colour every few samples is enough for the boundary and the carpet's statistics; the
+    // stripes need luma at every sample.
+    if (i % colour_every == 0) {
       for (std::size_t k = 0; k < columns; ++k) {
         const std::uint32_t p = first[k] + static_cast<std::uint32_t>(i);
         const PixelColour c = read(row, lines.pixels[first[k]].x);
-        colours[k * static_cast<std::size_t>(h) + static_cast<std::size_t>(i / kColourStep)] = c;
+        colours[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i / colour_every)] = c;
         luma[p] = c.luma;
       }
     } else {
@@ -53,12 +57,12 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
   }
 }
 
-void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int h,
-                  std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma) {
+void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
+                  int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma) {
   switch (image.format) {
     case PixelFormat::rgb8:
       read_columns_as(
-          image, lines, first, h, colours, luma,
+          image, lines, first, n, colour_every, colours, luma,
           [](const std::uint8_t* row, int x) {
             const std::uint8_t* p = row + 3 * x;
             return colour_of_rgb(p[0], p[1], p[2]);
@@ -70,7 +74,7 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
       break;
     case PixelFormat::bgr8:
       read_columns_as(
-          image, lines, first, h, colours, luma,
+          image, lines, first, n, colour_every, colours, luma,
           [](const std::uint8_t* row, int x) {
             const std::uint8_t* p = row + 3 * x;
             return colour_of_rgb(p[2], p[1], p[0]);
@@ -83,7 +87,7 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
     case PixelFormat::yuyv8:
     case PixelFormat::grey8:
       read_columns_as(
-          image, lines, first, h, colours, luma,
+          image, lines, first, n, colour_every, colours, luma,
           [&image](const std::uint8_t* row, int x) {
             return read_colour(row, static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format), x, image.format);
           },
@@ -215,19 +219,24 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       if (lines_.vertical[static_cast<std::size_t>(s)]) column_index_.push_back(s);
     }
     const std::size_t columns = column_index_.size();
-    const int h = image.height;
-    colours_.resize(columns * static_cast<std::size_t>(h));
+    // Samples per column (every column_step rows), and a colour sample every kColourStep rows.
+    const int n = columns ? static_cast<int>(lines_.begin[static_cast<std::size_t>(column_index_[0]) + 1] -
+                                             lines_.begin[static_cast<std::size_t>(column_index_[0])])
+                          : 0;
+    const int colour_every = std::max(1, kColourStep / lines_.column_step);
+    colours_.resize(columns * static_cast<std::size_t>(n));
     column_first_.resize(columns);
     for (std::size_t k = 0; k < columns; ++k) column_first_[k] = lines_.begin[static_cast<std::size_t>(column_index_[k])];
-    read_columns(image, lines_, column_first_, h, colours_, luma_);
-    const int samples = (h + kColourStep - 1) / kColourStep;  // colour samples per column, from the bottom
+    read_columns(image, lines_, column_first_, n, colour_every, colours_, luma_);
+    const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
+    const int run_samples = std::max(2, run_limit / (colour_every * lines_.column_step));
     for (std::size_t k = 0; k < columns; ++k) {
       const std::uint32_t first = column_first_[k];
-      const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(h);
+      const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(n);
       std::uint8_t* y = luma_.data() + first;
-      if (params_.stripes.smoothing) smooth_121(y, h);
-      const int top_sample = robust::column_boundary(c, samples, std::max(2, run_limit / kColourStep));
-      const int top = top_sample < 0 ? -1 : std::min(h - 1, kColourStep * top_sample + kColourStep - 1);
+      if (params_.stripes.smoothing) smooth_121(y, n);
+      const int top_sample = robust::column_boundary(c, samples, run_samples);
+      const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every * top_sample + colour_every - 1);
       const PixelPoint column = lines_.pixels[first];
       // A column without any green (a vignetted corner, a robot filling it) says nothing about
       // where the carpet ends; the hull interpolates across it.

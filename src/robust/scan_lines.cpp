@@ -16,6 +16,9 @@ void validate(const ScanLineParams& params) {
     throw std::invalid_argument("scan.row_spacing must be in 0..1024 (0 = automatic), got " +
                                 std::to_string(params.row_spacing));
   }
+  if (params.column_step < 1 || params.column_step > 4) {
+    throw std::invalid_argument("scan.column_step must be in 1..4, got " + std::to_string(params.column_step));
+  }
   if (!(params.top_row_spacing_fraction >= 0.1 && params.top_row_spacing_fraction <= 1.0)) {
     throw std::invalid_argument("scan.top_row_spacing_fraction must be in 0.1..1, got " +
                                 std::to_string(params.top_row_spacing_fraction));
@@ -39,6 +42,7 @@ void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanL
   lines.pixels.clear();
   lines.begin.clear();
   lines.vertical.clear();
+  lines.column_step = params.pattern == ScanPattern::grid ? params.column_step : 1;
   const auto close_line = [&](bool vertical) {
     lines.vertical.push_back(vertical ? 1 : 0);
     lines.begin.push_back(static_cast<std::uint32_t>(lines.pixels.size()));
@@ -54,7 +58,7 @@ void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanL
   } else {
     const int column_spacing = params.column_spacing > 0 ? params.column_spacing : std::max(4, w / 64);
     for (int x = column_spacing / 2; x < w; x += column_spacing) {
-      for (int y = h - 1; y >= 0; --y) lines.pixels.push_back({x, y});
+      for (int y = h - 1; y >= 0; y -= params.column_step) lines.pixels.push_back({x, y});
       close_line(true);
     }
     const double bottom = params.row_spacing > 0 ? params.row_spacing : std::max(4, h / 30);

@@ -87,6 +87,9 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const CarpetStats& carpet = *context.carpet;
   const std::uint32_t first = lines.begin[static_cast<std::size_t>(scan)];
   const int trigger = carpet.trigger;
+  // Pixels per sample along this scan line (columns may skip rows).
+  const int step = lines.vertical[static_cast<std::size_t>(scan)] ? lines.column_step : 1;
+  const int flank = std::max(step > 1 ? 1 : 0, params.flank_px / step);
   const int height = lines.height;
   const double bottom_width = params.max_width_bottom_fraction * height;
   const bool colour = carpet.colour && params.use_colour;
@@ -116,7 +119,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
                                  : params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
     // The falling edge: the first gradient valley below -trigger within the width allowed here.
     int j = i + 1;
-    const int limit = std::min(count - 3, i + static_cast<int>(std::ceil(max_width)) + 1);
+    const int limit = std::min(count - 3, i + static_cast<int>(std::ceil(max_width / step)) + 1);
     bool found = false;
     for (; j <= limit; ++j) {
       const int f = gradient(j);
@@ -133,7 +136,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const double fall = j + parabola_offset(gradient(j - 1), gradient(j), gradient(j + 1));
     const double centre = (rise + fall) / 2;
     const int middle = std::clamp(static_cast<int>(std::lround(centre)), 0, count - 1);
-    const int before = std::max(0, i - 1 - params.flank_px), after = std::min(count - 1, j + 1 + params.flank_px);
+    const int before = std::max(0, i - 1 - flank), after = std::min(count - 1, j + 1 + flank);
     const int contrast = int{y[middle]} - std::max(int{y[before]}, int{y[after]});
     const SubpixelPoint where = position_of(lines, first, count, centre);
     i = j;  // continue after this stripe
@@ -177,7 +180,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     }
     LineCandidate candidate;
     candidate.at = where;
-    candidate.width = fall - rise;
+    candidate.width = (fall - rise) * step;
     candidate.dx = -gy / norm;
     candidate.dy = gx / norm;
     candidate.contrast = contrast;

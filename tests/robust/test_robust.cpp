@@ -69,6 +69,18 @@ TEST(Stripes, WidthAndSubPixelCentreOfAHorizontalLine) {
   EXPECT_LE(s.confidence, 1.0);
 }
 
+TEST(Stripes, ColumnsSampledEverySecondRowMeasureWidthsInPixels) {
+  const Image image = field_image(160, 80, [](int, int y) { return coverage(y, 40.0, 3.5); });  // 7 px wide
+  RobustParams params;
+  params.scan.column_step = 2;
+  const RobustResult result = detect(image, params);
+  ASSERT_EQ(result.segments.size(), 1u);
+  EXPECT_NEAR(result.segments[0].start.y, 40.0, 0.6);
+  EXPECT_NEAR(result.segments[0].width, 7.0, 1.5);
+  params.scan.column_step = 5;
+  EXPECT_THROW(validate(params), std::invalid_argument);
+}
+
 TEST(Stripes, StepsWideBandsAndGreenStripesAreNotLines) {
   // A bright step (a sun patch's edge), a band wider than any line, and a bright *green* stripe.
   Image image = field_image(160, 120, [](int, int y) { return y >= 100 ? 1.0 : 0.0; });

@@ -31,6 +31,7 @@ std::vector<RobustField> robust_fields(RobustParams& p) {
   return {
       {"scan", "column_spacing", F::integer, &p.scan.column_spacing},
       {"scan", "row_spacing", F::integer, &p.scan.row_spacing},
+      {"scan", "column_step", F::integer, &p.scan.column_step},
       {"scan", "top_row_spacing_fraction", F::number, nullptr, &p.scan.top_row_spacing_fraction},
       {"stripes", "noise_factor", F::number, nullptr, &p.stripes.noise_factor},
       {"stripes", "trigger_min", F::integer, &p.stripes.trigger_min},

@@ -21,6 +21,11 @@ struct ScanLineParams {
   ScanPattern pattern = ScanPattern::grid;
   /// Pixels between vertical scan lines; 0 = automatic, max(4, W / 64) (10 px at 640 wide).
   int column_spacing = 0;
+  /// Rows between two samples of a vertical scan line (1..4). 2 halves the memory a frame's
+  /// columns touch, the scan's largest cost: about 35 % less time per 640x480 frame with the
+  /// standard suite's accuracy nearly unchanged, but TORSO-21 image 1's F1 falls from 0.72 to 0.66
+  /// (thin, blurred real lines lose their edges), so the default keeps every row.
+  int column_step = 1;
   /// Pixels between horizontal scan lines at the bottom row; 0 = automatic, max(4, H / 30).
   int row_spacing = 0;
   /// Spacing at the top row as a fraction of the bottom spacing (0.1..1): denser near the horizon.
@@ -41,6 +46,7 @@ struct ScanLines {
   std::vector<std::ptrdiff_t> offsets;   ///< byte offset of each pixel in the layout
   std::vector<std::uint32_t> begin;      ///< count() + 1 offsets into `pixels`
   std::vector<std::uint8_t> vertical;    ///< per scan line: 1 for a bottom-to-top column
+  int column_step = 1;                   ///< pixels between two samples of a column
   int count() const { return static_cast<int>(vertical.size()); }
   int longest() const;
   bool matches(const ImageView& image) const {
