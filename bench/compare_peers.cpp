@@ -25,6 +25,7 @@
 #include "bench_support.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
+#include "config.hpp"
 #include "fieldline/truth/scoring.hpp"
 
 namespace fieldline::bench {
@@ -39,7 +40,7 @@ struct Peer {
   std::function<void(const cv::Mat& grey, std::vector<DetectedSegment>& segments)> detect;
 };
 
-std::vector<Peer> make_peers() {
+std::vector<Peer> make_peers(const RobustParams& robust_params) {
   std::vector<Peer> peers;
   auto detector = std::make_shared<PaperDetector>();
   auto result = std::make_shared<PaperResult>();
@@ -52,9 +53,9 @@ std::vector<Peer> make_peers() {
                      for (const Segment& s : result->segments)
                        out.push_back({double(s.start.x), double(s.start.y), double(s.end.x), double(s.end.y)});
                    }});
-  auto robust = std::make_shared<RobustDetector>();
+  auto robust = std::make_shared<RobustDetector>(robust_params);
   auto robust_result = std::make_shared<RobustResult>();
-  peers.push_back({"fieldline robust mode", "its defaults (RobustParams{}), RGB input", true,
+  peers.push_back({"fieldline robust mode", "its defaults (RobustParams{}) unless --robust-config is given, RGB input", true,
                    [robust, robust_result](const cv::Mat& image, std::vector<DetectedSegment>& out) {
                      robust->detect(ImageView{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step),
                                               image.channels() == 3 ? PixelFormat::rgb8 : PixelFormat::grey8},
@@ -120,7 +121,7 @@ int main(int argc, char** argv) {
   using namespace fieldline;
   using namespace fieldline::bench;
   int rounds = 4, scenes = 25;
-  std::string out_path = "docs/BENCHMARKS.md", only;
+  std::string out_path = "docs/BENCHMARKS.md", only, robust_config;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--rounds") == 0 && a + 1 < argc) {
       rounds = std::max(1, std::atoi(argv[++a]));
@@ -128,17 +129,29 @@ int main(int argc, char** argv) {
       scenes = std::max(1, std::atoi(argv[++a]));
     } else if (std::strcmp(argv[a], "--out") == 0 && a + 1 < argc) {
       out_path = argv[++a];
+    } else if (std::strcmp(argv[a], "--robust-config") == 0 && a + 1 < argc) {
+      robust_config = argv[++a];  // a fieldline YAML config; its robust sections set robust mode
     } else if (std::strcmp(argv[a], "--only") == 0 && a + 1 < argc) {
       only = argv[++a];  // keep only detectors whose name starts with this (for quick checks)
     } else {
-      std::cerr << "usage: fieldline_compare_peers [--rounds N] [--scenes N] [--out FILE] [--only NAME_PREFIX]\n";
+      std::cerr << "usage: fieldline_compare_peers [--rounds N] [--scenes N] [--out FILE] [--only NAME_PREFIX]"
+                   " [--robust-config FILE.yaml]\n";
       return 2;
     }
   }
   cv::setNumThreads(1);
   std::cerr << "rendering the standard suite (" << scenes << " scenes per look)...\n";
   const std::vector<BenchImage> images = suite_images(FIELDLINE_SUITE, scenes);
-  std::vector<Peer> peers = make_peers();
+  cli::DetectorConfig config;
+  if (!robust_config.empty()) {
+    try {
+      cli::apply_config_file(robust_config, config);
+    } catch (const cli::ConfigError& error) {
+      std::cerr << "fieldline_compare_peers: " << error.what() << "\n";
+      return 2;
+    }
+  }
+  std::vector<Peer> peers = make_peers(config.robust);
   if (!only.empty()) {
     peers.erase(std::remove_if(peers.begin(), peers.end(), [&](const Peer& p) { return p.name.rfind(only, 0) != 0; }),
                 peers.end());

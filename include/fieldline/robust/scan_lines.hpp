@@ -22,7 +22,7 @@ struct ScanLineParams {
   /// Pixels between vertical scan lines; 0 = automatic, max(4, W / 64) (10 px at 640 wide).
   int column_spacing = 0;
   /// Rows between two samples of a vertical scan line (1..4). 2 halves the memory a frame's
-  /// columns touch, the scan's largest cost: about 35 % less time per 640x480 frame with the
+  /// columns touch, the scan's largest cost: about 27 % less time per 640x480 frame with the
   /// standard suite's accuracy nearly unchanged, but TORSO-21 image 1's F1 falls from 0.72 to 0.66
   /// (thin, blurred real lines lose their edges), so the default keeps every row.
   int column_step = 1;
