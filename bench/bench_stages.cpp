@@ -14,6 +14,7 @@
 
 #include "bench_support.hpp"
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/robust_detector.hpp"
 
 namespace fieldline::bench {
 namespace {
@@ -65,6 +66,34 @@ void BM_PaperFrameColour(benchmark::State& state) {
   PaperDetector detector;
   PaperResult result;
   run_frames(state, inputs.size(), [&](std::size_t i) { detector.detect(inputs[i]->colour.view(), result); });
+}
+
+void BM_RobustFrameColour(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  RobustDetector detector;
+  RobustResult result;
+  double candidates = 0;
+  run_frames(state, inputs.size(), [&](std::size_t i) {
+    detector.detect(inputs[i]->colour.view(), result);
+    candidates += static_cast<double>(result.candidates.size());
+  });
+  state.counters["candidates"] = candidates / static_cast<double>(state.iterations());
+}
+
+// Robust mode's worst case: colour noise, every scan pixel an edge; bounded by its caps.
+void BM_RobustUniformNoiseFrame(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  std::vector<Image> frames;
+  std::mt19937 engine(54321);
+  for (int f = 0; f < 4; ++f) {
+    Image image(w, h, PixelFormat::rgb8);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < 3 * w; ++x) image.row(y)[x] = static_cast<std::uint8_t>(engine() & 0xFF);
+    frames.push_back(std::move(image));
+  }
+  RobustDetector detector;
+  RobustResult result;
+  run_frames(state, frames.size(), [&](std::size_t i) { detector.detect(frames[i].view(), result); });
 }
 
 // The stages one by one, on the intermediate results of each input.
@@ -214,6 +243,8 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_PaperFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustUniformNoiseFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scan)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Select)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Collinear)->Apply(sizes)->Unit(benchmark::kMicrosecond);
