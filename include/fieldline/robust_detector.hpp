@@ -33,7 +33,7 @@ namespace fieldline {
 struct StripeParams {
   /// Trigger = clamp(noise_factor * sigma, trigger_min, trigger_max), sigma the carpet's robust
   /// gradient noise (gradient = Y[i+1] - Y[i-1] along a scan line).
-  double noise_factor = 4.0;
+  double noise_factor = 2.5;
   int trigger_min = 10;   ///< grey levels
   int trigger_max = 60;   ///< grey levels
   /// Expected line width along a scan line, in pixels, from the top row to the bottom row
@@ -45,6 +45,7 @@ struct StripeParams {
   /// size equals the image height.
   std::vector<float> max_width_by_row;
   int flank_px = 2;  ///< how far beyond each edge the sides are sampled
+  int edge_span = 2;  ///< edges from Y[i + span] - Y[i - span] along the scan line (1..4)
   bool smoothing = true;  ///< [1 2 1] smoothing of luma along each scan line before the edges
   /// The stripe's centre must be this fraction of the trigger brighter than its brighter side.
   double contrast_fraction = 0.5;

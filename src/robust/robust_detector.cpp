@@ -145,6 +145,7 @@ void validate(const RobustParams& p) {
   for (float w : s.max_width_by_row) {
     require(std::isfinite(w) && w >= 1 && w <= 4096, "stripes.max_width_by_row entries must be in 1..4096 px");
   }
+  require(s.edge_span >= 1 && s.edge_span <= 4, "stripes.edge_span must be in 1..4, got " + num(s.edge_span));
   require(s.flank_px >= 0 && s.flank_px <= 64, "stripes.flank_px must be in 0..64, got " + num(s.flank_px));
   require(s.contrast_fraction >= 0 && s.contrast_fraction <= 10,
           "stripes.contrast_fraction must be in 0..10, got " + num(s.contrast_fraction));
@@ -242,7 +243,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       // where the carpet ends; the hull interpolates across it.
       if (top >= 0) boundary_points_.push_back({double(column.x), double(lines_.pixels[first + static_cast<std::uint32_t>(top)].y)});
       // Statistics from every fourth carpet pixel: plenty for a median.
-      for (int i = 1; i + 1 <= top; i += 4) ++gradients[std::abs(int{y[i + 1]} - int{y[i - 1]})];
+      const int span = params_.stripes.edge_span;
+      for (int i = span; i + span <= top; i += 4) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
       for (int i = 1; i <= top_sample; ++i) {
         if (c[i].greenness > 8) {
           ++chromas[c[i].chroma];
@@ -257,7 +259,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       std::uint8_t* y = luma_.data() + first;
       robust::read_luma(image, lines_, s, y);
       if (params_.stripes.smoothing) smooth_121(y, count);
-      for (int i = 1; i + 1 < count; ++i) ++gradients[std::abs(int{y[i + 1]} - int{y[i - 1]})];
+      const int span = params_.stripes.edge_span;
+      for (int i = span; i + span < count; ++i) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
   }
   if (use_boundary && !boundary_points_.empty()) {

@@ -95,7 +95,10 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const bool colour = carpet.colour && params.use_colour;
   const int green_side = std::max(3, static_cast<int>(params.green_side_fraction * carpet.greenness));
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
-  const auto gradient = [&](int i) { return int{y[i + 1]} - int{y[i - 1]}; };
+  // Gradient over 2 * span samples: a wider span keeps the soft edges of blurred lines above the
+  // trigger.
+  const int span = params.edge_span;
+  const auto gradient = [&](int i) { return int{y[i + span]} - int{y[i - span]}; };
   // Colour only where a stripe is tested: read from the image itself.
   const auto colour_at = [&](int i) {
     const std::uint32_t p = first + static_cast<std::uint32_t>(i);
@@ -105,11 +108,12 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     if (rejected.size() < cap) rejected.push_back({position_of(lines, first, count, index), reason});
   };
 
-  for (int i = 2; i + 2 < count; ++i) {
+  const int margin = span + 1;  // gradient(i +- 1) reads y[i +- (span + 1)]
+  for (int i = margin; i + margin < count; ++i) {
     // The hot path: skip to the next gradient above the trigger (almost every pixel is skipped).
-    while (i + 2 < count && int{y[i + 1]} - int{y[i - 1]} <= trigger) ++i;
-    if (i + 2 >= count) break;
-    const int g = int{y[i + 1]} - int{y[i - 1]};
+    while (i + margin < count && int{y[i + span]} - int{y[i - span]} <= trigger) ++i;
+    if (i + margin >= count) break;
+    const int g = int{y[i + span]} - int{y[i - span]};
     if (g < gradient(i - 1) || g <= gradient(i + 1)) continue;  // not a rising edge's peak
     if (candidates.size() >= cap) break;
     const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
@@ -119,7 +123,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
                                  : params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
     // The falling edge: the first gradient valley below -trigger within the width allowed here.
     int j = i + 1;
-    const int limit = std::min(count - 3, i + static_cast<int>(std::ceil(max_width / step)) + 1);
+    const int limit = std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_width / step)) + 1);
     bool found = false;
     for (; j <= limit; ++j) {
       const int f = gradient(j);
@@ -136,7 +140,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const double fall = j + parabola_offset(gradient(j - 1), gradient(j), gradient(j + 1));
     const double centre = (rise + fall) / 2;
     const int middle = std::clamp(static_cast<int>(std::lround(centre)), 0, count - 1);
-    const int before = std::max(0, i - 1 - flank), after = std::min(count - 1, j + 1 + flank);
+    const int before = std::max(0, i - span - flank), after = std::min(count - 1, j + span + flank);
     const int contrast = int{y[middle]} - std::max(int{y[before]}, int{y[after]});
     const SubpixelPoint where = position_of(lines, first, count, centre);
     i = j;  // continue after this stripe

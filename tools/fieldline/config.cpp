@@ -39,6 +39,7 @@ std::vector<RobustField> robust_fields(RobustParams& p) {
       {"stripes", "max_width_top", F::number, nullptr, &p.stripes.max_width_top},
       {"stripes", "max_width_bottom_fraction", F::number, nullptr, &p.stripes.max_width_bottom_fraction},
       {"stripes", "flank_px", F::integer, &p.stripes.flank_px},
+      {"stripes", "edge_span", F::integer, &p.stripes.edge_span},
       {"stripes", "smoothing", F::flag, nullptr, nullptr, &p.stripes.smoothing},
       {"stripes", "contrast_fraction", F::number, nullptr, &p.stripes.contrast_fraction},
       {"stripes", "green_side_fraction", F::number, nullptr, &p.stripes.green_side_fraction},
