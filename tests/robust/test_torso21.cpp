@@ -28,15 +28,17 @@ Score score_sample(int index) {
 TEST(Torso21, IndoorImageWithCentreCircle) {
   const Score score = score_sample(1);
   EXPECT_GE(score.precision(), 0.90);
-  EXPECT_GE(score.recall(), 0.50);
-  EXPECT_GE(score.f1(), 0.65);
+  EXPECT_GE(score.recall(), 0.55);
+  EXPECT_GE(score.f1(), 0.70);
 }
 
-TEST(Torso21, SunPatchesDoNotFloodTheResultWithFalseSegments) {
-  // Robust mode finds almost none of this image's faint, grass-covered lines (F1 ~0); what it
-  // does report must not be the sun patches' edges.
+TEST(Torso21, SunPatchesAreNotLinesAndSomeShadedLinesAreFound) {
+  // The lines in the shade are faint and covered by grass blades: robust mode finds a quarter of
+  // them (F1 ~0.38), and what it reports is not the sun patches' edges.
   const Score score = score_sample(2);
-  EXPECT_TRUE(score.detected_length < 150 || score.precision() >= 0.5) << score.detected_length;
+  EXPECT_GE(score.precision(), 0.90);
+  EXPECT_GE(score.recall(), 0.20);
+  EXPECT_GE(score.f1(), 0.33);
 }
 
 }  // namespace

@@ -22,9 +22,9 @@ struct ScanLineParams {
   /// Pixels between vertical scan lines; 0 = automatic, max(4, W / 64) (10 px at 640 wide).
   int column_spacing = 0;
   /// Rows between two samples of a vertical scan line (1..4). 2 halves the memory a frame's
-  /// columns touch, the scan's largest cost: about 27 % less time per 640x480 frame with the
-  /// standard suite's accuracy nearly unchanged, but TORSO-21 image 1's F1 falls from 0.72 to 0.66
-  /// (thin, blurred real lines lose their edges), so the default keeps every row.
+  /// columns touch, the scan's largest cost: about 30 % less time per 640x480 frame, but recall on
+  /// the standard suite falls by up to 0.13 and TORSO-21 image 1's F1 from 0.74 to 0.69 (thin,
+  /// blurred lines lose their edges), so the default keeps every row.
   int column_step = 1;
   /// Pixels between horizontal scan lines at the bottom row; 0 = automatic, max(4, H / 30).
   int row_spacing = 0;
