@@ -55,6 +55,11 @@ if(TARGET fieldline_instruction_count)
                    $<TARGET_FILE:fieldline_instruction_count> ${PROJECT_SOURCE_DIR}/bench/data/noisy_320x200.png
                    ${PROJECT_SOURCE_DIR}/bench/instruction_baseline.txt)
   set_tests_properties(perf.callgrind_instructions PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  add_test(NAME perf.callgrind_instructions_robust
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perf/check_instructions.sh
+                   $<TARGET_FILE:fieldline_instruction_count> ${PROJECT_SOURCE_DIR}/bench/data/noisy_320x200_rgb.png
+                   ${PROJECT_SOURCE_DIR}/bench/instruction_baseline_robust.txt fieldline_measured_robust_frames --robust)
+  set_tests_properties(perf.callgrind_instructions_robust PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 fieldline_test(test_robust robust/test_robust.cpp)

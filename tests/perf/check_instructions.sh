@@ -2,17 +2,17 @@
 # Instruction-count regression check: callgrind counts the instructions of ten paper-mode frames
 # on a fixed image and the count must not exceed the recorded baseline by more than the tolerance.
 # A count far below the baseline passes with a note to record the new figure.
-# Usage: check_instructions.sh BINARY IMAGE BASELINE_FILE
+# Usage: check_instructions.sh BINARY IMAGE BASELINE_FILE [FUNCTION [BINARY_FLAG]]
 set -euo pipefail
-binary=$1 image=$2 baseline_file=$3
+binary=$1 image=$2 baseline_file=$3 function=${4:-fieldline_measured_frames} flag=${5:-}
 if ! command -v valgrind >/dev/null; then
   echo "valgrind is not installed: skipped (scripts/setup.sh installs it)"
   exit 77
 fi
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-valgrind --tool=callgrind --toggle-collect=fieldline_measured_frames --callgrind-out-file="$out/callgrind.out" \
-  "$binary" "$image" >"$out/stdout" 2>"$out/stderr"
+valgrind --tool=callgrind --toggle-collect="$function" --callgrind-out-file="$out/callgrind.out" \
+  "$binary" $flag "$image" >"$out/stdout" 2>"$out/stderr"
 count=$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$out/stderr" | tail -n 1)
 baseline=$(grep -v '^#' "$baseline_file" | awk 'NF {print $1; exit}')
 tolerance=$(grep -v '^#' "$baseline_file" | awk 'NF {print $2; exit}')
