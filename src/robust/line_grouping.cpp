@@ -49,7 +49,7 @@ Line fit(const std::vector<LineCandidate>& c, const std::vector<std::uint32_t>& 
 }  // namespace
 
 void group_candidates(const std::vector<LineCandidate>& c, int width, int height, const GroupingParams& params,
-                      GroupingBuffers& b, std::vector<RobustSegment>& segments, std::vector<RejectedCandidate>& rejected) {
+                      std::size_t rejected_cap, GroupingBuffers& b, std::vector<RobustSegment>& segments, std::vector<RejectedCandidate>& rejected) {
   segments.clear();
   const std::size_t n = c.size();
   if (n == 0) return;
@@ -246,7 +246,7 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
     segments[j] = moving;
   }
   for (std::uint32_t i = 0; i < n; ++i) {
-    if (!b.used[i] && rejected.size() < static_cast<std::size_t>(4096)) rejected.push_back({c[i].at, RejectReason::not_on_a_line});
+    if (!b.used[i] && rejected.size() < rejected_cap) rejected.push_back({c[i].at, RejectReason::not_on_a_line});
   }
 }
 

@@ -57,32 +57,30 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
   }
 }
 
+// Three bytes per pixel with red at byte `R` and blue at byte `2 - R` (rgb8: R = 0, bgr8: R = 2).
+template <int R>
+void read_columns_3(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
+                    int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma) {
+  read_columns_as(
+      image, lines, first, n, colour_every, colours, luma,
+      [](const std::uint8_t* row, int x) {
+        const std::uint8_t* p = row + 3 * x;
+        return colour_of_rgb(p[R], p[1], p[2 - R]);
+      },
+      [](const std::uint8_t* row, int x) {
+        const std::uint8_t* p = row + 3 * x;
+        return fieldline::luma(p[R], p[1], p[2 - R]);
+      });
+}
+
 void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
                   int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma) {
   switch (image.format) {
     case PixelFormat::rgb8:
-      read_columns_as(
-          image, lines, first, n, colour_every, colours, luma,
-          [](const std::uint8_t* row, int x) {
-            const std::uint8_t* p = row + 3 * x;
-            return colour_of_rgb(p[0], p[1], p[2]);
-          },
-          [](const std::uint8_t* row, int x) {
-            const std::uint8_t* p = row + 3 * x;
-            return fieldline::luma(p[0], p[1], p[2]);
-          });
+      read_columns_3<0>(image, lines, first, n, colour_every, colours, luma);
       break;
     case PixelFormat::bgr8:
-      read_columns_as(
-          image, lines, first, n, colour_every, colours, luma,
-          [](const std::uint8_t* row, int x) {
-            const std::uint8_t* p = row + 3 * x;
-            return colour_of_rgb(p[2], p[1], p[0]);
-          },
-          [](const std::uint8_t* row, int x) {
-            const std::uint8_t* p = row + 3 * x;
-            return fieldline::luma(p[2], p[1], p[0]);
-          });
+      read_columns_3<2>(image, lines, first, n, colour_every, colours, luma);
       break;
     case PixelFormat::yuyv8:
     case PixelFormat::grey8:
@@ -295,7 +293,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   const Clock::time_point found = Clock::now();
 
   robust::GroupingBuffers buffers{cell_start_, cell_items_, cell_stamp_, order_, inliers_, run_, used_, projections_, pieces_, stamp_};
-  robust::group_candidates(result.candidates, image.width, image.height, params_.grouping, buffers, result.segments,
+  robust::group_candidates(result.candidates, image.width, image.height, params_.grouping,
+                           static_cast<std::size_t>(params_.stripes.max_candidates), buffers, result.segments,
                            result.rejected);
   const Clock::time_point grouped = Clock::now();
   result.timing.scan_us = microseconds(start, scanned);

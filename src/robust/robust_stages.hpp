@@ -43,7 +43,8 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* lu
 /// Reads one scan line's luma into `out` (specialised per format; rows are contiguous).
 void read_luma(const ImageView& image, const ScanLines& lines, int scan, std::uint8_t* out);
 
-/// Groups candidates into segments (deterministic, bounded), then merges collinear pieces.
+/// Groups candidates into segments (deterministic, bounded), then merges collinear pieces; free
+/// candidates are recorded as rejected up to `rejected_cap` entries in all.
 struct GroupingBuffers {
   std::vector<std::uint32_t>& cell_start;
   std::vector<std::uint32_t>& cell_items;
@@ -57,7 +58,7 @@ struct GroupingBuffers {
   std::uint32_t& stamp;
 };
 void group_candidates(const std::vector<LineCandidate>& candidates, int width, int height, const GroupingParams& params,
-                      GroupingBuffers& buffers, std::vector<RobustSegment>& segments,
+                      std::size_t rejected_cap, GroupingBuffers& buffers, std::vector<RobustSegment>& segments,
                       std::vector<RejectedCandidate>& rejected);
 
 }  // namespace fieldline::robust

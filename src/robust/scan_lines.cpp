@@ -26,12 +26,6 @@ void validate(const ScanLineParams& params) {
   validate(params.radial);
 }
 
-int ScanLines::longest() const {
-  int longest = 0;
-  for (int i = 0; i < count(); ++i) longest = std::max<int>(longest, static_cast<int>(begin[i + 1] - begin[i]));
-  return longest;
-}
-
 void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanLines& lines) {
   validate(params);
   const int w = image.width, h = image.height;

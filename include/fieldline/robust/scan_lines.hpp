@@ -48,7 +48,6 @@ struct ScanLines {
   std::vector<std::uint8_t> vertical;    ///< per scan line: 1 for a bottom-to-top column
   int column_step = 1;                   ///< pixels between two samples of a column
   int count() const { return static_cast<int>(vertical.size()); }
-  int longest() const;
   bool matches(const ImageView& image) const {
     return width == image.width && height == image.height && stride == image.stride && format == image.format;
   }
