@@ -73,11 +73,19 @@ void BM_RobustFrameColour(benchmark::State& state) {
   RobustDetector detector;
   RobustResult result;
   double candidates = 0;
+  std::vector<double> scan, stripes, grouping;
   run_frames(state, inputs.size(), [&](std::size_t i) {
     detector.detect(inputs[i]->colour.view(), result);
     candidates += static_cast<double>(result.candidates.size());
+    scan.push_back(result.timing.scan_us);
+    stripes.push_back(result.timing.candidates_us);
+    grouping.push_back(result.timing.grouping_us);
   });
   state.counters["candidates"] = candidates / static_cast<double>(state.iterations());
+  // The detector's own per-stage clock, medians.
+  state.counters["scan_us"] = percentile(scan, 50);
+  state.counters["stripes_us"] = percentile(stripes, 50);
+  state.counters["grouping_us"] = percentile(grouping, 50);
 }
 
 // Robust mode's worst case: colour noise, every scan pixel an edge; bounded by its caps.

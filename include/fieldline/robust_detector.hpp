@@ -153,9 +153,11 @@ class RobustDetector {
   RobustParams params_;
   ScanLines lines_;
   std::vector<std::uint8_t> luma_;              // every scan line's luma
+  std::vector<std::uint8_t> smoothing_scratch_; // one scan line's luma before smoothing
   std::vector<PixelColour> colours_;            // the columns' colours (boundary, statistics)
   std::vector<int> column_index_;               // scan line index of each column
   std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels
+  std::vector<std::ptrdiff_t> column_bytes_;    // its byte offset within a row
   std::vector<std::uint32_t> gradient_histogram_;
   std::vector<int> column_boundary_;            // per vertical scan line: boundary y
   std::vector<SubpixelPoint> boundary_points_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -31,78 +32,89 @@ constexpr int kColourStep = 4;  // column pixels between two colour samples
 
 // Column k's i-th sample from the bottom is pixel row h - 1 - i * step; its luma goes to
 // luma[first[k] + i] and, every `colour_every` samples, its colour to colours[k * n + i / colour_every].
+// `read(row, k)` and `read_luma(row, k)` read column k's pixel of a row.
 template <typename Read, typename Luma>
 void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
                      int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma, Read read,
                      Luma read_luma) {
   const std::size_t columns = first.size();
   const int h = image.height, step = lines.column_step;
+  const std::ptrdiff_t row_bytes = static_cast<std::ptrdiff_t>(image.width) * bytes_per_pixel(image.format);
+  // Rows are read bottom to top; the row a few steps ahead is fetched while this one is read,
+  // because a camera frame arrives in memory, not in the cache.
+  constexpr int kPrefetchRows = 4;
   for (int i = 0; i < n; ++i) {
     const std::uint8_t* row = image.row(h - 1 - i * step);
+    if (i + kPrefetchRows < n) {
+      const std::uint8_t* ahead = image.row(h - 1 - (i + kPrefetchRows) * step);
+      for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(ahead + b);
+    }
+    std::uint8_t* out = luma.data() + i;
     // Colour every few samples is enough for the boundary and the carpet's statistics; the
     // stripes need luma at every sample.
     if (i % colour_every == 0) {
+      PixelColour* colour_out = colours.data() + i / colour_every;
       for (std::size_t k = 0; k < columns; ++k) {
-        const std::uint32_t p = first[k] + static_cast<std::uint32_t>(i);
-        const PixelColour c = read(row, lines.pixels[first[k]].x);
-        colours[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i / colour_every)] = c;
-        luma[p] = c.luma;
+        const PixelColour c = read(row, k);
+        colour_out[k * static_cast<std::size_t>(n)] = c;
+        out[first[k]] = c.luma;
       }
     } else {
-      for (std::size_t k = 0; k < columns; ++k) {
-        const std::uint32_t p = first[k] + static_cast<std::uint32_t>(i);
-        luma[p] = read_luma(row, lines.pixels[first[k]].x);
-      }
+      for (std::size_t k = 0; k < columns; ++k) out[first[k]] = read_luma(row, k);
     }
   }
 }
 
 // Three bytes per pixel with red at byte `R` and blue at byte `2 - R` (rgb8: R = 0, bgr8: R = 2).
 template <int R>
-void read_columns_3(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
-                    int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma) {
+void read_columns_3(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
+                    const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, std::vector<PixelColour>& colours,
+                    std::vector<std::uint8_t>& luma) {
+  const std::ptrdiff_t* at = bytes.data();
   read_columns_as(
       image, lines, first, n, colour_every, colours, luma,
-      [](const std::uint8_t* row, int x) {
-        const std::uint8_t* p = row + 3 * x;
+      [at](const std::uint8_t* row, std::size_t k) {
+        const std::uint8_t* p = row + at[k];
         return colour_of_rgb(p[R], p[1], p[2 - R]);
       },
-      [](const std::uint8_t* row, int x) {
-        const std::uint8_t* p = row + 3 * x;
+      [at](const std::uint8_t* row, std::size_t k) {
+        const std::uint8_t* p = row + at[k];
         return fieldline::luma(p[R], p[1], p[2 - R]);
       });
 }
 
-void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
-                  int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma) {
+// `bytes[k]`: column k's byte offset within a row.
+void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
+                  const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, std::vector<PixelColour>& colours,
+                  std::vector<std::uint8_t>& luma) {
+  const std::ptrdiff_t* at = bytes.data();
   switch (image.format) {
     case PixelFormat::rgb8:
-      read_columns_3<0>(image, lines, first, n, colour_every, colours, luma);
+      read_columns_3<0>(image, lines, first, bytes, n, colour_every, colours, luma);
       break;
     case PixelFormat::bgr8:
-      read_columns_3<2>(image, lines, first, n, colour_every, colours, luma);
+      read_columns_3<2>(image, lines, first, bytes, n, colour_every, colours, luma);
       break;
     case PixelFormat::yuyv8:
     case PixelFormat::grey8:
       read_columns_as(
           image, lines, first, n, colour_every, colours, luma,
-          [&image](const std::uint8_t* row, int x) {
-            return read_colour(row, static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format), x, image.format);
+          [&image, &lines, &first, at](const std::uint8_t* row, std::size_t k) {
+            return read_colour(row, at[k], lines.pixels[first[k]].x, image.format);
           },
-          [&image](const std::uint8_t* row, int x) { return row[static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format)]; });
+          [at](const std::uint8_t* row, std::size_t k) { return row[at[k]]; });
       break;
   }
 }
 
 // In-place [1 2 1] / 4 smoothing along a scan line: grass blades and sensor noise make many tiny
-// gradient peaks inside a painted line; smoothing keeps its two edges the strongest.
-void smooth_121(std::uint8_t* y, int count) {
+// gradient peaks inside a painted line; smoothing keeps its two edges the strongest. The line is
+// copied to `scratch` first, so that the loop has no carried dependency and is vectorised.
+void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch) {
   if (count < 3) return;
-  int previous = y[0];
+  std::memcpy(scratch, y, static_cast<std::size_t>(count));
   for (int i = 1; i + 1 < count; ++i) {
-    const int current = y[i];
-    y[i] = static_cast<std::uint8_t>((previous + 2 * current + y[i + 1] + 2) >> 2);
-    previous = current;
+    y[i] = static_cast<std::uint8_t>((scratch[i - 1] + 2 * scratch[i] + scratch[i + 1] + 2) >> 2);
   }
 }
 
@@ -202,6 +214,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   // The field boundary along the vertical scan lines (colour read there only), and the carpet's
   // statistics below it; every other scan line needs only luma.
   luma_.resize(lines_.pixels.size());
+  smoothing_scratch_.resize(static_cast<std::size_t>(std::max(image.width, image.height)) * 2);  // rays are shorter
   robust::CarpetStats carpet;
   carpet.colour = image.format != PixelFormat::grey8;
   const bool use_boundary = carpet.colour && params_.boundary.enabled;
@@ -225,15 +238,19 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     const int colour_every = std::max(1, kColourStep / lines_.column_step);
     colours_.resize(columns * static_cast<std::size_t>(n));
     column_first_.resize(columns);
-    for (std::size_t k = 0; k < columns; ++k) column_first_[k] = lines_.begin[static_cast<std::size_t>(column_index_[k])];
-    read_columns(image, lines_, column_first_, n, colour_every, colours_, luma_);
+    column_bytes_.resize(columns);
+    for (std::size_t k = 0; k < columns; ++k) {
+      column_first_[k] = lines_.begin[static_cast<std::size_t>(column_index_[k])];
+      column_bytes_[k] = static_cast<std::ptrdiff_t>(lines_.pixels[column_first_[k]].x) * bytes_per_pixel(image.format);
+    }
+    read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, colours_, luma_);
     const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
     const int run_samples = std::max(2, run_limit / (colour_every * lines_.column_step));
     for (std::size_t k = 0; k < columns; ++k) {
       const std::uint32_t first = column_first_[k];
       const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(n);
       std::uint8_t* y = luma_.data() + first;
-      if (params_.stripes.smoothing) smooth_121(y, n);
+      if (params_.stripes.smoothing) smooth_121(y, n, smoothing_scratch_.data());
       const int top_sample = robust::column_boundary(c, samples, run_samples);
       const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every * top_sample + colour_every - 1);
       const PixelPoint column = lines_.pixels[first];
@@ -256,7 +273,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
       std::uint8_t* y = luma_.data() + first;
       robust::read_luma(image, lines_, s, y);
-      if (params_.stripes.smoothing) smooth_121(y, count);
+      if (params_.stripes.smoothing) smooth_121(y, count, smoothing_scratch_.data());
       const int span = params_.stripes.edge_span;
       for (int i = span; i + span < count; ++i) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
@@ -286,7 +303,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     if (use_boundary && !lines_.vertical[static_cast<std::size_t>(s)]) {
       if (lines_.pixels[first].y < highest_field - params_.boundary.margin_px) continue;
       robust::read_luma(image, lines_, s, luma_.data() + first);
-      if (params_.stripes.smoothing) smooth_121(luma_.data() + first, count);
+      if (params_.stripes.smoothing) smooth_121(luma_.data() + first, count, smoothing_scratch_.data());
     }
     robust::find_stripes(context, s, luma_.data() + first, count, result.candidates, result.rejected);
   }

@@ -40,6 +40,11 @@ struct StripeContext {
 void find_stripes(const StripeContext& context, int scan, const std::uint8_t* luma, int count,
                   std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
 
+/// The first i in [from, end) with y[i + span] - y[i - span] > trigger, or `end` if none: the
+/// hot loop of the stripe search (SSE2 where available; the scalar loop is its oracle).
+/// Requires from >= span and reads y[from - span, end + span).
+int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int trigger);
+
 /// Reads one scan line's luma into `out` (specialised per format; rows are contiguous).
 void read_luma(const ImageView& image, const ScanLines& lines, int scan, std::uint8_t* out);
 

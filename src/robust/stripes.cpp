@@ -3,9 +3,33 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "robust_stages.hpp"
 
 namespace fieldline::robust {
+
+int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int trigger) {
+  int i = from;
+#if defined(__SSE2__)
+  // Sixteen positions at a time: max(0, y[i + span] - y[i - span]) - trigger, saturated, is
+  // non-zero exactly where the scalar test below fires. Loads stay inside y[0, end + span).
+  const __m128i threshold = _mm_set1_epi8(static_cast<char>(std::clamp(trigger, 0, 255)));
+  const __m128i zero = _mm_setzero_si128();
+  for (; i + 16 <= end; i += 16) {
+    const __m128i ahead = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i + span));
+    const __m128i behind = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i - span));
+    const __m128i over = _mm_subs_epu8(_mm_subs_epu8(ahead, behind), threshold);
+    const int quiet = _mm_movemask_epi8(_mm_cmpeq_epi8(over, zero));
+    if (quiet != 0xFFFF) return i + __builtin_ctz(static_cast<unsigned>(~quiet & 0xFFFF));
+  }
+#endif
+  for (; i < end; ++i)
+    if (int{y[i + span]} - int{y[i - span]} > trigger) return i;
+  return end;
+}
 
 namespace {
 
@@ -108,16 +132,37 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     if (rejected.size() < cap) rejected.push_back({position_of(lines, first, count, index), reason});
   };
 
+  const std::vector<float>& boundary = *context.boundary_by_x;
+  const auto above_boundary = [&](double x, double y_at) {
+    if (boundary.empty()) return false;
+    const int column = std::clamp(static_cast<int>(std::lround(x)), 0, lines.width - 1);
+    return y_at < boundary[static_cast<std::size_t>(column)] - context.boundary_margin;
+  };
   const int margin = span + 1;  // gradient(i +- 1) reads y[i +- (span + 1)]
-  for (int i = margin; i + margin < count; ++i) {
+  // A column runs bottom to top: past the boundary (plus the margin and the widest stripe) nothing
+  // can be accepted, so the search stops there.
+  int end = count;
+  if (!boundary.empty() && lines.vertical[static_cast<std::size_t>(scan)]) {
+    const PixelPoint bottom = lines.pixels[first];
+    const double top_y = boundary[static_cast<std::size_t>(std::clamp(bottom.x, 0, lines.width - 1))] -
+                         context.boundary_margin - params.max_width_top;
+    end = std::clamp(static_cast<int>(std::ceil((bottom.y - top_y) / step)) + margin + 1, 0, count);
+  }
+  for (int i = margin; i + margin < end; ++i) {
     // The hot path: skip to the next gradient above the trigger (almost every pixel is skipped).
-    while (i + margin < count && int{y[i + span]} - int{y[i - span]} <= trigger) ++i;
-    if (i + margin >= count) break;
+    i = next_rising_edge(y, i, end - margin, span, trigger);
+    if (i + margin >= end) break;
     const int g = int{y[i + span]} - int{y[i - span]};
     if (g < gradient(i - 1) || g <= gradient(i + 1)) continue;  // not a rising edge's peak
     if (candidates.size() >= cap) break;
     const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
     const PixelPoint at = lines.pixels[first + static_cast<std::uint32_t>(i)];
+    // Above the field's limits (people, furniture): rejected before the falling edge is searched,
+    // which is most of the work per edge.
+    if (above_boundary(at.x, at.y)) {
+      reject(rise, RejectReason::above_field_boundary);
+      continue;
+    }
     const double max_width = params.max_width_by_row.size() == static_cast<std::size_t>(height)
                                  ? params.max_width_by_row[static_cast<std::size_t>(at.y)]
                                  : params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
@@ -144,12 +189,9 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const int contrast = int{y[middle]} - std::max(int{y[before]}, int{y[after]});
     const SubpixelPoint where = position_of(lines, first, count, centre);
     i = j;  // continue after this stripe
-    if (!context.boundary_by_x->empty()) {
-      const int x = std::clamp(static_cast<int>(std::lround(where.x)), 0, lines.width - 1);
-      if (where.y < (*context.boundary_by_x)[static_cast<std::size_t>(x)] - context.boundary_margin) {
-        reject(centre, RejectReason::above_field_boundary);
-        continue;
-      }
+    if (above_boundary(where.x, where.y)) {
+      reject(centre, RejectReason::above_field_boundary);
+      continue;
     }
     if (contrast < params.contrast_fraction * trigger) {
       reject(centre, RejectReason::low_contrast);

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
+#include <vector>
 
 #include "fieldline/robust_detector.hpp"
+#include "robust_stages.hpp"  // src/robust: the stages' free functions
 #include "fieldline/truth/scoring.hpp"
 #include "fieldline/truth/suite.hpp"
 
@@ -67,6 +70,25 @@ TEST(Stripes, WidthAndSubPixelCentreOfAHorizontalLine) {
   EXPECT_GT(std::abs(s.end.x - s.start.x), 140);  // nearly the whole width
   EXPECT_GT(s.confidence, 0.7);
   EXPECT_LE(s.confidence, 1.0);
+}
+
+TEST(Stripes, VectorisedEdgeSkipMatchesTheScalarLoop) {
+  // next_rising_edge skips sixteen positions at a time; the plain loop is its oracle, on random
+  // lines (fixed seed) with every span, triggers at and around the values' range, and ragged ends.
+  std::mt19937 random(17);
+  std::vector<std::uint8_t> y(300);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int spread = 1 + static_cast<int>(random() % 255);
+    for (std::uint8_t& v : y) v = static_cast<std::uint8_t>(100 + static_cast<int>(random() % spread) - spread / 2);
+    const int span = 1 + static_cast<int>(random() % 4);
+    const int trigger = static_cast<int>(random() % 80);
+    const int from = span + static_cast<int>(random() % 40);
+    const int end = from + static_cast<int>(random() % (y.size() - 2 * span - from));
+    int expected = from;
+    while (expected < end && int{y[expected + span]} - int{y[expected - span]} <= trigger) ++expected;
+    ASSERT_EQ(robust::next_rising_edge(y.data(), from, end, span, trigger), expected)
+        << "trial " << trial << " span " << span << " trigger " << trigger;
+  }
 }
 
 TEST(Stripes, ColumnsSampledEverySecondRowMeasureWidthsInPixels) {

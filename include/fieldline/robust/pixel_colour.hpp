@@ -9,10 +9,13 @@
 
 namespace fieldline {
 
+// Four bytes without padding, so that one is built in a register and stored in one move (a
+// padded six-byte struct was assembled on the stack and reloaded: a store-forwarding stall in the
+// column read, the scan's hottest loop).
 struct PixelColour {
   std::uint8_t luma = 0;
-  std::int16_t greenness = 0;  ///< G - max(R, B): positive on the carpet, ~0 on white, negative on red
   std::uint8_t chroma = 0;     ///< max(R, G, B) - min(R, G, B): ~0 on white lines and black robots
+  std::int16_t greenness = 0;  ///< G - max(R, B): positive on the carpet, ~0 on white, negative on red
 };
 
 inline PixelColour colour_of_rgb(int r, int g, int b) {
