@@ -31,8 +31,11 @@
 namespace fieldline {
 
 struct StripeParams {
+  /// The signal scanned for stripes (grey input: its grey level). min(R, G, B) keeps a white
+  /// line's contrast where the grass is bright and green (sun patches) and in green-tinted shade.
+  ScanSignal signal = ScanSignal::min_channel;
   /// Trigger = clamp(noise_factor * sigma, trigger_min, trigger_max), sigma the carpet's robust
-  /// gradient noise (gradient = Y[i+1] - Y[i-1] along a scan line).
+  /// gradient noise (gradient = S[i + span] - S[i - span] of the scan signal S along a scan line).
   double noise_factor = 2.5;
   int trigger_min = 10;   ///< grey levels
   int trigger_max = 60;   ///< grey levels
@@ -44,9 +47,15 @@ struct StripeParams {
   /// see expected_stripe_widths in geometry/camera.hpp). Replaces the linear rule above when its
   /// size equals the image height.
   std::vector<float> max_width_by_row;
+  /// The falling edge must be at least this fraction of the rising edge's strength (and beyond
+  /// the trigger), so that a worn line's texture does not end the stripe early.
+  double fall_fraction = 0.5;
   int flank_px = 2;  ///< how far beyond each edge the sides are sampled
+  /// A candidate's direction comes from the image gradient at its edges, on a scale of a quarter
+  /// of its width (1 = the 3x3 Sobel) up to this many pixels.
+  int direction_scale_max = 4;
   int edge_span = 2;  ///< edges from Y[i + span] - Y[i - span] along the scan line (1..4)
-  bool smoothing = true;  ///< [1 2 1] smoothing of luma along each scan line before the edges
+  bool smoothing = true;  ///< [1 2 1] smoothing of the signal along each scan line before the edges
   /// The stripe's centre must be this fraction of the trigger brighter than its brighter side.
   double contrast_fraction = 0.5;
   /// Colour tests (colour input only): both sides at least this fraction of the carpet's median
@@ -97,7 +106,7 @@ struct LineCandidate {
   SubpixelPoint at;       ///< centre of the stripe
   double width = 0;       ///< along the scan line, pixels
   double dx = 1, dy = 0;  ///< unit direction of the line (perpendicular to the image gradient)
-  int contrast = 0;       ///< centre luma above the brighter side
+  int contrast = 0;       ///< the stripe's mean signal above its brighter side
   int scan = 0;           ///< scan line index
 };
 
@@ -152,8 +161,8 @@ class RobustDetector {
  private:
   RobustParams params_;
   ScanLines lines_;
-  std::vector<std::uint8_t> luma_;              // every scan line's luma
-  std::vector<std::uint8_t> smoothing_scratch_; // one scan line's luma before smoothing
+  std::vector<std::uint8_t> luma_;              // every scan line's scan signal
+  std::vector<std::uint8_t> smoothing_scratch_; // one scan line's signal before smoothing
   std::vector<PixelColour> colours_;            // the columns' colours (boundary, statistics)
   std::vector<int> column_index_;               // scan line index of each column
   std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels

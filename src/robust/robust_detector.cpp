@@ -26,17 +26,17 @@ const char* reject_reason_name(RejectReason reason) {
 namespace {
 
 // The columns' colours, read row by row (memory order) rather than column by column, with the
-// pixel format fixed outside the loops. Column k's i-th pixel from the bottom goes to
-// colours[k * h + i] and its luma to luma[first[k] + i].
+// pixel format and the scan signal fixed outside the loops.
 constexpr int kColourStep = 4;  // column pixels between two colour samples
 
-// Column k's i-th sample from the bottom is pixel row h - 1 - i * step; its luma goes to
-// luma[first[k] + i] and, every `colour_every` samples, its colour to colours[k * n + i / colour_every].
-// `read(row, k)` and `read_luma(row, k)` read column k's pixel of a row.
-template <typename Read, typename Luma>
+// Column k's i-th sample from the bottom is pixel row h - 1 - i * step; its scan signal goes to
+// signal[first[k] + i] and, every `colour_every` samples, its colour to
+// colours[k * n + i / colour_every]. `read_colour(row, k)` and `read_signal(row, k)` read column
+// k's pixel of a row.
+template <typename ReadColour, typename ReadSignal>
 void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
-                     int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& luma, Read read,
-                     Luma read_luma) {
+                     int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& signal,
+                     ReadColour read_colour, ReadSignal read_signal) {
   const std::size_t columns = first.size();
   const int h = image.height, step = lines.column_step;
   const std::ptrdiff_t row_bytes = static_cast<std::ptrdiff_t>(image.width) * bytes_per_pixel(image.format);
@@ -49,18 +49,12 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
       const std::uint8_t* ahead = image.row(h - 1 - (i + kPrefetchRows) * step);
       for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(ahead + b);
     }
-    std::uint8_t* out = luma.data() + i;
-    // Colour every few samples is enough for the boundary and the carpet's statistics; the
-    // stripes need luma at every sample.
+    std::uint8_t* out = signal.data() + i;
+    for (std::size_t k = 0; k < columns; ++k) out[first[k]] = read_signal(row, k);
+    // Colour every few samples is enough for the boundary and the carpet's statistics.
     if (i % colour_every == 0) {
       PixelColour* colour_out = colours.data() + i / colour_every;
-      for (std::size_t k = 0; k < columns; ++k) {
-        const PixelColour c = read(row, k);
-        colour_out[k * static_cast<std::size_t>(n)] = c;
-        out[first[k]] = c.luma;
-      }
-    } else {
-      for (std::size_t k = 0; k < columns; ++k) out[first[k]] = read_luma(row, k);
+      for (std::size_t k = 0; k < columns; ++k) colour_out[k * static_cast<std::size_t>(n)] = read_colour(row, k);
     }
   }
 }
@@ -68,53 +62,49 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
 // Three bytes per pixel with red at byte `R` and blue at byte `2 - R` (rgb8: R = 0, bgr8: R = 2).
 template <int R>
 void read_columns_3(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
-                    const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, std::vector<PixelColour>& colours,
-                    std::vector<std::uint8_t>& luma) {
+                    const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
+                    std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out) {
   const std::ptrdiff_t* at = bytes.data();
-  read_columns_as(
-      image, lines, first, n, colour_every, colours, luma,
-      [at](const std::uint8_t* row, std::size_t k) {
-        const std::uint8_t* p = row + at[k];
-        return colour_of_rgb(p[R], p[1], p[2 - R]);
-      },
-      [at](const std::uint8_t* row, std::size_t k) {
-        const std::uint8_t* p = row + at[k];
-        return fieldline::luma(p[R], p[1], p[2 - R]);
-      });
+  const auto colour = [at](const std::uint8_t* row, std::size_t k) {
+    const std::uint8_t* p = row + at[k];
+    return colour_of_rgb(p[R], p[1], p[2 - R]);
+  };
+  if (signal == ScanSignal::min_channel) {
+    read_columns_as(image, lines, first, n, colour_every, colours, out, colour, [at](const std::uint8_t* row, std::size_t k) {
+      const std::uint8_t* p = row + at[k];
+      return min_channel(p[0], p[1], p[2]);
+    });
+  } else {
+    read_columns_as(image, lines, first, n, colour_every, colours, out, colour, [at](const std::uint8_t* row, std::size_t k) {
+      const std::uint8_t* p = row + at[k];
+      return luma(p[R], p[1], p[2 - R]);
+    });
+  }
 }
 
 // `bytes[k]`: column k's byte offset within a row.
 void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
-                  const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, std::vector<PixelColour>& colours,
-                  std::vector<std::uint8_t>& luma) {
+                  const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
+                  std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out) {
   const std::ptrdiff_t* at = bytes.data();
   switch (image.format) {
     case PixelFormat::rgb8:
-      read_columns_3<0>(image, lines, first, bytes, n, colour_every, colours, luma);
+      read_columns_3<0>(image, lines, first, bytes, n, colour_every, signal, colours, out);
       break;
     case PixelFormat::bgr8:
-      read_columns_3<2>(image, lines, first, bytes, n, colour_every, colours, luma);
+      read_columns_3<2>(image, lines, first, bytes, n, colour_every, signal, colours, out);
       break;
     case PixelFormat::yuyv8:
     case PixelFormat::grey8:
       read_columns_as(
-          image, lines, first, n, colour_every, colours, luma,
+          image, lines, first, n, colour_every, colours, out,
           [&image, &lines, &first, at](const std::uint8_t* row, std::size_t k) {
             return read_colour(row, at[k], lines.pixels[first[k]].x, image.format);
           },
-          [at](const std::uint8_t* row, std::size_t k) { return row[at[k]]; });
+          [&image, &lines, &first, at, signal](const std::uint8_t* row, std::size_t k) {
+            return signal_at(row, at[k], lines.pixels[first[k]].x, image.format, signal);
+          });
       break;
-  }
-}
-
-// In-place [1 2 1] / 4 smoothing along a scan line: grass blades and sensor noise make many tiny
-// gradient peaks inside a painted line; smoothing keeps its two edges the strongest. The line is
-// copied to `scratch` first, so that the loop has no carried dependency and is vectorised.
-void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch) {
-  if (count < 3) return;
-  std::memcpy(scratch, y, static_cast<std::size_t>(count));
-  for (int i = 1; i + 1 < count; ++i) {
-    y[i] = static_cast<std::uint8_t>((scratch[i - 1] + 2 * scratch[i] + scratch[i + 1] + 2) >> 2);
   }
 }
 
@@ -142,6 +132,21 @@ int histogram_median(const std::uint32_t* histogram, int size) {
 
 }  // namespace
 
+namespace robust {
+
+// Grass blades and sensor noise make many tiny gradient peaks inside a painted line; smoothing
+// keeps its two edges the strongest. The line is copied to `scratch` first, so that the loop has
+// no carried dependency and is vectorised.
+FIELDLINE_VECTOR_CLONES void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch) {
+  if (count < 3) return;
+  std::memcpy(scratch, y, static_cast<std::size_t>(count));
+  for (int i = 1; i + 1 < count; ++i) {
+    y[i] = static_cast<std::uint8_t>((scratch[i - 1] + 2 * scratch[i] + scratch[i + 1] + 2) >> 2);
+  }
+}
+
+}  // namespace robust
+
 void validate(const RobustParams& p) {
   validate(p.scan);
   const StripeParams& s = p.stripes;
@@ -155,6 +160,9 @@ void validate(const RobustParams& p) {
   for (float w : s.max_width_by_row) {
     require(std::isfinite(w) && w >= 1 && w <= 4096, "stripes.max_width_by_row entries must be in 1..4096 px");
   }
+  require(s.fall_fraction >= 0 && s.fall_fraction <= 1, "stripes.fall_fraction must be in 0..1, got " + num(s.fall_fraction));
+  require(s.direction_scale_max >= 1 && s.direction_scale_max <= 8,
+          "stripes.direction_scale_max must be in 1..8, got " + num(s.direction_scale_max));
   require(s.edge_span >= 1 && s.edge_span <= 4, "stripes.edge_span must be in 1..4, got " + num(s.edge_span));
   require(s.flank_px >= 0 && s.flank_px <= 64, "stripes.flank_px must be in 0..64, got " + num(s.flank_px));
   require(s.contrast_fraction >= 0 && s.contrast_fraction <= 10,
@@ -243,14 +251,14 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       column_first_[k] = lines_.begin[static_cast<std::size_t>(column_index_[k])];
       column_bytes_[k] = static_cast<std::ptrdiff_t>(lines_.pixels[column_first_[k]].x) * bytes_per_pixel(image.format);
     }
-    read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, colours_, luma_);
+    read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, params_.stripes.signal, colours_, luma_);
     const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
     const int run_samples = std::max(2, run_limit / (colour_every * lines_.column_step));
     for (std::size_t k = 0; k < columns; ++k) {
       const std::uint32_t first = column_first_[k];
       const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(n);
       std::uint8_t* y = luma_.data() + first;
-      if (params_.stripes.smoothing) smooth_121(y, n, smoothing_scratch_.data());
+      if (params_.stripes.smoothing) robust::smooth_121(y, n, smoothing_scratch_.data());
       const int top_sample = robust::column_boundary(c, samples, run_samples);
       const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every * top_sample + colour_every - 1);
       const PixelPoint column = lines_.pixels[first];
@@ -272,8 +280,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
       const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
       std::uint8_t* y = luma_.data() + first;
-      robust::read_luma(image, lines_, s, y);
-      if (params_.stripes.smoothing) smooth_121(y, count, smoothing_scratch_.data());
+      robust::read_signal(image, lines_, s, params_.stripes.signal, y);
+      if (params_.stripes.smoothing) robust::smooth_121(y, count, smoothing_scratch_.data());
       const int span = params_.stripes.edge_span;
       for (int i = span; i + span < count; ++i) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
@@ -302,8 +310,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
     if (use_boundary && !lines_.vertical[static_cast<std::size_t>(s)]) {
       if (lines_.pixels[first].y < highest_field - params_.boundary.margin_px) continue;
-      robust::read_luma(image, lines_, s, luma_.data() + first);
-      if (params_.stripes.smoothing) smooth_121(luma_.data() + first, count, smoothing_scratch_.data());
+      robust::read_signal(image, lines_, s, params_.stripes.signal, luma_.data() + first);
+      if (params_.stripes.smoothing) robust::smooth_121(luma_.data() + first, count, smoothing_scratch_.data());
     }
     robust::find_stripes(context, s, luma_.data() + first, count, result.candidates, result.rejected);
   }

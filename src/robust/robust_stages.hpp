@@ -6,7 +6,25 @@
 
 #include "fieldline/robust_detector.hpp"
 
+// Loops that the compiler vectorises get an AVX2 clone beside the baseline (SSE2) one, picked
+// once at load time by the CPU (GCC/Clang function multi-versioning on x86-64 ELF); elsewhere,
+// or with FIELDLINE_NO_TARGET_CLONES, they are plain functions.
+#if defined(__x86_64__) && defined(__ELF__) && (defined(__GNUC__) || defined(__clang__)) && \
+    !defined(FIELDLINE_NO_TARGET_CLONES)
+#define FIELDLINE_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define FIELDLINE_VECTOR_CLONES
+#endif
+
 namespace fieldline::robust {
+
+/// Luma, or min(R, G, B), of `count` packed RGB (or BGR) pixels.
+void rgb_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+void bgr_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+void row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+
+/// In-place [1 2 1] / 4 smoothing of `count` values (ends unchanged); `scratch` holds `count` bytes.
+void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch);
 
 /// Carpet statistics of one frame, from the vertical scan lines below the boundary.
 struct CarpetStats {
@@ -45,8 +63,8 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* lu
 /// Requires from >= span and reads y[from - span, end + span).
 int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int trigger);
 
-/// Reads one scan line's luma into `out` (specialised per format; rows are contiguous).
-void read_luma(const ImageView& image, const ScanLines& lines, int scan, std::uint8_t* out);
+/// Reads one scan line's scan signal into `out` (whole rows of packed pixels are vectorised).
+void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanSignal signal, std::uint8_t* out);
 
 /// Groups candidates into segments (deterministic, bounded), then merges collinear pieces; free
 /// candidates are recorded as rejected up to `rejected_cap` entries in all.

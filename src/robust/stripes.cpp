@@ -50,58 +50,69 @@ SubpixelPoint position_of(const ScanLines& lines, std::uint32_t first, int count
   return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
 }
 
-// Image gradient (Sobel on luma) at a pixel.
-void sobel(const ImageView& image, int x, int y, double& gx, double& gy) {
+// Image gradient at a pixel: Sobel on luma at scale r (samples r pixels apart, r + 1 rows or
+// columns on each side summed with triangular weights), so that a wide, textured line's edge
+// gets its direction from the line rather than from the grass blades at one pixel.
+void gradient_at(const ImageView& image, int x, int y, int r, double& gx, double& gy) {
   const auto L = [&](int dx, int dy) { return luma_at(image, x + dx, y + dy); };
-  gx = (L(1, -1) + 2 * L(1, 0) + L(1, 1)) - (L(-1, -1) + 2 * L(-1, 0) + L(-1, 1));
-  gy = (L(-1, 1) + 2 * L(0, 1) + L(1, 1)) - (L(-1, -1) + 2 * L(0, -1) + L(1, -1));
+  gx = 0;
+  gy = 0;
+  for (int k = -r; k <= r; ++k) {
+    const int weight = r + 1 - std::abs(k);
+    gx += weight * (L(r, k) - L(-r, k));
+    gy += weight * (L(k, r) - L(k, -r));
+  }
 }
 
 }  // namespace
 
-void read_luma(const ImageView& image, const ScanLines& lines, int scan, std::uint8_t* out) {
+FIELDLINE_VECTOR_CLONES void rgb_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int i = 0; i < count; ++i) out[i] = luma(row[3 * i], row[3 * i + 1], row[3 * i + 2]);
+}
+
+FIELDLINE_VECTOR_CLONES void bgr_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int i = 0; i < count; ++i) out[i] = luma(row[3 * i + 2], row[3 * i + 1], row[3 * i]);
+}
+
+FIELDLINE_VECTOR_CLONES void row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int i = 0; i < count; ++i) out[i] = min_channel(row[3 * i], row[3 * i + 1], row[3 * i + 2]);
+}
+
+void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanSignal signal, std::uint8_t* out) {
   const std::uint32_t first = lines.begin[static_cast<std::size_t>(scan)];
   const std::uint32_t count = lines.begin[static_cast<std::size_t>(scan) + 1] - first;
   const std::ptrdiff_t* offsets = lines.offsets.data() + first;
   const std::uint8_t* data = image.data;
-  // A whole row, left to right: contiguous bytes, a loop the compiler vectorises.
+  const PixelFormat format = image.format;
+  // A whole row, left to right: contiguous bytes, loops the compiler vectorises.
   const bool whole_row = count == static_cast<std::uint32_t>(image.width) && lines.pixels[first].x == 0 &&
                          lines.pixels[first + count - 1].y == lines.pixels[first].y;
-  if (whole_row && image.format != PixelFormat::grey8) {
-    const std::uint8_t* row = data + offsets[0];
-    if (image.format == PixelFormat::rgb8) {
-      for (std::uint32_t i = 0; i < count; ++i) out[i] = luma(row[3 * i], row[3 * i + 1], row[3 * i + 2]);
-      return;
-    }
-    if (image.format == PixelFormat::bgr8) {
-      for (std::uint32_t i = 0; i < count; ++i) out[i] = luma(row[3 * i + 2], row[3 * i + 1], row[3 * i]);
-      return;
-    }
-    for (std::uint32_t i = 0; i < count; ++i) out[i] = row[2 * i];  // yuyv8
-    return;
-  }
+  const bool three_bytes = format == PixelFormat::rgb8 || format == PixelFormat::bgr8;
   if (whole_row) {
-    std::copy(data + offsets[0], data + offsets[0] + count, out);
-    return;
+    const std::uint8_t* row = data + offsets[0];
+    const int n = static_cast<int>(count);
+    if (format == PixelFormat::grey8) {
+      std::copy(row, row + n, out);
+      return;
+    }
+    if (three_bytes && signal == ScanSignal::min_channel) {
+      row_min_channel(row, out, n);
+      return;
+    }
+    if (format == PixelFormat::rgb8 && signal == ScanSignal::luma) {
+      rgb_row_luma(row, out, n);
+      return;
+    }
+    if (format == PixelFormat::bgr8 && signal == ScanSignal::luma) {
+      bgr_row_luma(row, out, n);
+      return;
+    }
+    if (format == PixelFormat::yuyv8 && signal == ScanSignal::luma) {
+      for (int i = 0; i < n; ++i) out[i] = row[2 * i];
+      return;
+    }
   }
-  switch (image.format) {
-    case PixelFormat::grey8:
-    case PixelFormat::yuyv8:  // Y sits at each pixel's own offset
-      for (std::uint32_t i = 0; i < count; ++i) out[i] = data[offsets[i]];
-      break;
-    case PixelFormat::rgb8:
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const std::uint8_t* p = data + offsets[i];
-        out[i] = luma(p[0], p[1], p[2]);
-      }
-      break;
-    case PixelFormat::bgr8:
-      for (std::uint32_t i = 0; i < count; ++i) {
-        const std::uint8_t* p = data + offsets[i];
-        out[i] = luma(p[2], p[1], p[0]);
-      }
-      break;
-  }
+  for (std::uint32_t i = 0; i < count; ++i) out[i] = signal_at(data, offsets[i], lines.pixels[first + i].x, format, signal);
 }
 
 void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y, int count,
@@ -166,13 +177,15 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const double max_width = params.max_width_by_row.size() == static_cast<std::size_t>(height)
                                  ? params.max_width_by_row[static_cast<std::size_t>(at.y)]
                                  : params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
-    // The falling edge: the first gradient valley below -trigger within the width allowed here.
+    // The falling edge: the first gradient valley below -max(trigger, fall_fraction * rise) within
+    // the width allowed here (a worn line's texture makes weaker valleys inside it).
     int j = i + 1;
     const int limit = std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_width / step)) + 1);
+    const int fall_trigger = std::max(trigger, static_cast<int>(params.fall_fraction * g));
     bool found = false;
     for (; j <= limit; ++j) {
       const int f = gradient(j);
-      if (f < -trigger && f <= gradient(j - 1) && f < gradient(j + 1)) {
+      if (f < -fall_trigger && f <= gradient(j - 1) && f < gradient(j + 1)) {
         found = true;
         break;
       }
@@ -186,7 +199,11 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const double centre = (rise + fall) / 2;
     const int middle = std::clamp(static_cast<int>(std::lround(centre)), 0, count - 1);
     const int before = std::max(0, i - span - flank), after = std::min(count - 1, j + span + flank);
-    const int contrast = int{y[middle]} - std::max(int{y[before]}, int{y[after]});
+    // The stripe's brightness: the mean between its edges (a worn line shows grass through it).
+    int inside = 0;
+    for (int k = i + 1; k < j; ++k) inside += y[k];
+    const int brightness = j - i >= 2 ? inside / (j - i - 1) : int{y[middle]};
+    const int contrast = brightness - std::max(int{y[before]}, int{y[after]});
     const SubpixelPoint where = position_of(lines, first, count, centre);
     i = j;  // continue after this stripe
     if (above_boundary(where.x, where.y)) {
@@ -214,8 +231,10 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const PixelPoint fall_pixel = lines.pixels[first + static_cast<std::uint32_t>(j)];
     double gx1, gy1, gx2, gy2;
     const PixelPoint rise_pixel = lines.pixels[first + static_cast<std::uint32_t>(std::lround(rise))];
-    sobel(*context.image, rise_pixel.x, rise_pixel.y, gx1, gy1);
-    sobel(*context.image, fall_pixel.x, fall_pixel.y, gx2, gy2);
+    // The direction's scale follows the stripe's width: a quarter of it, 1..direction_scale_max.
+    const int scale = std::clamp(static_cast<int>((fall - rise) * step / 4), 1, params.direction_scale_max);
+    gradient_at(*context.image, rise_pixel.x, rise_pixel.y, scale, gx1, gy1);
+    gradient_at(*context.image, fall_pixel.x, fall_pixel.y, scale, gx2, gy2);
     double gx = gx1 - gx2, gy = gy1 - gy2;
     double norm = std::hypot(gx, gy);
     if (norm < 1e-9) {  // no gradient: take the scan line's normal

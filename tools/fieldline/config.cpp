@@ -38,7 +38,9 @@ std::vector<RobustField> robust_fields(RobustParams& p) {
       {"stripes", "trigger_max", F::integer, &p.stripes.trigger_max},
       {"stripes", "max_width_top", F::number, nullptr, &p.stripes.max_width_top},
       {"stripes", "max_width_bottom_fraction", F::number, nullptr, &p.stripes.max_width_bottom_fraction},
+      {"stripes", "fall_fraction", F::number, nullptr, &p.stripes.fall_fraction},
       {"stripes", "flank_px", F::integer, &p.stripes.flank_px},
+      {"stripes", "direction_scale_max", F::integer, &p.stripes.direction_scale_max},
       {"stripes", "edge_span", F::integer, &p.stripes.edge_span},
       {"stripes", "smoothing", F::flag, nullptr, nullptr, &p.stripes.smoothing},
       {"stripes", "contrast_fraction", F::number, nullptr, &p.stripes.contrast_fraction},
@@ -68,7 +70,7 @@ bool is_robust_section(const std::string& key) {
   return key == "scan" || key == "stripes" || key == "boundary" || key == "grouping";
 }
 
-// Reads one robust section; the scan pattern and the radial rays are handled here too.
+// Reads one robust section; the scan pattern, the radial rays and the scan signal are handled here too.
 void read_robust_section(const YAML::Node& section, const std::string& source, const std::string& name,
                          RobustParams& params) {
   std::vector<RobustField> fields = robust_fields(params);
@@ -81,6 +83,17 @@ void read_robust_section(const YAML::Node& section, const std::string& source, c
         params.scan.pattern = ScanPattern::radial;
       } else {
         fail(source, p, "expected grid or radial, got '" + pattern + "'");
+      }
+      return true;
+    }
+    if (name == "stripes" && k == "signal") {
+      const std::string signal = yaml::text(v, source, p);
+      if (signal == "min_channel") {
+        params.stripes.signal = ScanSignal::min_channel;
+      } else if (signal == "luma") {
+        params.stripes.signal = ScanSignal::luma;
+      } else {
+        fail(source, p, "expected min_channel or luma, got '" + signal + "'");
       }
       return true;
     }
@@ -266,6 +279,7 @@ nlohmann::json params_to_json(const RobustParams& params) {
   nlohmann::json json;
   json["scan"]["pattern"] = copy.scan.pattern == ScanPattern::radial ? "radial" : "grid";
   json["scan"]["rays"] = copy.scan.radial.ray_count;
+  json["stripes"]["signal"] = copy.stripes.signal == ScanSignal::luma ? "luma" : "min_channel";
   for (const RobustField& field : robust_fields(copy)) {
     nlohmann::json& value = json[field.section][field.key];
     if (field.kind == RobustField::integer) value = *field.i;

@@ -51,6 +51,33 @@ inline PixelColour read_colour(const std::uint8_t* data, std::ptrdiff_t offset, 
   return {};
 }
 
+/// What the stripes are found in, along each scan line.
+enum class ScanSignal : std::uint8_t {
+  luma,         ///< Y of BT.601
+  min_channel,  ///< min(R, G, B): a white line is bright in all three channels, grass (sun-lit or
+                ///< not) in green mostly, so a line keeps its contrast under green-tinted light
+};
+
+inline std::uint8_t min_channel(std::uint8_t r, std::uint8_t g, std::uint8_t b) { return std::min({r, g, b}); }
+
+/// The scan signal of the pixel at byte offset `offset` whose x is `x` (grey input: its grey level).
+inline std::uint8_t signal_at(const std::uint8_t* data, std::ptrdiff_t offset, int x, PixelFormat format, ScanSignal signal) {
+  const std::uint8_t* p = data + offset;
+  if (format == PixelFormat::grey8) return p[0];
+  if (signal == ScanSignal::luma) {
+    if (format == PixelFormat::rgb8) return luma(p[0], p[1], p[2]);
+    if (format == PixelFormat::bgr8) return luma(p[2], p[1], p[0]);
+    return p[0];  // yuyv8: Y
+  }
+  if (format == PixelFormat::yuyv8) {
+    const std::uint8_t* pair = p - (x & 1) * 2;  // Y0 U Y1 V
+    std::uint8_t r, g, b;
+    yuv_to_rgb(p[0], pair[1], pair[3], r, g, b);
+    return min_channel(r, g, b);
+  }
+  return min_channel(p[0], p[1], p[2]);  // the order of R and B does not matter
+}
+
 /// Luma at (x, y), clamped into the image.
 inline int luma_at(const ImageView& image, int x, int y) {
   x = std::clamp(x, 0, image.width - 1);
