@@ -43,6 +43,7 @@ add_library(fieldline_core
   src/core/debug_figures.cpp
   src/robust/scan_lines.cpp
   src/robust/field_boundary.cpp
+  src/robust/smoothing.cpp
   src/robust/stripes.cpp
   src/robust/line_grouping.cpp
   src/robust/robust_detector.cpp)

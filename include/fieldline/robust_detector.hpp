@@ -56,6 +56,11 @@ struct StripeParams {
   int direction_scale_max = 4;
   int edge_span = 2;  ///< edges from Y[i + span] - Y[i - span] along the scan line (1..4)
   bool smoothing = true;  ///< [1 2 1] smoothing of the signal along each scan line before the edges
+  /// Before it, a box mean whose radius is this fraction of the widest stripe expected at that row
+  /// (0: none), at most box_radius_max pixels: near the camera a line is wide and its worn paint
+  /// shows grass, whose blades would otherwise split it into several narrow stripes.
+  double box_radius_fraction = 0.1;
+  int box_radius_max = 5;
   /// The stripe's centre must be this fraction of the trigger brighter than its brighter side.
   double contrast_fraction = 0.5;
   /// Colour tests (colour input only): both sides at least this fraction of the carpet's median
@@ -163,6 +168,12 @@ class RobustDetector {
   ScanLines lines_;
   std::vector<std::uint8_t> luma_;              // every scan line's scan signal
   std::vector<std::uint8_t> smoothing_scratch_; // one scan line's signal before smoothing
+  std::vector<std::uint8_t> radius_by_row_;     // box radius per image row
+  struct BoxRun {
+    int begin, end, radius;
+  };
+  std::vector<BoxRun> column_runs_;             // column samples [begin, end) of one box radius
+  std::vector<std::uint8_t> line_radius_;       // per sample of one row or ray
   std::vector<PixelColour> colours_;            // the columns' colours (boundary, statistics)
   std::vector<int> column_index_;               // scan line index of each column
   std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels

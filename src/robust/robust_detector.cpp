@@ -132,21 +132,6 @@ int histogram_median(const std::uint32_t* histogram, int size) {
 
 }  // namespace
 
-namespace robust {
-
-// Grass blades and sensor noise make many tiny gradient peaks inside a painted line; smoothing
-// keeps its two edges the strongest. The line is copied to `scratch` first, so that the loop has
-// no carried dependency and is vectorised.
-FIELDLINE_VECTOR_CLONES void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch) {
-  if (count < 3) return;
-  std::memcpy(scratch, y, static_cast<std::size_t>(count));
-  for (int i = 1; i + 1 < count; ++i) {
-    y[i] = static_cast<std::uint8_t>((scratch[i - 1] + 2 * scratch[i] + scratch[i + 1] + 2) >> 2);
-  }
-}
-
-}  // namespace robust
-
 void validate(const RobustParams& p) {
   validate(p.scan);
   const StripeParams& s = p.stripes;
@@ -163,6 +148,10 @@ void validate(const RobustParams& p) {
   require(s.fall_fraction >= 0 && s.fall_fraction <= 1, "stripes.fall_fraction must be in 0..1, got " + num(s.fall_fraction));
   require(s.direction_scale_max >= 1 && s.direction_scale_max <= 8,
           "stripes.direction_scale_max must be in 1..8, got " + num(s.direction_scale_max));
+  require(s.box_radius_fraction >= 0 && s.box_radius_fraction <= 1,
+          "stripes.box_radius_fraction must be in 0..1, got " + num(s.box_radius_fraction));
+  require(s.box_radius_max >= 0 && s.box_radius_max <= robust::kMaxBoxRadius,
+          "stripes.box_radius_max must be in 0..8, got " + num(s.box_radius_max));
   require(s.edge_span >= 1 && s.edge_span <= 4, "stripes.edge_span must be in 1..4, got " + num(s.edge_span));
   require(s.flank_px >= 0 && s.flank_px <= 64, "stripes.flank_px must be in 0..64, got " + num(s.flank_px));
   require(s.contrast_fraction >= 0 && s.contrast_fraction <= 10,
@@ -222,7 +211,48 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   // The field boundary along the vertical scan lines (colour read there only), and the carpet's
   // statistics below it; every other scan line needs only luma.
   luma_.resize(lines_.pixels.size());
-  smoothing_scratch_.resize(static_cast<std::size_t>(std::max(image.width, image.height)) * 2);  // rays are shorter
+  // Scratch for one scan line (a Bresenham line has at most max(W, H) pixels).
+  const std::size_t longest = static_cast<std::size_t>(std::max(image.width, image.height));
+  smoothing_scratch_.resize(longest);
+  line_radius_.resize(longest);
+  // The box radius per image row follows the widest stripe expected there.
+  radius_by_row_.resize(static_cast<std::size_t>(image.height));
+  for (int row = 0; row < image.height; ++row) {
+    const double radius = params_.stripes.box_radius_fraction * robust::max_stripe_width(params_.stripes, row, image.height);
+    radius_by_row_[static_cast<std::size_t>(row)] =
+        static_cast<std::uint8_t>(std::clamp(static_cast<int>(radius), 0, params_.stripes.box_radius_max));
+  }
+  // Every column has the same rows: one radius per column sample, as runs of one radius.
+  column_runs_.clear();
+  for (int i = 0; i * lines_.column_step < image.height; ++i) {
+    const int r = radius_by_row_[static_cast<std::size_t>(image.height - 1 - i * lines_.column_step)];
+    if (column_runs_.empty() || column_runs_.back().radius != r) column_runs_.push_back({i, i, r});
+    column_runs_.back().end = i + 1;
+  }
+  const bool box = params_.stripes.box_radius_fraction > 0;
+  std::uint8_t* scratch = smoothing_scratch_.data();
+  const auto smooth_column = [&](std::uint8_t* y, int count) {
+    if (box) {
+      std::memcpy(scratch, y, static_cast<std::size_t>(count));
+      for (const BoxRun& run : column_runs_) {
+        if (run.radius > 0 && run.begin < count) robust::box_mean(scratch, y, run.begin, std::min(run.end, count), count, run.radius);
+      }
+    }
+    if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
+  };
+  // A row has one radius; a ray one per pixel.
+  const auto smooth_row_or_ray = [&](int scan, std::uint8_t* y, int count) {
+    const std::uint32_t first = lines_.begin[static_cast<std::size_t>(scan)];
+    const PixelPoint* pixels = lines_.pixels.data() + first;
+    if (box && pixels[0].y == pixels[count - 1].y) {
+      std::memcpy(scratch, y, static_cast<std::size_t>(count));
+      robust::box_mean(scratch, y, 0, count, count, radius_by_row_[static_cast<std::size_t>(pixels[0].y)]);
+    } else if (box) {
+      for (int i = 0; i < count; ++i) line_radius_[static_cast<std::size_t>(i)] = radius_by_row_[static_cast<std::size_t>(pixels[i].y)];
+      robust::smooth_box(y, count, line_radius_.data(), scratch);
+    }
+    if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
+  };
   robust::CarpetStats carpet;
   carpet.colour = image.format != PixelFormat::grey8;
   const bool use_boundary = carpet.colour && params_.boundary.enabled;
@@ -258,7 +288,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       const std::uint32_t first = column_first_[k];
       const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(n);
       std::uint8_t* y = luma_.data() + first;
-      if (params_.stripes.smoothing) robust::smooth_121(y, n, smoothing_scratch_.data());
+      smooth_column(y, n);
       const int top_sample = robust::column_boundary(c, samples, run_samples);
       const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every * top_sample + colour_every - 1);
       const PixelPoint column = lines_.pixels[first];
@@ -281,7 +311,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
       std::uint8_t* y = luma_.data() + first;
       robust::read_signal(image, lines_, s, params_.stripes.signal, y);
-      if (params_.stripes.smoothing) robust::smooth_121(y, count, smoothing_scratch_.data());
+      smooth_row_or_ray(s, y, count);
       const int span = params_.stripes.edge_span;
       for (int i = span; i + span < count; ++i) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
@@ -311,7 +341,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     if (use_boundary && !lines_.vertical[static_cast<std::size_t>(s)]) {
       if (lines_.pixels[first].y < highest_field - params_.boundary.margin_px) continue;
       robust::read_signal(image, lines_, s, params_.stripes.signal, luma_.data() + first);
-      if (params_.stripes.smoothing) robust::smooth_121(luma_.data() + first, count, smoothing_scratch_.data());
+      smooth_row_or_ray(s, luma_.data() + first, count);
     }
     robust::find_stripes(context, s, luma_.data() + first, count, result.candidates, result.rejected);
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Robust mode's stages as free functions over one frame's buffers (private to the library).
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +26,24 @@ void row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restric
 
 /// In-place [1 2 1] / 4 smoothing of `count` values (ends unchanged); `scratch` holds `count` bytes.
 void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch);
+
+/// In-place box mean of radius radius[i] (0: unchanged, at most kMaxBoxRadius) at each sample i;
+/// windows are cut at the ends of the line. `scratch` holds `count` bytes.
+constexpr int kMaxBoxRadius = 8;
+void smooth_box(std::uint8_t* __restrict y, int count, const std::uint8_t* radius, std::uint8_t* __restrict scratch);
+
+/// out[i] for i in [a, b): the box mean of radius `radius` (0..kMaxBoxRadius) of in[0, count)
+/// around i, the window cut at the ends. The building block of smooth_box, for callers that know
+/// their runs of one radius.
+void box_mean(const std::uint8_t* __restrict in, std::uint8_t* __restrict out, int a, int b, int count, int radius);
+
+/// The widest stripe accepted at image row `row`, in pixels (StripeParams' linear rule, or
+/// max_width_by_row when it has one entry per row).
+inline double max_stripe_width(const StripeParams& params, int row, int height) {
+  if (params.max_width_by_row.size() == static_cast<std::size_t>(height)) return params.max_width_by_row[static_cast<std::size_t>(row)];
+  const double bottom = params.max_width_bottom_fraction * height;
+  return params.max_width_top + (bottom - params.max_width_top) * row / std::max(1, height - 1);
+}
 
 /// Carpet statistics of one frame, from the vertical scan lines below the boundary.
 struct CarpetStats {

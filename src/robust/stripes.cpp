@@ -53,15 +53,36 @@ SubpixelPoint position_of(const ScanLines& lines, std::uint32_t first, int count
 // Image gradient at a pixel: Sobel on luma at scale r (samples r pixels apart, r + 1 rows or
 // columns on each side summed with triangular weights), so that a wide, textured line's edge
 // gets its direction from the line rather than from the grass blades at one pixel.
-void gradient_at(const ImageView& image, int x, int y, int r, double& gx, double& gy) {
-  const auto L = [&](int dx, int dy) { return luma_at(image, x + dx, y + dy); };
-  gx = 0;
-  gy = 0;
+template <typename Luma>
+void weighted_gradient(int r, Luma L, double& gx, double& gy) {
+  int sx = 0, sy = 0;
   for (int k = -r; k <= r; ++k) {
     const int weight = r + 1 - std::abs(k);
-    gx += weight * (L(r, k) - L(-r, k));
-    gy += weight * (L(k, r) - L(k, -r));
+    sx += weight * (L(r, k) - L(-r, k));
+    sy += weight * (L(k, r) - L(k, -r));
   }
+  gx = sx;
+  gy = sy;
+}
+
+void gradient_at(const ImageView& image, int x, int y, int r, double& gx, double& gy) {
+  const bool inside = x - r >= 0 && y - r >= 0 && x + r < image.width && y + r < image.height;
+  if (inside && image.format != PixelFormat::yuyv8) {
+    // The common case, without clamping or a format switch per pixel.
+    const int bpp = bytes_per_pixel(image.format);
+    const int red = image.format == PixelFormat::bgr8 ? 2 : 0;
+    const std::uint8_t* centre = image.row(y) + static_cast<std::ptrdiff_t>(x) * bpp;
+    const std::ptrdiff_t stride = image.stride;
+    weighted_gradient(
+        r,
+        [&](int dx, int dy) {
+          const std::uint8_t* p = centre + dy * stride + dx * bpp;
+          return bpp == 1 ? int{p[0]} : int{luma(p[red], p[1], p[2 - red])};
+        },
+        gx, gy);
+    return;
+  }
+  weighted_gradient(r, [&](int dx, int dy) { return luma_at(image, x + dx, y + dy); }, gx, gy);
 }
 
 }  // namespace
@@ -126,7 +147,6 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const int step = lines.vertical[static_cast<std::size_t>(scan)] ? lines.column_step : 1;
   const int flank = std::max(step > 1 ? 1 : 0, params.flank_px / step);
   const int height = lines.height;
-  const double bottom_width = params.max_width_bottom_fraction * height;
   const bool colour = carpet.colour && params.use_colour;
   const int green_side = std::max(3, static_cast<int>(params.green_side_fraction * carpet.greenness));
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
@@ -174,9 +194,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
       reject(rise, RejectReason::above_field_boundary);
       continue;
     }
-    const double max_width = params.max_width_by_row.size() == static_cast<std::size_t>(height)
-                                 ? params.max_width_by_row[static_cast<std::size_t>(at.y)]
-                                 : params.max_width_top + (bottom_width - params.max_width_top) * at.y / std::max(1, height - 1);
+    const double max_width = max_stripe_width(params, at.y, height);
     // The falling edge: the first gradient valley below -max(trigger, fall_fraction * rise) within
     // the width allowed here (a worn line's texture makes weaker valleys inside it).
     int j = i + 1;

@@ -247,6 +247,8 @@ TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
   yaml_error("grouping: {min_support: 1}", "grouping.min_support must be in 2..10000, got 1");
   yaml_error("stripes: {trigger_min: 300}", "stripes.trigger_min must be in 1..255");
   yaml_error("stripes: {noise_factor: .nan}", "stripes.noise_factor");
+  yaml_error("stripes: {signal: blue}", "expected min_channel or luma, got 'blue'");
+  yaml_error("stripes: {box_radius_max: 20}", "stripes.box_radius_max must be in 0..8");
   yaml_error("scan: {pattern: spiral}", "scan.pattern: expected grid or radial, got 'spiral'");
   yaml_error("scan: {column_spacing: -4}", "scan.column_spacing");
   yaml_error("boundary: {enabled: maybe}", "boundary.enabled: expected true or false");
@@ -261,6 +263,7 @@ TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
   EXPECT_NE(robust.out.find("mode: robust"), std::string::npos) << robust.out;
   EXPECT_NE(robust.out.find("min_support: 4"), std::string::npos) << robust.out;
   EXPECT_NE(robust.out.find("run_fraction: 0.08\n"), std::string::npos) << robust.out;
+  EXPECT_NE(robust.out.find("signal: min_channel"), std::string::npos) << robust.out;
   write_text("robust.yaml", robust.out);
   EXPECT_EQ(run("config --config " + path("robust.yaml")).out, robust.out);
   write_text("config.yaml", "mode: paper\ntransitions:\n  trigger: 30\nselection_grid:\n  cell_size: 10\n");

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -88,6 +89,46 @@ TEST(Stripes, VectorisedEdgeSkipMatchesTheScalarLoop) {
     while (expected < end && int{y[expected + span]} - int{y[expected - span]} <= trigger) ++expected;
     ASSERT_EQ(robust::next_rising_edge(y.data(), from, end, span, trigger), expected)
         << "trial " << trial << " span " << span << " trigger " << trigger;
+  }
+}
+
+TEST(Smoothing, BoxMeanByHand) {
+  // Radius 1 on the first five samples, 0 (unchanged) on the rest; windows are cut at the ends.
+  std::vector<std::uint8_t> y = {0, 0, 0, 90, 0, 0, 90, 10};
+  const std::vector<std::uint8_t> radius = {1, 1, 1, 1, 1, 0, 0, 0};
+  std::vector<std::uint8_t> scratch(y.size());
+  robust::smooth_box(y.data(), static_cast<int>(y.size()), radius.data(), scratch.data());
+  EXPECT_EQ(y, (std::vector<std::uint8_t>{0, 0, 30, 30, 30, 0, 90, 10}));
+  // The last sample of a line with radius 2: the mean of the three samples inside the window.
+  std::vector<std::uint8_t> z = {10, 20, 30, 40, 51};
+  const std::vector<std::uint8_t> two(z.size(), 2);
+  robust::smooth_box(z.data(), 5, two.data(), scratch.data());
+  EXPECT_EQ(z, (std::vector<std::uint8_t>{20, 25, 30, 35, 40}));  // (30 + 40 + 51) / 3 = 40.3
+}
+
+TEST(Smoothing, BoxMeanMatchesTheRoundedDivision) {
+  // The fixed-point interior against sum / n rounded, on random lines with random radius runs.
+  std::mt19937 random(5);
+  for (int trial = 0; trial < 500; ++trial) {
+    const int count = 2 + static_cast<int>(random() % 200);
+    std::vector<std::uint8_t> y(static_cast<std::size_t>(count)), radius(static_cast<std::size_t>(count));
+    for (std::uint8_t& v : y) v = static_cast<std::uint8_t>(random() % 256);
+    for (int i = 0; i < count;) {
+      const int run = 1 + static_cast<int>(random() % 30);
+      const auto r = static_cast<std::uint8_t>(random() % (robust::kMaxBoxRadius + 1));
+      for (int k = i; k < std::min(count, i + run); ++k) radius[static_cast<std::size_t>(k)] = r;
+      i += run;
+    }
+    std::vector<std::uint8_t> expected = y, scratch(y.size());
+    for (int i = 0; i < count; ++i) {
+      const int r = radius[static_cast<std::size_t>(i)];
+      const int lo = std::max(0, i - r), hi = std::min(count - 1, i + r), n = hi - lo + 1;
+      int sum = 0;
+      for (int k = lo; k <= hi; ++k) sum += y[static_cast<std::size_t>(k)];
+      expected[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>((sum + n / 2) / n);
+    }
+    robust::smooth_box(y.data(), count, radius.data(), scratch.data());
+    ASSERT_EQ(y, expected) << "trial " << trial;
   }
 }
 
@@ -306,6 +347,18 @@ TEST(RobustParams, Guards) {
   EXPECT_THROW(validate(p), std::invalid_argument);
   p = {};
   p.grouping.angle_deg = 0;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.stripes.fall_fraction = 1.5;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.stripes.direction_scale_max = 0;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.stripes.box_radius_fraction = -0.1;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = {};
+  p.stripes.box_radius_max = 9;
   EXPECT_THROW(validate(p), std::invalid_argument);
   // Degenerate images: empty results, no throw; unreadable views throw.
   RobustDetector detector;

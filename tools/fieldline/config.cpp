@@ -43,6 +43,8 @@ std::vector<RobustField> robust_fields(RobustParams& p) {
       {"stripes", "direction_scale_max", F::integer, &p.stripes.direction_scale_max},
       {"stripes", "edge_span", F::integer, &p.stripes.edge_span},
       {"stripes", "smoothing", F::flag, nullptr, nullptr, &p.stripes.smoothing},
+      {"stripes", "box_radius_fraction", F::number, nullptr, &p.stripes.box_radius_fraction},
+      {"stripes", "box_radius_max", F::integer, &p.stripes.box_radius_max},
       {"stripes", "contrast_fraction", F::number, nullptr, &p.stripes.contrast_fraction},
       {"stripes", "green_side_fraction", F::number, nullptr, &p.stripes.green_side_fraction},
       {"stripes", "white_chroma_ratio", F::number, nullptr, &p.stripes.white_chroma_ratio},
