@@ -31,8 +31,8 @@ constexpr int kColourStep = 4;  // column pixels between two colour samples
 
 // Column k's i-th sample from the bottom is pixel row h - 1 - i * step; its scan signal goes to
 // signal[first[k] + i] and, every `colour_every` samples, its colour to
-// colours[k * n + i / colour_every]. `read_colour(row, k)` and `read_signal(row, k)` read column
-// k's pixel of a row.
+// colours[k * ceil(n / colour_every) + i / colour_every]. `read_colour(row, k)` and
+// `read_signal(row, k)` read column k's pixel of a row.
 template <typename ReadColour, typename ReadSignal>
 void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
                      int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& signal,
@@ -53,8 +53,9 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
     for (std::size_t k = 0; k < columns; ++k) out[first[k]] = read_signal(row, k);
     // Colour every few samples is enough for the boundary and the carpet's statistics.
     if (i % colour_every == 0) {
+      const std::size_t samples = static_cast<std::size_t>((n + colour_every - 1) / colour_every);
       PixelColour* colour_out = colours.data() + i / colour_every;
-      for (std::size_t k = 0; k < columns; ++k) colour_out[k * static_cast<std::size_t>(n)] = read_colour(row, k);
+      for (std::size_t k = 0; k < columns; ++k) colour_out[k * samples] = read_colour(row, k);
     }
   }
 }
@@ -274,7 +275,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
                                              lines_.begin[static_cast<std::size_t>(column_index_[0])])
                           : 0;
     const int colour_every = std::max(1, kColourStep / lines_.column_step);
-    colours_.resize(columns * static_cast<std::size_t>(n));
+    const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
+    colours_.resize(columns * static_cast<std::size_t>(samples));
     column_first_.resize(columns);
     column_bytes_.resize(columns);
     for (std::size_t k = 0; k < columns; ++k) {
@@ -282,11 +284,10 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       column_bytes_[k] = static_cast<std::ptrdiff_t>(lines_.pixels[column_first_[k]].x) * bytes_per_pixel(image.format);
     }
     read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, params_.stripes.signal, colours_, luma_);
-    const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
     const int run_samples = std::max(2, run_limit / (colour_every * lines_.column_step));
     for (std::size_t k = 0; k < columns; ++k) {
       const std::uint32_t first = column_first_[k];
-      const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(n);
+      const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(samples);
       std::uint8_t* y = luma_.data() + first;
       smooth_column(y, n);
       const int top_sample = robust::column_boundary(c, samples, run_samples);
