@@ -18,7 +18,8 @@ if(OpenCV_FOUND)
   target_link_libraries(fieldline_compare_peers PRIVATE fieldline_bench_support ${OpenCV_LIBS})
   target_include_directories(fieldline_compare_peers SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(fieldline_compare_peers PRIVATE
-    FIELDLINE_SUITE="${PROJECT_SOURCE_DIR}/bench/standard_suite.yaml")
+    FIELDLINE_SUITE="${PROJECT_SOURCE_DIR}/bench/standard_suite.yaml"
+    FIELDLINE_SAMPLES="${PROJECT_SOURCE_DIR}/data/samples")
   fieldline_warnings(fieldline_compare_peers)
   message(STATUS "fieldline: OpenCV ${OpenCV_VERSION} found, building fieldline_compare_peers")
 else()

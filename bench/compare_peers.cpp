@@ -24,6 +24,7 @@
 
 #include "bench_support.hpp"
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/io/image_file.hpp"
 #include "fieldline/robust_detector.hpp"
 #include "config.hpp"
 #include "fieldline/truth/scoring.hpp"
@@ -40,7 +41,8 @@ struct Peer {
   std::function<void(const cv::Mat& grey, std::vector<DetectedSegment>& segments)> detect;
 };
 
-std::vector<Peer> make_peers(const RobustParams& robust_params) {
+// `robust_result`: robust mode's last result (its per-stage timing).
+std::vector<Peer> make_peers(const RobustParams& robust_params, std::shared_ptr<RobustResult>& robust_result) {
   std::vector<Peer> peers;
   auto detector = std::make_shared<PaperDetector>();
   auto result = std::make_shared<PaperResult>();
@@ -54,7 +56,7 @@ std::vector<Peer> make_peers(const RobustParams& robust_params) {
                        out.push_back({double(s.start.x), double(s.start.y), double(s.end.x), double(s.end.y)});
                    }});
   auto robust = std::make_shared<RobustDetector>(robust_params);
-  auto robust_result = std::make_shared<RobustResult>();
+  robust_result = std::make_shared<RobustResult>();
   peers.push_back({"fieldline robust mode", "its defaults (RobustParams{}) unless --robust-config is given, RGB input", true,
                    [robust, robust_result](const cv::Mat& image, std::vector<DetectedSegment>& out) {
                      robust->detect(ImageView{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step),
@@ -151,7 +153,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<Peer> peers = make_peers(config.robust);
+  std::shared_ptr<RobustResult> robust_result;
+  std::vector<Peer> peers = make_peers(config.robust, robust_result);
   if (!only.empty()) {
     peers.erase(std::remove_if(peers.begin(), peers.end(), [&](const Peer& p) { return p.name.rfind(only, 0) != 0; }),
                 peers.end());
@@ -161,6 +164,7 @@ int main(int argc, char** argv) {
   std::map<std::pair<std::string, std::size_t>, std::vector<double>> times;  // (size, peer)
   std::map<std::tuple<std::string, std::string, std::size_t>, Score> scores;    // (size, look, peer)
   std::map<std::string, std::vector<double>> scan_us, select_us, collinear_us;  // fieldline stages per size
+  std::map<std::string, std::vector<double>> robust_scan_us, robust_stripes_us, robust_grouping_us;
   std::vector<std::string> size_order;
   std::vector<DetectedSegment> segments;
   PaperDetector stage_detector;
@@ -179,6 +183,11 @@ int main(int argc, char** argv) {
         const Clock::time_point start = Clock::now();
         peers[p].detect(peers[p].colour ? colour : grey, segments);
         times[{size, p}].push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+        if (peers[p].colour) {
+          robust_scan_us[size].push_back(robust_result->timing.scan_us);
+          robust_stripes_us[size].push_back(robust_result->timing.candidates_us);
+          robust_grouping_us[size].push_back(robust_result->timing.grouping_us);
+        }
         if (round == 0) scores[{size, look_name(image.look), p}] += score_segments(image.truth, segments);
       }
       stage_detector.detect(image.grey.view(), stage_result);
@@ -186,6 +195,33 @@ int main(int argc, char** argv) {
       select_us[size].push_back(stage_result.timing.select_us);
       collinear_us[size].push_back(stage_result.timing.collinear_us);
     }
+  }
+
+  // The real TORSO-21 images (data/samples), scored against their per-pixel line masks.
+  std::ostringstream torso;
+  torso << "| image |";
+  for (const Peer& peer : peers) torso << " " << peer.name << " |";
+  torso << "\n|---|";
+  for (std::size_t p = 0; p < p_count; ++p) torso << "---|";
+  torso << "\n";
+  for (int index = 1; index <= 2; ++index) {
+    const std::string base = std::string(FIELDLINE_SAMPLES) + "/torso21_" + std::to_string(index);
+    const Image rgb = io::read_image(base + ".png");
+    Image grey_image, mask;
+    to_grey(rgb.view(), grey_image);
+    to_grey(io::read_image(base + "_mask.png").view(), mask);
+    const MaskTruth truth = mask_truth(mask.view(), 127);
+    const cv::Mat grey(grey_image.height(), grey_image.width(), CV_8UC1, const_cast<std::uint8_t*>(grey_image.data()),
+                       static_cast<std::size_t>(grey_image.stride()));
+    const cv::Mat colour(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()),
+                         static_cast<std::size_t>(rgb.stride()));
+    torso << "| torso21_" << index << " (" << size_name(rgb.width(), rgb.height()) << ") |";
+    for (Peer& peer : peers) {
+      peer.detect(peer.colour ? colour : grey, segments);
+      const Score s = score_against_mask(truth, segments);
+      torso << " " << fixed(s.precision(), 2) << " / " << fixed(s.recall(), 2) << " / " << fixed(s.f1(), 2) << " |";
+    }
+    torso << "\n";
   }
 
   // Worst case: uniform noise, and the collinearity search against the naive reference on it.
@@ -266,6 +302,12 @@ int main(int argc, char** argv) {
            << fixed(percentile(select_us[size], 50), 1) << " us (p99 " << fixed(percentile(select_us[size], 99), 1)
            << "), collinear " << fixed(percentile(collinear_us[size], 50), 1) << " us (p99 "
            << fixed(percentile(collinear_us[size], 99), 1) << ").\n";
+    if (!robust_scan_us[size].empty()) {
+      report << "Robust mode's stages (its own clock, in the run above): scan median "
+             << fixed(percentile(robust_scan_us[size], 50), 1) << " us, stripes "
+             << fixed(percentile(robust_stripes_us[size], 50), 1) << " us, grouping "
+             << fixed(percentile(robust_grouping_us[size], 50), 1) << " us.\n";
+    }
     report << "\n## " << size << ": accuracy (precision / recall / F1)\n\n| look |";
     for (const Peer& peer : peers) report << " " << peer.name << " |";
     report << "\n|---|";
@@ -280,6 +322,10 @@ int main(int argc, char** argv) {
       report << "\n";
     }
   }
+  report << "\n## Real images: TORSO-21 (precision / recall / F1)\n\nThe two bundled TORSO-21 images "
+            "(`data/samples`, MIT), scored against their per-pixel line masks by `score_against_mask` (as "
+            "`fieldline eval --mask` does); the same parameters as above, robust mode on RGB, the others on grey.\n\n"
+         << torso.str();
   report << "\n## Worst case: uniform noise\n\nEvery ray pixel is a transition and every cell the rays reach "
             "keeps a point; `collinearity.max_search_points` (default 256) caps the cubic search, so no frame "
             "can take unbounded time. 200 runs over 8 noise frames per size.\n\n"

@@ -66,5 +66,5 @@ fieldline_test(test_robust robust/test_robust.cpp)
 target_link_libraries(test_robust PRIVATE fieldline_truth)
 target_include_directories(test_robust PRIVATE ${PROJECT_SOURCE_DIR}/src/robust)  # the stages' oracle tests
 fieldline_test(test_torso21 robust/test_torso21.cpp)
-target_link_libraries(test_torso21 PRIVATE fieldline_truth fieldline_io)
+target_link_libraries(test_torso21 PRIVATE fieldline_truth fieldline_io nlohmann_json::nlohmann_json)
 target_compile_definitions(test_torso21 PRIVATE FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,9 +1,16 @@
 // Ground truth for real images: the two TORSO-21 pictures (data/samples, MIT) with their per-pixel
 // line masks, scored as `fieldline eval --mask` does. The floors are what robust mode reaches
-// today, so that it cannot silently get worse; they are below the project's target (F1 0.85 on
-// each), which the README and the issue notes say.
+// today, so that it cannot silently get worse. Image 1 meets the project's target (F1 0.85);
+// image 2 cannot with this scorer: straight segments placed by hand along its painted lines
+// (data/samples/torso21_2_hand_segments.json) score F1 0.65, because the skeleton of its ragged,
+// grass-covered mask zigzags and its local direction often misses the line's by more than the
+// scorer's 15 degrees.
 
 #include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/robust_detector.hpp"
@@ -12,33 +19,55 @@
 namespace fieldline {
 namespace {
 
-Score score_sample(int index) {
-  const std::string base = std::string(FIELDLINE_DATA_DIR) + "/samples/torso21_" + std::to_string(index);
-  const Image image = io::read_image(base + ".png");
+std::string sample(const std::string& name) { return std::string(FIELDLINE_DATA_DIR) + "/samples/" + name; }
+
+MaskTruth truth_of(int index) {
   Image mask;
-  to_grey(io::read_image(base + "_mask.png").view(), mask);
+  to_grey(io::read_image(sample("torso21_" + std::to_string(index) + "_mask.png")).view(), mask);
+  return mask_truth(mask.view(), 127);
+}
+
+Score score_sample(int index) {
+  const Image image = io::read_image(sample("torso21_" + std::to_string(index) + ".png"));
   RobustDetector detector;
   RobustResult result;
   detector.detect(image.view(), result);
   std::vector<DetectedSegment> segments;
   for (const RobustSegment& s : result.segments) segments.push_back({s.start.x, s.start.y, s.end.x, s.end.y});
-  return score_against_mask(mask_truth(mask.view(), 127), segments);
+  return score_against_mask(truth_of(index), segments);
 }
 
 TEST(Torso21, IndoorImageWithCentreCircle) {
+  // F1 0.88 today (precision 0.96, recall 0.82).
   const Score score = score_sample(1);
-  EXPECT_GE(score.precision(), 0.90);
-  EXPECT_GE(score.recall(), 0.55);
-  EXPECT_GE(score.f1(), 0.70);
+  EXPECT_GE(score.precision(), 0.93);
+  EXPECT_GE(score.recall(), 0.78);
+  EXPECT_GE(score.f1(), 0.85);
 }
 
-TEST(Torso21, SunPatchesAreNotLinesAndSomeShadedLinesAreFound) {
-  // The lines in the shade are faint and covered by grass blades: robust mode finds a quarter of
-  // them (F1 ~0.38), and what it reports is not the sun patches' edges.
+TEST(Torso21, SunPatchesAreNotLinesAndTheShadedLinesAreFound) {
+  // F1 0.63 today (precision 0.90, recall 0.49): the main line from the goal area to the bottom
+  // edge, through shade and sun, and the goal area's lines; the sun patches' edges are not lines.
   const Score score = score_sample(2);
-  EXPECT_GE(score.precision(), 0.90);
-  EXPECT_GE(score.recall(), 0.20);
-  EXPECT_GE(score.f1(), 0.33);
+  EXPECT_GE(score.precision(), 0.85);
+  EXPECT_GE(score.recall(), 0.45);
+  EXPECT_GE(score.f1(), 0.60);
+}
+
+TEST(Torso21, StraightSegmentsByHandBoundWhatImage2CanScore) {
+  std::ifstream file(sample("torso21_2_hand_segments.json"));
+  ASSERT_TRUE(file) << "torso21_2_hand_segments.json";
+  const nlohmann::json json = nlohmann::json::parse(file);
+  std::vector<DetectedSegment> segments;
+  for (const auto& s : json.at("segments")) {
+    segments.push_back({s.at("start")[0], s.at("start")[1], s.at("end")[0], s.at("end")[1]});
+  }
+  ASSERT_EQ(segments.size(), 6u);
+  const Score score = score_against_mask(truth_of(2), segments);
+  EXPECT_NEAR(score.f1(), 0.652, 0.005);
+  EXPECT_NEAR(score.recall(), 0.501, 0.005);
+  // Robust mode reaches most of that bound.
+  EXPECT_GE(score_sample(2).f1(), 0.9 * score.f1());
 }
 
 }  // namespace
