@@ -2,21 +2,24 @@
 // Robust mode: the paper's skeleton (scan lines, candidates, selection, collinear grouping,
 // segments with support counts), fixed where real venues break it.
 //
-//   1. scan lines      (robust/scan_lines.hpp)  a grid of columns and rows, or the paper's rays
+//   1. scan lines      (robust/scan_lines.hpp)  a grid of columns and rows, or the paper's rays,
+//                      read as a scan signal: min(R, G, B) by default (grey input: the grey level)
 //   2. field boundary  the top of the green carpet along each column; the lower convex hull of
 //                      those points (robots standing on the field do not dent it); candidates
 //                      above it (people, furniture, goals' surroundings) are ignored
-//   3. trigger         adaptive: a multiple of the carpet's own gradient noise (a robust sigma
+//   3. smoothing       along each scan line: a box mean whose radius follows the expected line
+//                      width at that row, then [1 2 1]
+//   4. trigger         adaptive: a multiple of the carpet's own gradient noise (a robust sigma
 //                      from the median absolute gradient below the boundary), clamped
-//   4. candidates      two-sided: a rising then a falling edge within the expected line width
+//   5. candidates      two-sided: a rising then a falling edge within the expected line width
 //                      give one candidate at the stripe's centre (sub-pixel), with its width, its
 //                      contrast against both sides and its direction from the image gradient;
 //                      with colour, the centre must be whitish and both sides green
-//   5. grouping        deterministic hypotheses from the strongest free candidate: inliers by
+//   6. grouping        deterministic hypotheses from the strongest free candidate: inliers by
 //                      point-to-line distance in pixels and direction agreement, found through a
 //                      grid of cells along the line; least-squares fit; split at gaps; endpoints
 //                      from the extreme inliers; bounded by caps
-//   6. merging         collinear pieces across small gaps (a robot's foot on a line)
+//   7. merging         collinear pieces across small gaps (a robot's foot on a line)
 //
 // Degenerate input: images smaller than 8x8 give an empty result. Output coordinates are pixel
 // centres of the painted line's centre line.

@@ -243,13 +243,12 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   };
   // A row has one radius; a ray one per pixel.
   const auto smooth_row_or_ray = [&](int scan, std::uint8_t* y, int count) {
-    const std::uint32_t first = lines_.begin[static_cast<std::size_t>(scan)];
-    const PixelPoint* pixels = lines_.pixels.data() + first;
-    if (box && pixels[0].y == pixels[count - 1].y) {
+    const PixelPoint origin = lines_.start[static_cast<std::size_t>(scan)], step = lines_.step[static_cast<std::size_t>(scan)];
+    if (box && step.y == 0 && step.x != 0) {
       std::memcpy(scratch, y, static_cast<std::size_t>(count));
-      robust::box_mean(scratch, y, 0, count, count, radius_by_row_[static_cast<std::size_t>(pixels[0].y)]);
+      robust::box_mean(scratch, y, 0, count, count, radius_by_row_[static_cast<std::size_t>(origin.y)]);
     } else if (box) {
-      for (int i = 0; i < count; ++i) line_radius_[static_cast<std::size_t>(i)] = radius_by_row_[static_cast<std::size_t>(pixels[i].y)];
+      for (int i = 0; i < count; ++i) line_radius_[static_cast<std::size_t>(i)] = radius_by_row_[static_cast<std::size_t>(lines_.pixel_of(scan, i).y)];
       robust::smooth_box(y, count, line_radius_.data(), scratch);
     }
     if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
@@ -292,10 +291,10 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       smooth_column(y, n);
       const int top_sample = robust::column_boundary(c, samples, run_samples);
       const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every * top_sample + colour_every - 1);
-      const PixelPoint column = lines_.pixels[first];
+      const PixelPoint column = lines_.start[static_cast<std::size_t>(column_index_[k])];
       // A column without any green (a vignetted corner, a robot filling it) says nothing about
       // where the carpet ends; the hull interpolates across it.
-      if (top >= 0) boundary_points_.push_back({double(column.x), double(lines_.pixels[first + static_cast<std::uint32_t>(top)].y)});
+      if (top >= 0) boundary_points_.push_back({double(column.x), double(lines_.pixel_of(column_index_[k], top).y)});
       // Statistics from every fourth carpet pixel: plenty for a median.
       const int span = params_.stripes.edge_span;
       for (int i = span; i + span <= top; i += 4) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
@@ -340,7 +339,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
     const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
     if (use_boundary && !lines_.vertical[static_cast<std::size_t>(s)]) {
-      if (lines_.pixels[first].y < highest_field - params_.boundary.margin_px) continue;
+      if (lines_.start[static_cast<std::size_t>(s)].y < highest_field - params_.boundary.margin_px) continue;
       robust::read_signal(image, lines_, s, params_.stripes.signal, luma_.data() + first);
       smooth_row_or_ray(s, luma_.data() + first, count);
     }

@@ -36,9 +36,13 @@ void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanL
   lines.pixels.clear();
   lines.begin.clear();
   lines.vertical.clear();
+  lines.start.clear();
+  lines.step.clear();
   lines.column_step = params.pattern == ScanPattern::grid ? params.column_step : 1;
-  const auto close_line = [&](bool vertical) {
+  const auto close_line = [&](bool vertical, PixelPoint step) {
     lines.vertical.push_back(vertical ? 1 : 0);
+    lines.start.push_back(lines.pixels[lines.begin.back()]);
+    lines.step.push_back(step);
     lines.begin.push_back(static_cast<std::uint32_t>(lines.pixels.size()));
   };
   lines.begin.push_back(0);
@@ -47,20 +51,20 @@ void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanL
     make_detection_lines(w, h, params.radial, rays);
     for (int r = 0; r < rays.ray_count(); ++r) {
       for (std::uint32_t p = rays.ray_begin[r]; p < rays.ray_begin[r + 1]; ++p) lines.pixels.push_back(rays.pixels[p]);
-      close_line(false);
+      close_line(false, {0, 0});
     }
   } else {
     const int column_spacing = params.column_spacing > 0 ? params.column_spacing : std::max(4, w / 64);
     for (int x = column_spacing / 2; x < w; x += column_spacing) {
       for (int y = h - 1; y >= 0; y -= params.column_step) lines.pixels.push_back({x, y});
-      close_line(true);
+      close_line(true, {0, -params.column_step});
     }
     const double bottom = params.row_spacing > 0 ? params.row_spacing : std::max(4, h / 30);
     double y = h - 1 - bottom / 2;
     while (y >= 0) {
       const int row = static_cast<int>(std::lround(y));
       for (int x = 0; x < w; ++x) lines.pixels.push_back({x, row});
-      close_line(false);
+      close_line(false, {1, 0});
       // Spacing shrinks linearly from `bottom` at the bottom row to the fraction at the top.
       const double t = h > 1 ? y / (h - 1) : 1.0;
       y -= std::max(1.0, bottom * (params.top_row_spacing_fraction + (1 - params.top_row_spacing_fraction) * t));

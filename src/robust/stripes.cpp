@@ -41,18 +41,15 @@ double parabola_offset(int left, int centre, int right) {
 }
 
 // Position along the scan line (fractional index) to image coordinates.
-SubpixelPoint position_of(const ScanLines& lines, std::uint32_t first, int count, double index) {
+SubpixelPoint position_of(const ScanLines& lines, int scan, int count, double index) {
   const int i = std::clamp(static_cast<int>(std::floor(index)), 0, count - 1);
   const int j = std::min(i + 1, count - 1);
   const double f = std::clamp(index - i, 0.0, 1.0);
-  const PixelPoint a = lines.pixels[first + static_cast<std::uint32_t>(i)];
-  const PixelPoint b = lines.pixels[first + static_cast<std::uint32_t>(j)];
+  const PixelPoint a = lines.pixel_of(scan, i);
+  const PixelPoint b = lines.pixel_of(scan, j);
   return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
 }
 
-// Image gradient at a pixel: Sobel on luma at scale r (samples r pixels apart, r + 1 rows or
-// columns on each side summed with triangular weights), so that a wide, textured line's edge
-// gets its direction from the line rather than from the grass blades at one pixel.
 template <typename Luma>
 void weighted_gradient(int r, Luma L, double& gx, double& gy) {
   int sx = 0, sy = 0;
@@ -102,15 +99,15 @@ FIELDLINE_VECTOR_CLONES void row_min_channel(const std::uint8_t* __restrict row,
 void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanSignal signal, std::uint8_t* out) {
   const std::uint32_t first = lines.begin[static_cast<std::size_t>(scan)];
   const std::uint32_t count = lines.begin[static_cast<std::size_t>(scan) + 1] - first;
-  const std::ptrdiff_t* offsets = lines.offsets.data() + first;
   const std::uint8_t* data = image.data;
   const PixelFormat format = image.format;
   // A whole row, left to right: contiguous bytes, loops the compiler vectorises.
-  const bool whole_row = count == static_cast<std::uint32_t>(image.width) && lines.pixels[first].x == 0 &&
-                         lines.pixels[first + count - 1].y == lines.pixels[first].y;
+  const PixelPoint step = lines.step[static_cast<std::size_t>(scan)];
+  const bool whole_row = count == static_cast<std::uint32_t>(image.width) && step.x == 1 && step.y == 0 &&
+                         lines.start[static_cast<std::size_t>(scan)].x == 0;
   const bool three_bytes = format == PixelFormat::rgb8 || format == PixelFormat::bgr8;
   if (whole_row) {
-    const std::uint8_t* row = data + offsets[0];
+    const std::uint8_t* row = data + lines.offset_of(scan, 0);
     const int n = static_cast<int>(count);
     if (format == PixelFormat::grey8) {
       std::copy(row, row + n, out);
@@ -133,6 +130,7 @@ void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanS
       return;
     }
   }
+  const std::ptrdiff_t* offsets = lines.offsets.data() + first;
   for (std::uint32_t i = 0; i < count; ++i) out[i] = signal_at(data, offsets[i], lines.pixels[first + i].x, format, signal);
 }
 
@@ -141,7 +139,6 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const StripeParams& params = *context.params;
   const ScanLines& lines = *context.lines;
   const CarpetStats& carpet = *context.carpet;
-  const std::uint32_t first = lines.begin[static_cast<std::size_t>(scan)];
   const int trigger = carpet.trigger;
   // Pixels per sample along this scan line (columns may skip rows).
   const int step = lines.vertical[static_cast<std::size_t>(scan)] ? lines.column_step : 1;
@@ -156,11 +153,10 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const auto gradient = [&](int i) { return int{y[i + span]} - int{y[i - span]}; };
   // Colour only where a stripe is tested: read from the image itself.
   const auto colour_at = [&](int i) {
-    const std::uint32_t p = first + static_cast<std::uint32_t>(i);
-    return read_colour(context.image->data, lines.offsets[p], lines.pixels[p].x, context.image->format);
+    return read_colour(context.image->data, lines.offset_of(scan, i), lines.pixel_of(scan, i).x, context.image->format);
   };
   const auto reject = [&](double index, RejectReason reason) {
-    if (rejected.size() < cap) rejected.push_back({position_of(lines, first, count, index), reason});
+    if (rejected.size() < cap) rejected.push_back({position_of(lines, scan, count, index), reason});
   };
 
   const std::vector<float>& boundary = *context.boundary_by_x;
@@ -174,7 +170,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   // can be accepted, so the search stops there.
   int end = count;
   if (!boundary.empty() && lines.vertical[static_cast<std::size_t>(scan)]) {
-    const PixelPoint bottom = lines.pixels[first];
+    const PixelPoint bottom = lines.pixel_of(scan, 0);
     const double top_y = boundary[static_cast<std::size_t>(std::clamp(bottom.x, 0, lines.width - 1))] -
                          context.boundary_margin - params.max_width_top;
     end = std::clamp(static_cast<int>(std::ceil((bottom.y - top_y) / step)) + margin + 1, 0, count);
@@ -187,7 +183,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     if (g < gradient(i - 1) || g <= gradient(i + 1)) continue;  // not a rising edge's peak
     if (candidates.size() >= cap) break;
     const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
-    const PixelPoint at = lines.pixels[first + static_cast<std::uint32_t>(i)];
+    const PixelPoint at = lines.pixel_of(scan, i);
     // Above the field's limits (people, furniture): rejected before the falling edge is searched,
     // which is most of the work per edge.
     if (above_boundary(at.x, at.y)) {
@@ -222,7 +218,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     for (int k = i + 1; k < j; ++k) inside += y[k];
     const int brightness = j - i >= 2 ? inside / (j - i - 1) : int{y[middle]};
     const int contrast = brightness - std::max(int{y[before]}, int{y[after]});
-    const SubpixelPoint where = position_of(lines, first, count, centre);
+    const SubpixelPoint where = position_of(lines, scan, count, centre);
     i = j;  // continue after this stripe
     if (above_boundary(where.x, where.y)) {
       reject(centre, RejectReason::above_field_boundary);
@@ -246,9 +242,9 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
       }
     }
     // Direction: perpendicular to the gradient, from both edges (their gradients are opposite).
-    const PixelPoint fall_pixel = lines.pixels[first + static_cast<std::uint32_t>(j)];
+    const PixelPoint fall_pixel = lines.pixel_of(scan, j);
     double gx1, gy1, gx2, gy2;
-    const PixelPoint rise_pixel = lines.pixels[first + static_cast<std::uint32_t>(std::lround(rise))];
+    const PixelPoint rise_pixel = lines.pixel_of(scan, static_cast<int>(std::lround(rise)));
     // The direction's scale follows the stripe's width: a quarter of it, 1..direction_scale_max.
     const int scale = std::clamp(static_cast<int>((fall - rise) * step / 4), 1, params.direction_scale_max);
     gradient_at(*context.image, rise_pixel.x, rise_pixel.y, scale, gx1, gy1);
@@ -256,7 +252,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     double gx = gx1 - gx2, gy = gy1 - gy2;
     double norm = std::hypot(gx, gy);
     if (norm < 1e-9) {  // no gradient: take the scan line's normal
-      const PixelPoint b = lines.pixels[first + static_cast<std::uint32_t>(std::min(count - 1, middle + 1))];
+      const PixelPoint b = lines.pixel_of(scan, std::min(count - 1, middle + 1));
       gx = b.x - rise_pixel.x;
       gy = b.y - rise_pixel.y;
       norm = std::hypot(gx, gy);
