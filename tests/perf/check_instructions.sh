@@ -14,12 +14,21 @@ trap 'rm -rf "$out"' EXIT
 valgrind --tool=callgrind --toggle-collect="$function" --callgrind-out-file="$out/callgrind.out" \
   "$binary" $flag "$image" >"$out/stdout" 2>"$out/stderr"
 count=$(sed -n 's/.*Collected : \([0-9]*\).*/\1/p' "$out/stderr" | tail -n 1)
-baseline=$(grep -v '^#' "$baseline_file" | awk 'NF {print $1; exit}')
-tolerance=$(grep -v '^#' "$baseline_file" | awk 'NF {print $2; exit}')
+# A baseline line is "COUNT TOLERANCE [ISA]": code with AVX2 clones (robust mode's row loops)
+# runs other instructions on a CPU with AVX2, so such a file has one line per ISA.
+isa=sse2
+if grep -qw avx2 /proc/cpuinfo 2>/dev/null; then isa=avx2; fi
+line=$(grep -v '^#' "$baseline_file" | awk -v isa="$isa" 'NF >= 3 && $3 == isa {print; exit}')
+if [ -z "$line" ]; then
+  line=$(grep -v '^#' "$baseline_file" | awk 'NF {print; exit}')
+  isa="any CPU"
+fi
+baseline=$(echo "$line" | awk '{print $1}')
+tolerance=$(echo "$line" | awk '{print $2}')
 if [ -z "$count" ] || [ -z "$baseline" ]; then
   echo "could not read the instruction count or the baseline"; cat "$out/stderr"; exit 1
 fi
-echo "instructions: $count (baseline $baseline, tolerance ${tolerance}%)"
+echo "instructions: $count (baseline $baseline for $isa, tolerance ${tolerance}%)"
 awk -v c="$count" -v b="$baseline" -v t="$tolerance" 'BEGIN {
   ratio = c / b
   printf "ratio to baseline: %.4f\n", ratio
