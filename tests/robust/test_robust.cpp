@@ -144,6 +144,79 @@ TEST(Stripes, ColumnsSampledEverySecondRowMeasureWidthsInPixels) {
   EXPECT_THROW(validate(params), std::invalid_argument);
 }
 
+TEST(Stripes, AWornLineIsOneStripeNotTwo) {
+  // A 14 px line near the bottom whose paint is worn in the middle: a 3 px band at 45 % white.
+  // Its inner edges are weaker than half its outer ones, so the falling edge at the far side ends
+  // the stripe (fall_fraction 0.5). Without that rule the dip ends each stripe early, its worn
+  // side is not green, and the line is lost.
+  const auto paint = [](int, int y) {
+    const double line = coverage(y, 100.0, 7.0);
+    return line - 0.55 * coverage(y, 100.0, 1.5);
+  };
+  const Image image = field_image(200, 140, paint);
+  const RobustResult result = detect(image);
+  ASSERT_FALSE(result.candidates.empty());
+  for (const LineCandidate& c : result.candidates) {
+    EXPECT_NEAR(c.at.y, 100.0, 0.5) << c.at.x;
+    EXPECT_NEAR(c.width, 14.0, 1.0) << c.at.x;
+  }
+  RobustParams first_valley;
+  first_valley.stripes.fall_fraction = 0;
+  first_valley.stripes.box_radius_fraction = 0;  // the box would blur the dip away
+  const RobustResult split = detect(image, first_valley);
+  EXPECT_TRUE(split.candidates.empty());
+  ASSERT_FALSE(split.rejected.empty());
+  for (const RejectedCandidate& r : split.rejected) EXPECT_EQ(r.reason, RejectReason::sides_not_green);
+}
+
+TEST(Stripes, ScanSignalOfEachFormatByHand) {
+  // min(R, G, B) whatever the channel order; luma by BT.601; YUYV through its RGB.
+  const std::uint8_t rgb[3] = {200, 90, 30}, bgr[3] = {30, 90, 200};
+  EXPECT_EQ(signal_at(rgb, 0, 0, PixelFormat::rgb8, ScanSignal::min_channel), 30);
+  EXPECT_EQ(signal_at(bgr, 0, 0, PixelFormat::bgr8, ScanSignal::min_channel), 30);
+  EXPECT_EQ(signal_at(rgb, 0, 0, PixelFormat::rgb8, ScanSignal::luma), (77 * 200 + 150 * 90 + 29 * 30 + 128) >> 8);
+  EXPECT_EQ(signal_at(bgr, 0, 0, PixelFormat::bgr8, ScanSignal::luma), (77 * 200 + 150 * 90 + 29 * 30 + 128) >> 8);
+  const std::uint8_t grey[1] = {77};
+  EXPECT_EQ(signal_at(grey, 0, 0, PixelFormat::grey8, ScanSignal::min_channel), 77);
+  // Y0 U Y1 V with neutral chroma: grey, so min(R, G, B) is Y itself (within the conversion's rounding).
+  const std::uint8_t yuyv[4] = {120, 128, 60, 128};
+  EXPECT_NEAR(signal_at(yuyv, 0, 0, PixelFormat::yuyv8, ScanSignal::min_channel), 120, 1);
+  EXPECT_NEAR(signal_at(yuyv, 2, 1, PixelFormat::yuyv8, ScanSignal::min_channel), 60, 1);
+  EXPECT_EQ(signal_at(yuyv, 2, 1, PixelFormat::yuyv8, ScanSignal::luma), 60);
+}
+
+TEST(Stripes, ALineOnSunlitTexturedGrassIsFoundInMinChannel) {
+  // Sun-lit grass whose blades vary in green by +-60 (fixed seed) and a pale line across it,
+  // (200, 215, 200): in luma the blades' texture (+-35) drowns the line's contrast (25); in
+  // min(R, G, B) the grass is flat at its blue and the line stands 90 above it.
+  const auto render = [] {
+    std::mt19937 random(11);
+    Image image(240, 160, PixelFormat::rgb8);
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        const double w = coverage(y, 90.0, 3.0);
+        const int blade = static_cast<int>(random() % 120) - 60;
+        const int r = 150, g = std::clamp(215 + blade, 0, 255), b = 110;
+        std::uint8_t* p = image.row(y) + 3 * x;
+        p[0] = static_cast<std::uint8_t>(std::lround(r + w * (200 - r)));
+        p[1] = static_cast<std::uint8_t>(std::lround(g + w * (215 - g)));
+        p[2] = static_cast<std::uint8_t>(std::lround(b + w * (200 - b)));
+      }
+    }
+    return image;
+  };
+  const Image image = render();
+  const RobustResult result = detect(image);
+  ASSERT_EQ(result.segments.size(), 1u);
+  const RobustSegment& s = result.segments[0];
+  EXPECT_NEAR(s.start.y, 90.0, 1.0);
+  EXPECT_NEAR(s.end.y, 90.0, 1.0);
+  EXPECT_GT(std::abs(s.end.x - s.start.x), 200);
+  RobustParams luma;
+  luma.stripes.signal = ScanSignal::luma;
+  EXPECT_TRUE(detect(image, luma).segments.empty());
+}
+
 TEST(Stripes, StepsWideBandsAndGreenStripesAreNotLines) {
   // A bright step (a sun patch's edge), a band wider than any line, and a bright *green* stripe.
   Image image = field_image(160, 120, [](int, int y) { return y >= 100 ? 1.0 : 0.0; });
