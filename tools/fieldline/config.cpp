@@ -72,31 +72,27 @@ bool is_robust_section(const std::string& key) {
   return key == "scan" || key == "stripes" || key == "boundary" || key == "grouping";
 }
 
+// One of two named values.
+template <typename Enum>
+Enum choice(const YAML::Node& value, const std::string& source, const std::string& path, const char* first_name,
+            Enum first, const char* second_name, Enum second) {
+  const std::string text = yaml::text(value, source, path);
+  if (text == first_name) return first;
+  if (text != second_name) fail(source, path, std::string("expected ") + first_name + " or " + second_name + ", got '" + text + "'");
+  return second;
+}
+
 // Reads one robust section; the scan pattern, the radial rays and the scan signal are handled here too.
 void read_robust_section(const YAML::Node& section, const std::string& source, const std::string& name,
                          RobustParams& params) {
   std::vector<RobustField> fields = robust_fields(params);
   for_each_key(section, source, name, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
     if (name == "scan" && k == "pattern") {
-      const std::string pattern = yaml::text(v, source, p);
-      if (pattern == "grid") {
-        params.scan.pattern = ScanPattern::grid;
-      } else if (pattern == "radial") {
-        params.scan.pattern = ScanPattern::radial;
-      } else {
-        fail(source, p, "expected grid or radial, got '" + pattern + "'");
-      }
+      params.scan.pattern = choice(v, source, p, "grid", ScanPattern::grid, "radial", ScanPattern::radial);
       return true;
     }
     if (name == "stripes" && k == "signal") {
-      const std::string signal = yaml::text(v, source, p);
-      if (signal == "min_channel") {
-        params.stripes.signal = ScanSignal::min_channel;
-      } else if (signal == "luma") {
-        params.stripes.signal = ScanSignal::luma;
-      } else {
-        fail(source, p, "expected min_channel or luma, got '" + signal + "'");
-      }
+      params.stripes.signal = choice(v, source, p, "min_channel", ScanSignal::min_channel, "luma", ScanSignal::luma);
       return true;
     }
     if (name == "scan" && k == "rays") {
