@@ -185,12 +185,11 @@ class RobustDetector {
   std::vector<int> column_boundary_;            // per vertical scan line: boundary y
   std::vector<SubpixelPoint> boundary_points_;
   std::vector<float> boundary_by_x_;
-  std::vector<std::uint32_t> cell_start_, cell_items_, cell_stamp_;
+  std::vector<std::uint32_t> cell_start_, cell_items_;
   std::vector<std::uint32_t> order_, inliers_, run_;
   std::vector<std::uint8_t> used_;
   std::vector<double> projections_;
   std::vector<RobustSegment> pieces_;
-  std::uint32_t stamp_ = 0;
 };
 
 }  // namespace fieldline

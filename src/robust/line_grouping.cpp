@@ -53,7 +53,7 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
   segments.clear();
   const std::size_t n = c.size();
   if (n == 0) return;
-  // The grid: candidates by cell (counting sort), and a visit stamp per cell.
+  // The grid: candidates by cell (counting sort).
   const int columns = (width + kCell - 1) / kCell, rows = (height + kCell - 1) / kCell;
   const std::size_t cells = static_cast<std::size_t>(columns) * rows;
   const auto cell_of = [&](double x, double y) {
@@ -67,7 +67,6 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
   b.cell_items.resize(n);
   b.run.assign(b.cell_start.begin(), b.cell_start.end() - 1);  // fill positions
   for (std::uint32_t i = 0; i < n; ++i) b.cell_items[b.run[cell_of(c[i].at.x, c[i].at.y)]++] = i;
-  if (b.cell_stamp.size() != cells) b.cell_stamp.assign(cells, 0);
   b.used.assign(n, 0);
   // Seeds: strongest first, ties by position (deterministic).
   b.order.resize(n);
@@ -79,44 +78,42 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
   const double cos_angle = std::cos(params.angle_deg * kPi / 180);
   const auto tolerance = [&](const LineCandidate& k) { return params.distance_px + params.width_factor * k.width; };
 
-  // All free candidates near `line` that agree with its direction, in `b.inliers`.
+  // The band around a line that holds every possible inlier: the largest tolerance of any candidate.
+  double band = params.distance_px;
+  for (const LineCandidate& k : c) band = std::max(band, tolerance(k));
+
+  // All free candidates near `line` that agree with its direction, in `b.inliers`, in index order.
   const auto gather = [&](const Line& line) {
     b.inliers.clear();
-    if (++b.stamp == 0) {  // wrapped: clear the stamps
-      std::fill(b.cell_stamp.begin(), b.cell_stamp.end(), 0);
-      b.stamp = 1;
-    }
-    // Clip the line to the image and walk it in half-cell steps, visiting each cell's 3x3 block once.
-    double t0 = -1e18, t1 = 1e18;
-    const auto clip = [&](double p, double d, double lo, double hi) {
-      if (std::abs(d) < 1e-12) return p >= lo && p <= hi;
-      double a = (lo - p) / d, e = (hi - p) / d;
-      if (a > e) std::swap(a, e);
-      t0 = std::max(t0, a), t1 = std::min(t1, e);
-      return t0 <= t1;
-    };
-    if (!clip(line.px, line.dx, 0, width - 1) || !clip(line.py, line.dy, 0, height - 1)) return;
-    // Steps of one cell: the 3x3 blocks of consecutive steps overlap, so the band of +-1 cell
-    // (wider than any inlier tolerance) is covered.
-    for (double t = t0; t <= t1 + kCell; t += kCell) {
-      const double x = line.px + std::min(t, t1) * line.dx, y = line.py + std::min(t, t1) * line.dy;
-      const int cx = std::clamp(static_cast<int>(x) / kCell, 0, columns - 1), cy = std::clamp(static_cast<int>(y) / kCell, 0, rows - 1);
-      for (int oy = std::max(0, cy - 1); oy <= std::min(rows - 1, cy + 1); ++oy) {
-        for (int ox = std::max(0, cx - 1); ox <= std::min(columns - 1, cx + 1); ++ox) {
-          const std::size_t cell = static_cast<std::size_t>(oy) * columns + ox;
-          if (b.cell_stamp[cell] == b.stamp) continue;
-          b.cell_stamp[cell] = b.stamp;
-          for (std::uint32_t k = b.cell_start[cell]; k < b.cell_start[cell + 1]; ++k) {
-            const std::uint32_t i = b.cell_items[k];
-            if (b.used[i]) continue;
-            const double distance = std::abs((c[i].at.x - line.px) * -line.dy + (c[i].at.y - line.py) * line.dx);
-            if (distance > tolerance(c[i])) continue;
-            if (std::abs(c[i].dx * line.dx + c[i].dy * line.dy) < cos_angle) continue;
-            b.inliers.push_back(i);
-          }
-        }
+    const auto visit = [&](int cx, int cy) {
+      const std::size_t cell = static_cast<std::size_t>(cy) * columns + cx;
+      for (std::uint32_t k = b.cell_start[cell]; k < b.cell_start[cell + 1]; ++k) {
+        const std::uint32_t i = b.cell_items[k];
+        if (b.used[i]) continue;
+        const double distance = std::abs((c[i].at.x - line.px) * -line.dy + (c[i].at.y - line.py) * line.dx);
+        if (distance > tolerance(c[i])) continue;
+        if (std::abs(c[i].dx * line.dx + c[i].dy * line.dy) < cos_angle) continue;
+        b.inliers.push_back(i);
       }
+    };
+    // Along the line's main axis, cell by cell: in each column (or row) of cells, the cells that
+    // the band crosses there. Each cell is visited at most once.
+    const bool along_x = std::abs(line.dx) >= std::abs(line.dy);
+    const double slope = along_x ? line.dy / line.dx : line.dx / line.dy;
+    const double p_main = along_x ? line.px : line.py, p_cross = along_x ? line.py : line.px;
+    const int main_cells = along_x ? columns : rows, cross_cells = along_x ? rows : columns;
+    const double cross_limit = along_x ? height - 1 : width - 1;
+    const double half = band / (along_x ? std::abs(line.dx) : std::abs(line.dy));  // band measured across the axis
+    for (int m = 0; m < main_cells; ++m) {
+      const double a = m * kCell, e = a + kCell - 1;
+      const double ya = p_cross + (a - p_main) * slope, ye = p_cross + (e - p_main) * slope;
+      const double lo = std::min(ya, ye) - half, hi = std::max(ya, ye) + half;
+      if (hi < 0 || lo > cross_limit) continue;
+      const int first = std::clamp(static_cast<int>(std::floor(lo / kCell)), 0, cross_cells - 1);
+      const int last = std::clamp(static_cast<int>(std::floor(hi / kCell)), 0, cross_cells - 1);
+      for (int k = first; k <= last; ++k) along_x ? visit(m, k) : visit(k, m);
     }
+    std::sort(b.inliers.begin(), b.inliers.end());
   };
 
   b.pieces.clear();

@@ -347,7 +347,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   }
   const Clock::time_point found = Clock::now();
 
-  robust::GroupingBuffers buffers{cell_start_, cell_items_, cell_stamp_, order_, inliers_, run_, used_, projections_, pieces_, stamp_};
+  robust::GroupingBuffers buffers{cell_start_, cell_items_, order_, inliers_, run_, used_, projections_, pieces_};
   robust::group_candidates(result.candidates, image.width, image.height, params_.grouping,
                            static_cast<std::size_t>(params_.stripes.max_candidates), buffers, result.segments,
                            result.rejected);

@@ -90,14 +90,12 @@ void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanS
 struct GroupingBuffers {
   std::vector<std::uint32_t>& cell_start;
   std::vector<std::uint32_t>& cell_items;
-  std::vector<std::uint32_t>& cell_stamp;
   std::vector<std::uint32_t>& order;
   std::vector<std::uint32_t>& inliers;
   std::vector<std::uint32_t>& run;
   std::vector<std::uint8_t>& used;
   std::vector<double>& projections;
   std::vector<RobustSegment>& pieces;
-  std::uint32_t& stamp;
 };
 void group_candidates(const std::vector<LineCandidate>& candidates, int width, int height, const GroupingParams& params,
                       std::size_t rejected_cap, GroupingBuffers& buffers, std::vector<RobustSegment>& segments,
