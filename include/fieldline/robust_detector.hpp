@@ -181,6 +181,8 @@ class RobustDetector {
   std::vector<int> column_index_;               // scan line index of each column
   std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels
   std::vector<std::ptrdiff_t> column_bytes_;    // its byte offset within a row
+  std::vector<std::uint8_t> chroma_scratch_;    // YUYV: one row's U and V at the columns
+  std::vector<std::int16_t> chroma_offsets_;    // and their min(R, G, B) - Y offsets
   std::vector<std::uint32_t> gradient_histogram_;
   std::vector<int> column_boundary_;            // per vertical scan line: boundary y
   std::vector<SubpixelPoint> boundary_points_;

@@ -33,10 +33,12 @@ constexpr int kColourStep = 4;  // column pixels between two colour samples
 // signal[first[k] + i] and, every `colour_every` samples, its colour to
 // colours[k * ceil(n / colour_every) + i / colour_every]. `read_colour(row, k)` and
 // `read_signal(row, k)` read column k's pixel of a row.
-template <typename ReadColour, typename ReadSignal>
-void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
-                     int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& signal,
-                     ReadColour read_colour, ReadSignal read_signal) {
+// The row loop of the column read: `write_signals(row, out)` writes every column's sample of one
+// image row to out[first[k]].
+template <typename ReadColour, typename WriteSignals>
+void read_column_rows(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
+                      int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& signal,
+                      ReadColour read_colour, WriteSignals write_signals) {
   const std::size_t columns = first.size();
   const int h = image.height, step = lines.column_step;
   const std::ptrdiff_t row_bytes = static_cast<std::ptrdiff_t>(image.width) * bytes_per_pixel(image.format);
@@ -49,8 +51,7 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
       const std::uint8_t* ahead = image.row(h - 1 - (i + kPrefetchRows) * step);
       for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(ahead + b);
     }
-    std::uint8_t* out = signal.data() + i;
-    for (std::size_t k = 0; k < columns; ++k) out[first[k]] = read_signal(row, k);
+    write_signals(row, signal.data() + i);
     // Colour every few samples is enough for the boundary and the carpet's statistics.
     if (i % colour_every == 0) {
       const std::size_t samples = static_cast<std::size_t>((n + colour_every - 1) / colour_every);
@@ -58,6 +59,16 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
       for (std::size_t k = 0; k < columns; ++k) colour_out[k * samples] = read_colour(row, k);
     }
   }
+}
+
+template <typename ReadColour, typename ReadSignal>
+void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
+                     int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& signal,
+                     ReadColour read_colour, ReadSignal read_signal) {
+  read_column_rows(image, lines, first, n, colour_every, colours, signal, read_colour,
+                   [&](const std::uint8_t* row, std::uint8_t* out) {
+                     for (std::size_t k = 0; k < first.size(); ++k) out[first[k]] = read_signal(row, k);
+                   });
 }
 
 // Three bytes per pixel with red at byte `R` and blue at byte `2 - R` (rgb8: R = 0, bgr8: R = 2).
@@ -84,9 +95,11 @@ void read_columns_3(const ImageView& image, const ScanLines& lines, const std::v
 }
 
 // `bytes[k]`: column k's byte offset within a row.
+// `scratch` and `offsets`: buffers for the YUYV chroma (resized here, kept by the caller).
 void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
                   const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
-                  std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out) {
+                  std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out, std::vector<std::uint8_t>& scratch,
+                  std::vector<std::int16_t>& offsets) {
   const std::ptrdiff_t* at = bytes.data();
   switch (image.format) {
     case PixelFormat::rgb8:
@@ -95,7 +108,35 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
     case PixelFormat::bgr8:
       read_columns_3<2>(image, lines, first, bytes, n, colour_every, signal, colours, out);
       break;
-    case PixelFormat::yuyv8:
+    case PixelFormat::yuyv8: {
+      const auto colour = [&image, &lines, &first, at](const std::uint8_t* row, std::size_t k) {
+        return read_colour(row, at[k], lines.pixels[first[k]].x, image.format);
+      };
+      if (signal == ScanSignal::luma) {
+        read_columns_as(image, lines, first, n, colour_every, colours, out, colour,
+                        [at](const std::uint8_t* row, std::size_t k) { return row[at[k]]; });
+        break;
+      }
+      // min(R, G, B) = clamp(Y + m(U, V)): the row's chroma bytes are gathered first, so that the
+      // offsets m are computed in one vectorised loop over the columns.
+      const std::size_t columns = first.size();
+      scratch.resize(3 * columns);
+      std::uint8_t* u = scratch.data();
+      std::uint8_t* v = u + columns;
+      offsets.resize(columns);
+      std::int16_t* m = offsets.data();
+      read_column_rows(image, lines, first, n, colour_every, colours, out, colour,
+                       [&](const std::uint8_t* row, std::uint8_t* signal_out) {
+                         for (std::size_t k = 0; k < columns; ++k) {
+                           const std::uint8_t* pair = row + at[k] - ((at[k] >> 1) & 1) * 2;  // Y0 U Y1 V
+                           u[k] = pair[1];
+                           v[k] = pair[3];
+                         }
+                         robust::yuv_min_offsets(u, v, m, static_cast<int>(columns));
+                         for (std::size_t k = 0; k < columns; ++k) signal_out[first[k]] = clamp_byte(row[at[k]] + m[k]);
+                       });
+      break;
+    }
     case PixelFormat::grey8:
       read_columns_as(
           image, lines, first, n, colour_every, colours, out,
@@ -282,7 +323,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       column_first_[k] = lines_.begin[static_cast<std::size_t>(column_index_[k])];
       column_bytes_[k] = static_cast<std::ptrdiff_t>(lines_.pixels[column_first_[k]].x) * bytes_per_pixel(image.format);
     }
-    read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, params_.stripes.signal, colours_, luma_);
+    read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, params_.stripes.signal, colours_, luma_,
+                 chroma_scratch_, chroma_offsets_);
     const int run_samples = std::max(2, run_limit / (colour_every * lines_.column_step));
     for (std::size_t k = 0; k < columns; ++k) {
       const std::uint32_t first = column_first_[k];

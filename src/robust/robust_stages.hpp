@@ -23,6 +23,10 @@ namespace fieldline::robust {
 void rgb_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
 void bgr_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
 void row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+/// min(R, G, B) of `count` (even) YUYV pixels, exactly as yuv_to_rgb's channels give it.
+void yuyv_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+/// m[k] = yuv_min_offset(u[k], v[k]) for k < count.
+void yuv_min_offsets(const std::uint8_t* __restrict u, const std::uint8_t* __restrict v, std::int16_t* __restrict m, int count);
 
 /// In-place [1 2 1] / 4 smoothing of `count` values (ends unchanged); `scratch` holds `count` bytes.
 void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch);

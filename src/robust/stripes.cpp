@@ -96,6 +96,20 @@ FIELDLINE_VECTOR_CLONES void row_min_channel(const std::uint8_t* __restrict row,
   for (int i = 0; i < count; ++i) out[i] = min_channel(row[3 * i], row[3 * i + 1], row[3 * i + 2]);
 }
 
+FIELDLINE_VECTOR_CLONES void yuyv_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int pair = 0; pair < count / 2; ++pair) {
+    const std::uint8_t* p = row + 4 * pair;  // Y0 U Y1 V
+    const int m = yuv_min_offset(p[1], p[3]);
+    out[2 * pair] = clamp_byte(p[0] + m);
+    out[2 * pair + 1] = clamp_byte(p[2] + m);
+  }
+}
+
+FIELDLINE_VECTOR_CLONES void yuv_min_offsets(const std::uint8_t* __restrict u, const std::uint8_t* __restrict v,
+                                             std::int16_t* __restrict m, int count) {
+  for (int k = 0; k < count; ++k) m[k] = static_cast<std::int16_t>(yuv_min_offset(u[k], v[k]));
+}
+
 void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanSignal signal, std::uint8_t* out) {
   const std::uint32_t first = lines.begin[static_cast<std::size_t>(scan)];
   const std::uint32_t count = lines.begin[static_cast<std::size_t>(scan) + 1] - first;
@@ -127,6 +141,10 @@ void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanS
     }
     if (format == PixelFormat::yuyv8 && signal == ScanSignal::luma) {
       for (int i = 0; i < n; ++i) out[i] = row[2 * i];
+      return;
+    }
+    if (format == PixelFormat::yuyv8 && n % 2 == 0) {  // yuyv8 rows have an even width
+      yuyv_row_min_channel(row, out, n);
       return;
     }
   }

@@ -185,6 +185,36 @@ TEST(Stripes, ScanSignalOfEachFormatByHand) {
   EXPECT_EQ(signal_at(yuyv, 2, 1, PixelFormat::yuyv8, ScanSignal::luma), 60);
 }
 
+TEST(Stripes, YuyvMinChannelIsExactlyTheMinimumOfTheConvertedChannels) {
+  // clamp(Y + m(U, V)) against min(R, G, B) of yuv_to_rgb, for every chroma pair and a spread of
+  // Y; and the vectorised row and column helpers against the per-pixel function.
+  for (int u = 0; u < 256; ++u) {
+    for (int v = 0; v < 256; ++v) {
+      for (int y : {0, 1, 17, 64, 128, 200, 254, 255}) {
+        std::uint8_t r, g, b;
+        yuv_to_rgb(y, u, v, r, g, b);
+        ASSERT_EQ(clamp_byte(y + yuv_min_offset(u, v)), min_channel(r, g, b)) << y << " " << u << " " << v;
+      }
+    }
+  }
+  std::mt19937 random(3);
+  std::vector<std::uint8_t> row(2 * 64), out(64), u(64), v(64);
+  for (std::uint8_t& byte : row) byte = static_cast<std::uint8_t>(random() % 256);
+  robust::yuyv_row_min_channel(row.data(), out.data(), 64);
+  std::vector<std::int16_t> m(32);
+  for (std::size_t pair = 0; pair < 32; ++pair) {
+    u[pair] = row[4 * pair + 1];  // Y0 U Y1 V
+    v[pair] = row[4 * pair + 3];
+  }
+  robust::yuv_min_offsets(u.data(), v.data(), m.data(), 32);
+  for (int x = 0; x < 64; ++x) {
+    const std::uint8_t expected = signal_at(row.data(), 2 * x, x, PixelFormat::yuyv8, ScanSignal::min_channel);
+    EXPECT_EQ(out[static_cast<std::size_t>(x)], expected) << x;
+    EXPECT_EQ(m[static_cast<std::size_t>(x / 2)], yuv_min_offset(row[static_cast<std::size_t>(4 * (x / 2) + 1)],
+                                                                 row[static_cast<std::size_t>(4 * (x / 2) + 3)]));
+  }
+}
+
 TEST(Stripes, ALineOnSunlitTexturedGrassIsFoundInMinChannel) {
   // Sun-lit grass whose blades vary in green by +-60 (fixed seed) and a pale line across it,
   // (200, 215, 200): in luma the blades' texture (+-35) drowns the line's contrast (25); in

@@ -60,6 +60,14 @@ enum class ScanSignal : std::uint8_t {
 
 inline std::uint8_t min_channel(std::uint8_t r, std::uint8_t g, std::uint8_t b) { return std::min({r, g, b}); }
 
+/// min(R, G, B) of a YUV pixel equals clamp(Y + m) with m the smallest of yuv_to_rgb's three
+/// chroma offsets (clamping is monotonic): one m per YUYV pair, exactly yuv_to_rgb's result.
+inline int yuv_min_offset(int u, int v) {
+  const int du = u - 128, dv = v - 128;
+  return std::min({(359 * dv + 128) >> 8, -((88 * du + 183 * dv + 128) >> 8), (454 * du + 128) >> 8});
+}
+inline std::uint8_t clamp_byte(int value) { return static_cast<std::uint8_t>(std::clamp(value, 0, 255)); }
+
 /// The scan signal of the pixel at byte offset `offset` whose x is `x` (grey input: its grey level).
 inline std::uint8_t signal_at(const std::uint8_t* data, std::ptrdiff_t offset, int x, PixelFormat format, ScanSignal signal) {
   const std::uint8_t* p = data + offset;
@@ -71,9 +79,7 @@ inline std::uint8_t signal_at(const std::uint8_t* data, std::ptrdiff_t offset, i
   }
   if (format == PixelFormat::yuyv8) {
     const std::uint8_t* pair = p - (x & 1) * 2;  // Y0 U Y1 V
-    std::uint8_t r, g, b;
-    yuv_to_rgb(p[0], pair[1], pair[3], r, g, b);
-    return min_channel(r, g, b);
+    return clamp_byte(p[0] + yuv_min_offset(pair[1], pair[3]));
   }
   return min_channel(p[0], p[1], p[2]);  // the order of R and B does not matter
 }
