@@ -88,6 +88,16 @@ void BM_RobustFrameColour(benchmark::State& state) {
   state.counters["grouping_us"] = percentile(grouping, 50);
 }
 
+// Robust mode on the same frames as NAO robots deliver them: YUYV (converted before timing).
+void BM_RobustFrameYuyv(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  std::vector<Image> frames(inputs.size());
+  for (std::size_t i = 0; i < inputs.size(); ++i) to_yuyv(inputs[i]->colour.view(), frames[i]);
+  RobustDetector detector;
+  RobustResult result;
+  run_frames(state, frames.size(), [&](std::size_t i) { detector.detect(frames[i].view(), result); });
+}
+
 // Robust mode's worst case: colour noise, every scan pixel an edge; bounded by its caps.
 void BM_RobustUniformNoiseFrame(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
@@ -252,6 +262,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_PaperFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFrameYuyv)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustUniformNoiseFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scan)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Select)->Apply(sizes)->Unit(benchmark::kMicrosecond);

@@ -94,4 +94,9 @@ inline void yuv_to_rgb(int y, int u, int v, std::uint8_t& red, std::uint8_t& gre
 /// gives its Y channel.
 void to_grey(const ImageView& source, Image& grey);
 
+/// Converts an rgb8 or bgr8 view of even width to yuyv8 (Y0 U Y1 V, full-range BT.601 as JFIF,
+/// the inverse of yuv_to_rgb; each pair's chroma is its two pixels' mean), as NAO robots deliver
+/// frames. Throws std::invalid_argument for other formats or an odd width.
+void to_yuyv(const ImageView& source, Image& yuyv);
+
 }  // namespace fieldline

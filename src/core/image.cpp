@@ -1,5 +1,7 @@
 #include "fieldline/image.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -76,6 +78,32 @@ void to_grey(const ImageView& source, Image& grey) {
       case PixelFormat::yuyv8:
         for (int x = 0; x < source.width; ++x) out[x] = in[2 * x];
         break;
+    }
+  }
+}
+
+void to_yuyv(const ImageView& source, Image& yuyv) {
+  validate_image(source);
+  if (source.format != PixelFormat::rgb8 && source.format != PixelFormat::bgr8) {
+    throw std::invalid_argument("to_yuyv needs an rgb8 or bgr8 image");
+  }
+  if (source.width % 2 != 0) throw std::invalid_argument("to_yuyv needs an even width, got " + std::to_string(source.width));
+  const int red = source.format == PixelFormat::rgb8 ? 0 : 2;
+  yuyv.resize(source.width, source.height, PixelFormat::yuyv8);
+  const auto byte = [](double value) { return static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 255.0))); };
+  for (int y = 0; y < source.height; ++y) {
+    const std::uint8_t* in = source.row(y);
+    std::uint8_t* out = yuyv.row(y);
+    for (int x = 0; x < source.width; x += 2, in += 6, out += 4) {
+      double u = 0, v = 0;
+      for (int k = 0; k < 2; ++k) {
+        const int r = in[3 * k + red], g = in[3 * k + 1], b = in[3 * k + 2 - red];
+        out[2 * k] = luma(static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(g), static_cast<std::uint8_t>(b));
+        u += 128 - 0.168736 * r - 0.331264 * g + 0.5 * b;
+        v += 128 + 0.5 * r - 0.418688 * g - 0.081312 * b;
+      }
+      out[1] = byte(u / 2);
+      out[3] = byte(v / 2);
     }
   }
 }

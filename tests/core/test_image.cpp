@@ -36,6 +36,37 @@ TEST(ToGrey, RgbAndBgrGiveTheSameGreyAndStrideIsHonoured) {
   }
 }
 
+TEST(ToYuyv, HandComputedPairsAndGuards) {
+  // A white and a black pixel, then two red ones; a padded stride of 8 bytes.
+  const std::uint8_t rgb[16] = {255, 255, 255, 0, 0, 0, 99, 99, 255, 0, 0, 255, 0, 0, 99, 99};
+  Image yuyv;
+  to_yuyv(ImageView{rgb, 2, 2, 8, PixelFormat::rgb8}, yuyv);
+  ASSERT_EQ(yuyv.format(), PixelFormat::yuyv8);
+  // White and black: Y 255 and 0, neutral chroma.
+  EXPECT_EQ(yuyv.row(0)[0], 255);
+  EXPECT_EQ(yuyv.row(0)[1], 128);
+  EXPECT_EQ(yuyv.row(0)[2], 0);
+  EXPECT_EQ(yuyv.row(0)[3], 128);
+  // Red: Y = luma 77; U = 128 - 0.168736 * 255 = 84.97 -> 85; V = 128 + 127.5 -> 255 (clamped).
+  EXPECT_EQ(yuyv.row(1)[0], 77);
+  EXPECT_EQ(yuyv.row(1)[1], 85);
+  EXPECT_EQ(yuyv.row(1)[2], 77);
+  EXPECT_EQ(yuyv.row(1)[3], 255);
+  // BGR gives the same, and yuv_to_rgb brings red back within the rounding.
+  const std::uint8_t bgr[6] = {0, 0, 255, 0, 0, 255};
+  Image from_bgr;
+  to_yuyv(ImageView{bgr, 2, 1, 6, PixelFormat::bgr8}, from_bgr);
+  EXPECT_EQ(from_bgr.row(0)[1], 85);
+  std::uint8_t r, g, b;
+  yuv_to_rgb(from_bgr.row(0)[0], from_bgr.row(0)[1], from_bgr.row(0)[3], r, g, b);
+  EXPECT_NEAR(r, 255, 2);
+  EXPECT_NEAR(g, 0, 2);
+  EXPECT_NEAR(b, 0, 2);
+  const std::uint8_t grey[4] = {};
+  EXPECT_THROW(to_yuyv(ImageView{grey, 2, 2, 2, PixelFormat::grey8}, yuyv), std::invalid_argument);
+  EXPECT_THROW(to_yuyv(ImageView{rgb, 1, 2, 8, PixelFormat::rgb8}, yuyv), std::invalid_argument);
+}
+
 TEST(ValidateImage, RejectsUnreadableViews) {
   const std::uint8_t pixels[4] = {};
   EXPECT_NO_THROW(validate_image(ImageView{nullptr, 0, 0, 0, PixelFormat::grey8}));

@@ -363,21 +363,8 @@ TEST(Grouping, ACircleGivesShortChordsOnIt) {
 
 TEST(RobustDetector, YuyvInputGivesTheSameSegmentsAsRgb) {
   const Image rgb = field_image(160, 100, [](int x, int y) { return coverage(y, 0.3 * x + 30, 2.5); });
-  // RGB to full-range YUV (JFIF), packed as Y0 U Y1 V with the pair's mean chroma.
-  Image yuyv(160, 100, PixelFormat::yuyv8);
-  for (int y = 0; y < 100; ++y) {
-    for (int x = 0; x < 160; x += 2) {
-      double u = 0, v = 0;
-      for (int k = 0; k < 2; ++k) {
-        const std::uint8_t* p = rgb.row(y) + 3 * (x + k);
-        yuyv.row(y)[2 * (x + k)] = luma(p[0], p[1], p[2]);
-        u += 128 - 0.168736 * p[0] - 0.331264 * p[1] + 0.5 * p[2];
-        v += 128 + 0.5 * p[0] - 0.418688 * p[1] - 0.081312 * p[2];
-      }
-      yuyv.row(y)[2 * x + 1] = static_cast<std::uint8_t>(std::lround(u / 2));
-      yuyv.row(y)[2 * x + 3] = static_cast<std::uint8_t>(std::lround(v / 2));
-    }
-  }
+  Image yuyv;
+  to_yuyv(rgb.view(), yuyv);
   const RobustResult a = detect(rgb), b = detect(yuyv);
   ASSERT_EQ(a.segments.size(), 1u);
   ASSERT_EQ(b.segments.size(), 1u);
