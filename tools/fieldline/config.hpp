@@ -9,7 +9,7 @@
 //   collinearity:    {tolerance: 5, max_search_points: 256}
 //   # robust mode (RobustParams)
 //   scan:     {pattern: grid, column_spacing: 0, row_spacing: 0, ...}
-//   stripes:  {noise_factor: 2.5, edge_span: 2, trigger_min: 10, ...}
+//   stripes:  {signal: min_channel, box_radius_fraction: 0.1, noise_factor: 2.5, fall_fraction: 0.5, ...}
 //   boundary: {enabled: true, run_fraction: 0.08, margin_px: 4}
 //   grouping: {distance_px: 1.5, angle_deg: 15, min_support: 4, ...}
 //
