@@ -11,6 +11,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <type_traits>
 
 #include "bench_support.hpp"
 #include "fieldline/paper_detector.hpp"
@@ -34,12 +35,18 @@ std::vector<const BenchImage*> of_size(int width, int height) {
 }
 
 // Times `frame(i)` once per iteration, cycling i over `count` inputs; adds median/p99 counters.
-template <typename Frame>
-void run_frames(benchmark::State& state, std::size_t count, Frame frame) {
+// `before(i)`, if given, runs untimed before each frame.
+template <typename Frame, typename Before = void (*)(std::size_t)>
+void run_frames(benchmark::State& state, std::size_t count, Frame frame, Before before = nullptr) {
   std::vector<double> times;
   times.reserve(1 << 16);
   std::size_t i = 0;
   for (auto _ : state) {
+    if constexpr (!std::is_same_v<Before, void (*)(std::size_t)>) {
+      state.PauseTiming();
+      before(i);
+      state.ResumeTiming();
+    }
     const Clock::time_point start = Clock::now();
     frame(i);
     times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
@@ -68,25 +75,40 @@ void BM_PaperFrameColour(benchmark::State& state) {
   run_frames(state, inputs.size(), [&](std::size_t i) { detector.detect(inputs[i]->colour.view(), result); });
 }
 
-void BM_RobustFrameColour(benchmark::State& state) {
+// Robust mode on the suite's colour frames, with the detector's per-stage medians; with
+// `cold_cache`, the data caches are flushed before every frame (64 MB written, untimed), as when a
+// camera frame has just arrived and other tasks ran in between.
+void robust_frames(benchmark::State& state, bool cold_cache) {
   const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   RobustDetector detector;
   RobustResult result;
   double candidates = 0;
   std::vector<double> scan, stripes, grouping;
-  run_frames(state, inputs.size(), [&](std::size_t i) {
+  const auto frame = [&](std::size_t i) {
     detector.detect(inputs[i]->colour.view(), result);
     candidates += static_cast<double>(result.candidates.size());
     scan.push_back(result.timing.scan_us);
     stripes.push_back(result.timing.candidates_us);
     grouping.push_back(result.timing.grouping_us);
-  });
+  };
+  if (cold_cache) {
+    std::vector<std::uint8_t> flush(64u << 20, 1);
+    run_frames(state, inputs.size(), frame, [&](std::size_t) {
+      for (std::size_t b = 0; b < flush.size(); b += 64) ++flush[b];
+      benchmark::DoNotOptimize(flush.data());
+    });
+  } else {
+    run_frames(state, inputs.size(), frame);
+  }
   state.counters["candidates"] = candidates / static_cast<double>(state.iterations());
   // The detector's own per-stage clock, medians.
   state.counters["scan_us"] = percentile(scan, 50);
   state.counters["stripes_us"] = percentile(stripes, 50);
   state.counters["grouping_us"] = percentile(grouping, 50);
 }
+
+void BM_RobustFrameColour(benchmark::State& state) { robust_frames(state, false); }
+void BM_RobustFrameColourColdCache(benchmark::State& state) { robust_frames(state, true); }
 
 // Robust mode on the same frames as NAO robots deliver them: YUYV (converted before timing).
 void BM_RobustFrameYuyv(benchmark::State& state) {
@@ -262,6 +284,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_PaperFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFrameColourColdCache)->Apply(sizes)->Unit(benchmark::kMicrosecond)->Iterations(600);
 BENCHMARK(BM_RobustFrameYuyv)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustUniformNoiseFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scan)->Apply(sizes)->Unit(benchmark::kMicrosecond);
