@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "fieldline/robust_detector.hpp"
@@ -423,33 +425,28 @@ TEST(RobustParams, Guards) {
   EXPECT_NO_THROW(validate(p));
   p.grouping.min_support = 1;
   EXPECT_THROW(RobustDetector{p}, std::invalid_argument);
-  p = {};
-  p.stripes.trigger_max = 5;  // below trigger_min
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.stripes.noise_factor = std::nan("");
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.scan.column_spacing = -1;
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.boundary.run_fraction = 0;
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.grouping.angle_deg = 0;
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.stripes.fall_fraction = 1.5;
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.stripes.direction_scale_max = 0;
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.stripes.box_radius_fraction = -0.1;
-  EXPECT_THROW(validate(p), std::invalid_argument);
-  p = {};
-  p.stripes.box_radius_max = 9;
-  EXPECT_THROW(validate(p), std::invalid_argument);
+  // One bad field at a time, the message naming it.
+  const std::vector<std::pair<const char*, void (*)(RobustParams&)>> bad = {
+      {"stripes.trigger_max", [](RobustParams& q) { q.stripes.trigger_max = 5; }},  // below trigger_min
+      {"stripes.noise_factor", [](RobustParams& q) { q.stripes.noise_factor = std::nan(""); }},
+      {"scan.column_spacing", [](RobustParams& q) { q.scan.column_spacing = -1; }},
+      {"boundary.run_fraction", [](RobustParams& q) { q.boundary.run_fraction = 0; }},
+      {"grouping.angle_deg", [](RobustParams& q) { q.grouping.angle_deg = 0; }},
+      {"stripes.fall_fraction", [](RobustParams& q) { q.stripes.fall_fraction = 1.5; }},
+      {"stripes.direction_scale_max", [](RobustParams& q) { q.stripes.direction_scale_max = 0; }},
+      {"stripes.box_radius_fraction", [](RobustParams& q) { q.stripes.box_radius_fraction = -0.1; }},
+      {"stripes.box_radius_max", [](RobustParams& q) { q.stripes.box_radius_max = 9; }},
+  };
+  for (const auto& [field, spoil] : bad) {
+    RobustParams q;
+    spoil(q);
+    try {
+      validate(q);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(field), std::string::npos) << error.what();
+    }
+  }
   // Degenerate images: empty results, no throw; unreadable views throw.
   RobustDetector detector;
   RobustResult result;
