@@ -49,7 +49,7 @@ void read_column_rows(const ImageView& image, const ScanLines& lines, const std:
     const std::uint8_t* row = image.row(h - 1 - i * step);
     if (i + kPrefetchRows < n) {
       const std::uint8_t* ahead = image.row(h - 1 - (i + kPrefetchRows) * step);
-      for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(ahead + b);
+      for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) FIELDLINE_PREFETCH(ahead + b);
     }
     write_signals(row, signal.data() + i);
     // Colour every few samples is enough for the boundary and the carpet's statistics.

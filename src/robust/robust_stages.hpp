@@ -17,6 +17,13 @@
 #define FIELDLINE_VECTOR_CLONES
 #endif
 
+// A hint to fetch memory that is read soon (a no-op where the compiler has no such builtin).
+#if defined(__GNUC__) || defined(__clang__)
+#define FIELDLINE_PREFETCH(address) __builtin_prefetch(address)
+#else
+#define FIELDLINE_PREFETCH(address) ((void)(address))
+#endif
+
 namespace fieldline::robust {
 
 /// Luma, or min(R, G, B), of `count` packed RGB (or BGR) pixels.
