@@ -167,6 +167,8 @@ class RobustDetector {
   const RobustParams& params() const { return params_; }
 
  private:
+  void prepare_layout(const ImageView& image);
+
   RobustParams params_;
   ScanLines lines_;
   std::vector<std::uint8_t> luma_;              // every scan line's scan signal
@@ -181,6 +183,7 @@ class RobustDetector {
   std::vector<int> column_index_;               // scan line index of each column
   std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels
   std::vector<std::ptrdiff_t> column_bytes_;    // its byte offset within a row
+  int column_samples_ = 0;                      // samples per column
   std::vector<std::uint8_t> chroma_scratch_;    // YUYV: one row's U and V at the columns
   std::vector<std::int16_t> chroma_offsets_;    // and their min(R, G, B) - Y offsets
   std::vector<std::uint32_t> gradient_histogram_;

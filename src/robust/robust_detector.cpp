@@ -233,25 +233,8 @@ const RobustParams& validated(const RobustParams& params) {
 
 RobustDetector::RobustDetector(const RobustParams& params) : params_(validated(params)) {}
 
-void RobustDetector::detect(const ImageView& image, RobustResult& result) {
-  const Clock::time_point start = Clock::now();
-  validate_image(image);
-  result.width = image.width;
-  result.height = image.height;
-  result.trigger = 0;
-  result.field_boundary.clear();
-  result.candidates.clear();
-  result.rejected.clear();
-  result.segments.clear();
-  result.timing = {};
-  if (image.width < 8 || image.height < 8) {
-    result.timing.total_us = microseconds(start, Clock::now());
-    return;
-  }
-  if (!lines_.matches(image)) make_scan_lines(image, params_.scan, lines_);
-
-  // The field boundary along the vertical scan lines (colour read there only), and the carpet's
-  // statistics below it; every other scan line needs only luma.
+// Everything that follows from the scan lines and the params alone, once per image layout.
+void RobustDetector::prepare_layout(const ImageView& image) {
   luma_.resize(lines_.pixels.size());
   // Scratch for one scan line (a Bresenham line has at most max(W, H) pixels).
   const std::size_t longest = static_cast<std::size_t>(std::max(image.width, image.height));
@@ -271,6 +254,45 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     if (column_runs_.empty() || column_runs_.back().radius != r) column_runs_.push_back({i, i, r});
     column_runs_.back().end = i + 1;
   }
+  // The columns: their scan lines, first samples, byte offsets within a row and sample count
+  // (every column_step rows), and room for a colour sample every kColourStep rows.
+  column_index_.clear();
+  for (int s = 0; s < lines_.count(); ++s) {
+    if (lines_.vertical[static_cast<std::size_t>(s)]) column_index_.push_back(s);
+  }
+  const std::size_t columns = column_index_.size();
+  column_first_.resize(columns);
+  column_bytes_.resize(columns);
+  for (std::size_t k = 0; k < columns; ++k) {
+    const auto scan = static_cast<std::size_t>(column_index_[k]);
+    column_first_[k] = lines_.begin[scan];
+    column_bytes_[k] = static_cast<std::ptrdiff_t>(lines_.start[scan].x) * bytes_per_pixel(image.format);
+  }
+  column_samples_ = columns ? static_cast<int>(lines_.begin[static_cast<std::size_t>(column_index_[0]) + 1] - column_first_[0]) : 0;
+  const int colour_every = std::max(1, kColourStep / lines_.column_step);
+  colours_.resize(columns * static_cast<std::size_t>((column_samples_ + colour_every - 1) / colour_every));
+}
+
+void RobustDetector::detect(const ImageView& image, RobustResult& result) {
+  const Clock::time_point start = Clock::now();
+  validate_image(image);
+  result.width = image.width;
+  result.height = image.height;
+  result.trigger = 0;
+  result.field_boundary.clear();
+  result.candidates.clear();
+  result.rejected.clear();
+  result.segments.clear();
+  result.timing = {};
+  if (image.width < 8 || image.height < 8) {
+    result.timing.total_us = microseconds(start, Clock::now());
+    return;
+  }
+  if (!lines_.matches(image)) {
+    make_scan_lines(image, params_.scan, lines_);
+    prepare_layout(image);
+  }
+
   const bool box = params_.stripes.box_radius_fraction > 0;
   std::uint8_t* scratch = smoothing_scratch_.data();
   const auto smooth_column = [&](std::uint8_t* y, int count) {
@@ -305,24 +327,10 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   boundary_points_.clear();
   if (use_boundary) {
     // The columns' colours, read row by row (memory order) rather than column by column.
-    column_index_.clear();
-    for (int s = 0; s < lines_.count(); ++s) {
-      if (lines_.vertical[static_cast<std::size_t>(s)]) column_index_.push_back(s);
-    }
     const std::size_t columns = column_index_.size();
-    // Samples per column (every column_step rows), and a colour sample every kColourStep rows.
-    const int n = columns ? static_cast<int>(lines_.begin[static_cast<std::size_t>(column_index_[0]) + 1] -
-                                             lines_.begin[static_cast<std::size_t>(column_index_[0])])
-                          : 0;
+    const int n = column_samples_;
     const int colour_every = std::max(1, kColourStep / lines_.column_step);
     const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
-    colours_.resize(columns * static_cast<std::size_t>(samples));
-    column_first_.resize(columns);
-    column_bytes_.resize(columns);
-    for (std::size_t k = 0; k < columns; ++k) {
-      column_first_[k] = lines_.begin[static_cast<std::size_t>(column_index_[k])];
-      column_bytes_[k] = static_cast<std::ptrdiff_t>(lines_.pixels[column_first_[k]].x) * bytes_per_pixel(image.format);
-    }
     read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, params_.stripes.signal, colours_, luma_,
                  chroma_scratch_, chroma_offsets_);
     const int run_samples = std::max(2, run_limit / (colour_every * lines_.column_step));
