@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -154,7 +155,12 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 
-std::string num(double v) { return std::to_string(v); }
+// A value as a user wrote it: 20, 0.5, nan (not 20.000000).
+std::string num(double v) {
+  std::ostringstream text;
+  text << v;
+  return text.str();
+}
 
 using Clock = detail::StageClock;
 using detail::microseconds;

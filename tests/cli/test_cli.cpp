@@ -248,7 +248,7 @@ TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
   yaml_error("stripes: {trigger_min: 300}", "stripes.trigger_min must be in 1..255");
   yaml_error("stripes: {noise_factor: .nan}", "stripes.noise_factor");
   yaml_error("stripes: {signal: blue}", "expected min_channel or luma, got 'blue'");
-  yaml_error("stripes: {box_radius_max: 20}", "stripes.box_radius_max must be in 0..8");
+  yaml_error("stripes: {box_radius_max: 20}", "stripes.box_radius_max must be in 0..8, got 20\n");
   yaml_error("scan: {pattern: spiral}", "scan.pattern: expected grid or radial, got 'spiral'");
   yaml_error("scan: {column_spacing: -4}", "scan.column_spacing");
   yaml_error("boundary: {enabled: maybe}", "boundary.enabled: expected true or false");
