@@ -110,8 +110,9 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
       read_columns_3<2>(image, lines, first, bytes, n, colour_every, signal, colours, out);
       break;
     case PixelFormat::yuyv8: {
-      const auto colour = [&image, &lines, &first, at](const std::uint8_t* row, std::size_t k) {
-        return read_colour(row, at[k], lines.pixels[first[k]].x, image.format);
+      // Two bytes per pixel: column k's pixel is x = at[k] / 2, its pair starts at the even pixel.
+      const auto colour = [at](const std::uint8_t* row, std::size_t k) {
+        return read_colour(row, at[k], static_cast<int>(at[k] / 2), PixelFormat::yuyv8);
       };
       if (signal == ScanSignal::luma) {
         read_columns_as(image, lines, first, n, colour_every, colours, out, colour,
@@ -121,7 +122,7 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
       // min(R, G, B) = clamp(Y + m(U, V)): the row's chroma bytes are gathered first, so that the
       // offsets m are computed in one vectorised loop over the columns.
       const std::size_t columns = first.size();
-      scratch.resize(3 * columns);
+      scratch.resize(2 * columns);
       std::uint8_t* u = scratch.data();
       std::uint8_t* v = u + columns;
       offsets.resize(columns);
@@ -138,15 +139,7 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
                        });
       break;
     }
-    case PixelFormat::grey8:
-      read_columns_as(
-          image, lines, first, n, colour_every, colours, out,
-          [&image, &lines, &first, at](const std::uint8_t* row, std::size_t k) {
-            return read_colour(row, at[k], lines.pixels[first[k]].x, image.format);
-          },
-          [&image, &lines, &first, at, signal](const std::uint8_t* row, std::size_t k) {
-            return signal_at(row, at[k], lines.pixels[first[k]].x, image.format, signal);
-          });
+    case PixelFormat::grey8:  // no colour: there is no boundary to find, and this is not called
       break;
   }
 }

@@ -50,6 +50,9 @@ SubpixelPoint position_of(const ScanLines& lines, int scan, int count, double in
   return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
 }
 
+// Image gradient at scale r: luma differences r pixels to either side, summed over 2r + 1 rows
+// (or columns) with triangular weights (r = 1 is the 3x3 Sobel), so that a wide, textured line's
+// edge gets its direction from the line rather than from the grass blades at one pixel.
 template <typename Luma>
 void weighted_gradient(int r, Luma L, double& gx, double& gy) {
   int sx = 0, sy = 0;
