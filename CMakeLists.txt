@@ -81,6 +81,21 @@ set_target_properties(fieldline_truth PROPERTIES EXPORT_NAME truth OUTPUT_NAME f
 target_link_libraries(fieldline_truth PUBLIC fieldline_geometry)
 fieldline_warnings(fieldline_truth)
 
+# ---- fieldline::localization: the robot's pose from its lines (Eigen, header-only, private). --
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(fieldline_localization
+  src/localization/observations.cpp
+  src/localization/distance_map.cpp
+  src/localization/pose_refinement.cpp
+  src/localization/global_search.cpp
+  src/localization/tracker.cpp)
+add_library(fieldline::localization ALIAS fieldline_localization)
+set_target_properties(fieldline_localization PROPERTIES EXPORT_NAME localization OUTPUT_NAME fieldline_localization
+                                                        POSITION_INDEPENDENT_CODE ON)
+# Eigen stays out of the public headers, so users of the installed package do not need it.
+target_link_libraries(fieldline_localization PUBLIC fieldline_geometry PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+fieldline_warnings(fieldline_localization)
+
 # ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG). -----
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -120,7 +135,7 @@ if(FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS)
 endif()
 
 # ---- Install and export: find_package(fieldline CONFIG) gives fieldline::core/io. ------
-install(TARGETS fieldline_core fieldline_geometry fieldline_truth fieldline_io EXPORT fieldlineTargets
+install(TARGETS fieldline_core fieldline_geometry fieldline_localization fieldline_truth fieldline_io EXPORT fieldlineTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

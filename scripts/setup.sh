@@ -8,6 +8,7 @@ packages=(
   build-essential cmake pkg-config     # toolchain
   libpng-dev libturbojpeg0-dev         # fieldline::io: PNG and JPEG files
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev   # the fieldline command
+  libeigen3-dev                        # fieldline::localization: small matrices
   libgtest-dev libbenchmark-dev        # tests and benchmarks
   valgrind                             # the instruction-count regression test (callgrind)
 )

@@ -43,6 +43,10 @@ target_link_libraries(test_camera PRIVATE fieldline_geometry)
 fieldline_test(test_omni_calibration geometry/test_omni_calibration.cpp)
 target_link_libraries(test_omni_calibration PRIVATE fieldline_geometry fieldline_io)
 target_compile_definitions(test_omni_calibration PRIVATE FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+fieldline_test(test_localization localization/test_distance_map.cpp localization/test_observations.cpp
+               localization/test_pose_refinement.cpp localization/test_global_search.cpp
+               localization/test_tracker.cpp)
+target_link_libraries(test_localization PRIVATE fieldline_localization fieldline_truth Eigen3::Eigen)
 fieldline_test(test_renderer truth/test_renderer.cpp)
 target_link_libraries(test_renderer PRIVATE fieldline_truth)
 fieldline_test(test_scoring truth/test_scoring.cpp)

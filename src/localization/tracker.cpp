@@ -1,0 +1,293 @@
+#include "fieldline/localization/tracker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "localization_math.hpp"
+
+namespace fieldline {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Clock = std::chrono::steady_clock;
+
+double microseconds(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::micro>(to - from).count();
+}
+
+void require(bool ok, const char* field, const char* range, double value) {
+  if (!ok) throw std::invalid_argument(std::string(field) + " must be " + range + ", got " + std::to_string(value));
+}
+
+Odometry scaled(const Odometry& m, double fraction) { return {m.dx * fraction, m.dy * fraction, m.dtheta * fraction}; }
+
+double log_sum_exp(double a, double b) {
+  const double high = std::max(a, b);
+  return high + std::log(std::exp(a - high) + std::exp(b - high));
+}
+
+}  // namespace
+
+const char* tracker_status_name(TrackerStatus status) {
+  switch (status) {
+    case TrackerStatus::tracking: return "tracking";
+    case TrackerStatus::predicting: return "predicting";
+    case TrackerStatus::searching: return "searching";
+    case TrackerStatus::stale: return "stale";
+    case TrackerStatus::uninitialised: return "uninitialised";
+  }
+  return "unknown";
+}
+
+RobotPose compose(const RobotPose& pose, const Odometry& m) {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  return {pose.x + c * m.dx - s * m.dy, pose.y + s * m.dx + c * m.dy, wrap_angle(pose.theta + m.dtheta)};
+}
+
+void validate(const OdometryNoise& n) {
+  require(n.translation_fraction >= 0 && n.translation_fraction <= 1, "odometry.translation_fraction", "in 0..1",
+          n.translation_fraction);
+  require(n.translation_floor >= 0 && n.translation_floor <= 1, "odometry.translation_floor", "in 0..1 m",
+          n.translation_floor);
+  require(n.rotation_fraction >= 0 && n.rotation_fraction <= 1, "odometry.rotation_fraction", "in 0..1",
+          n.rotation_fraction);
+  require(n.rotation_per_metre >= 0 && n.rotation_per_metre <= 1, "odometry.rotation_per_metre", "in 0..1 rad/m",
+          n.rotation_per_metre);
+  require(n.rotation_floor >= 0 && n.rotation_floor <= 1, "odometry.rotation_floor", "in 0..1 rad", n.rotation_floor);
+}
+
+void validate(const TrackerParams& p) {
+  validate(p.refinement);
+  validate(p.global);
+  validate(p.odometry);
+  require(p.max_hypotheses >= 1 && p.max_hypotheses <= 32, "tracker.max_hypotheses", "in 1..32", p.max_hypotheses);
+  require(p.merge_distance >= 0 && p.merge_distance <= 5, "tracker.merge_distance", "in 0..5 m", p.merge_distance);
+  require(p.merge_angle_deg >= 0 && p.merge_angle_deg <= 180, "tracker.merge_angle_deg", "in 0..180", p.merge_angle_deg);
+  require(p.min_weight >= 0 && p.min_weight < 1, "tracker.min_weight", "in [0, 1)", p.min_weight);
+  require(p.weight_memory >= 0 && p.weight_memory <= 1, "tracker.weight_memory", "in 0..1", p.weight_memory);
+  require(p.weight_gain >= 0 && p.weight_gain <= 100, "tracker.weight_gain", "in 0..100", p.weight_gain);
+  require(p.lost_quality >= 0 && p.lost_quality <= 1, "tracker.lost_quality", "in 0..1", p.lost_quality);
+  require(p.lost_frames >= 1 && p.lost_frames <= 10000, "tracker.lost_frames", "in 1..10000", p.lost_frames);
+  require(p.min_observations >= 3 && p.min_observations <= 10000, "tracker.min_observations", "in 3..10000",
+          p.min_observations);
+  require(p.odometry_buffer >= 1 && p.odometry_buffer <= 100000, "tracker.odometry_buffer", "in 1..100000",
+          p.odometry_buffer);
+}
+
+PoseTracker::PoseTracker(const PoseRefiner& refiner, const TrackerParams& params)
+    : refiner_(refiner), params_(params), global_(refiner, params.global) {
+  validate(params);
+  hypotheses_.reserve(static_cast<std::size_t>(params.max_hypotheses + params.global.max_hypotheses));
+  global_results_.reserve(static_cast<std::size_t>(2 * params.global.refined_candidates));
+  pending_.reserve(static_cast<std::size_t>(params.odometry_buffer));
+}
+
+void PoseTracker::reset(const RobotPose& pose, const PoseCovariance& covariance, double time) {
+  hypotheses_.clear();
+  TrackedHypothesis h;
+  h.pose = pose;
+  h.covariance = covariance;
+  h.weight = 1;
+  hypotheses_.push_back(h);
+  pending_.clear();
+  filter_time_ = odometry_time_ = time;
+  frames_since_search_ = 0;
+}
+
+void PoseTracker::reset_global(double time) {
+  hypotheses_.clear();
+  pending_.clear();
+  filter_time_ = odometry_time_ = time;
+  frames_since_search_ = 0;
+}
+
+void PoseTracker::predict(TrackedHypothesis& h, const Odometry& m) const {
+  using detail::Matrix3d;
+  const double c = std::cos(h.pose.theta), s = std::sin(h.pose.theta);
+  Matrix3d f = Matrix3d::Identity();  // d(new pose)/d(pose)
+  f(0, 2) = -s * m.dx - c * m.dy;
+  f(1, 2) = c * m.dx - s * m.dy;
+  Matrix3d g = Matrix3d::Identity();  // d(new pose)/d(motion)
+  g(0, 0) = c;
+  g(0, 1) = -s;
+  g(1, 0) = s;
+  g(1, 1) = c;
+  const OdometryNoise& n = params_.odometry;
+  const double distance = std::hypot(m.dx, m.dy);
+  const double translation = n.translation_fraction * distance + n.translation_floor;
+  const double rotation = n.rotation_fraction * std::abs(m.dtheta) + n.rotation_per_metre * distance + n.rotation_floor;
+  const Eigen::Vector3d q(translation * translation, translation * translation, rotation * rotation);
+  const Matrix3d p = detail::to_eigen(h.covariance);
+  h.covariance = detail::from_eigen(f * p * f.transpose() + g * q.asDiagonal() * g.transpose());
+  h.pose = compose(h.pose, m);
+}
+
+void PoseTracker::add_odometry(double time, const Odometry& motion) {
+  if (!(time > odometry_time_) || !std::isfinite(motion.dx) || !std::isfinite(motion.dy) ||
+      !std::isfinite(motion.dtheta)) {
+    return;
+  }
+  if (static_cast<int>(pending_.size()) >= params_.odometry_buffer) {
+    // Full: the oldest increment moves into the bank for good.
+    for (TrackedHypothesis& h : hypotheses_) predict(h, pending_.front().motion);
+    filter_time_ = pending_.front().time;
+    pending_.erase(pending_.begin());
+  }
+  pending_.push_back({time, motion});
+  odometry_time_ = time;
+}
+
+void PoseTracker::advance_to(double time) {
+  // Apply buffered increments up to `time`; an increment that spans it is split in proportion
+  // (constant velocity within one increment) and its rest stays buffered.
+  std::size_t used = 0;
+  double from = filter_time_;
+  for (; used < pending_.size(); ++used) {
+    TimedOdometry& step = pending_[used];
+    if (step.time <= time) {
+      for (TrackedHypothesis& h : hypotheses_) predict(h, step.motion);
+      from = step.time;
+      continue;
+    }
+    const double span = step.time - from;
+    const double fraction = span > 0 ? (time - from) / span : 0.0;
+    if (fraction > 0) {
+      for (TrackedHypothesis& h : hypotheses_) predict(h, scaled(step.motion, fraction));
+      step.motion = scaled(step.motion, 1 - fraction);
+    }
+    break;
+  }
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(used));
+  filter_time_ = time;
+}
+
+TrackedHypothesis PoseTracker::current() const {
+  if (hypotheses_.empty()) return {};
+  TrackedHypothesis best = hypotheses_.front();
+  for (const TimedOdometry& step : pending_) predict(best, step.motion);
+  return best;
+}
+
+void PoseTracker::normalise_and_prune() {
+  if (hypotheses_.empty()) return;
+  // Merge close pairs into the heavier one.
+  const double merge_angle = params_.merge_angle_deg * kPi / 180;
+  std::sort(hypotheses_.begin(), hypotheses_.end(),
+            [](const TrackedHypothesis& a, const TrackedHypothesis& b) { return a.log_weight > b.log_weight; });
+  for (std::size_t i = 0; i < hypotheses_.size(); ++i) {
+    for (std::size_t j = i + 1; j < hypotheses_.size();) {
+      const TrackedHypothesis& a = hypotheses_[i];
+      const TrackedHypothesis& b = hypotheses_[j];
+      if (std::hypot(a.pose.x - b.pose.x, a.pose.y - b.pose.y) < params_.merge_distance &&
+          std::abs(wrap_angle(a.pose.theta - b.pose.theta)) < merge_angle) {
+        hypotheses_[i].log_weight = log_sum_exp(a.log_weight, b.log_weight);
+        hypotheses_[i].age = std::max(a.age, b.age);
+        hypotheses_.erase(hypotheses_.begin() + static_cast<std::ptrdiff_t>(j));
+      } else {
+        ++j;
+      }
+    }
+  }
+  const double top = hypotheses_.front().log_weight;
+  double total = 0;
+  for (TrackedHypothesis& h : hypotheses_) {
+    h.log_weight -= top;  // keeps the numbers bounded over a long game
+    total += std::exp(h.log_weight);
+  }
+  for (TrackedHypothesis& h : hypotheses_) h.weight = std::exp(h.log_weight) / total;
+  std::size_t keep = 1;
+  while (keep < hypotheses_.size() && keep < static_cast<std::size_t>(params_.max_hypotheses) &&
+         hypotheses_[keep].weight >= params_.min_weight) {
+    ++keep;
+  }
+  hypotheses_.resize(keep);
+  total = 0;
+  for (const TrackedHypothesis& h : hypotheses_) total += h.weight;
+  for (TrackedHypothesis& h : hypotheses_) h.weight /= total;
+}
+
+void PoseTracker::add_global_hypotheses(const std::vector<GroundObservation>& observations, double log_weight,
+                                        TrackerTimings& timing) {
+  GlobalSearchTimings global_timing;
+  global_.search(observations, global_results_, &global_timing);
+  timing.global_us = global_timing.total_us;
+  for (const PoseHypothesis& g : global_results_) {
+    if (hypotheses_.size() >= hypotheses_.capacity()) break;
+    TrackedHypothesis h;
+    h.pose = g.estimate.pose;
+    h.covariance = g.estimate.covariance;
+    h.quality = g.estimate.quality;
+    h.log_weight = log_weight + std::log(std::max(1e-300, g.weight));
+    hypotheses_.push_back(h);
+  }
+  frames_since_search_ = 0;
+}
+
+TrackerUpdate PoseTracker::add_observations(double time, const std::vector<GroundObservation>& observations) {
+  const Clock::time_point start = Clock::now();
+  TrackerUpdate update;
+  update.time = time;
+  update.observations = static_cast<int>(observations.size());
+  if (time < filter_time_ || !std::isfinite(time)) {
+    ++refused_frames_;
+    update.status = TrackerStatus::stale;
+  } else {
+    advance_to(time);
+    const Clock::time_point predicted = Clock::now();
+    update.timing.predict_us = microseconds(start, predicted);
+    const bool enough = static_cast<int>(observations.size()) >= params_.min_observations;
+    if (hypotheses_.empty()) {
+      if (enough) {
+        add_global_hypotheses(observations, 0, update.timing);
+        update.global_search = true;
+      }
+    } else if (enough) {
+      const Clock::time_point update_start = Clock::now();
+      double best_quality = 0;
+      for (TrackedHypothesis& h : hypotheses_) {
+        const PosePrior prior{h.pose, h.covariance};
+        const PoseEstimate e = refiner_.refine(observations, h.pose, &prior);
+        h.pose = e.pose;
+        h.covariance = e.covariance;
+        h.quality = e.quality;
+        h.poor_frames = e.quality < params_.lost_quality ? h.poor_frames + 1 : 0;
+        ++h.age;
+        best_quality = std::max(best_quality, e.quality);
+      }
+      const double gain = params_.weight_gain * double(observations.size());
+      for (TrackedHypothesis& h : hypotheses_) {
+        h.log_weight = params_.weight_memory * h.log_weight + gain * (h.quality - best_quality);
+      }
+      update.timing.update_us = microseconds(update_start, Clock::now());
+      normalise_and_prune();
+      ++frames_since_search_;
+      // Kidnap suspected: the heaviest hypothesis has fitted poorly for a while. New hypotheses
+      // join below it; the weights decide over the next frames.
+      const TrackedHypothesis& best = hypotheses_.front();
+      if (best.poor_frames >= params_.lost_frames && frames_since_search_ >= params_.lost_frames) {
+        add_global_hypotheses(observations, best.log_weight - 1.0, update.timing);
+        update.global_search = true;
+      }
+    }
+    normalise_and_prune();
+    if (hypotheses_.empty()) {
+      update.status = TrackerStatus::uninitialised;
+    } else {
+      const TrackedHypothesis& best = hypotheses_.front();
+      update.pose = best.pose;
+      update.covariance = best.covariance;
+      update.quality = best.quality;
+      update.status = update.global_search ? TrackerStatus::searching
+                                           : (enough ? TrackerStatus::tracking : TrackerStatus::predicting);
+    }
+  }
+  update.hypotheses = static_cast<int>(hypotheses_.size());
+  update.timing.total_us = microseconds(start, Clock::now());
+  return update;
+}
+
+}  // namespace fieldline
