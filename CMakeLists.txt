@@ -74,7 +74,9 @@ add_library(fieldline_truth
   src/truth/renderer.cpp
   src/truth/suite.cpp
   src/truth/scoring.cpp
-  src/truth/mask_scoring.cpp)
+  src/truth/mask_scoring.cpp
+  src/truth/trajectory.cpp
+  src/truth/localization_scoring.cpp)
 add_library(fieldline::truth ALIAS fieldline_truth)
 set_target_properties(fieldline_truth PROPERTIES EXPORT_NAME truth OUTPUT_NAME fieldline_truth
                                                  POSITION_INDEPENDENT_CODE ON)

@@ -47,6 +47,10 @@ fieldline_test(test_renderer truth/test_renderer.cpp)
 target_link_libraries(test_renderer PRIVATE fieldline_truth)
 fieldline_test(test_scoring truth/test_scoring.cpp)
 target_link_libraries(test_scoring PRIVATE fieldline_truth)
+fieldline_test(test_trajectory truth/test_trajectory.cpp)
+target_link_libraries(test_trajectory PRIVATE fieldline_truth)
+fieldline_test(test_localization_scoring truth/test_localization_scoring.cpp)
+target_link_libraries(test_localization_scoring PRIVATE fieldline_truth)
 
 # Instruction-count regression (callgrind): stable on a noisy machine, unlike a timed assertion.
 if(TARGET fieldline_instruction_count)
