@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "fieldline/io/image_file.hpp"
+#include "render_command.hpp"
 #include "support/synthetic.hpp"
 
 namespace fieldline {
@@ -378,14 +380,229 @@ TEST_F(Cli, RobustModeTakesACameraForTheExpectedWidths) {
                         "--camera applies to robust mode");
 }
 
-TEST_F(Cli, RenderSequenceHasPosesAndOdometry) {
-  const CliRun r = run("render --camera " + camera_file() + " --size 160x120 --sequence 3 --out " + path("seq"));
+TEST_F(Cli, RenderSequenceIsARobotTrajectoryWithOdometryAndKidnaps) {
+  const CliRun r = run("render --camera " + camera_file() +
+                       " --size 80x60 --sequence 12 --fps 10 --max-speed 1.0 --kidnap-at 6 --seed 3 --out " + path("seq"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(count_lines(r.out), 12);
   const auto sequence = nlohmann::json::parse(slurp(dir_ / "seq" / "sequence.json"));
-  ASSERT_EQ(sequence["steps"].size(), 3u);
-  EXPECT_TRUE(sequence["steps"][1]["odometry"].contains("dx"));
-  EXPECT_TRUE(sequence["steps"][2]["pose"].contains("theta"));
-  EXPECT_TRUE(fs::exists(dir_ / "seq" / "step_0002.png"));
+  EXPECT_EQ(sequence["field"], "msl");
+  EXPECT_EQ(sequence["frame_rate"], 10.0);
+  EXPECT_EQ(sequence["camera"]["type"], "pinhole");
+  EXPECT_EQ(sequence["camera"]["width"], 80);
+  EXPECT_EQ(sequence["kidnap_frames"], nlohmann::json::array({6}));
+  const auto& noise = sequence["odometry_noise"];
+  EXPECT_TRUE(noise["model"].is_string());
+  for (const char* key : {"translation_per_metre", "translation_floor", "rotation_per_radian", "rotation_floor",
+                          "rotation_per_metre"}) {
+    EXPECT_TRUE(noise[key].is_number()) << key;
+  }
+  const auto& steps = sequence["steps"];
+  ASSERT_EQ(steps.size(), 12u);
+  EXPECT_EQ(steps[0]["odometry"], (nlohmann::json{{"dx", 0.0}, {"dy", 0.0}, {"dtheta", 0.0}}));
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const auto& step = steps[i];
+    EXPECT_EQ(step["frame"], static_cast<int>(i));
+    EXPECT_NEAR(step["time"].get<double>(), 0.1 * static_cast<double>(i), 1e-12);
+    const std::string name = "step_" + std::to_string(10000 + i).substr(1);
+    EXPECT_EQ(step["image"], name + ".png");
+    EXPECT_EQ(step["truth"], name + ".truth.json");
+    EXPECT_TRUE(fs::exists(dir_ / "seq" / step["image"].get<std::string>()));
+    EXPECT_TRUE(fs::exists(dir_ / "seq" / step["truth"].get<std::string>()));
+    EXPECT_EQ(step["kidnapped"], i == 6);
+    if (i == 0) continue;
+    const auto &a = steps[i - 1]["pose"], &b = step["pose"];
+    const double jump = std::hypot(b["x"].get<double>() - a["x"].get<double>(), b["y"].get<double>() - a["y"].get<double>());
+    const auto& odometry = step["odometry"];
+    const double measured = std::hypot(odometry["dx"].get<double>(), odometry["dy"].get<double>());
+    // At most 1 m/s over 0.1 s, except the kidnap, which the odometry does not show.
+    if (i == 6) {
+      EXPECT_GE(jump, 2.0);
+    } else {
+      EXPECT_LE(jump, 0.1 + 1e-9) << i;
+    }
+    EXPECT_LE(measured, 0.1 + 0.02) << i;
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "seq" / "step_0011.png"));
+  const auto truth = nlohmann::json::parse(slurp(dir_ / "seq" / "step_0006.truth.json"));
+  EXPECT_EQ(truth["pose"], steps[6]["pose"]);
+  // The same seed renders the same trajectory.
+  ASSERT_EQ(run("render --camera " + camera_file() + " --size 80x60 --sequence 12 --fps 10 --max-speed 1.0 --kidnap-at 6 "
+                "--seed 3 --out " + path("again")).exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "again" / "sequence.json"))["steps"], steps);
+}
+
+TEST_F(Cli, SequenceStepNamesKeepFourDigitsAndGrowPastTenThousandFrames) {
+  EXPECT_EQ(cli::sequence_step_name(5, 12), "step_0005");
+  EXPECT_EQ(cli::sequence_step_name(9999, 10000), "step_9999");
+  EXPECT_EQ(cli::sequence_step_name(5, 10001), "step_00005");
+  EXPECT_EQ(cli::sequence_step_name(10000, 10001), "step_10000");
+  EXPECT_EQ(cli::sequence_step_name(99999, 100000), "step_99999");
+}
+
+TEST_F(Cli, RenderSequenceFlagErrors) {
+  const std::string render = "render --camera " + camera_file() + " --size 80x60 --out " + path("x");
+  expect_one_line_error(render + " --fps 10", 2, "--fps");
+  expect_one_line_error(render + " --kidnap-at 3", 2, "--kidnap-at");
+  expect_one_line_error(render + " --sequence 10 --fps 0", 2, "--fps: frame_rate must be positive");
+  expect_one_line_error(render + " --sequence 10 --max-speed -1", 2, "--max-speed: max_speed must be positive");
+  expect_one_line_error(render + " --sequence 10 --kidnap-at 10", 2, "--kidnap-at: kidnap_frames: frame 10 is beyond the last frame 9");
+  expect_one_line_error(render + " --sequence 10 --kidnap-at 0", 2, "--kidnap-at");
+  expect_one_line_error(render + " --sequence 10 --kidnap-at 3,3", 2, "strictly increasing");
+  expect_one_line_error(render + " --sequence 10 --kidnap-at 3,x", 2, "--kidnap-at");
+  EXPECT_FALSE(fs::exists(dir_ / "x" / "sequence.json"));
+}
+
+// 13 frames at the origin, a kidnap at frame 1. The localizer: frame 0 exact, frame 1 1 m and 90
+// degrees off, frame 2 failed, frames 3-12 0.1 m off. Position errors of the 12 estimates:
+// 0, ten times 0.1, 1.0: median 0.1; p95 at rank 0.95 * 11 = 10.45: 0.1 + 0.45 * 0.9 = 0.505.
+// Heading: eleven 0 and one 90: median 0, p95 0.45 * 90 = 40.5. Off: frames 1 and 2, 2 of 13.
+// Recovery: frames 3-12 are the first 10 good ones in a row, 2 frames after the kidnap.
+class EvalLocalization : public Cli {
+ protected:
+  void SetUp() override {
+    Cli::SetUp();
+    nlohmann::json steps = nlohmann::json::array();
+    for (int i = 0; i < 13; ++i) {
+      const std::string name = "step_" + std::to_string(10000 + i).substr(1);
+      steps.push_back({{"frame", i}, {"time", i / 30.0}, {"image", name + ".png"}, {"truth", name + ".truth.json"},
+                       {"pose", {{"x", 0.0}, {"y", 0.0}, {"theta", 0.0}}},
+                       {"odometry", {{"dx", 0.0}, {"dy", 0.0}, {"dtheta", 0.0}}}, {"kidnapped", i == 1}});
+    }
+    write_text("sequence.json", nlohmann::json{{"field", "msl"}, {"frame_rate", 30}, {"kidnap_frames", {1}},
+                                               {"steps", steps}}.dump());
+    std::string lines = "{\"frame\": 0, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}, \"quality\": 1}\n";
+    lines += "{\"frame\": 1, \"pose\": {\"x\": 0, \"y\": 1, \"theta\": 1.5707963267948966}}\n";
+    lines += "{\"frame\": 2, \"image\": \"step_0002.png\", \"error\": \"no lines in view\"}\n\n";
+    // Frame 3 by its image only, with the folder the localizer saw it in.
+    lines += "{\"image\": \"/data/seq/step_0003.png\", \"pose\": {\"x\": 0.1, \"y\": 0, \"theta\": 0}}\n";
+    for (int i = 12; i >= 4; --i) {
+      lines += "{\"frame\": " + std::to_string(i) + ", \"pose\": {\"x\": 0, \"y\": -0.1, \"theta\": 0}}\n";
+    }
+    write_text("result.ndjson", lines);
+  }
+  std::string args() const { return "eval --localization " + path("result.ndjson") + " --sequence " + path("sequence.json"); }
+};
+
+TEST_F(EvalLocalization, TableWithHandComputedStatistics) {
+  const CliRun r = run(args());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_NE(r.out.find(path("result.ndjson")), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 13 | 12 | 1 | 0.100 | 0.505 | 0.00 | 40.50 | 15.4 % (2) |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("worst frame: 1 (position error 1.000 m, heading error 90.00 deg)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 1 | 2 |"), std::string::npos) << r.out;
+}
+
+TEST_F(EvalLocalization, JsonWithHandComputedStatistics) {
+  const CliRun r = run(args() + " --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(count_lines(r.out), 1);
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["result"], path("result.ndjson"));
+  EXPECT_EQ(json["frames"], 13);
+  EXPECT_EQ(json["estimated"], 12);
+  EXPECT_EQ(json["without_estimate"], 1);
+  EXPECT_NEAR(json["position_error_m"]["median"].get<double>(), 0.1, 1e-9);
+  EXPECT_NEAR(json["position_error_m"]["p95"].get<double>(), 0.505, 1e-9);
+  EXPECT_NEAR(json["heading_error_deg"]["median"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(json["heading_error_deg"]["p95"].get<double>(), 40.5, 1e-9);
+  EXPECT_EQ(json["worst"]["frame"], 1);
+  EXPECT_NEAR(json["worst"]["heading_error_deg"].get<double>(), 90, 1e-9);
+  EXPECT_EQ(json["off_frames"], 2);
+  EXPECT_NEAR(json["off_share"].get<double>(), 2.0 / 13, 1e-12);
+  EXPECT_EQ(json["off_threshold_m"], 0.3);
+  EXPECT_EQ(json["recovery_hold_frames"], 10);
+  ASSERT_EQ(json["kidnaps"].size(), 1u);
+  EXPECT_EQ(json["kidnaps"][0], (nlohmann::json{{"frame", 1}, {"recovered", true}, {"frames_to_recover", 2}}));
+}
+
+TEST_F(EvalLocalization, NotRecoveredAndNoEstimates) {
+  // Only the first three frames: no estimate from frame 3 on, so the kidnap is never recovered.
+  std::istringstream all(slurp(dir_ / "result.ndjson"));
+  std::string head, line;
+  for (int i = 0; i < 3 && std::getline(all, line); ++i) head += line + "\n";
+  write_text("result.ndjson", head);
+  const CliRun r = run(args());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| 1 | not recovered |"), std::string::npos) << r.out;
+  const auto json = nlohmann::json::parse(run(args() + " --format json").out);
+  EXPECT_EQ(json["kidnaps"][0]["recovered"], false);
+  EXPECT_TRUE(json["kidnaps"][0]["frames_to_recover"].is_null());
+  EXPECT_EQ(json["without_estimate"], 11);
+  write_text("result.ndjson", "");
+  const auto empty = nlohmann::json::parse(run(args() + " --format json").out);
+  EXPECT_TRUE(empty["position_error_m"]["median"].is_null());
+  EXPECT_TRUE(empty["worst"].is_null());
+  EXPECT_EQ(empty["off_share"], 1.0);
+}
+
+TEST_F(EvalLocalization, ARenderedSequenceScoredAgainstItsOwnTruthIsPerfect) {
+  ASSERT_EQ(run("render --camera " + camera_file() + " --size 80x60 --sequence 15 --kidnap-at 4 --out " + path("seq")).exit_code, 0);
+  const auto sequence = nlohmann::json::parse(slurp(dir_ / "seq" / "sequence.json"));
+  std::string lines;
+  for (const auto& step : sequence["steps"]) {
+    lines += nlohmann::json{{"frame", step["frame"]}, {"image", step["image"]}, {"pose", step["pose"]}}.dump() + "\n";
+  }
+  write_text("perfect.ndjson", lines);
+  const CliRun r = run("eval --localization " + path("perfect.ndjson") + " --sequence " + path("seq/sequence.json") +
+                       " --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["position_error_m"]["p95"], 0.0);
+  EXPECT_EQ(json["off_frames"], 0);
+  EXPECT_EQ(json["kidnaps"][0], (nlohmann::json{{"frame", 4}, {"recovered", true}, {"frames_to_recover", 0}}));
+}
+
+TEST_F(EvalLocalization, BadInputsAreOneLineUsageErrors) {
+  const std::string result = " --localization " + path("result.ndjson");
+  const std::string sequence = " --sequence " + path("sequence.json");
+  expect_one_line_error("eval" + result, 2, "needs both --localization");
+  expect_one_line_error("eval" + sequence, 2, "needs both --localization");
+  expect_one_line_error("eval" + result + sequence + " --truth " + path("t.json"), 2, "exactly one of");
+  expect_one_line_error("eval" + result + " --sequence " + path("none.json"), 2, "none.json: cannot open");
+  expect_one_line_error("eval --localization " + path("none.ndjson") + sequence, 2, "none.ndjson: cannot open");
+  expect_one_line_error(args() + " --format yaml", 2, "--format");
+  const auto bad_sequence = [&](const std::string& text, const std::string& what) {
+    write_text("bad_sequence.json", text);
+    expect_one_line_error("eval" + result + " --sequence " + path("bad_sequence.json"), 2, "bad_sequence.json: " + what);
+  };
+  bad_sequence("{\"steps\": [", "malformed JSON");
+  bad_sequence("{\"field\": \"msl\"}", "not a sequence file");
+  bad_sequence("{\"steps\": []}", "not a sequence file");
+  bad_sequence("{\"steps\": [{\"image\": \"a.png\"}]}", "steps[0]: needs a 'pose'");
+  bad_sequence("{\"steps\": [{\"pose\": {\"x\": 0, \"y\": \"1\", \"theta\": 0}}]}", "steps[0]: 'pose' needs finite numbers");
+  bad_sequence("{\"steps\": [{\"frame\": 3, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}]}", "steps[0]: 'frame' must be");
+  bad_sequence("{\"kidnap_frames\": [4], \"steps\": [{\"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}]}",
+               "kidnap_frames: 4 is not a frame");
+  const auto bad_result = [&](const std::string& text, const std::string& what) {
+    write_text("bad.ndjson", text);
+    expect_one_line_error("eval --localization " + path("bad.ndjson") + sequence, 2, "bad.ndjson:" + what);
+  };
+  const std::string good = "{\"frame\": 0, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n";
+  bad_result(good + "{\"frame\": 1, \"pose\": \n", "2: not JSON");
+  bad_result(good + "\n[1, 2]\n", "3: expected a JSON object");
+  bad_result(good + "{\"frame\": \"1\", \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "2: 'frame' must be an integer");
+  bad_result(good + "{\"frame\": 1.5, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "2: 'frame' must be an integer");
+  bad_result("{\"frame\": 13, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: frame 13 is outside the sequence's frames 0 to 12");
+  bad_result("{\"frame\": -1, \"error\": \"x\"}\n", "1: frame -1 is outside");
+  bad_result(good + good, "2: frame 0 again (first on line 1)");
+  bad_result(good + "{\"image\": \"step_0000.png\", \"error\": \"late\"}\n", "2: frame 0 again");
+  bad_result("{\"image\": \"other.png\", \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: image 'other.png' is not in the sequence");
+  bad_result("{\"image\": 7, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: 'image' must be a string");
+  bad_result("{\"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: needs a 'frame' or an 'image'");
+  bad_result("{\"frame\": 0}\n", "1: needs a 'pose' (or an 'error')");
+  bad_result("{\"frame\": 0, \"pose\": {\"x\": 0, \"y\": 0}}\n", "1: 'pose' needs finite numbers x, y and theta");
+  bad_result("{\"frame\": 0, \"pose\": [0, 0, 0]}\n", "1: 'pose' needs finite numbers");
+  bad_result("{\"frame\": 0, \"error\": 3}\n", "1: 'error' must be a string");
+}
+
+TEST_F(EvalLocalization, HelpStatesTheRecoveryDefinition) {
+  const CliRun r = run("eval --help");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("--localization"), std::string::npos);
+  EXPECT_NE(r.out.find("10 consecutive frames"), std::string::npos) << r.out;
+  EXPECT_NE(run("render --help").out.find("--kidnap-at"), std::string::npos);
 }
 
 TEST_F(Cli, RenderAndEvalBadInputs) {

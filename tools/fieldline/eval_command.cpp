@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include "exit_codes.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/truth/localization_scoring.hpp"
 #include "fieldline/truth/suite.hpp"
 #include "scene_config.hpp"
 
@@ -203,6 +205,212 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   return failures > 0 ? kExitInput : kExitOk;
 }
 
+// ---- eval --localization: a localizer's NDJSON against a sequence's true poses. ----------
+
+struct SequenceTruth {
+  std::vector<RobotPose> poses;     // by frame
+  std::vector<std::string> images;  // by frame, as written in the sequence
+  std::vector<int> kidnap_frames;
+};
+
+bool is_number(const nlohmann::json& value) { return value.is_number() && std::isfinite(value.get<double>()); }
+
+// A {"x", "y", "theta"} object of finite numbers; `where` names it in the error.
+RobotPose pose_from_json(const nlohmann::json& json, const std::string& where) {
+  if (!json.is_object() || !json.contains("x") || !json.contains("y") || !json.contains("theta") ||
+      !is_number(json["x"]) || !is_number(json["y"]) || !is_number(json["theta"])) {
+    throw ConfigError(where + ": 'pose' needs finite numbers x, y and theta");
+  }
+  return {json["x"].get<double>(), json["y"].get<double>(), json["theta"].get<double>()};
+}
+
+// sequence.json as fieldline render --sequence writes it. Steps must be in frame order; a step's
+// "frame", when present, must be its index.
+SequenceTruth load_sequence_truth(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw ConfigError(path + ": cannot open");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(file);
+  } catch (const nlohmann::json::exception& error) {
+    throw ConfigError(path + ": malformed JSON: " + error.what());
+  }
+  if (!json.is_object() || !json.contains("steps") || !json["steps"].is_array() || json["steps"].empty()) {
+    throw ConfigError(path + ": not a sequence file (needs a non-empty 'steps' list)");
+  }
+  SequenceTruth sequence;
+  const nlohmann::json& steps = json["steps"];
+  std::vector<int> flagged;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::string where = path + ": steps[" + std::to_string(i) + "]";
+    const nlohmann::json& step = steps[i];
+    if (!step.is_object() || !step.contains("pose")) throw ConfigError(where + ": needs a 'pose'");
+    if (step.contains("frame") && (!step["frame"].is_number_integer() || step["frame"].get<long long>() != static_cast<long long>(i))) {
+      throw ConfigError(where + ": 'frame' must be the step's index " + std::to_string(i));
+    }
+    if (step.contains("image") && !step["image"].is_string()) throw ConfigError(where + ": 'image' must be a string");
+    if (step.contains("kidnapped") && !step["kidnapped"].is_boolean()) {
+      throw ConfigError(where + ": 'kidnapped' must be true or false");
+    }
+    sequence.poses.push_back(pose_from_json(step["pose"], where));
+    sequence.images.push_back(step.value("image", std::string()));
+    if (step.value("kidnapped", false)) flagged.push_back(static_cast<int>(i));
+  }
+  // The list, when there is one, is what the sequence was asked for; the per-step flags otherwise.
+  if (json.contains("kidnap_frames")) {
+    if (!json["kidnap_frames"].is_array()) throw ConfigError(path + ": 'kidnap_frames' must be a list of frames");
+    for (const nlohmann::json& frame : json["kidnap_frames"]) {
+      if (!frame.is_number_integer() || frame.get<long long>() < 0 ||
+          frame.get<long long>() >= static_cast<long long>(steps.size())) {
+        throw ConfigError(path + ": kidnap_frames: " + frame.dump() + " is not a frame of the " +
+                          std::to_string(steps.size()) + " steps");
+      }
+      sequence.kidnap_frames.push_back(frame.get<int>());
+    }
+  } else {
+    sequence.kidnap_frames = flagged;
+  }
+  return sequence;
+}
+
+// The estimates of a `fieldline localize` NDJSON file, by frame: a line with "error" (or a frame
+// without a line) has none. Lines are matched to frames by "frame", or else by "image" (as written
+// in the sequence, or its file name).
+std::vector<std::optional<RobotPose>> load_localization_results(const std::string& path, const SequenceTruth& sequence) {
+  std::ifstream file(path);
+  if (!file) throw ConfigError(path + ": cannot open");
+  std::map<std::string, int> by_image;
+  for (std::size_t i = 0; i < sequence.images.size(); ++i) {
+    if (sequence.images[i].empty()) continue;
+    by_image.emplace(sequence.images[i], static_cast<int>(i));
+    by_image.emplace(std::filesystem::path(sequence.images[i]).filename().string(), static_cast<int>(i));
+  }
+  const int frames = static_cast<int>(sequence.poses.size());
+  std::vector<std::optional<RobotPose>> estimates(sequence.poses.size());
+  std::vector<int> seen_on_line(sequence.poses.size(), 0);
+  std::string text;
+  for (int number = 1; std::getline(file, text); ++number) {
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = path + ":" + std::to_string(number);
+    nlohmann::json line;
+    try {
+      line = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::exception& error) {
+      throw ConfigError(where + ": not JSON: " + error.what());
+    }
+    if (!line.is_object()) throw ConfigError(where + ": expected a JSON object");
+    int frame = -1;
+    if (line.contains("frame")) {
+      if (!line["frame"].is_number_integer()) throw ConfigError(where + ": 'frame' must be an integer");
+      const long long value = line["frame"].get<long long>();
+      if (value < 0 || value >= frames) {
+        throw ConfigError(where + ": frame " + std::to_string(value) + " is outside the sequence's frames 0 to " +
+                          std::to_string(frames - 1));
+      }
+      frame = static_cast<int>(value);
+    } else if (line.contains("image")) {
+      if (!line["image"].is_string()) throw ConfigError(where + ": 'image' must be a string");
+      const std::string image = line["image"].get<std::string>();
+      auto found = by_image.find(image);
+      if (found == by_image.end()) found = by_image.find(std::filesystem::path(image).filename().string());
+      if (found == by_image.end()) throw ConfigError(where + ": image '" + image + "' is not in the sequence");
+      frame = found->second;
+    } else {
+      throw ConfigError(where + ": needs a 'frame' or an 'image'");
+    }
+    int& first = seen_on_line[static_cast<std::size_t>(frame)];
+    if (first != 0) {
+      throw ConfigError(where + ": frame " + std::to_string(frame) + " again (first on line " + std::to_string(first) +
+                        ")");
+    }
+    first = number;
+    if (line.contains("error")) {
+      if (!line["error"].is_string()) throw ConfigError(where + ": 'error' must be a string");
+      continue;
+    }
+    if (!line.contains("pose")) throw ConfigError(where + ": needs a 'pose' (or an 'error')");
+    estimates[static_cast<std::size_t>(frame)] = pose_from_json(line["pose"], where);
+  }
+  if (file.bad()) throw ConfigError(path + ": cannot read");
+  return estimates;
+}
+
+nlohmann::json finite_or_null(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+
+int run_localization(const EvalOptions& options, std::ostream& out, std::ostream& err) {
+  if (options.localization.empty() || options.sequence.empty()) {
+    err << "fieldline: eval --localization needs both --localization RESULT.ndjson and --sequence DIR/sequence.json\n";
+    return kExitUsage;
+  }
+  LocalizationScoreParams params;
+  LocalizationScore score;
+  try {
+    const SequenceTruth sequence = load_sequence_truth(options.sequence);
+    const auto estimates = load_localization_results(options.localization, sequence);
+    score = score_localization(sequence.poses, estimates, sequence.kidnap_frames, params);
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  if (options.format == "json") {
+    nlohmann::json kidnaps = nlohmann::json::array();
+    for (const KidnapRecovery& k : score.kidnaps) {
+      kidnaps.push_back({{"frame", k.frame},
+                         {"recovered", k.frames_to_recover.has_value()},
+                         {"frames_to_recover", k.frames_to_recover ? nlohmann::json(*k.frames_to_recover) : nlohmann::json(nullptr)}});
+    }
+    const nlohmann::json worst = score.worst ? nlohmann::json{{"frame", score.worst->frame},
+                                                              {"position_error_m", score.worst->position_error},
+                                                              {"heading_error_deg", score.worst->heading_error}}
+                                             : nlohmann::json(nullptr);
+    out << nlohmann::json{{"result", options.localization},
+                          {"sequence", options.sequence},
+                          {"frames", score.frames},
+                          {"estimated", score.estimated},
+                          {"without_estimate", score.without_estimate},
+                          {"position_error_m", {{"median", finite_or_null(score.median_position_error)},
+                                                {"p95", finite_or_null(score.p95_position_error)}}},
+                          {"heading_error_deg", {{"median", finite_or_null(score.median_heading_error)},
+                                                 {"p95", finite_or_null(score.p95_heading_error)}}},
+                          {"worst", worst},
+                          {"off_threshold_m", params.off_threshold},
+                          {"off_frames", score.off_frames},
+                          {"off_share", score.off_share},
+                          {"recovery_hold_frames", params.recovery_hold},
+                          {"kidnaps", kidnaps}}
+               .dump()
+        << "\n";
+    return kExitOk;
+  }
+  const std::string threshold = fixed(params.off_threshold, 1);
+  out << "localization: " << options.localization << " against " << options.sequence << "\n\n";
+  out << "| frames | estimated | without estimate | median position error (m) | p95 position error (m) | "
+         "median heading error (deg) | p95 heading error (deg) | off > "
+      << threshold << " m or without estimate |\n";
+  out << "|---|---|---|---|---|---|---|---|\n";
+  out << "| " << score.frames << " | " << score.estimated << " | " << score.without_estimate << " | "
+      << fixed(score.median_position_error, 3) << " | " << fixed(score.p95_position_error, 3) << " | "
+      << fixed(score.median_heading_error, 2) << " | " << fixed(score.p95_heading_error, 2) << " | "
+      << fixed(100 * score.off_share, 1) << " % (" << score.off_frames << ") |\n\n";
+  if (score.worst) {
+    out << "worst frame: " << score.worst->frame << " (position error " << fixed(score.worst->position_error, 3)
+        << " m, heading error " << fixed(score.worst->heading_error, 2) << " deg)\n";
+  } else {
+    out << "worst frame: - (no estimates)\n";
+  }
+  if (score.kidnaps.empty()) {
+    out << "kidnaps: none\n";
+    return kExitOk;
+  }
+  out << "\n| kidnap frame | frames to recover (within " << threshold << " m for " << params.recovery_hold
+      << " frames) |\n|---|---|\n";
+  for (const KidnapRecovery& k : score.kidnaps) {
+    out << "| " << k.frame << " | " << (k.frames_to_recover ? std::to_string(*k.frames_to_recover) : "not recovered")
+        << " |\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
@@ -214,7 +422,13 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
   command.add_option("--cmd", o.command,
                      "detector command for --suite, {image} replaced by the image path; prints detect's JSON "
                      "(default: the built-in paper mode with the parameter flags)");
-  command.add_option("--format", o.format, "suite output: table (markdown) or json")->check(CLI::IsMember({"table", "json"}));
+  command.add_option("--localization", o.localization,
+                     "NDJSON written by fieldline localize, scored against --sequence: median and 95th-percentile "
+                     "position and heading error, the worst frame, the share of frames more than 0.3 m off (frames "
+                     "without an estimate count as off), and per kidnap the frames from the kidnap until the "
+                     "estimate is within 0.3 m and stays there for 10 consecutive frames");
+  command.add_option("--sequence", o.sequence, "sequence.json written by fieldline render --sequence (with --localization)");
+  command.add_option("--format", o.format, "suite and localization output: table (markdown) or json")->check(CLI::IsMember({"table", "json"}));
   command.add_option("--keep-dir", o.keep_dir, "keep the suite's rendered images here (with --cmd)");
   command.add_flag("--camera-widths", o.camera_widths,
                    "robust mode: take the expected line widths from the suite's camera model");
@@ -222,6 +436,13 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
 }
 
 int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+  if (!o.localization.empty() || !o.sequence.empty()) {
+    if (!o.truth.empty() || !o.mask.empty() || !o.suite.empty()) {
+      err << "fieldline: eval needs exactly one of --truth, --mask, --suite or --localization\n";
+      return kExitUsage;
+    }
+    return run_localization(o, out, err);
+  }
   const int modes = !o.truth.empty() + !o.mask.empty() + !o.suite.empty();
   if (modes != 1) {
     err << "fieldline: eval needs exactly one of --truth, --mask or --suite\n";

@@ -1,6 +1,7 @@
 #pragma once
 // `fieldline eval`: scores detections against ground truth (a rendered scene's truth file, a
-// per-pixel mask), or runs a detector over a whole suite of rendered scenes.
+// per-pixel mask), runs a detector over a whole suite of rendered scenes, or scores a
+// localizer's poses against a rendered sequence's true poses.
 
 #include <CLI/CLI.hpp>
 #include <ostream>
@@ -20,6 +21,8 @@ struct EvalOptions {
   std::string format = "table";
   std::string keep_dir;
   bool camera_widths = false;  ///< robust mode: expected line widths from the suite's camera
+  std::string localization;  ///< NDJSON written by fieldline localize
+  std::string sequence;      ///< the sequence.json the localization ran on
 };
 
 void add_eval_options(CLI::App& command, EvalOptions& options, ParamFlags& flags);

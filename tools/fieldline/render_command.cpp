@@ -1,5 +1,6 @@
 #include "render_command.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -8,13 +9,12 @@
 #include "exit_codes.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/truth/suite.hpp"
+#include "fieldline/truth/trajectory.hpp"
 #include "scene_config.hpp"
 
 namespace fieldline::cli {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
   const std::filesystem::path temporary = path.string() + ".partial";
@@ -58,7 +58,81 @@ std::string write_scene(const std::filesystem::path& dir, const std::string& nam
   return image_path.string();
 }
 
+// The library's defaults, with the command's flags.
+TrajectoryParams trajectory_params(const RenderCommandOptions& o) {
+  TrajectoryParams params;
+  params.frame_rate = o.fps;
+  params.max_speed = o.max_speed;
+  params.kidnap_frames = o.kidnap_at;
+  std::sort(params.kidnap_frames.begin(), params.kidnap_frames.end());
+  return params;
+}
+
+// The flag behind a trajectory parameter's error message.
+std::string trajectory_flag(const std::string& message) {
+  if (message.rfind("frame_rate", 0) == 0) return "--fps";
+  if (message.rfind("max_speed", 0) == 0) return "--max-speed";
+  if (message.rfind("kidnap", 0) == 0) return "--kidnap-at";
+  return "--sequence";
+}
+
+nlohmann::json odometry_to_json(const Odometry& odometry) {
+  return {{"dx", odometry.dx}, {"dy", odometry.dy}, {"dtheta", odometry.dtheta}};
+}
+
+nlohmann::json noise_to_json(const OdometryNoise& noise) {
+  return {{"model", OdometryNoise::model()},
+          {"translation_per_metre", noise.translation_per_metre},
+          {"translation_floor", noise.translation_floor},
+          {"rotation_per_radian", noise.rotation_per_radian},
+          {"rotation_floor", noise.rotation_floor},
+          {"rotation_per_metre", noise.rotation_per_metre}};
+}
+
+// A rendered trajectory: an image and a truth file per frame, and sequence.json with the true
+// poses, the noisy odometry and the noise model.
+void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& dir, const FieldModel& field,
+                    const PinholeCamera& camera, Look look, const std::vector<TrajectoryStep>& trajectory,
+                    std::ostream& out) {
+  const TrajectoryParams params = trajectory_params(o);
+  nlohmann::json steps = nlohmann::json::array();
+  nlohmann::json kidnaps = nlohmann::json::array();
+  const int frames = static_cast<int>(trajectory.size());
+  for (const TrajectoryStep& step : trajectory) {
+    const Scene scene = make_scene(field, camera, step.pose, look, o.seed + static_cast<std::uint64_t>(step.frame));
+    const std::string name = sequence_step_name(step.frame, frames);
+    const std::string image = write_scene(dir, name, scene, ground_truth(scene), o.colour, o.field);
+    steps.push_back({{"frame", step.frame}, {"time", step.time}, {"image", name + ".png"},
+                     {"truth", name + ".truth.json"}, {"pose", pose_to_json(step.pose)},
+                     {"odometry", odometry_to_json(step.odometry)}, {"kidnapped", step.kidnapped}});
+    if (step.kidnapped) kidnaps.push_back(step.frame);
+    out << nlohmann::json{{"image", image}}.dump() << "\n";
+  }
+  const nlohmann::json motion = {{"max_speed", params.max_speed},
+                                 {"max_acceleration", params.max_acceleration},
+                                 {"max_turn_rate", params.max_turn_rate},
+                                 {"max_angular_acceleration", params.max_angular_acceleration},
+                                 {"field_margin", params.field_margin},
+                                 {"kidnap_min_distance", params.kidnap_min_distance}};
+  const nlohmann::json sequence = {{"field", o.field},
+                                   {"frame_rate", params.frame_rate},
+                                   {"seed", o.seed},
+                                   {"look", look_name(look)},
+                                   {"camera", camera_to_json(camera)},
+                                   {"motion", motion},
+                                   {"odometry_noise", noise_to_json(params.odometry_noise)},
+                                   {"kidnap_frames", kidnaps},
+                                   {"steps", steps}};
+  write_bytes(dir / "sequence.json", sequence.dump(1) + "\n");
+}
+
 }  // namespace
+
+std::string sequence_step_name(int frame, int frames) {
+  const std::string number = std::to_string(frame);
+  const std::size_t digits = std::max<std::size_t>({4, std::to_string(frames - 1).size(), number.size()});
+  return "step_" + std::string(digits - number.size(), '0') + number;
+}
 
 void add_render_options(CLI::App& command, RenderCommandOptions& o) {
   command.add_option("--field", o.field, "msl, msl18x12, spl, kidsize, or a field YAML file (msl)");
@@ -71,8 +145,20 @@ void add_render_options(CLI::App& command, RenderCommandOptions& o) {
   command.add_option("--count", o.count, "number of images (1); each uses seed + index")->check(CLI::Range(1, 100000));
   command.add_flag("--random-poses", o.random_poses, "draw a pose per image with enough line in view");
   command.add_flag("--colour,--color", o.colour, "write RGB images (default: grey)");
-  command.add_option("--sequence", o.sequence, "render a trajectory of N steps with true poses and noisy odometry")
-      ->check(CLI::Range(2, 100000));
+  CLI::Option* sequence =
+      command
+          .add_option("--sequence", o.sequence,
+                      "render N frames of a seeded random robot motion (speed, turn-rate and acceleration limits, "
+                      "on the field): step_NNNN.png and .truth.json per frame, and sequence.json with true poses, "
+                      "noisy odometry and its noise model")
+          ->check(CLI::Range(2, 100000));
+  command.add_option("--fps", o.fps, "--sequence: frames per second (30)")->needs(sequence);
+  command.add_option("--max-speed", o.max_speed, "--sequence: the robot's top speed in m/s (1.5)")->needs(sequence);
+  command.add_option("--kidnap-at", o.kidnap_at,
+                     "--sequence: frames F1,F2,... at which the robot is picked up and put down at least 2 m away "
+                     "(its odometry does not show the jump)")
+      ->delimiter(',')
+      ->needs(sequence);
 }
 
 int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& err) {
@@ -96,6 +182,15 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
     err << "fieldline: --look: " << error.what() << "\n";
     return kExitUsage;
   }
+  std::vector<TrajectoryStep> trajectory;
+  if (o.sequence > 0) {
+    try {
+      trajectory = make_trajectory(field, trajectory_params(o), o.sequence, o.seed);
+    } catch (const std::invalid_argument& e) {
+      err << "fieldline: " << trajectory_flag(e.what()) << ": " << e.what() << "\n";
+      return kExitUsage;
+    }
+  }
   const std::filesystem::path dir = o.out_dir;
   std::error_code error;
   std::filesystem::create_directories(dir, error);
@@ -105,34 +200,7 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
   }
   try {
     if (o.sequence > 0) {
-      // A closed figure-of-eight over the field, heading along the motion; odometry is the true
-      // motion in the previous pose's frame plus noise (2 % of the step + 5 mm, 0.01 rad + 2 %).
-      SplitMix64 noise(o.seed ^ 0x0D0E7E7ULL);
-      nlohmann::json steps = nlohmann::json::array();
-      RobotPose previous;
-      for (int i = 0; i < o.sequence; ++i) {
-        const double t = 2 * kPi * i / o.sequence;
-        RobotPose p{0.35 * field.length * std::sin(t), 0.3 * field.width * std::sin(2 * t), 0};
-        p.theta = std::atan2(0.6 * field.width * std::cos(2 * t), 0.35 * field.length * std::cos(t));
-        const Scene scene = make_scene(field, camera, p, look, o.seed + static_cast<std::uint64_t>(i));
-        const std::string name = "step_" + std::to_string(10000 + i).substr(1);
-        const std::string image = write_scene(dir, name, scene, ground_truth(scene), o.colour, o.field);
-        nlohmann::json odometry = {{"dx", 0.0}, {"dy", 0.0}, {"dtheta", 0.0}};
-        if (i > 0) {
-          const FieldPoint motion = field_to_robot(previous, {p.x, p.y});
-          double turn = p.theta - previous.theta;
-          turn = std::atan2(std::sin(turn), std::cos(turn));
-          const double step = std::hypot(motion.x, motion.y);
-          odometry = {{"dx", motion.x + (0.02 * step + 0.005) * noise.normal()},
-                      {"dy", motion.y + (0.02 * step + 0.005) * noise.normal()},
-                      {"dtheta", turn + (0.01 + 0.02 * std::abs(turn)) * noise.normal()}};
-        }
-        steps.push_back({{"image", name + ".png"}, {"truth", name + ".truth.json"}, {"pose", pose_to_json(p)},
-                         {"odometry", odometry}});
-        out << nlohmann::json{{"image", image}}.dump() << "\n";
-        previous = p;
-      }
-      write_bytes(dir / "sequence.json", nlohmann::json{{"field", o.field}, {"steps", steps}}.dump(1) + "\n");
+      write_sequence(o, dir, field, camera, look, trajectory, out);
       return kExitOk;
     }
     for (int i = 0; i < o.count; ++i) {

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace fieldline::cli {
 
@@ -19,9 +20,16 @@ struct RenderCommandOptions {
   bool random_poses = false;
   bool colour = false;
   int sequence = 0;  ///< > 0: a trajectory of this many steps instead
+  double fps = 30;                ///< --sequence: frames per second
+  double max_speed = 1.5;         ///< --sequence: m/s
+  std::vector<int> kidnap_at;     ///< --sequence: frames at which the robot is teleported
 };
 
 void add_render_options(CLI::App& command, RenderCommandOptions& options);
+/// A sequence frame's file stem: step_0000 ... step_9999, with more digits when the last frame
+/// needs them (step_00000 ... for 10001 to 100000 frames), so names sort in frame order.
+std::string sequence_step_name(int frame, int frames);
+
 int run_render(const RenderCommandOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace fieldline::cli
