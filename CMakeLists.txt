@@ -61,6 +61,7 @@ fieldline_warnings(fieldline_core)
 add_library(fieldline_geometry
   src/geometry/field_model.cpp
   src/geometry/camera.cpp
+  src/geometry/odometry.cpp
   src/geometry/omni_calibration.cpp)
 add_library(fieldline::geometry ALIAS fieldline_geometry)
 set_target_properties(fieldline_geometry PROPERTIES EXPORT_NAME geometry OUTPUT_NAME fieldline_geometry

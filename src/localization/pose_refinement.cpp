@@ -46,13 +46,6 @@ void validate(const RefinementParams& p) {
           "in 1..10000 rad", p.weak_prior_heading_sigma);
 }
 
-double wrap_angle(double angle) {
-  constexpr double kPi = 3.14159265358979323846;
-  if (!std::isfinite(angle)) return angle;
-  angle = std::remainder(angle, 2 * kPi);
-  return angle <= -kPi ? angle + 2 * kPi : angle;
-}
-
 RobotPose mirrored(const RobotPose& pose) {
   constexpr double kPi = 3.14159265358979323846;
   return {-pose.x, -pose.y, wrap_angle(pose.theta + kPi)};

@@ -43,23 +43,6 @@ const char* tracker_status_name(TrackerStatus status) {
   return "unknown";
 }
 
-RobotPose compose(const RobotPose& pose, const Odometry& m) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  return {pose.x + c * m.dx - s * m.dy, pose.y + s * m.dx + c * m.dy, wrap_angle(pose.theta + m.dtheta)};
-}
-
-void validate(const OdometryNoise& n) {
-  require(n.translation_fraction >= 0 && n.translation_fraction <= 1, "odometry.translation_fraction", "in 0..1",
-          n.translation_fraction);
-  require(n.translation_floor >= 0 && n.translation_floor <= 1, "odometry.translation_floor", "in 0..1 m",
-          n.translation_floor);
-  require(n.rotation_fraction >= 0 && n.rotation_fraction <= 1, "odometry.rotation_fraction", "in 0..1",
-          n.rotation_fraction);
-  require(n.rotation_per_metre >= 0 && n.rotation_per_metre <= 1, "odometry.rotation_per_metre", "in 0..1 rad/m",
-          n.rotation_per_metre);
-  require(n.rotation_floor >= 0 && n.rotation_floor <= 1, "odometry.rotation_floor", "in 0..1 rad", n.rotation_floor);
-}
-
 void validate(const TrackerParams& p) {
   validate(p.refinement);
   validate(p.global);
@@ -116,14 +99,12 @@ void PoseTracker::predict(TrackedHypothesis& h, const Odometry& m) const {
   g(0, 1) = -s;
   g(1, 0) = s;
   g(1, 1) = c;
-  const OdometryNoise& n = params_.odometry;
-  const double distance = std::hypot(m.dx, m.dy);
-  const double translation = n.translation_fraction * distance + n.translation_floor;
-  const double rotation = n.rotation_fraction * std::abs(m.dtheta) + n.rotation_per_metre * distance + n.rotation_floor;
+  const double translation = params_.odometry.translation_sd(m);
+  const double rotation = params_.odometry.rotation_sd(m);
   const Eigen::Vector3d q(translation * translation, translation * translation, rotation * rotation);
   const Matrix3d p = detail::to_eigen(h.covariance);
   h.covariance = detail::from_eigen(f * p * f.transpose() + g * q.asDiagonal() * g.transpose());
-  h.pose = compose(h.pose, m);
+  h.pose = apply_odometry(h.pose, m);
 }
 
 void PoseTracker::add_odometry(double time, const Odometry& motion) {

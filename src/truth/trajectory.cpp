@@ -20,7 +20,6 @@ constexpr double kBrakingShare = 0.5;
 // Draws for a kidnap position far enough away before falling back to the farthest corner.
 constexpr int kKidnapDraws = 64;
 
-double wrap_angle(double angle) { return std::atan2(std::sin(angle), std::cos(angle)); }
 
 std::string text(double value) {
   std::ostringstream out;
@@ -173,31 +172,6 @@ class Driver {
 };
 
 }  // namespace
-
-Odometry odometry_between(const RobotPose& from, const RobotPose& to) {
-  const FieldPoint local = field_to_robot(from, {to.x, to.y});
-  return {local.x, local.y, wrap_angle(to.theta - from.theta)};
-}
-
-RobotPose apply_odometry(const RobotPose& pose, const Odometry& motion) {
-  const FieldPoint moved = robot_to_field(pose, {motion.dx, motion.dy});
-  return {moved.x, moved.y, wrap_angle(pose.theta + motion.dtheta)};
-}
-
-double OdometryNoise::translation_sd(const Odometry& m) const {
-  return translation_per_metre * std::hypot(m.dx, m.dy) + translation_floor;
-}
-
-double OdometryNoise::rotation_sd(const Odometry& m) const {
-  return rotation_per_radian * std::abs(m.dtheta) + rotation_floor + rotation_per_metre * std::hypot(m.dx, m.dy);
-}
-
-std::string OdometryNoise::model() {
-  return "dx, dy += N(0, sd_t^2) each, dtheta += N(0, sd_r^2), independent per frame; "
-         "sd_t = translation_per_metre * step + translation_floor; "
-         "sd_r = rotation_per_radian * |turn| + rotation_floor + rotation_per_metre * step; "
-         "step = |(dx, dy)| and turn = dtheta of the true motion in the previous pose's robot frame";
-}
 
 void TrajectoryParams::validate() const {
   require_positive(frame_rate, "frame_rate");

@@ -29,8 +29,8 @@ class Tracker : public ::testing::Test {
   PoseRefiner refiner{map};
 };
 
-TEST(Compose, OdometryIsInTheRobotFrame) {
-  const RobotPose p = compose({1, 2, 3.14159265358979323846 / 2}, {1.0, 0.5, 0.1});
+TEST(ApplyOdometry, OdometryIsInTheRobotFrame) {
+  const RobotPose p = apply_odometry({1, 2, 3.14159265358979323846 / 2}, {1.0, 0.5, 0.1});
   EXPECT_NEAR(p.x, 1 - 0.5, 1e-12);  // forward is +y in the field, left is -x
   EXPECT_NEAR(p.y, 2 + 1.0, 1e-12);
   EXPECT_NEAR(p.theta, 3.14159265358979323846 / 2 + 0.1, 1e-12);
@@ -44,7 +44,7 @@ TEST_F(Tracker, FollowsADriveWithNoisyOdometryToCentimetres) {
   const Odometry step{0.04, 0.0, 0.01};  // 1.2 m/s and 0.3 rad/s at 30 frames/s
   std::vector<double> errors;
   for (int frame = 1; frame <= 200; ++frame) {
-    truth = compose(truth, step);
+    truth = apply_odometry(truth, step);
     const Odometry measured{step.dx * (1 + 0.05 * noise.normal()), step.dy + 0.002 * noise.normal(),
                             step.dtheta + 0.002 * noise.normal()};
     tracker.add_odometry(frame / 30.0, measured);
@@ -80,7 +80,7 @@ TEST_F(Tracker, LateFramesGetExactlyTheirOdometryAndTheRestIsReplayed) {
   // arrive first, then the frame taken at 0.1. Both must give the same estimate.
   const RobotPose start{-2, 1, 0.2};
   const Odometry motion{0.1, 0.02, 0.05};
-  const RobotPose at_frame = compose(start, motion);
+  const RobotPose at_frame = apply_odometry(start, motion);
   const auto observations = visible_points(field, at_frame);
   PoseTracker in_order(refiner), late(refiner);
   in_order.reset(start, diagonal(0.05, 0.02), 0);
@@ -95,7 +95,7 @@ TEST_F(Tracker, LateFramesGetExactlyTheirOdometryAndTheRestIsReplayed) {
   EXPECT_NEAR(a.pose.theta, b.pose.theta, 1e-9);
   EXPECT_LT(position_error(b.pose, at_frame), 0.005);
   EXPECT_NEAR(in_order.current().pose.x, late.current().pose.x, 1e-9);
-  EXPECT_LT(position_error(late.current().pose, compose(at_frame, motion)), 0.01);
+  EXPECT_LT(position_error(late.current().pose, apply_odometry(at_frame, motion)), 0.01);
 }
 
 TEST_F(Tracker, AFrameBetweenOdometryStampsGetsTheProportionalShare) {
@@ -121,7 +121,7 @@ TEST_F(Tracker, OneLineInViewKeepsThePositionAlongItUncertain) {
   RobotPose truth{5.0, touch_y - 2.0, 1.3};
   tracker.reset(truth, diagonal(0.05, 0.02), 0);
   for (int frame = 1; frame <= 60; ++frame) {
-    truth = compose(truth, {0.0, 0.0, 0.0});
+    truth = apply_odometry(truth, {0.0, 0.0, 0.0});
     tracker.add_odometry(frame / 30.0, {0.03, 0.0, 0.0});  // odometry claims motion: wheels slip
     std::vector<GroundObservation> observations;
     for (double x = 2.5; x <= 7.5; x += 0.1) observations.push_back({field_to_robot(truth, {x, touch_y}), 0.02});
@@ -168,7 +168,7 @@ TEST(TrackerParamsValidation, RejectsOutOfRange) {
   p.max_hypotheses = 0;
   EXPECT_THROW(validate(p), std::invalid_argument);
   p = {};
-  p.odometry.translation_fraction = -1;
+  p.odometry.translation_per_metre = -1;
   EXPECT_THROW(validate(p), std::invalid_argument);
   p = {};
   p.weight_memory = 2;

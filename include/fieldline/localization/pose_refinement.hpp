@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fieldline/geometry/camera.hpp"
+#include "fieldline/geometry/odometry.hpp"
 #include "fieldline/localization/distance_map.hpp"
 #include "fieldline/localization/observations.hpp"
 
@@ -69,8 +70,6 @@ RobotPose mirrored(const RobotPose& pose);
 /// The estimate's mirror image: the pose mirrored, the covariance's x-theta and y-theta terms
 /// negated (x and y change sign, theta only shifts).
 PoseEstimate mirrored(const PoseEstimate& estimate);
-/// Angle wrapped to (-pi, pi].
-double wrap_angle(double angle);
 
 class PoseRefiner {
  public:

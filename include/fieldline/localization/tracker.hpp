@@ -15,34 +15,16 @@
 
 #include <vector>
 
+#include "fieldline/geometry/odometry.hpp"
 #include "fieldline/localization/global_search.hpp"
 #include "fieldline/localization/pose_refinement.hpp"
 
 namespace fieldline {
 
-/// A motion measured by odometry: in the robot frame at its start (metres, radians).
-struct Odometry {
-  double dx = 0, dy = 0, dtheta = 0;
-};
-
-/// The pose after `motion` from `pose`.
-RobotPose compose(const RobotPose& pose, const Odometry& motion);
-
-/// Odometry's error per increment, one standard deviation:
-///   translation (each axis): translation_fraction * |d| + translation_floor
-///   rotation:                rotation_fraction * |dtheta| + rotation_per_metre * |d| + rotation_floor
-struct OdometryNoise {
-  double translation_fraction = 0.05;
-  double translation_floor = 0.002;  ///< metres per increment
-  double rotation_fraction = 0.05;
-  double rotation_per_metre = 0.02;  ///< radians per metre travelled
-  double rotation_floor = 0.002;     ///< radians per increment
-};
-
 struct TrackerParams {
   RefinementParams refinement{0.15, 0.3};
   GlobalSearchParams global;
-  OdometryNoise odometry;
+  OdometryNoise odometry{0.05, 0.002, 0.05, 0.002, 0.02};  ///< what the tracker assumes (a little above the renderer's)
   int max_hypotheses = 6;           ///< hypotheses tracked at once (1..32)
   double merge_distance = 0.25;     ///< hypotheses closer than this (m) ...
   double merge_angle_deg = 10;      ///< ... and this merge into the heavier one
@@ -59,7 +41,6 @@ struct TrackerParams {
 
 /// Throws std::invalid_argument naming the field.
 void validate(const TrackerParams& params);
-void validate(const OdometryNoise& noise);
 
 struct TrackedHypothesis {
   RobotPose pose;

@@ -31,34 +31,9 @@
 
 #include "fieldline/geometry/camera.hpp"
 #include "fieldline/geometry/field_model.hpp"
+#include "fieldline/geometry/odometry.hpp"
 
 namespace fieldline {
-
-/// A motion between two frames in the earlier pose's robot frame (x forward, y left).
-struct Odometry {
-  double dx = 0;      ///< metres
-  double dy = 0;      ///< metres
-  double dtheta = 0;  ///< radians, counter-clockwise
-};
-
-/// The motion from `from` to `to`, in `from`'s robot frame; dtheta wrapped to [-pi, pi].
-Odometry odometry_between(const RobotPose& from, const RobotPose& to);
-/// `pose` moved by `motion` (given in `pose`'s robot frame); theta wrapped to [-pi, pi].
-RobotPose apply_odometry(const RobotPose& pose, const Odometry& motion);
-
-/// The odometry noise model above, by its five coefficients.
-struct OdometryNoise {
-  double translation_per_metre = 0.05;  ///< sd of dx and dy per metre driven (wheel slip), >= 0
-  double translation_floor = 0.001;     ///< m, sd of dx and dy per frame even when standing, >= 0
-  double rotation_per_radian = 0.05;    ///< sd of dtheta per radian turned, >= 0
-  double rotation_floor = 0.001;        ///< rad, sd of dtheta per frame even when standing, >= 0
-  double rotation_per_metre = 0.02;     ///< rad, sd of dtheta per metre driven, >= 0
-
-  double translation_sd(const Odometry& true_motion) const;  ///< sd_t, metres
-  double rotation_sd(const Odometry& true_motion) const;     ///< sd_r, radians
-  /// The model as one line of text, for sequence files.
-  static std::string model();
-};
 
 struct TrajectoryParams {
   double frame_rate = 30;                ///< Hz, frames per second; > 0
