@@ -126,9 +126,11 @@ if(FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS)
     tools/fieldline/render_command.cpp
     tools/fieldline/eval_command.cpp
     tools/fieldline/json_output.cpp
-    tools/fieldline/detect_command.cpp)
+    tools/fieldline/detect_command.cpp
+    tools/fieldline/localization_files.cpp
+    tools/fieldline/localize_command.cpp)
   target_include_directories(fieldline_cli_support PUBLIC tools/fieldline)
-  target_link_libraries(fieldline_cli_support PUBLIC fieldline_io fieldline_truth CLI11::CLI11
+  target_link_libraries(fieldline_cli_support PUBLIC fieldline_io fieldline_truth fieldline_localization CLI11::CLI11
                         nlohmann_json::nlohmann_json yaml-cpp)
   fieldline_warnings(fieldline_cli_support)
   add_executable(fieldline tools/fieldline/main.cpp)

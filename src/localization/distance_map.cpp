@@ -51,10 +51,20 @@ Foot foot_on_arc(const FieldArc& arc, const FieldPoint& p) {
   const double span = arc.end_angle - arc.start_angle;
   const double r = std::hypot(dx, dy);
   if (r > 0) {
-    // The point's angle measured from the arc's start, in [0, 2 pi).
-    double a = std::atan2(dy, dx) - arc.start_angle;
-    a -= kTwoPi * std::floor(a / kTwoPi);
-    if (span >= kTwoPi - 1e-12 || a <= span) {
+    bool within = span >= kTwoPi - 1e-12;
+    if (!within && span <= kTwoPi / 2) {
+      // Up to half a turn the span test needs no angle: the point lies counter-clockwise of the
+      // start direction and clockwise of the end direction.
+      const double sx = std::cos(arc.start_angle), sy = std::sin(arc.start_angle);
+      const double ex = std::cos(arc.end_angle), ey = std::sin(arc.end_angle);
+      within = sx * dy - sy * dx >= 0 && dx * ey - dy * ex >= 0;
+    } else if (!within) {
+      // The point's angle measured from the arc's start, in [0, 2 pi).
+      double a = std::atan2(dy, dx) - arc.start_angle;
+      a -= kTwoPi * std::floor(a / kTwoPi);
+      within = a <= span;
+    }
+    if (within) {
       return make_foot(p, {arc.centre.x + arc.radius * dx / r, arc.centre.y + arc.radius * dy / r}, dx / r, dy / r);
     }
   }
@@ -65,6 +75,26 @@ Foot foot_on_arc(const FieldArc& arc, const FieldPoint& p) {
   const Foot a = make_foot(p, first, std::cos(arc.start_angle), std::sin(arc.start_angle));
   const Foot b = make_foot(p, last, std::cos(arc.end_angle), std::sin(arc.end_angle));
   return a.distance_squared <= b.distance_squared ? a : b;
+}
+
+// The squared distance from a point to an axis-aligned box: a lower bound for any primitive
+// inside it, so most primitives are skipped without computing their foot.
+struct Box {
+  double min_x, min_y, max_x, max_y;
+  double distance_squared(const FieldPoint& p) const {
+    const double dx = std::max({min_x - p.x, 0.0, p.x - max_x});
+    const double dy = std::max({min_y - p.y, 0.0, p.y - max_y});
+    return dx * dx + dy * dy;
+  }
+};
+
+Box line_box(const FieldLine& l) {
+  return {std::min(l.start.x, l.end.x), std::min(l.start.y, l.end.y), std::max(l.start.x, l.end.x),
+          std::max(l.start.y, l.end.y)};
+}
+
+Box arc_box(const FieldArc& a) {
+  return {a.centre.x - a.radius, a.centre.y - a.radius, a.centre.x + a.radius, a.centre.y + a.radius};
 }
 
 Foot nearest_foot(const FieldModel& field, const FieldPoint& point) {
@@ -117,11 +147,26 @@ FieldDistanceMap::FieldDistanceMap(const FieldModel& field, const DistanceMapPar
   min_y_ = -0.5 * (rows_ - 1) * params.resolution;
   inverse_resolution_ = 1.0 / params.resolution;
   nodes_.resize(static_cast<std::size_t>(columns_) * rows_);
+  std::vector<Box> line_boxes, arc_boxes;
+  for (const FieldLine& line : field.lines) line_boxes.push_back(line_box(line));
+  for (const FieldArc& arc : field.arcs) arc_boxes.push_back(arc_box(arc));
   for (int row = 0; row < rows_; ++row) {
     const double y = min_y_ + row * params.resolution;
     for (int column = 0; column < columns_; ++column) {
       const double x = min_x_ + column * params.resolution;
-      const Foot f = nearest_foot(field, {x, y});
+      // nearest_foot with the box bound; the same result (tested against it).
+      Foot f;
+      f.distance_squared = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < field.lines.size(); ++i) {
+        if (line_boxes[i].distance_squared({x, y}) >= f.distance_squared) continue;
+        const Foot g = foot_on_line(field.lines[i], {x, y});
+        if (g.distance_squared < f.distance_squared) f = g;
+      }
+      for (std::size_t i = 0; i < field.arcs.size(); ++i) {
+        if (arc_boxes[i].distance_squared({x, y}) >= f.distance_squared) continue;
+        const Foot g = foot_on_arc(field.arcs[i], {x, y});
+        if (g.distance_squared < f.distance_squared) f = g;
+      }
       nodes_[static_cast<std::size_t>(row) * columns_ + column] = {
           static_cast<float>(f.nx), static_cast<float>(f.ny), static_cast<float>(f.nx * f.point.x + f.ny * f.point.y)};
     }

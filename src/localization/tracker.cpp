@@ -57,6 +57,9 @@ void validate(const TrackerParams& p) {
   require(p.lost_frames >= 1 && p.lost_frames <= 10000, "tracker.lost_frames", "in 1..10000", p.lost_frames);
   require(p.min_observations >= 3 && p.min_observations <= 10000, "tracker.min_observations", "in 3..10000",
           p.min_observations);
+  require(p.decided_weight > 0 && p.decided_weight <= 1, "tracker.decided_weight", "in (0, 1]", p.decided_weight);
+  require(p.research_frames >= 1 && p.research_frames <= 10000, "tracker.research_frames", "in 1..10000",
+          p.research_frames);
   require(p.odometry_buffer >= 1 && p.odometry_buffer <= 100000, "tracker.odometry_buffer", "in 1..100000",
           p.odometry_buffer);
 }
@@ -157,8 +160,9 @@ void PoseTracker::normalise_and_prune() {
   if (hypotheses_.empty()) return;
   // Merge close pairs into the heavier one.
   const double merge_angle = params_.merge_angle_deg * kPi / 180;
-  std::sort(hypotheses_.begin(), hypotheses_.end(),
-            [](const TrackedHypothesis& a, const TrackedHypothesis& b) { return a.log_weight > b.log_weight; });
+  // Stable: between equal weights (a mirror pair) the order, and so the reported pose, stays.
+  std::stable_sort(hypotheses_.begin(), hypotheses_.end(),
+                   [](const TrackedHypothesis& a, const TrackedHypothesis& b) { return a.log_weight > b.log_weight; });
   for (std::size_t i = 0; i < hypotheses_.size(); ++i) {
     for (std::size_t j = i + 1; j < hypotheses_.size();) {
       const TrackedHypothesis& a = hypotheses_[i];
@@ -249,7 +253,21 @@ TrackerUpdate PoseTracker::add_observations(double time, const std::vector<Groun
       // Kidnap suspected: the heaviest hypothesis has fitted poorly for a while. New hypotheses
       // join below it; the weights decide over the next frames.
       const TrackedHypothesis& best = hypotheses_.front();
-      if (best.poor_frames >= params_.lost_frames && frames_since_search_ >= params_.lost_frames) {
+      const double merge_angle = params_.merge_angle_deg * kPi / 180;
+      const RobotPose mirror = mirrored(best.pose);
+      double decided = 0;
+      for (const TrackedHypothesis& h : hypotheses_) {
+        for (const RobotPose& place : {best.pose, mirror}) {
+          if (std::hypot(h.pose.x - place.x, h.pose.y - place.y) < params_.merge_distance &&
+              std::abs(wrap_angle(h.pose.theta - place.theta)) < merge_angle) {
+            decided += h.weight;
+            break;
+          }
+        }
+      }
+      const bool lost = best.poor_frames >= params_.lost_frames && frames_since_search_ >= params_.lost_frames;
+      const bool undecided = decided < params_.decided_weight && frames_since_search_ >= params_.research_frames;
+      if (lost || undecided) {
         add_global_hypotheses(observations, best.log_weight - 1.0, update.timing);
         update.global_search = true;
       }

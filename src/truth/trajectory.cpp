@@ -118,6 +118,8 @@ class Driver {
     bool found = false;
     for (int draw = 0; draw < kKidnapDraws && !found; ++draw) {
       chosen = random_point();
+      // A penalised robot is put back in its own half (x <= 0).
+      if (p_.kidnap_to_own_half) chosen.x = -std::abs(chosen.x);
       found = std::hypot(chosen.x - position_.x, chosen.y - position_.y) >= min_distance;
     }
     if (!found) {

@@ -329,6 +329,7 @@ std::vector<std::optional<RobotPose>> load_localization_results(const std::strin
       continue;
     }
     if (!line.contains("pose")) throw ConfigError(where + ": needs a 'pose' (or an 'error')");
+    if (line["pose"].is_null()) continue;  // the localizer had no pose yet
     estimates[static_cast<std::size_t>(frame)] = pose_from_json(line["pose"], where);
   }
   if (file.bad()) throw ConfigError(path + ": cannot read");

@@ -7,6 +7,7 @@
 
 #include "detect_command.hpp"
 #include "eval_command.hpp"
+#include "localize_command.hpp"
 #include "render_command.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/version.hpp"
@@ -44,6 +45,11 @@ int main(int argc, char** argv) {
   CLI::App* eval = app.add_subcommand("eval", "score detections against ground truth, or run a whole suite");
   add_eval_options(*eval, eval_options, eval_flags);
 
+  ParamFlags localize_flags;
+  LocalizeOptions localize_options;
+  CLI::App* localize = app.add_subcommand("localize", "the robot's pose on the field, frame after frame, from a sequence's images or ground points");
+  add_localize_options(*localize, localize_options, localize_flags);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -62,6 +68,7 @@ int main(int argc, char** argv) {
     if (*config) return run_config(config_flags, std::cout, std::cerr);
     if (*render) return run_render(render_options, std::cout, std::cerr);
     if (*eval) return run_eval(eval_options, eval_flags, std::cout, std::cerr);
+    if (*localize) return run_localize(localize_options, localize_flags, std::cout, std::cerr);
   } catch (const std::exception& e) {
     std::cerr << "fieldline: internal error: " << e.what() << "\n";
     return kExitInternal;

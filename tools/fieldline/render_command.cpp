@@ -64,6 +64,7 @@ TrajectoryParams trajectory_params(const RenderCommandOptions& o) {
   params.frame_rate = o.fps;
   params.max_speed = o.max_speed;
   params.kidnap_frames = o.kidnap_at;
+  params.kidnap_to_own_half = o.kidnap_own_half;
   std::sort(params.kidnap_frames.begin(), params.kidnap_frames.end());
   return params;
 }
@@ -113,7 +114,8 @@ void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& 
                                  {"max_turn_rate", params.max_turn_rate},
                                  {"max_angular_acceleration", params.max_angular_acceleration},
                                  {"field_margin", params.field_margin},
-                                 {"kidnap_min_distance", params.kidnap_min_distance}};
+                                 {"kidnap_min_distance", params.kidnap_min_distance},
+                                 {"kidnap_to_own_half", params.kidnap_to_own_half}};
   const nlohmann::json sequence = {{"field", o.field},
                                    {"frame_rate", params.frame_rate},
                                    {"seed", o.seed},
@@ -158,6 +160,9 @@ void add_render_options(CLI::App& command, RenderCommandOptions& o) {
                      "--sequence: frames F1,F2,... at which the robot is picked up and put down at least 2 m away "
                      "(its odometry does not show the jump)")
       ->delimiter(',')
+      ->needs(sequence);
+  command.add_flag("--kidnap-own-half", o.kidnap_own_half,
+                   "--sequence: kidnaps put the robot down in its own half (x <= 0), as after a penalty")
       ->needs(sequence);
 }
 

@@ -28,8 +28,8 @@ struct GlobalSearchParams {
   double coarse_resolution = 0.1; ///< metres per cell of the coarse score map (0.02..0.5)
   double score_scale = 0.3;       ///< the coarse score's robust scale, metres (0.05..5)
   int max_search_observations = 40;  ///< subsample for the coarse score (8..400)
-  int refined_candidates = 6;     ///< distinct coarse maxima refined on the fine map (1..64)
-  int max_hypotheses = 4;         ///< answers kept, mirrors included (1..64)
+  int refined_candidates = 8;     ///< distinct coarse maxima refined on the fine map (1..64)
+  int max_hypotheses = 8;         ///< answers kept, mirrors included (1..64)
   double distinct_distance = 1.0; ///< coarse maxima closer than this (metres) ...
   double distinct_angle_deg = 30; ///< ... and this are the same candidate
   FieldSide side = FieldSide::any;

@@ -63,7 +63,7 @@ double pinhole_ground_sigma(double range, double height, double focal_px, const 
 struct GroundPointNoise {
   double sigma_at_zero = 0.02;
   double sigma_per_metre = 0.01;
-  double max_range = 12.0;
+  double max_range = 20.0;  ///< metres (an MSL field's diagonal is 26 m)
   int max_observations = 400;
 };
 void validate(const GroundPointNoise& noise);

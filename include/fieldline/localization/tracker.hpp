@@ -25,7 +25,7 @@ struct TrackerParams {
   RefinementParams refinement{0.15, 0.3};
   GlobalSearchParams global;
   OdometryNoise odometry{0.05, 0.002, 0.05, 0.002, 0.02};  ///< what the tracker assumes (a little above the renderer's)
-  int max_hypotheses = 6;           ///< hypotheses tracked at once (1..32)
+  int max_hypotheses = 12;          ///< hypotheses tracked at once (1..32)
   double merge_distance = 0.25;     ///< hypotheses closer than this (m) ...
   double merge_angle_deg = 10;      ///< ... and this merge into the heavier one
   double min_weight = 1e-3;         ///< lighter hypotheses are pruned (never the last one)
@@ -36,6 +36,11 @@ struct TrackerParams {
   double lost_quality = 0.45;       ///< a best quality below this ...
   int lost_frames = 6;              ///< ... for this many frames in a row starts a global search
   int min_observations = 8;         ///< fewer: prediction only
+  /// Undecided: the heaviest hypothesis and its mirror image together hold less than this share
+  /// of the weight (several places fit what was seen so far). Then a global search runs every
+  /// research_frames frames and adds what it finds, until one place wins.
+  double decided_weight = 0.8;
+  int research_frames = 10;
   int odometry_buffer = 256;        ///< increments kept for replay (oldest applied when full)
 };
 

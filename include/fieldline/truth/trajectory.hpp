@@ -52,6 +52,8 @@ struct TrajectoryParams {
   /// least kidnap_min_distance away. Each >= 1, strictly increasing, below the frame count.
   std::vector<int> kidnap_frames;
   double kidnap_min_distance = 2.0;  ///< metres; >= 0
+  /// Kidnaps land in the own half (x <= 0), as a penalised robot is put back; otherwise anywhere.
+  bool kidnap_to_own_half = false;
   OdometryNoise odometry_noise;
 
   /// Throws std::invalid_argument naming the field (e.g. "max_speed must be positive ...").

@@ -1,0 +1,328 @@
+#include "localize_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "config.hpp"
+#include "exit_codes.hpp"
+#include "fieldline/io/image_file.hpp"
+#include "fieldline/localization/observations.hpp"
+#include "fieldline/localization/tracker.hpp"
+#include "localization_files.hpp"
+#include "scene_config.hpp"
+
+namespace fieldline::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double microseconds(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::micro>(to - from).count();
+}
+
+double rounded(double value, double unit) { return std::round(value / unit) * unit + 0.0; }  // + 0.0: no "-0"
+
+// Four significant digits: variances span 1e-8 (a fix) to 1e4 (an open direction).
+double significant(double value) {
+  if (value == 0 || !std::isfinite(value)) return value;
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", value);
+  return std::strtod(text, nullptr);
+}
+
+nlohmann::json pose_json(const RobotPose& p) {
+  return {{"x", rounded(p.x, 1e-4)}, {"y", rounded(p.y, 1e-4)}, {"theta", rounded(p.theta, 1e-5)}};
+}
+
+nlohmann::json covariance_json(const PoseCovariance& c) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& row : c) {
+    nlohmann::json r = nlohmann::json::array();
+    for (double v : row) r.push_back(significant(v));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+nlohmann::json hypotheses_json(const std::vector<TrackedHypothesis>& hypotheses) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const TrackedHypothesis& h : hypotheses) {
+    list.push_back({{"pose", pose_json(h.pose)}, {"weight", rounded(h.weight, 1e-4)}, {"quality", rounded(h.quality, 1e-4)}});
+  }
+  return list;
+}
+
+FieldSide side_from_name(const std::string& side) {
+  if (side == "own") return FieldSide::own_half;
+  if (side == "opponent") return FieldSide::opponent_half;
+  return FieldSide::any;
+}
+
+bool on_carpet(const FieldModel& field, const RobotPose& pose) {
+  return std::isfinite(pose.theta) && std::abs(pose.x) <= field.carpet_half_length &&
+         std::abs(pose.y) <= field.carpet_half_width;
+}
+
+// The start of a track: a known pose with a modest uncertainty, or a global search.
+struct Start {
+  std::optional<RobotPose> pose;
+};
+
+PoseCovariance initial_covariance() {
+  PoseCovariance c{};
+  c[0][0] = c[1][1] = 0.2 * 0.2;
+  c[2][2] = 0.1 * 0.1;
+  return c;
+}
+
+class NdjsonOutput {
+ public:
+  NdjsonOutput(const std::string& path, std::ostream& out) : out_(&out) {
+    if (path != "-") {
+      file_ = std::make_unique<std::ofstream>(path, std::ios::trunc);
+      if (!*file_) throw std::runtime_error(path + ": cannot write");
+      out_ = file_.get();
+    }
+  }
+  void write(const nlohmann::json& line) {
+    *out_ << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    out_->flush();
+    if (!*out_) throw std::runtime_error("cannot write the output");
+  }
+
+ private:
+  std::ostream* out_;
+  std::unique_ptr<std::ofstream> file_;
+};
+
+int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& initial, std::ostream& out,
+                    std::ostream& err) {
+  MraPoints points;
+  FieldModel field;
+  try {
+    points = load_mra_points(o.points);
+    field = !o.field.empty()    ? load_field(o.field)
+            : points.letters ? make_field(*points.letters, "mra model")
+                             : field_preset("msl");
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& error) {
+    err << "fieldline: " << o.points << ": Params.model: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  const auto start = Clock::now();
+  const FieldDistanceMap map(field);
+  const auto map_built = Clock::now();
+  const PoseRefiner refiner(map);
+  GlobalSearchParams global_params;
+  global_params.side = side_from_name(o.side);
+  GlobalLocalizer global(refiner, global_params);
+  std::vector<GroundObservation> observations;
+  observations_from_ground_points(points.robot_points, {}, observations);
+  const auto frame_start = Clock::now();
+  std::vector<PoseHypothesis> hypotheses;
+  std::optional<RobotPose> from = initial ? initial : (o.global ? std::nullopt : points.guess);
+  if (from && !on_carpet(field, *from)) {
+    err << "fieldline: " << o.points << ": the start pose is off the field\n";
+    return kExitUsage;
+  }
+  GlobalSearchTimings global_timing;
+  if (from) {
+    const PoseEstimate e = refiner.refine(observations, *from);
+    if (e.updated) hypotheses.push_back({e, 1.0});
+  } else {
+    global.search(observations, hypotheses, &global_timing);
+  }
+  const auto done = Clock::now();
+  nlohmann::json line = {{"points", o.points}, {"observations", observations.size()}};
+  if (hypotheses.empty()) {
+    line["error"] = "too few points to localize (" + std::to_string(observations.size()) + ")";
+  } else {
+    const PoseEstimate& best = hypotheses.front().estimate;
+    line["pose"] = pose_json(best.pose);
+    line["mra_pose"] = {{"x", rounded(fieldline_to_mra(best.pose).x, 1e-4)},
+                        {"y", rounded(fieldline_to_mra(best.pose).y, 1e-4)},
+                        {"rz", rounded(fieldline_to_mra(best.pose).theta, 1e-5)}};
+    line["covariance"] = covariance_json(best.covariance);
+    line["quality"] = rounded(best.quality, 1e-4);
+    line["inliers"] = best.inliers;
+    nlohmann::json list = nlohmann::json::array();
+    for (const PoseHypothesis& h : hypotheses) {
+      list.push_back({{"pose", pose_json(h.estimate.pose)}, {"weight", rounded(h.weight, 1e-4)},
+                      {"quality", rounded(h.estimate.quality, 1e-4)}});
+    }
+    line["hypotheses"] = list;
+    line["start"] = from ? "initial" : "global";
+  }
+  line["timing_us"] = {{"distance_map", rounded(microseconds(start, map_built), 1)},
+                       {"global", rounded(global_timing.total_us, 1)},
+                       {"total", rounded(microseconds(frame_start, done), 1)}};
+  try {
+    NdjsonOutput output(o.json_path, out);
+    output.write(line);
+  } catch (const std::exception& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitOutput;
+  }
+  return hypotheses.empty() ? kExitInput : kExitOk;
+}
+
+}  // namespace
+
+void add_localize_options(CLI::App& command, LocalizeOptions& o, ParamFlags& flags) {
+  command.add_option("--sequence", o.sequence, "DIR/sequence.json from fieldline render --sequence");
+  command.add_option("--points", o.points, "ground points in the robot frame (MRA test format), instead of images");
+  command.add_option("--camera", o.camera, "pinhole camera YAML (default: the sequence's camera)");
+  command.add_option("--field", o.field, "msl, msl18x12, spl, kidsize or a field YAML (default: the sequence's)");
+  command.add_option("--initial", o.initial, "start pose X,Y,THETA (m, m, rad; field frame); default: --global");
+  command.add_flag("--global", o.global, "start from nothing: a global search over the field");
+  command.add_option("--side", o.side, "prior for the mirror image: any (report both), own (x <= 0), opponent")
+      ->check(CLI::IsMember({"any", "own", "opponent"}));
+  command.add_option("--json", o.json_path, "NDJSON output, one object per frame; - = stdout (default)");
+  command.add_option("--debug-dir", o.debug_dir, "write a field view per frame and a trajectory plot here");
+  add_param_flags(command, flags);
+}
+
+int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+  if (o.sequence.empty() == o.points.empty()) {
+    err << "fieldline: localize needs exactly one of --sequence DIR/sequence.json or --points FILE.json\n";
+    return kExitUsage;
+  }
+  if (!o.initial.empty() && o.global) {
+    err << "fieldline: --initial and --global exclude each other\n";
+    return kExitUsage;
+  }
+  std::optional<RobotPose> initial;
+  try {
+    if (!o.initial.empty()) initial = parse_pose(o.initial);
+  } catch (const ConfigError& error) {
+    err << "fieldline: --initial: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  if (!o.points.empty()) return localize_points(o, initial, out, err);
+
+  SequenceFile sequence;
+  FieldModel field;
+  std::optional<PinholeCamera> camera;
+  DetectorConfig config;
+  try {
+    sequence = load_sequence_file(o.sequence);
+    field = load_field(o.field.empty() ? sequence.field : o.field);
+    camera = o.camera.empty() ? sequence.camera : std::optional<PinholeCamera>(load_pinhole_camera(o.camera));
+    if (!camera) throw ConfigError(o.sequence + ": has no 'camera'; give --camera CAM.yaml");
+    config = effective_params(flags);
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  if (initial && !on_carpet(field, *initial)) {
+    err << "fieldline: --initial: the pose " << o.initial << " is off the field's carpet\n";
+    return kExitUsage;
+  }
+  std::unique_ptr<NdjsonOutput> output;
+  try {
+    output = std::make_unique<NdjsonOutput>(o.json_path, out);
+  } catch (const std::exception& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitOutput;
+  }
+
+  const FieldDistanceMap map(field);
+  const PoseRefiner refiner(map);
+  TrackerParams tracker_params;
+  tracker_params.global.side = side_from_name(o.side);
+  if (sequence.odometry_noise) {
+    // The sequence states its odometry's noise; the tracker assumes a little more (unmodelled
+    // effects such as a kidnap's first frames should not make it overconfident).
+    OdometryNoise n = *sequence.odometry_noise;
+    n.translation_per_metre *= 1.5;
+    n.rotation_per_radian *= 1.5;
+    n.rotation_per_metre *= 1.5;
+    n.translation_floor = std::max(n.translation_floor * 2, 0.002);
+    n.rotation_floor = std::max(n.rotation_floor * 2, 0.002);
+    tracker_params.odometry = n;
+  }
+  PoseTracker tracker(refiner, tracker_params);
+  const double start_time = sequence.steps.front().time;
+  if (initial) {
+    tracker.reset(*initial, initial_covariance(), start_time);
+  } else {
+    tracker.reset_global(start_time);
+  }
+  RobustDetectors robust(config.robust, &*camera);
+  PaperDetector paper(config.paper);
+  RobustResult robust_result;
+  PaperResult paper_result;
+  std::vector<ImageSegment> segments;
+  std::vector<GroundObservation> observations;
+  std::optional<PinholeCamera> sized_camera;
+  int failures = 0;
+  for (std::size_t i = 0; i < sequence.steps.size(); ++i) {
+    const SequenceStep& step = sequence.steps[i];
+    if (i > 0) tracker.add_odometry(step.time, step.odometry);
+    nlohmann::json line = {{"frame", step.frame}, {"image", step.image}, {"time", rounded(step.time, 1e-6)}};
+    const auto frame_start = Clock::now();
+    double detect_us = 0, observe_us = 0;
+    observations.clear();
+    try {
+      const Image image = io::read_image(step.image);
+      const auto decoded = Clock::now();
+      if (config.mode == DetectorMode::robust) {
+        robust.for_size(image.width(), image.height()).detect(image.view(), robust_result);
+        image_segments(robust_result.segments, segments);
+      } else {
+        paper.detect(image.view(), paper_result);
+        image_segments(paper_result.segments, segments);
+      }
+      const auto detected = Clock::now();
+      detect_us = microseconds(decoded, detected);
+      if (!sized_camera || sized_camera->width() != image.width() || sized_camera->height() != image.height()) {
+        sized_camera = camera->resized(image.width(), image.height());
+      }
+      observations_from_segments(segments, *sized_camera, ObservationParams{}, observations);
+      observe_us = microseconds(detected, Clock::now());
+    } catch (const io::ImageFileError& error) {
+      ++failures;
+      err << "fieldline: " << step.image << ": " << error.what() << "\n";
+      line["error"] = error.what();
+      tracker.add_observations(step.time, {});  // the motion still happened
+      output->write(line);
+      continue;
+    }
+    const TrackerUpdate update = tracker.add_observations(step.time, observations);
+    line["status"] = tracker_status_name(update.status);
+    if (update.status == TrackerStatus::uninitialised || update.status == TrackerStatus::stale) {
+      line["pose"] = nullptr;
+    } else {
+      line["pose"] = pose_json(update.pose);
+      line["covariance"] = covariance_json(update.covariance);
+      line["quality"] = rounded(update.quality, 1e-4);
+    }
+    line["hypotheses"] = hypotheses_json(tracker.hypotheses());
+    line["observations"] = update.observations;
+    line["global_search"] = update.global_search;
+    line["timing_us"] = {{"detect", rounded(detect_us, 0.1)},
+                         {"observations", rounded(observe_us, 0.1)},
+                         {"predict", rounded(update.timing.predict_us, 0.1)},
+                         {"update", rounded(update.timing.update_us, 0.1)},
+                         {"global", rounded(update.timing.global_us, 0.1)},
+                         {"localization", rounded(update.timing.total_us, 0.1)},
+                         {"total", rounded(microseconds(frame_start, Clock::now()), 0.1)}};
+    try {
+      output->write(line);
+    } catch (const std::exception& error) {
+      err << "fieldline: " << error.what() << "\n";
+      return kExitOutput;
+    }
+  }
+  return failures > 0 ? kExitInput : kExitOk;
+}
+
+}  // namespace fieldline::cli
