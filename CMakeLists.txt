@@ -14,6 +14,10 @@ option(FIELDLINE_BUILD_TESTS "Build the GoogleTest suite" ${FIELDLINE_TOP_LEVEL}
 option(FIELDLINE_BUILD_TOOLS "Build the fieldline command-line tool" ${FIELDLINE_TOP_LEVEL})
 option(FIELDLINE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ${FIELDLINE_TOP_LEVEL})
 option(FIELDLINE_WERROR "Treat warnings as errors" ${FIELDLINE_TOP_LEVEL})
+# Off for builds where libpng/TurboJPEG (io) or yaml-cpp (the command) are missing, e.g. arm64
+# cross builds (scripts/test_arm64.sh): the standard-library-only libraries and their tests remain.
+option(FIELDLINE_BUILD_IO "Build fieldline::io (needs libpng and TurboJPEG)" ON)
+option(FIELDLINE_BUILD_CLI "Build the command's code when tools or tests are on (needs CLI11, nlohmann_json, yaml-cpp)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -82,6 +86,7 @@ target_link_libraries(fieldline_truth PUBLIC fieldline_geometry)
 fieldline_warnings(fieldline_truth)
 
 # ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG). -----
+if(FIELDLINE_BUILD_IO)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
@@ -95,9 +100,10 @@ set_target_properties(fieldline_io PROPERTIES EXPORT_NAME io OUTPUT_NAME fieldli
                                               POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(fieldline_io PUBLIC fieldline_core PRIVATE PNG::PNG PkgConfig::TURBOJPEG)
 fieldline_warnings(fieldline_io)
+endif()
 
 # ---- The command-line tool. ------------------------------------------------------------
-if(FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS)
+if((FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS) AND FIELDLINE_BUILD_CLI AND FIELDLINE_BUILD_IO)
   find_package(CLI11 CONFIG REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(yaml-cpp REQUIRED)
@@ -120,7 +126,11 @@ if(FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS)
 endif()
 
 # ---- Install and export: find_package(fieldline CONFIG) gives fieldline::core/io. ------
-install(TARGETS fieldline_core fieldline_geometry fieldline_truth fieldline_io EXPORT fieldlineTargets
+set(FIELDLINE_INSTALLED_LIBRARIES fieldline_core fieldline_geometry fieldline_truth)
+if(TARGET fieldline_io)
+  list(APPEND FIELDLINE_INSTALLED_LIBRARIES fieldline_io)
+endif()
+install(TARGETS ${FIELDLINE_INSTALLED_LIBRARIES} EXPORT fieldlineTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -138,7 +148,7 @@ install(FILES ${PROJECT_BINARY_DIR}/fieldlineConfig.cmake
               ${PROJECT_BINARY_DIR}/fieldlineConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
 
-if(FIELDLINE_BUILD_BENCH AND (FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS))
+if(FIELDLINE_BUILD_BENCH AND TARGET fieldline_cli_support)
   add_subdirectory(bench)
 endif()
 

@@ -13,6 +13,12 @@ function(fieldline_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A test this build cannot run, listed as skipped with its reason instead of silently missing.
+function(fieldline_skipped_test name reason)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${reason}")
+  set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
+endfunction()
+
 fieldline_test(test_image core/test_image.cpp)
 fieldline_test(test_detection_lines core/test_detection_lines.cpp)
 fieldline_test(test_transitions core/test_transitions.cpp)
@@ -21,28 +27,41 @@ fieldline_test(test_collinearity core/test_collinearity.cpp)
 fieldline_test(test_paper_detector core/test_paper_detector.cpp)
 fieldline_test(test_no_allocation core/test_no_allocation.cpp)
 
+if(TARGET fieldline_io)
 fieldline_test(test_image_file io/test_image_file.cpp)
 target_link_libraries(test_image_file PRIVATE fieldline_io)
+endif()
 
+if(NOT TARGET fieldline_cli_support)
+  fieldline_skipped_test(cli.command "the command is not built here (FIELDLINE_BUILD_CLI or FIELDLINE_BUILD_IO is off)")
+else()
 fieldline_test(test_cli cli/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE fieldline_cli_support)
 target_compile_definitions(test_cli PRIVATE
   FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
   FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 add_dependencies(test_cli fieldline)
+endif()
 
 # find_package(fieldline CONFIG) from an installed tree, in a downstream project.
+if(CMAKE_CROSSCOMPILING)
+  fieldline_skipped_test(package.find_package_consumer
+    "check_install.sh builds its consumer project with the host compiler, not the cross toolchain")
+else()
 add_test(NAME package.find_package_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package.find_package_consumer PROPERTIES PASS_REGULAR_EXPRESSION "segments" TIMEOUT 300)
+endif()
 
 fieldline_test(test_field_model geometry/test_field_model.cpp)
 target_link_libraries(test_field_model PRIVATE fieldline_geometry)
 fieldline_test(test_camera geometry/test_camera.cpp)
 target_link_libraries(test_camera PRIVATE fieldline_geometry)
+if(TARGET fieldline_io)
 fieldline_test(test_omni_calibration geometry/test_omni_calibration.cpp)
 target_link_libraries(test_omni_calibration PRIVATE fieldline_geometry fieldline_io)
 target_compile_definitions(test_omni_calibration PRIVATE FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endif()
 fieldline_test(test_renderer truth/test_renderer.cpp)
 target_link_libraries(test_renderer PRIVATE fieldline_truth)
 fieldline_test(test_scoring truth/test_scoring.cpp)
@@ -60,11 +79,27 @@ if(TARGET fieldline_instruction_count)
                    $<TARGET_FILE:fieldline_instruction_count> ${PROJECT_SOURCE_DIR}/bench/data/noisy_320x200_rgb.png
                    ${PROJECT_SOURCE_DIR}/bench/instruction_baseline_robust.txt fieldline_measured_robust_frames --robust)
   set_tests_properties(perf.callgrind_instructions_robust PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+elseif(CMAKE_CROSSCOMPILING)
+  foreach(name perf.callgrind_instructions perf.callgrind_instructions_robust)
+    fieldline_skipped_test(${name} "the callgrind baselines count x86-64 instructions; arm64 counts are in docs/BENCHMARKS.md (ARM64)")
+  endforeach()
 endif()
 
 fieldline_test(test_robust robust/test_robust.cpp)
 target_link_libraries(test_robust PRIVATE fieldline_truth)
 target_include_directories(test_robust PRIVATE ${PROJECT_SOURCE_DIR}/src/robust)  # the stages' oracle tests
+if(TARGET fieldline_io)
+find_package(nlohmann_json 3 REQUIRED)  # header-only; also found by the command's block when it is built
 fieldline_test(test_torso21 robust/test_torso21.cpp)
 target_link_libraries(test_torso21 PRIVATE fieldline_truth fieldline_io nlohmann_json::nlohmann_json)
 target_compile_definitions(test_torso21 PRIVATE FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endif()
+
+# Segments as text for scripts/compare_arch.sh, which compares an x86-64 and an arm64 build.
+add_executable(fieldline_dump_segments arch/dump_segments.cpp)
+target_link_libraries(fieldline_dump_segments PRIVATE fieldline_truth)
+if(TARGET fieldline_io)
+  target_link_libraries(fieldline_dump_segments PRIVATE fieldline_io)
+  target_compile_definitions(fieldline_dump_segments PRIVATE FIELDLINE_DUMP_WITH_IO)
+endif()
+fieldline_warnings(fieldline_dump_segments)

@@ -2,6 +2,9 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#elif defined(__ARM_NEON) && !defined(FIELDLINE_NO_NEON)
+#include <arm_neon.h>
+#define FIELDLINE_DETERMINANTS_NEON
 #endif
 
 #include <algorithm>
@@ -130,8 +133,9 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
   const std::int32_t* ys = ys_.data();
   const std::int32_t* rays = rays_.data();
   // Per i, the offsets of every later point from p_i as 16-bit pairs (dy, dx): exact, since
-  // coordinates are at most 16384. Padded so that the vector loop may read 4 pairs past the end.
-  relative_.assign(2 * (n + 4), 0);
+  // coordinates are at most 16384. Padded so that the vector loops may read 8 pairs past the end
+  // (SSE2 reads 4, NEON 8).
+  relative_.assign(2 * (n + 8), 0);
   std::int16_t* relative = relative_.data();
 
   for (std::size_t i = 0; i + 2 < n; ++i) {
@@ -168,6 +172,30 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
         while (inside) {
           const std::size_t lane = k + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(inside)));
           inside &= inside - 1;
+          if (lane >= n) break;
+          if (rays[lane] == ri || rays[lane] == rj) continue;
+          merge(lane);
+        }
+      }
+#elif defined(FIELDLINE_DETERMINANTS_NEON)
+      // Eight determinants per step: vld2 splits the pairs into dy and dx lanes, then a widening
+      // multiply and multiply-subtract (vmull/vmlsl: dy * vx - dx * vy, exact in 32 bits) per half.
+      // The lanes with |d| <= bound become one byte each of a 64-bit mask; only the rare small
+      // |d| go on to the scalar tests, in lane order as in the scalar loop.
+      const int16x4_t vx4 = vdup_n_s16(static_cast<std::int16_t>(vx)), vy4 = vdup_n_s16(static_cast<std::int16_t>(vy));
+      const int32x4_t limit = vdupq_n_s32(bound);  // signed: a negative bound admits no lane, as in the scalar test
+      for (; k < n; k += 8) {
+        const int16x8x2_t pairs = vld2q_s16(relative + 2 * k);  // val[0]: dy, val[1]: dx
+        const int32x4_t d_low = vmlsl_s16(vmull_s16(vget_low_s16(pairs.val[0]), vx4), vget_low_s16(pairs.val[1]), vy4);
+        const int32x4_t d_high = vmlsl_s16(vmull_s16(vget_high_s16(pairs.val[0]), vx4), vget_high_s16(pairs.val[1]), vy4);
+        // |d| < 2^30, so the absolute value cannot overflow.
+        const uint32x4_t inside_low = vcleq_s32(vabsq_s32(d_low), limit);
+        const uint32x4_t inside_high = vcleq_s32(vabsq_s32(d_high), limit);
+        const uint8x8_t lanes = vmovn_u16(vcombine_u16(vmovn_u32(inside_low), vmovn_u32(inside_high)));
+        std::uint64_t inside = vget_lane_u64(vreinterpret_u64_u8(lanes), 0);
+        while (inside) {
+          const std::size_t lane = k + static_cast<std::size_t>(__builtin_ctzll(inside) / 8);
+          inside &= ~(std::uint64_t{0xFF} << (8 * (lane - k)));
           if (lane >= n) break;
           if (rays[lane] == ri || rays[lane] == rj) continue;
           merge(lane);

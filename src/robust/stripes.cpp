@@ -5,6 +5,9 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#elif defined(__ARM_NEON) && !defined(FIELDLINE_NO_NEON)
+#include <arm_neon.h>
+#define FIELDLINE_EDGE_SKIP_NEON
 #endif
 
 #include "robust_stages.hpp"
@@ -24,6 +27,19 @@ int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int tri
     const __m128i over = _mm_subs_epu8(_mm_subs_epu8(ahead, behind), threshold);
     const int quiet = _mm_movemask_epi8(_mm_cmpeq_epi8(over, zero));
     if (quiet != 0xFFFF) return i + __builtin_ctz(static_cast<unsigned>(~quiet & 0xFFFF));
+  }
+#elif defined(FIELDLINE_EDGE_SKIP_NEON)
+  // The same saturated test as SSE2 above. NEON has no movemask: narrowing each 16-bit pair of
+  // lane flags by a shift of 4 leaves one nibble per lane in 64 bits, whose lowest set bit / 4 is
+  // the first lane that fires.
+  const uint8x16_t threshold = vdupq_n_u8(static_cast<std::uint8_t>(std::clamp(trigger, 0, 255)));
+  for (; i + 16 <= end; i += 16) {
+    const uint8x16_t ahead = vld1q_u8(y + i + span);
+    const uint8x16_t behind = vld1q_u8(y + i - span);
+    const uint8x16_t over = vqsubq_u8(vqsubq_u8(ahead, behind), threshold);
+    if (vmaxvq_u8(over) == 0) continue;
+    const uint8x8_t nibbles = vshrn_n_u16(vreinterpretq_u16_u8(vtstq_u8(over, over)), 4);
+    return i + __builtin_ctzll(vget_lane_u64(vreinterpret_u64_u8(nibbles), 0)) / 4;
   }
 #endif
   for (; i < end; ++i)
