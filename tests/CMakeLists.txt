@@ -103,3 +103,8 @@ if(TARGET fieldline_io)
   target_compile_definitions(fieldline_dump_segments PRIVATE FIELDLINE_DUMP_WITH_IO)
 endif()
 fieldline_warnings(fieldline_dump_segments)
+if(TARGET fieldline_io)
+  add_executable(fieldline_frame_workload arch/frame_workload.cpp)  # scripts/count_arm64_instructions.sh
+  target_link_libraries(fieldline_frame_workload PRIVATE fieldline_io)
+  fieldline_warnings(fieldline_frame_workload)
+endif()
