@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -43,7 +44,9 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("fieldline_cli_") + info->name());
+    // The process id too: several checkouts may run their suites at once on one machine.
+    dir_ = fs::temp_directory_path() / (std::string("fieldline_cli_") + std::to_string(::getpid()) + "_" +
+                                        info->test_suite_name() + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     const Image rectangle = test::rectangle_image(320, 200, 60, 40, 259, 159, 40, 200);
@@ -663,6 +666,139 @@ TEST_F(Cli, SuiteRunsBuiltInAndExternalDetectorsAlike) {
   // Absolute paths in a suite file are kept; a missing camera is a usage error.
   write_text("broken.yaml", "camera: nowhere.yaml\nsizes: [160x100]\n");
   expect_one_line_error("eval --suite " + path("broken.yaml"), 2, "nowhere.yaml");
+}
+
+
+// ---- fieldline localize ---------------------------------------------------------------------
+
+namespace localize {
+
+std::string mra_file(const std::string& name) { return std::string(FIELDLINE_DATA_DIR) + "/mra/" + name; }
+
+std::vector<nlohmann::json> ndjson(const std::string& text) {
+  std::vector<nlohmann::json> lines;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) lines.push_back(nlohmann::json::parse(line));
+  return lines;
+}
+
+double angle_difference(double a, double b) { return std::abs(std::remainder(a - b, 2 * 3.14159265358979323846)); }
+
+}  // namespace localize
+
+TEST_F(Cli, LocalizeMraSyntheticPointsExactly) {
+  // test2: from its guess, the expected pose (-1, -2, 0) in the MRA frame, within 1 mm and 0.05 deg.
+  CliRun r = run("localize --points " + localize::mra_file("test2_shift_xy.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto json = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(json["mra_pose"]["x"].get<double>(), -1.0, 0.001);
+  EXPECT_NEAR(json["mra_pose"]["y"].get<double>(), -2.0, 0.001);
+  EXPECT_LT(localize::angle_difference(json["mra_pose"]["rz"].get<double>(), 0.0), 0.05 * 3.14159 / 180);
+  // fieldline's frame: (x, y) = (y, -x) of the MRA frame.
+  EXPECT_NEAR(json["pose"]["x"].get<double>(), -2.0, 0.001);
+  EXPECT_NEAR(json["pose"]["y"].get<double>(), 1.0, 0.001);
+  // test1 has no guess: the global search finds (0, 0, 0) and reports its mirror image beside it.
+  r = run("localize --points " + localize::mra_file("test1_perfect_fit.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["start"], "global");
+  ASSERT_GE(json["hypotheses"].size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const auto& pose = json["hypotheses"][k]["pose"];
+    EXPECT_NEAR(pose["x"].get<double>(), 0.0, 0.001);
+    EXPECT_NEAR(pose["y"].get<double>(), 0.0, 0.001);
+    EXPECT_NEAR(json["hypotheses"][k]["weight"].get<double>(), json["hypotheses"][0]["weight"].get<double>(), 1e-3);
+  }
+  EXPECT_LT(std::min(localize::angle_difference(json["hypotheses"][0]["pose"]["theta"].get<double>(), 0.0),
+                     localize::angle_difference(json["hypotheses"][1]["pose"]["theta"].get<double>(), 0.0)),
+            0.05 * 3.14159 / 180);
+}
+
+TEST_F(Cli, LocalizeMraRealPointsFromTheBadGuess) {
+  // The Falcons' solver answers (0.5965, 3.0038, 1.7375 rad) on their robot's 142 real points.
+  // fieldline lands 6.9 cm and 0.3 degrees from it: across the field (MRA x) the points leave a
+  // shallow valley with a second minimum near x = 0.27 (see the README), and neither answer is
+  // surveyed truth. This pins today's result.
+  const CliRun r = run("localize --points " + localize::mra_file("test3_grabs_r5_20191219_210335_bad_init.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  const double dx = json["mra_pose"]["x"].get<double>() - 0.5965, dy = json["mra_pose"]["y"].get<double>() - 3.0038;
+  EXPECT_LT(std::hypot(dx, dy), 0.08);
+  EXPECT_LT(localize::angle_difference(json["mra_pose"]["rz"].get<double>(), 1.7375), 0.5 * 3.14159 / 180);
+  EXPECT_EQ(json["observations"], 142);
+}
+
+TEST_F(Cli, LocalizeARenderedSequenceTracksAndScores) {
+  ASSERT_EQ(run("render --camera " + camera_file() + " --size 320x240 --colour --sequence 24 --seed 5 --out " +
+                path("seq"))
+                .exit_code,
+            0);
+  const auto sequence = nlohmann::json::parse(slurp(dir_ / "seq" / "sequence.json"));
+  const auto& first = sequence["steps"][0]["pose"];
+  const std::string initial = std::to_string(first["x"].get<double>()) + "," + std::to_string(first["y"].get<double>()) +
+                              "," + std::to_string(first["theta"].get<double>());
+  CliRun r = run("localize --sequence " + path("seq/sequence.json") + " --initial " + initial + " --json " +
+                 path("track.ndjson"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = localize::ndjson(slurp(dir_ / "track.ndjson"));
+  ASSERT_EQ(lines.size(), 24u);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i]["frame"], i);
+    for (const char* key : {"pose", "covariance", "hypotheses", "quality", "observations", "timing_us", "status"}) {
+      EXPECT_TRUE(lines[i].contains(key)) << key;
+    }
+    for (const char* stage : {"detect", "observations", "predict", "update", "global", "total"}) {
+      EXPECT_TRUE(lines[i]["timing_us"].contains(stage)) << stage;
+    }
+  }
+  r = run("eval --localization " + path("track.ndjson") + " --sequence " + path("seq/sequence.json") + " --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto score = nlohmann::json::parse(r.out);
+  EXPECT_LT(score["position_error_m"]["median"].get<double>(), 0.05);
+  EXPECT_LT(score["heading_error_deg"]["median"].get<double>(), 1.0);
+}
+
+TEST_F(Cli, LocalizeAFailedImageGetsAnErrorLineAndTheOthersStillRun) {
+  ASSERT_EQ(run("render --camera " + camera_file() + " --size 320x240 --colour --sequence 6 --seed 6 --out " + path("seq"))
+                .exit_code,
+            0);
+  fs::remove(dir_ / "seq" / "step_0003.png");
+  const CliRun r = run("localize --sequence " + path("seq/sequence.json"));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("step_0003.png"), std::string::npos);
+  const auto lines = localize::ndjson(r.out);
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_TRUE(lines[3].contains("error"));
+  EXPECT_FALSE(lines[3].contains("pose"));
+  EXPECT_TRUE(lines[4].contains("pose"));
+}
+
+TEST_F(Cli, LocalizeBadInputsAreOneLineErrors) {
+  write_text("not_json.json", "{\"steps\": [");
+  write_text("no_steps.json", "{\"field\": \"msl\"}");
+  write_text("bad_step.json", "{\"steps\": [{\"image\": \"a.png\", \"time\": 0}, {\"image\": \"b.png\", \"time\": 0}]}");
+  write_text("no_camera.json", "{\"steps\": [{\"image\": \"a.png\"}]}");
+  write_text("bad_points.json", "{\"Input\": {\"landmarks\": [{\"x\": 1}]}}");
+  expect_one_line_error("localize", 2, "exactly one of --sequence");
+  expect_one_line_error("localize --sequence a.json --points b.json", 2, "exactly one of --sequence");
+  expect_one_line_error("localize --points " + path("none.json"), 2, "none.json: cannot open");
+  expect_one_line_error("localize --sequence " + path("not_json.json"), 2, "not_json.json: not JSON");
+  expect_one_line_error("localize --sequence " + path("no_steps.json"), 2, "no_steps.json: not a sequence file");
+  expect_one_line_error("localize --sequence " + path("bad_step.json"), 2, "step 1: 'time' must increase");
+  expect_one_line_error("localize --sequence " + path("no_camera.json"), 2, "give --camera");
+  expect_one_line_error("localize --points " + path("bad_points.json"), 2, "landmarks[0]: 'y' must be a finite number");
+  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --initial 1,2", 2,
+                        "--initial");
+  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --initial 50,0,0", 2,
+                        "off the field");
+  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --initial 0,0,0 --global", 2,
+                        "exclude each other");
+  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --field nowhere", 2,
+                        "nowhere");
+  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --json " +
+                            path("missing/folder/out.ndjson"),
+                        5, "cannot write");
 }
 
 }  // namespace

@@ -47,9 +47,10 @@ nlohmann::json scene_json(const Scene& scene, const GroundTruth& truth, const st
 
 // Writes NAME.png and NAME.truth.json; returns the image path.
 std::string write_scene(const std::filesystem::path& dir, const std::string& name, const Scene& scene,
-                        const GroundTruth& truth, bool colour, const std::string& field) {
+                        const GroundTruth& truth, bool colour, int supersampling, const std::string& field) {
   fieldline::RenderOptions render;
   render.colour = colour;
+  render.supersampling = supersampling;
   const Image image = render_scene(scene, render);
   const std::vector<std::uint8_t> png = io::encode_png(image.view());
   const std::filesystem::path image_path = dir / (name + ".png");
@@ -102,7 +103,7 @@ void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& 
   for (const TrajectoryStep& step : trajectory) {
     const Scene scene = make_scene(field, camera, step.pose, look, o.seed + static_cast<std::uint64_t>(step.frame));
     const std::string name = sequence_step_name(step.frame, frames);
-    const std::string image = write_scene(dir, name, scene, ground_truth(scene), o.colour, o.field);
+    const std::string image = write_scene(dir, name, scene, ground_truth(scene), o.colour, o.supersampling, o.field);
     steps.push_back({{"frame", step.frame}, {"time", step.time}, {"image", name + ".png"},
                      {"truth", name + ".truth.json"}, {"pose", pose_to_json(step.pose)},
                      {"odometry", odometry_to_json(step.odometry)}, {"kidnapped", step.kidnapped}});
@@ -146,6 +147,8 @@ void add_render_options(CLI::App& command, RenderCommandOptions& o) {
   command.add_option("--out", o.out_dir, "output folder")->required();
   command.add_option("--count", o.count, "number of images (1); each uses seed + index")->check(CLI::Range(1, 100000));
   command.add_flag("--random-poses", o.random_poses, "draw a pose per image with enough line in view");
+  command.add_option("--supersampling", o.supersampling, "rays per pixel along each axis, 1..4 (2): 1 is 4x faster, edges not anti-aliased")
+      ->check(CLI::Range(1, 4));
   command.add_flag("--colour,--color", o.colour, "write RGB images (default: grey)");
   CLI::Option* sequence =
       command
@@ -214,7 +217,7 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
                                         : SuiteScene{make_scene(field, camera, pose, look, seed), {}};
       if (!o.random_poses) scene.truth = ground_truth(scene.scene);
       const std::string name = "render_" + std::to_string(10000 + i).substr(1);
-      const std::string image = write_scene(dir, name, scene.scene, scene.truth, o.colour, o.field);
+      const std::string image = write_scene(dir, name, scene.scene, scene.truth, o.colour, o.supersampling, o.field);
       out << nlohmann::json{{"image", image}, {"truth", (dir / (name + ".truth.json")).string()}}.dump() << "\n";
     }
   } catch (const std::exception& e) {
