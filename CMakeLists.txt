@@ -99,7 +99,7 @@ set_target_properties(fieldline_localization PROPERTIES EXPORT_NAME localization
 target_link_libraries(fieldline_localization PUBLIC fieldline_geometry PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 fieldline_warnings(fieldline_localization)
 
-# ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG). -----
+# ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG); field views. --
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
@@ -107,11 +107,12 @@ add_library(fieldline_io
   src/io/image_file.cpp
   src/io/pnm.cpp
   src/io/png.cpp
-  src/io/jpeg.cpp)
+  src/io/jpeg.cpp
+  src/io/field_view.cpp)
 add_library(fieldline::io ALIAS fieldline_io)
 set_target_properties(fieldline_io PROPERTIES EXPORT_NAME io OUTPUT_NAME fieldline_io
                                               POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(fieldline_io PUBLIC fieldline_core PRIVATE PNG::PNG PkgConfig::TURBOJPEG)
+target_link_libraries(fieldline_io PUBLIC fieldline_core fieldline_geometry PRIVATE PNG::PNG PkgConfig::TURBOJPEG)
 fieldline_warnings(fieldline_io)
 
 # ---- The command-line tool. ------------------------------------------------------------

@@ -23,6 +23,8 @@ fieldline_test(test_no_allocation core/test_no_allocation.cpp)
 
 fieldline_test(test_image_file io/test_image_file.cpp)
 target_link_libraries(test_image_file PRIVATE fieldline_io)
+fieldline_test(test_field_view io/test_field_view.cpp)
+target_link_libraries(test_field_view PRIVATE fieldline_io fieldline_geometry)
 
 fieldline_test(test_cli cli/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE fieldline_cli_support)
