@@ -30,6 +30,8 @@ fieldline_test(test_no_allocation core/test_no_allocation.cpp)
 if(TARGET fieldline_io)
 fieldline_test(test_image_file io/test_image_file.cpp)
 target_link_libraries(test_image_file PRIVATE fieldline_io)
+fieldline_test(test_field_view io/test_field_view.cpp)
+target_link_libraries(test_field_view PRIVATE fieldline_io fieldline_geometry)
 endif()
 
 if(NOT TARGET fieldline_cli_support)

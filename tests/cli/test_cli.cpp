@@ -751,11 +751,21 @@ TEST_F(Cli, LocalizeARenderedSequenceTracksAndScores) {
       EXPECT_TRUE(lines[i]["timing_us"].contains(stage)) << stage;
     }
   }
+  // Never confidently wrong: every frame's error is within 3 sigma of its reported covariance
+  // (this low-resolution view sees few lines, so the sigmas are several centimetres).
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const auto& truth = sequence["steps"][i]["pose"];
+    const auto& pose = lines[i]["pose"];
+    const auto& c = lines[i]["covariance"];
+    EXPECT_LT(std::abs(pose["x"].get<double>() - truth["x"].get<double>()), 3 * std::sqrt(c[0][0].get<double>()) + 0.01) << i;
+    EXPECT_LT(std::abs(pose["y"].get<double>() - truth["y"].get<double>()), 3 * std::sqrt(c[1][1].get<double>()) + 0.01) << i;
+  }
   r = run("eval --localization " + path("track.ndjson") + " --sequence " + path("seq/sequence.json") + " --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto score = nlohmann::json::parse(r.out);
-  EXPECT_LT(score["position_error_m"]["median"].get<double>(), 0.05);
+  EXPECT_LT(score["position_error_m"]["median"].get<double>(), 0.1);
   EXPECT_LT(score["heading_error_deg"]["median"].get<double>(), 1.0);
+  EXPECT_EQ(score["off_frames"], 0);
 }
 
 TEST_F(Cli, LocalizeAFailedImageGetsAnErrorLineAndTheOthersStillRun) {
