@@ -103,12 +103,8 @@ set_target_properties(fieldline_localization PROPERTIES EXPORT_NAME localization
 target_link_libraries(fieldline_localization PUBLIC fieldline_geometry PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 fieldline_warnings(fieldline_localization)
 
-<<<<<<< HEAD
-# ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG). -----
-if(FIELDLINE_BUILD_IO)
-=======
 # ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG); field views. --
->>>>>>> fieldview
+if(FIELDLINE_BUILD_IO)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
