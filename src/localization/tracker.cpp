@@ -78,6 +78,7 @@ void PoseTracker::reset(const RobotPose& pose, const PoseCovariance& covariance,
   h.pose = pose;
   h.covariance = covariance;
   h.weight = 1;
+  h.id = next_id_++;
   hypotheses_.push_back(h);
   pending_.clear();
   filter_time_ = odometry_time_ = time;
@@ -193,6 +194,14 @@ void PoseTracker::normalise_and_prune() {
   total = 0;
   for (const TrackedHypothesis& h : hypotheses_) total += h.weight;
   for (TrackedHypothesis& h : hypotheses_) h.weight /= total;
+  // Ties for the lead (a mirror pair) keep the hypothesis reported before in front.
+  for (std::size_t i = 1; i < hypotheses_.size(); ++i) {
+    if (hypotheses_[i].id == reported_id_ && hypotheses_[i].weight >= 0.999 * hypotheses_[0].weight) {
+      std::rotate(hypotheses_.begin(), hypotheses_.begin() + static_cast<std::ptrdiff_t>(i),
+                  hypotheses_.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      break;
+    }
+  }
 }
 
 void PoseTracker::add_global_hypotheses(const std::vector<GroundObservation>& observations, double log_weight,
@@ -207,6 +216,7 @@ void PoseTracker::add_global_hypotheses(const std::vector<GroundObservation>& ob
     h.covariance = g.estimate.covariance;
     h.quality = g.estimate.quality;
     h.log_weight = log_weight + std::log(std::max(1e-300, g.weight));
+    h.id = next_id_++;
     hypotheses_.push_back(h);
   }
   frames_since_search_ = 0;
@@ -277,6 +287,7 @@ TrackerUpdate PoseTracker::add_observations(double time, const std::vector<Groun
       update.status = TrackerStatus::uninitialised;
     } else {
       const TrackedHypothesis& best = hypotheses_.front();
+      reported_id_ = best.id;
       update.pose = best.pose;
       update.covariance = best.covariance;
       update.quality = best.quality;

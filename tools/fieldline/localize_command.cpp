@@ -10,6 +10,7 @@
 
 #include "config.hpp"
 #include "exit_codes.hpp"
+#include "fieldline/io/field_view.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/localization/observations.hpp"
 #include "fieldline/localization/tracker.hpp"
@@ -174,6 +175,36 @@ int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& in
   return hypotheses.empty() ? kExitInput : kExitOk;
 }
 
+// --debug-dir: PNG files written whole under a temporary name, then renamed.
+void write_png(const std::filesystem::path& path, const Image& image) {
+  const std::vector<std::uint8_t> png = io::encode_png(image.view());
+  const std::filesystem::path temporary = path.string() + ".partial";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    if (!file.flush()) throw std::runtime_error(path.string() + ": cannot write");
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  if (error) throw std::runtime_error(path.string() + ": cannot write: " + error.message());
+}
+
+io::FieldViewFrame field_view_frame(const FieldModel& field, const TrackerUpdate& update,
+                                    const std::vector<TrackedHypothesis>& hypotheses,
+                                    const std::vector<GroundObservation>& observations,
+                                    const std::optional<RobotPose>& truth) {
+  io::FieldViewFrame frame;
+  frame.field = &field;
+  if (update.status != TrackerStatus::uninitialised && update.status != TrackerStatus::stale) {
+    frame.estimate = update.pose;
+    frame.covariance = update.covariance;
+  }
+  frame.truth = truth;
+  for (const GroundObservation& o : observations) frame.observations.push_back(o.point);
+  for (const TrackedHypothesis& h : hypotheses) frame.hypotheses.push_back({h.pose, h.weight});
+  return frame;
+}
+
 }  // namespace
 
 void add_localize_options(CLI::App& command, LocalizeOptions& o, ParamFlags& flags) {
@@ -264,6 +295,27 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
   std::vector<GroundObservation> observations;
   std::optional<PinholeCamera> sized_camera;
   int failures = 0;
+  const bool debug = !o.debug_dir.empty();
+  io::TrajectoryPlot plot;
+  plot.field = &field;
+  if (debug) {
+    std::error_code error;
+    std::filesystem::create_directories(o.debug_dir, error);
+    if (error || !std::filesystem::is_directory(o.debug_dir)) {
+      err << "fieldline: " << o.debug_dir << ": cannot create the debug folder\n";
+      return kExitOutput;
+    }
+  }
+  // Every figure of the run, or none: a debug folder that cannot be written stops the run.
+  auto write_figure = [&](const std::filesystem::path& path, const Image& image) {
+    try {
+      write_png(path, image);
+      return true;
+    } catch (const std::exception& error) {
+      err << "fieldline: " << error.what() << "\n";
+      return false;
+    }
+  };
   for (std::size_t i = 0; i < sequence.steps.size(); ++i) {
     const SequenceStep& step = sequence.steps[i];
     if (i > 0) tracker.add_odometry(step.time, step.odometry);
@@ -294,6 +346,10 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
       line["error"] = error.what();
       tracker.add_observations(step.time, {});  // the motion still happened
       output->write(line);
+      if (debug && step.pose) {
+        plot.truth.push_back(*step.pose);
+        plot.estimate.push_back(std::nullopt);
+      }
       continue;
     }
     const TrackerUpdate update = tracker.add_observations(step.time, observations);
@@ -319,6 +375,23 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
       output->write(line);
     } catch (const std::exception& error) {
       err << "fieldline: " << error.what() << "\n";
+      return kExitOutput;
+    }
+    if (debug) {
+      const std::string stem = std::filesystem::path(step.image).stem().string();
+      if (!write_figure(std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
+                        io::draw_field_view(field_view_frame(field, update, tracker.hypotheses(), observations, step.pose)))) {
+        return kExitOutput;
+      }
+      if (step.pose) {
+        plot.truth.push_back(*step.pose);
+        plot.estimate.push_back(line["pose"].is_null() ? std::nullopt : std::optional<RobotPose>(update.pose));
+      }
+    }
+  }
+  if (debug && plot.truth.size() == sequence.steps.size()) {
+    for (int k : sequence.kidnap_frames) plot.kidnap_frames.push_back(k);
+    if (!write_figure(std::filesystem::path(o.debug_dir) / "trajectory.png", io::draw_trajectory_plot(plot))) {
       return kExitOutput;
     }
   }

@@ -55,6 +55,7 @@ struct TrackedHypothesis {
   int poor_frames = 0;    ///< consecutive updates below lost_quality
   int age = 0;            ///< updates since it was created
   double log_weight = 0;  ///< internal, unnormalised
+  int id = 0;             ///< stable over the hypothesis's life
 };
 
 struct TrackerTimings {
@@ -100,7 +101,8 @@ class PoseTracker {
   /// at their capacity (reserved in the constructor).
   TrackerUpdate add_observations(double time, const std::vector<GroundObservation>& observations);
 
-  /// The bank at the last frame's time, heaviest first.
+  /// The bank at the last frame's time, heaviest first (between equal weights, such as a mirror
+  /// pair, the one reported before stays first, so the reported pose does not flip).
   const std::vector<TrackedHypothesis>& hypotheses() const { return hypotheses_; }
   /// The best pose at the newest odometry time (the last frame's estimate with later odometry
   /// replayed on top), and its covariance.
@@ -128,6 +130,8 @@ class PoseTracker {
   double odometry_time_ = 0;            ///< end of the newest odometry increment
   int frames_since_search_ = 0;
   int refused_frames_ = 0;
+  int next_id_ = 1;
+  int reported_id_ = 0;  ///< the hypothesis reported last: kept first while it ties for the lead
 };
 
 }  // namespace fieldline
