@@ -53,6 +53,10 @@ void validate(const TrackerParams& p) {
   require(p.min_weight >= 0 && p.min_weight < 1, "tracker.min_weight", "in [0, 1)", p.min_weight);
   require(p.weight_memory >= 0 && p.weight_memory <= 1, "tracker.weight_memory", "in 0..1", p.weight_memory);
   require(p.weight_gain >= 0 && p.weight_gain <= 100, "tracker.weight_gain", "in 0..100", p.weight_gain);
+  require(p.quality_smoothing > 0 && p.quality_smoothing <= 1, "tracker.quality_smoothing", "in (0, 1]",
+          p.quality_smoothing);
+  require(p.confident_quality >= 0 && p.confident_quality <= 1, "tracker.confident_quality", "in 0..1",
+          p.confident_quality);
   require(p.lost_quality >= 0 && p.lost_quality <= 1, "tracker.lost_quality", "in 0..1", p.lost_quality);
   require(p.lost_frames >= 1 && p.lost_frames <= 10000, "tracker.lost_frames", "in 1..10000", p.lost_frames);
   require(p.min_observations >= 3 && p.min_observations <= 10000, "tracker.min_observations", "in 3..10000",
@@ -249,7 +253,10 @@ TrackerUpdate PoseTracker::add_observations(double time, const std::vector<Groun
         h.pose = e.pose;
         h.covariance = e.covariance;
         h.quality = e.quality;
-        h.poor_frames = e.quality < params_.lost_quality ? h.poor_frames + 1 : 0;
+        h.smoothed_quality = h.smoothed_quality < 0 ? e.quality
+                                                    : params_.quality_smoothing * e.quality +
+                                                          (1 - params_.quality_smoothing) * h.smoothed_quality;
+        h.poor_frames = h.smoothed_quality < params_.lost_quality ? h.poor_frames + 1 : 0;
         ++h.age;
         best_quality = std::max(best_quality, e.quality);
       }
@@ -276,7 +283,8 @@ TrackerUpdate PoseTracker::add_observations(double time, const std::vector<Groun
         }
       }
       const bool lost = best.poor_frames >= params_.lost_frames && frames_since_search_ >= params_.lost_frames;
-      const bool undecided = decided < params_.decided_weight && frames_since_search_ >= params_.research_frames;
+      const bool doubtful = decided < params_.decided_weight || best.smoothed_quality < params_.confident_quality;
+      const bool undecided = doubtful && frames_since_search_ >= params_.research_frames;
       if (lost || undecided) {
         add_global_hypotheses(observations, best.log_weight - 1.0, update.timing);
         update.global_search = true;

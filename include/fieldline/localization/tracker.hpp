@@ -28,13 +28,20 @@ struct TrackerParams {
   int max_hypotheses = 12;          ///< hypotheses tracked at once (1..32)
   double merge_distance = 0.25;     ///< hypotheses closer than this (m) ...
   double merge_angle_deg = 10;      ///< ... and this merge into the heavier one
-  double min_weight = 1e-3;         ///< lighter hypotheses are pruned (never the last one)
+  double min_weight = 1e-4;         ///< lighter hypotheses are pruned (never the last one)
   /// Each frame, log weight = weight_memory * log weight + (quality - best quality) * observations
   /// * weight_gain: past frames count less and less, so a hypothesis can win back.
   double weight_memory = 0.9;
-  double weight_gain = 0.5;
-  double lost_quality = 0.45;       ///< a best quality below this ...
-  int lost_frames = 6;              ///< ... for this many frames in a row starts a global search
+  double weight_gain = 0.15;
+  /// Each hypothesis's quality is smoothed over frames (this weight for the newest), because a
+  /// single frame's quality swings with what the detector saw.
+  double quality_smoothing = 0.3;
+  double lost_quality = 0.45;       ///< a best smoothed quality below this ...
+  int lost_frames = 6;              ///< ... for this many frames starts a global search
+  /// Below this smoothed quality the best hypothesis is not trusted either: a global search runs
+  /// every research_frames frames and its finds join the bank (a wrong track that fits half the
+  /// time is found out this way, not only a lost one).
+  double confident_quality = 0.8;
   int min_observations = 8;         ///< fewer: prediction only
   /// Undecided: the heaviest hypothesis and its mirror image together hold less than this share
   /// of the weight (several places fit what was seen so far). Then a global search runs every
@@ -52,7 +59,8 @@ struct TrackedHypothesis {
   PoseCovariance covariance{};
   double weight = 0;      ///< normalised over the bank
   double quality = 0;     ///< of its last update
-  int poor_frames = 0;    ///< consecutive updates below lost_quality
+  double smoothed_quality = -1;  ///< over its updates (see quality_smoothing); -1 before the first
+  int poor_frames = 0;    ///< updates since the smoothed quality fell below lost_quality
   int age = 0;            ///< updates since it was created
   double log_weight = 0;  ///< internal, unnormalised
   int id = 0;             ///< stable over the hypothesis's life
