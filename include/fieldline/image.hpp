@@ -16,7 +16,8 @@ enum class PixelFormat : std::uint8_t {
           ///< range (JPEG/JFIF convention); the width must be even
 };
 
-/// Bytes one pixel occupies in `format` (1, 2 or 3).
+/// Bytes one pixel occupies in `format` (1, 2 or 3). Throws std::invalid_argument for a value
+/// outside the enum.
 int bytes_per_pixel(PixelFormat format);
 
 /// Largest width or height any fieldline stage accepts. Larger images are rejected by the
@@ -39,8 +40,8 @@ struct ImageView {
 };
 
 /// Throws std::invalid_argument when the view cannot be read safely: negative size, size
-/// over the caps above, null data with a non-zero size, a stride shorter than a row, or an odd
-/// width for yuyv8.
+/// over the caps above, an unknown format, null data with a non-zero size, a stride shorter
+/// than a row, or an odd width for yuyv8.
 /// An empty view (width or height 0) with null data is valid.
 void validate_image(const ImageView& view);
 
@@ -48,7 +49,8 @@ void validate_image(const ImageView& view);
 class Image {
  public:
   Image() = default;
-  /// Allocates width x height pixels set to `fill`. Throws std::invalid_argument past the caps.
+  /// Allocates width x height pixels set to `fill`. Throws std::invalid_argument past the caps
+  /// or for an unknown format. A 0xN image is valid and empty (data() may be null).
   Image(int width, int height, PixelFormat format, std::uint8_t fill = 0);
 
   /// Reallocates only when the byte size grows; contents are unspecified afterwards.

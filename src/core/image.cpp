@@ -13,9 +13,10 @@ int bytes_per_pixel(PixelFormat format) {
     case PixelFormat::grey8: return 1;
     case PixelFormat::yuyv8: return 2;
     case PixelFormat::rgb8:
-    case PixelFormat::bgr8: break;
+    case PixelFormat::bgr8: return 3;
   }
-  return 3;
+  // A value outside the enum (a cast from a corrupt integer) is refused, not guessed.
+  throw std::invalid_argument("unknown pixel format " + std::to_string(static_cast<int>(format)));
 }
 
 namespace {
@@ -35,6 +36,7 @@ void check_size(int width, int height) {
 
 void validate_image(const ImageView& view) {
   check_size(view.width, view.height);
+  bytes_per_pixel(view.format);  // throws for a format outside the enum
   if (view.empty()) return;
   if (view.data == nullptr) throw std::invalid_argument("image data is null");
   if (view.format == PixelFormat::yuyv8 && view.width % 2 != 0) {
@@ -48,15 +50,17 @@ void validate_image(const ImageView& view) {
 
 Image::Image(int width, int height, PixelFormat format, std::uint8_t fill) {
   resize(width, height, format);
-  std::memset(pixels_.data(), fill, pixels_.size());
+  // A 0xN image has no buffer: memset on its null data() would be undefined behaviour.
+  if (!pixels_.empty()) std::memset(pixels_.data(), fill, pixels_.size());
 }
 
 void Image::resize(int width, int height, PixelFormat format) {
   check_size(width, height);
+  const int bpp = bytes_per_pixel(format);  // throws before anything changes
   width_ = width;
   height_ = height;
   format_ = format;
-  pixels_.resize(static_cast<std::size_t>(width) * height * bytes_per_pixel(format));
+  pixels_.resize(static_cast<std::size_t>(width) * height * bpp);
 }
 
 void to_grey(const ImageView& source, Image& grey) {

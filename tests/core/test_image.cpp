@@ -89,5 +89,32 @@ TEST(Image, ResizeKeepsCapacityAndChecksCaps) {
   EXPECT_THROW(Image(kMaxImageSide + 1, 1, PixelFormat::grey8), std::invalid_argument);
 }
 
+
+// Hardening (issue 13), defect 6: 0x0 images are valid and empty, with no memset on a null
+// pointer (caught by -fsanitize=undefined's nonnull-attribute check).
+TEST(Image, ZeroByZeroImagesAreEmptyWithoutUndefinedBehaviour) {
+  for (const PixelFormat format : {PixelFormat::grey8, PixelFormat::rgb8, PixelFormat::bgr8, PixelFormat::yuyv8}) {
+    const Image empty(0, 0, format, 7);
+    EXPECT_TRUE(empty.empty());
+    EXPECT_NO_THROW(validate_image(empty.view()));
+    const Image flat(0, 5, format, 7);
+    EXPECT_TRUE(flat.empty());
+    Image grey;
+    EXPECT_NO_THROW(to_grey(empty.view(), grey));
+    EXPECT_TRUE(grey.empty());
+  }
+}
+
+// Defect 13 (last part): a PixelFormat value outside the enum is rejected, not read as 3 bytes.
+TEST(Image, UnknownPixelFormatIsRejected) {
+  const auto unknown = static_cast<PixelFormat>(7);
+  const std::uint8_t pixels[64] = {};
+  EXPECT_THROW(validate_image(ImageView{pixels, 2, 2, 8, unknown}), std::invalid_argument);
+  EXPECT_THROW(Image(2, 2, unknown), std::invalid_argument);
+  EXPECT_THROW(bytes_per_pixel(unknown), std::invalid_argument);
+  Image grey;
+  EXPECT_THROW(to_grey(ImageView{pixels, 2, 2, 8, unknown}, grey), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace fieldline
