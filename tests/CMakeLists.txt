@@ -22,7 +22,7 @@ fieldline_test(test_paper_detector core/test_paper_detector.cpp)
 fieldline_test(test_no_allocation core/test_no_allocation.cpp)
 
 fieldline_test(test_image_file io/test_image_file.cpp)
-target_link_libraries(test_image_file PRIVATE fieldline_io)
+target_link_libraries(test_image_file PRIVATE fieldline_io PkgConfig::TURBOJPEG)
 
 fieldline_test(test_cli cli/test_cli.cpp)
 target_link_libraries(test_cli PRIVATE fieldline_cli_support)
@@ -68,3 +68,10 @@ target_include_directories(test_robust PRIVATE ${PROJECT_SOURCE_DIR}/src/robust)
 fieldline_test(test_torso21 robust/test_torso21.cpp)
 target_link_libraries(test_torso21 PRIVATE fieldline_truth fieldline_io nlohmann_json::nlohmann_json)
 target_compile_definitions(test_torso21 PRIVATE FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# Hardening (issue 13): the command's refusals, exit codes and time bounds on hostile input.
+fieldline_test(test_cli_hardening cli/test_cli_hardening.cpp)
+target_link_libraries(test_cli_hardening PRIVATE fieldline_cli_support)
+target_compile_definitions(test_cli_hardening PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
+                           FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_dependencies(test_cli_hardening fieldline)

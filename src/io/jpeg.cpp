@@ -18,6 +18,14 @@ struct TjFree {
 using TjHandle = std::unique_ptr<void, TjFree>;
 
 std::string tj_message(void* handle) { return tjGetErrorStr2(handle); }
+
+// Baseline Huffman coding spends at least 2 bits per 8x8 block and component (a DC difference
+// and an end-of-block code), so at most 256 pixels per byte; progressive files with end-of-band
+// runs can go further, which TJFLAG_LIMITSCANS (at most 500 scans) bounds in time. A header
+// claiming more than 2048 pixels per byte of the whole file is refused before the pixels are
+// allocated: no real file comes near it (a flat 2000x2000 frame is 63 pixels per byte in colour,
+// 85 in grey, with libjpeg-turbo's baseline encoder).
+constexpr double kMaxJpegPixelsPerByte = 2048;
 }  // namespace
 
 namespace detail {
@@ -33,11 +41,19 @@ Image decode_jpeg(const std::uint8_t* bytes, std::size_t size) {
   // TurboJPEG 2.1 reports success with a 0x0 size when the data ends before the frame header.
   if (width == 0 || height == 0) throw ImageFileError("malformed or truncated JPEG: no frame header");
   check_decoded_size(width, height);
+  if (colourspace == TJCS_CMYK || colourspace == TJCS_YCCK) {
+    throw ImageFileError("unsupported JPEG: CMYK/YCCK colour (only grey and RGB/YCbCr files are read)");
+  }
+  if (static_cast<double>(width) * height > kMaxJpegPixelsPerByte * static_cast<double>(size)) {
+    throw ImageFileError("truncated JPEG: header says " + std::to_string(width) + "x" + std::to_string(height) +
+                         ", more pixels than " + std::to_string(size) + " bytes can hold (at most " +
+                         std::to_string(static_cast<int>(kMaxJpegPixelsPerByte)) + " per byte)");
+  }
   const bool grey = colourspace == TJCS_GRAY;
   Image image(width, height, grey ? PixelFormat::grey8 : PixelFormat::rgb8);
   if (tjDecompress2(handle.get(), bytes, static_cast<unsigned long>(size), image.data(), width,
                     static_cast<int>(image.stride()), height, grey ? TJPF_GRAY : TJPF_RGB,
-                    TJFLAG_STOPONWARNING) != 0) {
+                    TJFLAG_STOPONWARNING | TJFLAG_LIMITSCANS) != 0) {
     throw ImageFileError("malformed or truncated JPEG: " + tj_message(handle.get()));
   }
   return image;

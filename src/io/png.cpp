@@ -3,6 +3,8 @@
 
 #include <png.h>
 
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -20,14 +22,30 @@ struct PngImageFree {
 
 namespace {
 // libpng's simplified reader stops after the last image row and does not miss a lost IEND
-// chunk; a file without one was cut short, so it is refused like any other truncation.
+// chunk; a file without one was cut short, so it is refused like any other truncation. The
+// chunks are walked by their lengths (length, type, data, CRC), so that IEND's bytes inside
+// another chunk's data do not count.
 bool has_iend_chunk(const std::uint8_t* bytes, std::size_t size) {
-  static constexpr std::uint8_t kIend[8] = {0, 0, 0, 0, 'I', 'E', 'N', 'D'};
-  for (std::size_t at = size >= 12 ? size - 12 : 0; at + 12 <= size && at >= 8; --at) {
-    if (std::memcmp(bytes + at, kIend, 8) == 0) return true;
-    if (at == 8) break;
+  std::size_t at = 8;  // after the signature
+  while (size - at >= 12) {
+    const std::uint32_t length = static_cast<std::uint32_t>(bytes[at]) << 24 | static_cast<std::uint32_t>(bytes[at + 1]) << 16 |
+                                 static_cast<std::uint32_t>(bytes[at + 2]) << 8 | bytes[at + 3];
+    if (length > 0x7FFFFFFFu) return false;  // PNG's limit on a chunk length
+    if (std::memcmp(bytes + at + 4, "IEND", 4) == 0) return true;
+    if (length > size - at - 12) return false;  // the chunk runs past the end of the data
+    at += 12 + static_cast<std::size_t>(length);
   }
   return false;
+}
+
+// Deflate cannot expand data by more than 1032:1 (RFC 1951: a 258-byte match costs at least
+// two bits), and each PNG row holds a filter byte plus at least one bit per pixel. A header
+// claiming more raw data than 1032 times the whole file can hold is refused before the pixels
+// are allocated.
+constexpr double kMaxDeflateRatio = 1032;
+bool data_can_hold(std::uint32_t width, std::uint32_t height, std::size_t size) {
+  const double min_raw_bytes = static_cast<double>(height) * (1.0 + std::ceil(width / 8.0));
+  return min_raw_bytes <= kMaxDeflateRatio * static_cast<double>(size);
 }
 }  // namespace
 
@@ -40,6 +58,10 @@ Image decode_png(const std::uint8_t* bytes, std::size_t size) {
     throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
   }
   check_decoded_size(png.width, png.height);
+  if (!data_can_hold(png.width, png.height, size)) {
+    throw ImageFileError("truncated PNG: header says " + std::to_string(png.width) + "x" + std::to_string(png.height) +
+                         ", more than " + std::to_string(size) + " bytes can hold at deflate's largest ratio (1032:1)");
+  }
   const bool colour = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
   // A 16-bit file is read as 16-bit linear samples (libpng's assumption for 16-bit data without
   // a gAMA chunk, which keeps the stored values) and scaled to 8 bit here, like PNM; reading it

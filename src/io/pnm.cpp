@@ -78,8 +78,25 @@ Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
     throw ImageFileError("PNM maxval " + std::to_string(maxval) + " is outside 1..65535");
   }
   check_decoded_size(width, height);
-  Image image(static_cast<int>(width), static_cast<int>(height), channels == 3 ? PixelFormat::rgb8 : PixelFormat::grey8);
   const std::size_t samples = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * channels;
+  const std::string claimed = "header says " + std::to_string(width) + "x" + std::to_string(height);
+  // The data must be able to hold what the header claims before anything is allocated for it.
+  if (ascii) {
+    // Each ASCII sample takes at least one digit and one separator (the last one no separator).
+    if (reader.remaining() < 2 * samples - 1) {
+      throw ImageFileError("truncated PNM: " + claimed + ", needing at least " + std::to_string(2 * samples - 1) +
+                           " bytes of ASCII pixel samples, but the file has " + std::to_string(reader.remaining()));
+    }
+  } else {
+    reader.end_of_header();
+  }
+  const std::size_t bytes_per_sample = maxval > 255 ? 2 : 1;
+  const std::size_t needed = samples * bytes_per_sample;
+  if (!ascii && reader.remaining() < needed) {
+    throw ImageFileError("truncated PNM: " + claimed + ", needing " + std::to_string(needed) +
+                         " bytes of pixel data, but the file has " + std::to_string(reader.remaining()));
+  }
+  Image image(static_cast<int>(width), static_cast<int>(height), channels == 3 ? PixelFormat::rgb8 : PixelFormat::grey8);
   std::uint8_t* out = image.data();
 
   if (ascii) {
@@ -91,14 +108,6 @@ Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
     return image;
   }
 
-  reader.end_of_header();
-  const std::size_t bytes_per_sample = maxval > 255 ? 2 : 1;
-  const std::size_t needed = samples * bytes_per_sample;
-  if (reader.remaining() < needed) {
-    throw ImageFileError("truncated PNM: header says " + std::to_string(width) + "x" + std::to_string(height) +
-                         ", needing " + std::to_string(needed) + " bytes of pixel data, but the file has " +
-                         std::to_string(reader.remaining()));
-  }
   const std::uint8_t* in = reader.here();
   for (std::size_t s = 0; s < samples; ++s) {
     const long long value = bytes_per_sample == 2 ? (in[2 * s] << 8 | in[2 * s + 1]) : in[s];
@@ -112,6 +121,7 @@ Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
 
 std::vector<std::uint8_t> encode_pnm(const ImageView& image) {
   const Image packed = detail::packed_copy(image);
+  if (packed.empty()) throw ImageFileError("cannot encode an empty image as PNM");
   const std::string header = std::string(packed.format() == PixelFormat::grey8 ? "P5" : "P6") + "\n" +
                              std::to_string(packed.width()) + " " + std::to_string(packed.height()) + "\n255\n";
   std::vector<std::uint8_t> bytes(header.begin(), header.end());

@@ -1,12 +1,36 @@
 #include <gtest/gtest.h>
 
+#include <turbojpeg.h>
+
+#include <atomic>
 #include <cstdio>
+#include <cstdlib>
+#include <new>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "fieldline/io/image_file.hpp"
 #include "support/synthetic.hpp"
+
+// The largest single allocation made while `tracking` is on (hardening tests: readers must check
+// that the data can hold what the header claims before allocating for it).
+namespace {
+std::atomic<bool> tracking{false};
+std::atomic<std::size_t> largest_allocation{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (tracking.load(std::memory_order_relaxed) && size > largest_allocation.load(std::memory_order_relaxed)) {
+    largest_allocation.store(size, std::memory_order_relaxed);
+  }
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+// The replaced new and delete pair malloc with free; GCC sees both inlined and warns otherwise.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace fieldline::io {
 namespace {
@@ -158,6 +182,120 @@ TEST(ReadImage, FileProblemsHaveClearMessages) {
   std::ofstream(dir / "really_png.jpg", std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
                                                                 static_cast<std::streamsize>(png.size()));
   EXPECT_EQ(read_image((dir / "really_png.jpg").string()).width(), 4);
+}
+
+
+// ---- Hardening (issue 13) ---------------------------------------------------------------
+
+std::uint32_t crc32_of(const std::uint8_t* bytes, std::size_t size) {
+  std::uint32_t crc = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < size; ++i) {
+    crc ^= bytes[i];
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return ~crc;
+}
+
+void put_be32(std::vector<std::uint8_t>& bytes, std::size_t at, std::uint32_t value) {
+  for (int i = 0; i < 4; ++i) bytes[at + i] = static_cast<std::uint8_t>(value >> (24 - 8 * i));
+}
+
+std::vector<std::uint8_t> png_chunk(const std::string& type, const std::vector<std::uint8_t>& data) {
+  std::vector<std::uint8_t> chunk(8 + data.size() + 4);
+  put_be32(chunk, 0, static_cast<std::uint32_t>(data.size()));
+  std::copy(type.begin(), type.end(), chunk.begin() + 4);
+  std::copy(data.begin(), data.end(), chunk.begin() + 8);
+  put_be32(chunk, 8 + data.size(), crc32_of(chunk.data() + 4, 4 + data.size()));
+  return chunk;
+}
+
+// Decodes `bytes`, expecting a refusal, and returns the largest single allocation made meanwhile.
+std::size_t largest_allocation_refusing(const std::vector<std::uint8_t>& bytes) {
+  largest_allocation = 0;
+  tracking = true;
+  bool refused = false;
+  try {
+    decode(bytes);
+  } catch (const ImageFileError&) {
+    refused = true;
+  }
+  tracking = false;
+  EXPECT_TRUE(refused);
+  return largest_allocation.load();
+}
+
+// Defect 8: a small file whose header claims 16384x4096 is refused before the pixels are allocated.
+TEST(Hardening, ReadersCheckTheDataCanHoldTheHeaderBeforeAllocating) {
+  constexpr std::size_t kSmall = 1 << 20;  // far below the 64 MiB the header asks for
+  EXPECT_LT(largest_allocation_refusing(bytes_of("P5\n16384 4096\n255\n")), kSmall);
+  EXPECT_LT(largest_allocation_refusing(bytes_of("P6\n16384 4096\n255\n")), kSmall);
+  EXPECT_LT(largest_allocation_refusing(bytes_of("P3\n16384 4096\n255\n1 2 3\n")), kSmall);
+  EXPECT_LT(largest_allocation_refusing(bytes_of("P2\n16384 4096\n255\n1 2 3\n")), kSmall);
+  EXPECT_NE(decode_error(bytes_of("P6\n16384 4096\n255\n")).find("16384x4096"), std::string::npos);
+  // A real 16x16 PNG whose IHDR (with a fixed CRC) claims 16384x4096.
+  std::vector<std::uint8_t> png = encode_png(gradient(16, 16, PixelFormat::grey8).view());
+  put_be32(png, 16, 16384);
+  put_be32(png, 20, 4096);
+  put_be32(png, 29, crc32_of(png.data() + 12, 17));
+  EXPECT_LT(png.size(), 200u);
+  EXPECT_LT(largest_allocation_refusing(png), kSmall);
+  // A real 16x16 JPEG whose frame header claims 16384x4096.
+  std::vector<std::uint8_t> jpeg = encode_jpeg(gradient(16, 16, PixelFormat::rgb8).view(), 90);
+  bool patched = false;
+  for (std::size_t i = 2; i + 9 < jpeg.size() && !patched; ++i) {
+    if (jpeg[i] == 0xFF && (jpeg[i + 1] == 0xC0 || jpeg[i + 1] == 0xC2)) {
+      jpeg[i + 5] = 4096 >> 8, jpeg[i + 6] = 0;       // height
+      jpeg[i + 7] = 16384 >> 8, jpeg[i + 8] = 0;      // width
+      patched = true;
+    }
+  }
+  ASSERT_TRUE(patched);
+  EXPECT_LT(jpeg.size(), 1000u);
+  EXPECT_LT(largest_allocation_refusing(jpeg), kSmall);
+  // Files that do hold their pixels still decode.
+  EXPECT_EQ(decode(encode_png(Image(2000, 2000, PixelFormat::grey8, 9).view())).width(), 2000);
+  EXPECT_EQ(decode(encode_jpeg(Image(2000, 2000, PixelFormat::rgb8, 9).view(), 90)).width(), 2000);
+}
+
+// Defect 13: a PNG without IEND is refused even when IEND's bytes sit inside another chunk.
+TEST(Hardening, PngIendIsFoundByWalkingTheChunks) {
+  const std::vector<std::uint8_t> png = encode_png(gradient(16, 16, PixelFormat::grey8).view());
+  ASSERT_NO_THROW(decode(png));
+  std::vector<std::uint8_t> cut(png.begin(), png.end() - 12);  // the IEND chunk removed
+  const std::vector<std::uint8_t> iend = png_chunk("IEND", {});
+  std::vector<std::uint8_t> text = {'k', 0};
+  text.insert(text.end(), iend.begin(), iend.end());
+  const std::vector<std::uint8_t> disguised = png_chunk("tEXt", text);
+  cut.insert(cut.end(), disguised.begin(), disguised.end());
+  EXPECT_NE(decode_error(cut).find("IEND"), std::string::npos) << decode_error(cut);
+  // With a real IEND after that chunk, the file is whole.
+  cut.insert(cut.end(), iend.begin(), iend.end());
+  EXPECT_NO_THROW(decode(cut));
+}
+
+// Defect 13: a CMYK JPEG is a valid file of an unsupported kind, not a malformed one.
+TEST(Hardening, CmykJpegIsUnsupportedNotMalformed) {
+  tjhandle handle = tjInitCompress();
+  ASSERT_NE(handle, nullptr);
+  std::vector<unsigned char> cmyk(16 * 16 * 4, 100);
+  unsigned char* buffer = nullptr;
+  unsigned long size = 0;
+  ASSERT_EQ(tjCompress2(handle, cmyk.data(), 16, 16 * 4, 16, TJPF_CMYK, &buffer, &size, TJSAMP_444, 90, 0), 0);
+  const std::vector<std::uint8_t> jpeg(buffer, buffer + size);
+  tjFree(buffer);
+  tjDestroy(handle);
+  const std::string message = decode_error(jpeg);
+  EXPECT_NE(message.find("unsupported"), std::string::npos) << message;
+  EXPECT_EQ(message.find("malformed"), std::string::npos) << message;
+}
+
+// Defect 6: the encoders refuse a 0x0 image cleanly (no memset on a null pointer under UBSan).
+TEST(Hardening, EncodersRefuseEmptyImagesWithoutUndefinedBehaviour) {
+  const Image empty(0, 0, PixelFormat::rgb8);
+  EXPECT_THROW(encode_png(empty.view()), ImageFileError);
+  EXPECT_THROW(encode_jpeg(empty.view()), ImageFileError);
+  EXPECT_THROW(encode_pnm(empty.view()), ImageFileError);
+  EXPECT_THROW(encode_png(ImageView{}), ImageFileError);
 }
 
 }  // namespace
