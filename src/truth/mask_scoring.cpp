@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fieldline/truth/scoring.hpp"
+#include "segment_clip.hpp"
 
 namespace fieldline {
 
@@ -171,17 +172,23 @@ Score score_against_mask(const MaskTruth& truth, const std::vector<DetectedSegme
   Score score;
   score.segments = static_cast<int>(segments.size());
   const auto lookup = [&](const std::vector<float>& field, double u, double v) {
+    // Range-checked in floating point first: lround of 1e308 has no int to return.
+    if (!(u > -1 && v > -1 && u < truth.width && v < truth.height)) return std::numeric_limits<float>::infinity();
     const int x = static_cast<int>(std::lround(u)), y = static_cast<int>(std::lround(v));
     if (x < 0 || y < 0 || x >= truth.width || y >= truth.height) return std::numeric_limits<float>::infinity();
     return field[static_cast<std::size_t>(y) * truth.width + x];
   };
   for (const DetectedSegment& s : segments) {
-    const double length = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
-    score.detected_length += length;
-    const int n = std::max(1, static_cast<int>(std::ceil(length / params.sample_step_px)));
+    score.detected_length += detail::segment_length(s);
+    // Only samples inside the mask can be correct: the segment is clipped to it (plus a pixel)
+    // before sampling, so the work is bounded by the image, not by the coordinates.
+    const detail::ClippedSegment c = detail::clip_segment(s, truth.width, truth.height, 1.0);
+    if (!c.inside) continue;
+    const double length = c.length;
+    const int n = detail::sample_count(length, params.sample_step_px);
     for (int i = 0; i < n; ++i) {
       const double t = (i + 0.5) / n;
-      const double u = s.x0 + t * (s.x1 - s.x0), v = s.y0 + t * (s.y1 - s.y0);
+      const double u = c.x0 + t * (c.x1 - c.x0), v = c.y0 + t * (c.y1 - c.y0);
       if (lookup(truth.line_distance, u, v) <= params.margin_px || lookup(truth.limit_distance, u, v) <= params.margin_px) {
         score.correct_length += length / n;
       }

@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 
+#include "segment_clip.hpp"
+
 namespace fieldline {
 
 namespace {
@@ -91,8 +93,15 @@ class EdgeGrid {
 
  private:
   static constexpr int kCell = 16;
-  int column(double u) const { return std::clamp(static_cast<int>(std::floor(u / kCell)) + 1, 0, columns_ - 1); }
-  int row(double v) const { return std::clamp(static_cast<int>(std::floor(v / kCell)) + 1, 0, rows_ - 1); }
+  // Clamped before the conversion: a coordinate of 1e308 (or NaN from inf - inf) must not reach
+  // static_cast<int> (float-to-int overflow is undefined behaviour).
+  static int index(double value, int last) {
+    const double cell = std::floor(value / kCell) + 1;
+    if (!(cell > 0)) return 0;
+    return cell >= last ? last : static_cast<int>(cell);
+  }
+  int column(double u) const { return index(u, columns_ - 1); }
+  int row(double v) const { return index(v, rows_ - 1); }
   const std::vector<Edge>& edges_;
   int columns_ = 0, rows_ = 0;
   std::vector<std::vector<std::size_t>> cells_;
@@ -125,16 +134,25 @@ Score score_segments(const GroundTruth& truth, const std::vector<DetectedSegment
   add_edges(truth.limits, 0, true, edges);
   const EdgeGrid grid(edges, truth.width, truth.height, params.margin_px);
 
+  // Detections are sampled only over the image plus the widest tolerance band of the truth
+  // (rendered truth lies inside the image): length beyond it counts as detected, never as correct.
+  double widest = 0;
+  for (const Edge& e : edges) widest = std::max({widest, e.half_a, e.half_b});
+  const double pad = std::min(std::max(0.0, params.margin_px) + std::min(widest, double(kMaxImageSide)) + 1,
+                              4.0 * kMaxImageSide);
+
   // Precision, and each segment's line: the true line most of its correct samples lie on.
   std::vector<int> segments_per_line(line_ids.size(), 0);
   for (const DetectedSegment& s : segments) {
-    const double length = std::hypot(s.x1 - s.x0, s.y1 - s.y0);
-    score.detected_length += length;
-    const int n = std::max(1, static_cast<int>(std::ceil(length / params.sample_step_px)));
+    score.detected_length += detail::segment_length(s);
+    const detail::ClippedSegment c = detail::clip_segment(s, truth.width, truth.height, pad);
+    if (!c.inside) continue;  // nothing near the image: false, no line
+    const double length = c.length;
+    const int n = detail::sample_count(length, params.sample_step_px);
     std::map<int, int> votes;
     for (int i = 0; i < n; ++i) {
       const double t = (i + 0.5) / n;
-      const double u = s.x0 + t * (s.x1 - s.x0), v = s.y0 + t * (s.y1 - s.y0);
+      const double u = c.x0 + t * (c.x1 - c.x0), v = c.y0 + t * (c.y1 - c.y0);
       double best = std::numeric_limits<double>::infinity();
       int best_line = -2;
       for (std::size_t e : grid.near(u, v)) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "fieldline/truth/scoring.hpp"
@@ -142,6 +143,45 @@ TEST(MaskScoring, SyntheticMaskWithAKnownAnswer) {
   EXPECT_NEAR(across.precision(), (5.0 + 6.0) / 40.0, 0.03);
   EXPECT_DOUBLE_EQ(across.recall(), 0.0);
   EXPECT_THROW(mask_truth(mask.view(), 99), std::invalid_argument);
+}
+
+
+// Hardening (issue 13), defect 4: coordinates near the double range are scored without a
+// float-to-int overflow (caught by -fsanitize=float-cast-overflow) and without hanging.
+TEST(Scoring, HugeFiniteCoordinatesDoNotOverflow) {
+  const GroundTruth truth = two_lines();
+  const std::vector<DetectedSegment> segments = {{1e308, 1e308, -1e308, 5}, {-1e308, -1e308, 1e308, 1e308},
+                                                 {1e308, 100, 1e308, 100}, {50, 100, 250, 100}};
+  const Score score = score_segments(truth, segments);
+  EXPECT_GT(score.correct_length, 190.0);
+  GroundTruth wild = truth;
+  wild.lines.push_back({"wild", {{1e308, -1e308, 1e300}, {-1e308, 1e308, 1e300}}});
+  wild.limits.push_back({"wild limit", {{-1e308, 5, 0}, {1e308, 5, 0}}});
+  EXPECT_NO_THROW(score_segments(wild, segments));
+  Image mask(60, 40, PixelFormat::grey8, 255);
+  for (int x = 0; x < 60; ++x) mask.row(20)[x] = 127;
+  const MaskTruth mask_truth_ = mask_truth(mask.view(), 127);
+  const Score masked = score_against_mask(mask_truth_, segments);
+  EXPECT_GE(masked.correct_length, 0.0);
+}
+
+// Defect 5: a segment two billion pixels long is clipped to the image (plus a margin) before it is
+// sampled; its length outside counts as detected, never as correct.
+TEST(Scoring, HugeSegmentsAreClippedToTheImageBeforeSampling) {
+  const GroundTruth truth = two_lines();
+  const auto start = std::chrono::steady_clock::now();
+  const Score score = score_segments(truth, {{-1e9, 100, 1e9, 100}});
+  Image mask(60, 40, PixelFormat::grey8, 255);
+  for (int y = 19; y <= 21; ++y)
+    for (int x = 0; x < 60; ++x) mask.row(y)[x] = 127;
+  const Score masked = score_against_mask(mask_truth(mask.view(), 127), {{-1e9, 20, 1e9, 20}});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 2.0);
+  EXPECT_DOUBLE_EQ(score.detected_length, 2e9);
+  EXPECT_NEAR(score.correct_length, 200 + 2 * (4 + 3), 2.0);  // the true line and its tolerance band
+  EXPECT_GT(score.recall(), 0.3);
+  EXPECT_NEAR(masked.correct_length, 60, 2.0);  // only pixels inside the mask can be correct
+  EXPECT_DOUBLE_EQ(masked.recall(), 1.0);
 }
 
 }  // namespace
