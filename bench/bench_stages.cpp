@@ -267,7 +267,7 @@ void BM_CollinearPoints(benchmark::State& state) {
   }
   sort_points(points);
   CollinearityParams params;
-  params.max_search_points = 0;
+  params.max_search_points = kMaxSearchPoints;
   CollinearitySearch search(params);
   std::vector<Segment> segments;
   segments.reserve(1 << 20);

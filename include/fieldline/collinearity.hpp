@@ -14,15 +14,17 @@ struct CollinearityParams {
   /// Largest |d| that still counts as collinear, exclusive: collinear when |d| < tolerance.
   /// d is the 3x3 determinant in pixel^2 (twice the triangle's area). 0..1e9; the paper used 5.
   double tolerance = 5.0;
-  /// Cap on the sorted points that enter the cubic triple search (0 = no cap). When more points
-  /// are kept, only the first `max_search_points` in sorted order (smallest y) are searched. The
-  /// default 256 is above the 160 cells of the paper's 320x200 image with 20 px cells, so at the
-  /// paper's setting the cap never binds and the result is exactly the paper's.
+  /// Cap on the sorted points that enter the cubic triple search, 1..256 (there is no "no cap":
+  /// the search is cubic, and 256 points, every triple collinear, is the stated worst case of the
+  /// README's table). When more points are kept, only the first `max_search_points` in sorted
+  /// order (smallest y) are searched. The default 256 is above the 160 cells of the paper's
+  /// 320x200 image with 20 px cells, so at the paper's setting the cap never binds and the result
+  /// is exactly the paper's.
   int max_search_points = 256;
 };
 
 inline constexpr double kMaxTolerance = 1e9;
-inline constexpr int kMaxSearchPoints = 4096;
+inline constexpr int kMaxSearchPoints = 256;
 
 /// Throws std::invalid_argument naming the field ("collinearity.tolerance ...") when a value is
 /// out of range or NaN.

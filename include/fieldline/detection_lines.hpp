@@ -24,7 +24,8 @@ enum class RayOrigin : std::uint8_t {
 };
 
 struct DetectionLineParams {
-  /// Number of rays N, 2..4096. The paper's figure shows a dense fan; 64 is our default.
+  /// Number of rays N, 2..1024. The paper's figure shows a dense fan; 64 is our default. The
+  /// upper bound bounds the scan: at 640x480 about 400,000 ray pixels, each a possible transition.
   /// Upper half circle: theta_i = pi * i / (N - 1); full circle: theta_i = 2 pi i / N.
   int ray_count = 64;
   /// Where the rays start (see RayOrigin).
@@ -34,7 +35,7 @@ struct DetectionLineParams {
   int origin_y = 0;
 };
 
-inline constexpr int kMaxRayCount = 4096;
+inline constexpr int kMaxRayCount = 1024;
 
 /// Throws std::invalid_argument naming the field ("detection_lines.ray_count ...") when a value
 /// is out of range. Image-dependent checks (a pixel origin inside the image) happen in

@@ -10,10 +10,12 @@
 namespace fieldline {
 
 struct SelectionGridParams {
-  /// Cell side in pixels, 1..4096. The paper: "20 pixels size cells", a 16x10 grid at 320x200.
+  /// Cell side in pixels, 2..4096. The paper: "20 pixels size cells", a 16x10 grid at 320x200.
+  /// The lower bound bounds the work: at most W*H/4 kept points to sort (76,800 at 640x480).
   int cell_size = 20;
 };
 
+inline constexpr int kMinCellSize = 2;
 inline constexpr int kMaxCellSize = 4096;
 
 /// Throws std::invalid_argument naming "selection_grid.cell_size" when out of range.

@@ -16,9 +16,9 @@ void validate(const CollinearityParams& params) {
     throw std::invalid_argument("collinearity.tolerance must be a number in 0..1e9, got " +
                                 std::to_string(params.tolerance));
   }
-  if (params.max_search_points < 0 || params.max_search_points > kMaxSearchPoints) {
-    throw std::invalid_argument("collinearity.max_search_points must be in 0.." +
-                                std::to_string(kMaxSearchPoints) + " (0 = no cap), got " +
+  if (params.max_search_points < 1 || params.max_search_points > kMaxSearchPoints) {
+    throw std::invalid_argument("collinearity.max_search_points must be in 1.." +
+                                std::to_string(kMaxSearchPoints) + ", got " +
                                 std::to_string(params.max_search_points));
   }
 }
@@ -58,7 +58,7 @@ MergeCase SegmentAccumulator::add(PixelPoint p_i, PixelPoint p_k) {
 namespace {
 std::size_t search_size(const std::vector<ScanPoint>& points, const CollinearityParams& params) {
   const std::size_t n = points.size();
-  return params.max_search_points > 0 ? std::min(n, static_cast<std::size_t>(params.max_search_points)) : n;
+  return std::min(n, static_cast<std::size_t>(params.max_search_points));
 }
 }  // namespace
 

@@ -7,8 +7,9 @@
 namespace fieldline {
 
 void validate(const SelectionGridParams& params) {
-  if (params.cell_size < 1 || params.cell_size > kMaxCellSize) {
-    throw std::invalid_argument("selection_grid.cell_size must be in 1.." + std::to_string(kMaxCellSize) +
+  if (params.cell_size < kMinCellSize || params.cell_size > kMaxCellSize) {
+    throw std::invalid_argument("selection_grid.cell_size must be in " + std::to_string(kMinCellSize) + ".." +
+                                std::to_string(kMaxCellSize) +
                                 ", got " + std::to_string(params.cell_size));
   }
 }

@@ -54,7 +54,7 @@ TEST(SegmentAccumulator, EachMergeCase) {
   EXPECT_EQ(segments.add({1, 1}, {2, 2}), MergeCase::first_segment);
 }
 
-std::vector<Segment> reference(const std::vector<ScanPoint>& points, double tolerance = 5.0, int cap = 0) {
+std::vector<Segment> reference(const std::vector<ScanPoint>& points, double tolerance = 5.0, int cap = kMaxSearchPoints) {
   std::vector<Segment> segments;
   CollinearityParams params;
   params.tolerance = tolerance;
@@ -141,7 +141,7 @@ TEST(CollinearitySearchOracle, RandomPointSetsIncludingTiesAndDegenerateCases) {
     const int count = test::uniform(engine, 0, kind == 4 ? 8 : 60);
     const int rays = test::uniform(engine, 1, 8);
     params.tolerance = static_cast<double>(test::uniform(engine, 0, 40)) / 2.0;
-    params.max_search_points = trial % 7 == 0 ? test::uniform(engine, 1, 30) : 0;
+    params.max_search_points = trial % 7 == 0 ? test::uniform(engine, 1, 30) : kMaxSearchPoints;
     const bool distinct = kind != 3;  // kind 3: duplicate coordinates, the general (b) path
     const auto points = test::random_points(engine, count, size, kind == 2 ? 3 : size, rays, distinct);
     expect_same_as_reference(points, params, "trial " + std::to_string(trial));
@@ -163,7 +163,7 @@ TEST(CollinearitySearchOracle, RandomImagesThroughThePipeline) {
     params.transitions.trigger = test::uniform(engine, 0, 120);
     params.selection_grid.cell_size = test::uniform(engine, 2, 12);
     params.collinearity.tolerance = test::uniform(engine, 1, 30);
-    params.collinearity.max_search_points = 0;
+    params.collinearity.max_search_points = kMaxSearchPoints;
     PaperDetector detector(params);
     PaperResult result;
     detector.detect(image.view(), result);

@@ -51,7 +51,8 @@ TEST(SelectionGrid, CellSizeGuards) {
   EXPECT_THROW(validate(SelectionGridParams{0}), std::invalid_argument);
   EXPECT_THROW(validate(SelectionGridParams{-3}), std::invalid_argument);
   EXPECT_THROW(validate(SelectionGridParams{kMaxCellSize + 1}), std::invalid_argument);
-  EXPECT_NO_THROW(validate(SelectionGridParams{1}));
+  EXPECT_THROW(validate(SelectionGridParams{1}), std::invalid_argument);  // issue 13: bounded work
+  EXPECT_NO_THROW(validate(SelectionGridParams{kMinCellSize}));
 }
 
 }  // namespace
