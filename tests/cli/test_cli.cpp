@@ -217,8 +217,8 @@ TEST_F(Cli, EveryParameterOutOfRangeFromFlagsIsAUsageError) {
   // The paper's flags do not silently do nothing in robust mode.
   expect_one_line_error("detect --trigger 40 " + path("good.png"), 2, "--trigger applies to --mode paper");
   expect_one_line_error("detect --origin centre " + path("good.png"), 2, "--origin applies to --mode paper");
-  // An origin outside this image is a problem of this image, not of the flags.
-  expect_one_line_error("detect --origin 400,10" + image, 3, "lies outside the 320x200 image");
+  // An origin outside this image is a parameter error (exit 2), though only the image shows it.
+  expect_one_line_error("detect --origin 400,10" + image, 2, "lies outside the 320x200 image");
 }
 
 TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
@@ -227,7 +227,7 @@ TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
     write_text("config.yaml", yaml);
     expect_one_line_error("detect --config " + path("config.yaml") + image, 2, what);
   };
-  yaml_error("detection_lines: {ray_count: 1}", "config.yaml: detection_lines.ray_count must be in 2..4096, got 1");
+  yaml_error("detection_lines: {ray_count: 1}", "config.yaml: detection_lines.ray_count must be in 2..1024, got 1");
   yaml_error("detection_lines: {ray_count: -64}", "detection_lines.ray_count");
   yaml_error("detection_lines: {ray_count: 2.5}", "detection_lines.ray_count: expected an integer, got '2.5'");
   yaml_error("detection_lines: {origin: sideways}", "detection_lines.origin");

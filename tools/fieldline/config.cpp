@@ -78,7 +78,7 @@ Enum choice(const YAML::Node& value, const std::string& source, const std::strin
             Enum first, const char* second_name, Enum second) {
   const std::string text = yaml::text(value, source, path);
   if (text == first_name) return first;
-  if (text != second_name) fail(source, path, std::string("expected ") + first_name + " or " + second_name + ", got '" + text + "'");
+  if (text != second_name) fail(source, path, std::string("expected ") + first_name + " or " + second_name + ", got '" + yaml::one_line(text) + "'");
   return second;
 }
 
@@ -146,7 +146,8 @@ void parse_origin(const std::string& text, DetectionLineParams& params) {
       return;
     }
   }
-  throw ConfigError("origin must be 'bottom', 'centre' or 'X,Y' with integer pixel coordinates, got '" + text + "'");
+  throw ConfigError("origin must be 'bottom', 'centre' or 'X,Y' with integer pixel coordinates, got '" +
+                    yaml::one_line(text) + "'");
 }
 
 std::string origin_text(const DetectionLineParams& params) {
@@ -166,7 +167,7 @@ const char* mode_name(DetectorMode mode) { return mode == DetectorMode::paper ? 
 DetectorMode mode_from_name(const std::string& name) {
   if (name == "paper") return DetectorMode::paper;
   if (name == "robust") return DetectorMode::robust;
-  throw ConfigError("mode must be robust or paper, got '" + name + "'");
+  throw ConfigError("mode must be robust or paper, got '" + yaml::one_line(name) + "'");
 }
 
 void apply_yaml_config(const std::string& yaml_text, const std::string& source, DetectorConfig& config) {

@@ -66,14 +66,14 @@ void add_param_flags(CLI::App& command, ParamFlags& flags) {
       ->check(CLI::ExistingFile);
   command.add_option("--mode", flags.mode, "robust (default) or paper (the paper's method, exactly)")
       ->check(CLI::IsMember({"robust", "paper"}));
-  flags.ray_count_option = command.add_option("--rays", flags.ray_count, "paper mode: number of detection lines N (2..4096; 64)");
+  flags.ray_count_option = command.add_option("--rays", flags.ray_count, "paper mode: number of detection lines N (2..1024; 64)");
   command.add_option("--origin", flags.origin, "paper mode: ray origin: bottom, centre (full circle) or X,Y (bottom)");
   flags.trigger_option = command.add_option("--trigger", flags.trigger, "paper mode: transition when |A-B| > T (0..255; 50)");
-  flags.cell_size_option = command.add_option("--cell", flags.cell_size, "paper mode: selection grid cell size in px (1..4096; 20)");
+  flags.cell_size_option = command.add_option("--cell", flags.cell_size, "paper mode: selection grid cell size in px (2..4096; 20)");
   flags.tolerance_option =
       command.add_option("--tolerance", flags.tolerance, "paper mode: collinear when |determinant| < D (0..1e9; 5)");
   flags.max_search_points_option = command.add_option(
-      "--max-search-points", flags.max_search_points, "paper mode: cap on points in the triple search, 0 = none (0..4096; 256)");
+      "--max-search-points", flags.max_search_points, "paper mode: cap on points in the triple search (1..256; 256)");
 }
 
 RobustDetector& RobustDetectors::for_size(int width, int height) {
@@ -193,21 +193,34 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
   std::map<std::string, int> stems_used;
   int exit_code = kExitOk;
   const auto note_failure = [&exit_code](int code) {
-    // The most serious failure wins: internal > output > input.
-    const auto rank = [](int c) { return c == kExitInternal ? 3 : c == kExitOutput ? 2 : c == kExitInput ? 1 : 0; };
+    // The most serious failure wins: internal > output > usage (a parameter that does not fit an
+    // image) > input.
+    const auto rank = [](int c) {
+      return c == kExitInternal ? 4 : c == kExitOutput ? 3 : c == kExitUsage ? 2 : c == kExitInput ? 1 : 0;
+    };
     if (rank(code) > rank(exit_code)) exit_code = code;
   };
   for (const std::string& path : options.images) {
     try {
       const Image image = io::read_image(path);
+      if (paper && params.detection_lines.origin == RayOrigin::pixel && image.width() >= 2 && image.height() >= 2) {
+        // A pixel origin outside the image is the parameter's fault, not the image's.
+        try {
+          ray_origin(image.width(), image.height(), params.detection_lines);
+        } catch (const std::invalid_argument& error) {
+          err << "fieldline: " << path << ": --origin/detection_lines.origin does not fit: " << error.what() << "\n";
+          note_failure(kExitUsage);
+          continue;
+        }
+      }
       // Serialised whole before writing: a failure cannot leave half an object behind.
       std::string line;
       if (paper) {
         detector.detect(image.view(), result);
-        line = result_to_json(path, config, result).dump();
+        line = json_text(result_to_json(path, config, result));
       } else {
         robust.for_size(image.width(), image.height()).detect(image.view(), robust_result);
-        line = result_to_json(path, config, robust_result).dump();
+        line = json_text(result_to_json(path, config, robust_result));
       }
       *json << line << "\n";
       json->flush();

@@ -16,6 +16,7 @@
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/truth/suite.hpp"
+#include "json_output.hpp"
 #include "scene_config.hpp"
 
 namespace fieldline::cli {
@@ -108,7 +109,13 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   std::filesystem::path image_dir = options.keep_dir;
   const bool temporary = options.keep_dir.empty();
   if (temporary) image_dir = std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(image_dir);
+  std::error_code dir_error;  // e.g. --keep-dir names a file: an output error, not an exception
+  std::filesystem::create_directories(image_dir, dir_error);
+  if (dir_error || !std::filesystem::is_directory(image_dir)) {
+    err << "fieldline: " << image_dir.string() << ": cannot create the image folder"
+        << (dir_error ? ": " + dir_error.message() : std::string()) << "\n";
+    return kExitOutput;
+  }
   const bool external = !options.command.empty();
   PaperDetector detector(config.paper);
   PaperResult result;
@@ -193,9 +200,8 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     }
   }
   if (options.format == "json") {
-    out << nlohmann::json{{"suite", suite.name}, {"detector", external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)"},
-                          {"rows", json_rows}}
-               .dump()
+    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)"},
+                          {"rows", json_rows}})
         << "\n";
   } else {
     out << table.str();

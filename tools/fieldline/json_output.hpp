@@ -11,6 +11,12 @@
 
 namespace fieldline::cli {
 
+/// JSON text for output. Strings that are not valid UTF-8 (a file name in another encoding)
+/// get U+FFFD for each bad byte instead of making dump() throw.
+inline std::string json_text(const nlohmann::json& json, int indent = -1) {
+  return json.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 /// Paper mode: {"image", "width", "height", "mode", "params", "points", "segments", "transitions",
 /// "timing_us"}.
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const PaperResult& result);

@@ -8,6 +8,7 @@
 #include "exit_codes.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/truth/suite.hpp"
+#include "json_output.hpp"
 #include "scene_config.hpp"
 
 namespace fieldline::cli {
@@ -54,7 +55,7 @@ std::string write_scene(const std::filesystem::path& dir, const std::string& nam
   const std::vector<std::uint8_t> png = io::encode_png(image.view());
   const std::filesystem::path image_path = dir / (name + ".png");
   write_bytes(image_path, std::string(png.begin(), png.end()));
-  write_bytes(dir / (name + ".truth.json"), scene_json(scene, truth, image_path.filename().string(), field).dump() + "\n");
+  write_bytes(dir / (name + ".truth.json"), json_text(scene_json(scene, truth, image_path.filename().string(), field)) + "\n");
   return image_path.string();
 }
 
@@ -87,6 +88,7 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
       const auto [w, h] = parse_size(o.size);
       camera = camera.resized(w, h);
     }
+    check_render_size(camera, o.size.empty() ? o.camera : "--size");
     pose = parse_pose(o.pose);
     look = look_from_name(o.look);
   } catch (const ConfigError& error) {
@@ -129,10 +131,10 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
         }
         steps.push_back({{"image", name + ".png"}, {"truth", name + ".truth.json"}, {"pose", pose_to_json(p)},
                          {"odometry", odometry}});
-        out << nlohmann::json{{"image", image}}.dump() << "\n";
+        out << json_text(nlohmann::json{{"image", image}}) << "\n";
         previous = p;
       }
-      write_bytes(dir / "sequence.json", nlohmann::json{{"field", o.field}, {"steps", steps}}.dump(1) + "\n");
+      write_bytes(dir / "sequence.json", json_text(nlohmann::json{{"field", o.field}, {"steps", steps}}, 1) + "\n");
       return kExitOk;
     }
     for (int i = 0; i < o.count; ++i) {
@@ -142,10 +144,12 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
       if (!o.random_poses) scene.truth = ground_truth(scene.scene);
       const std::string name = "render_" + std::to_string(10000 + i).substr(1);
       const std::string image = write_scene(dir, name, scene.scene, scene.truth, o.colour, o.field);
-      out << nlohmann::json{{"image", image}, {"truth", (dir / (name + ".truth.json")).string()}}.dump() << "\n";
+      out << json_text(nlohmann::json{{"image", image}, {"truth", (dir / (name + ".truth.json")).string()}}) << "\n";
     }
   } catch (const std::exception& e) {
-    err << "fieldline: " << o.out_dir << ": " << e.what() << "\n";
+    // write_bytes' messages already name the file inside the folder: the folder is not repeated.
+    const std::string what = e.what();
+    err << "fieldline: " << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what) << "\n";
     return kExitOutput;
   }
   return kExitOk;

@@ -17,7 +17,7 @@ auto wrap_invalid(const std::string& source, Build build) {
   try {
     return build();
   } catch (const std::invalid_argument& error) {
-    throw ConfigError(source + ": " + error.what());
+    throw ConfigError(source + ": " + yaml::one_line(error.what(), 300));
   }
 }
 
@@ -37,7 +37,7 @@ std::vector<double> parse_numbers(const std::string& text, char separator, std::
     }
     start = end + 1;
   }
-  throw ConfigError(what + " '" + text + "' is malformed");
+  throw ConfigError(what + " '" + yaml::one_line(text) + "' is malformed");
 }
 
 }  // namespace
@@ -51,6 +51,8 @@ FieldModel load_field(const std::string& preset_or_path) {
   }
   const std::string& source = preset_or_path;
   const YAML::Node root = yaml::load_file(source);
+  // Indexing a scalar or a list by key throws in yaml-cpp: the shape is checked first.
+  if (!root.IsMap()) yaml::fail(source, "(top level)", "expected a mapping of keys");
   FieldLetters letters;
   bool have_league = false;
   if (root["preset"]) {
@@ -70,7 +72,7 @@ FieldModel load_field(const std::string& preset_or_path) {
       } else if (convention == "line_centre") {
         letters.measured_to = MeasuredTo::line_centre;
       } else {
-        yaml::fail(source, path, "expected outer_line_edge or line_centre, got '" + convention + "'");
+        yaml::fail(source, path, "expected outer_line_edge or line_centre, got '" + yaml::one_line(convention) + "'");
       }
     } else if (key == "letters") {
       yaml::for_each_key(value, source, path, [&](const std::string& letter, const YAML::Node& v, const std::string& p) {
@@ -93,7 +95,7 @@ PinholeCamera load_pinhole_camera(const std::string& path) {
   yaml::for_each_key(root, path, "", [&](const std::string& key, const YAML::Node& value, const std::string& p) {
     if (key == "type") {
       const std::string type = yaml::text(value, path, p);
-      if (type != "pinhole") yaml::fail(path, p, "expected 'pinhole', got '" + type + "'");
+      if (type != "pinhole") yaml::fail(path, p, "expected 'pinhole', got '" + yaml::one_line(type) + "'");
     } else if (key == "width") {
       k.width = yaml::integer(value, path, p);
     } else if (key == "height") {
@@ -133,7 +135,7 @@ OmniCamera load_omni_camera(const std::string& path) {
   yaml::for_each_key(root, path, "", [&](const std::string& key, const YAML::Node& value, const std::string& p) {
     if (key == "type") {
       const std::string type = yaml::text(value, path, p);
-      if (type != "omni") yaml::fail(path, p, "expected 'omni', got '" + type + "'");
+      if (type != "omni") yaml::fail(path, p, "expected 'omni', got '" + yaml::one_line(type) + "'");
     } else if (key == "width") {
       calibration.width = yaml::integer(value, path, p);
     } else if (key == "height") {
@@ -178,11 +180,20 @@ RobotPose parse_pose(const std::string& text) {
 
 std::pair<int, int> parse_size(const std::string& text) {
   const std::vector<double> v = parse_numbers(text, 'x', 2, "size (WxH)");
-  if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 2 || v[1] < 2 || v[0] > kMaxImageSide ||
-      v[1] > kMaxImageSide) {
-    throw ConfigError("size '" + text + "' must be two integers in 2.." + std::to_string(kMaxImageSide));
+  if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 2 || v[1] < 2 || v[0] > kMaxRenderSide ||
+      v[1] > kMaxRenderSide) {
+    throw ConfigError("size '" + yaml::one_line(text) + "' must be two integers in 2.." + std::to_string(kMaxRenderSide));
   }
   return {static_cast<int>(v[0]), static_cast<int>(v[1])};
+}
+
+void check_render_size(const PinholeCamera& camera, const std::string& source) {
+  const PinholeIntrinsics& k = camera.intrinsics();
+  if (k.width > kMaxRenderSide || k.height > kMaxRenderSide) {
+    throw ConfigError(source + ": image size " + std::to_string(k.width) + "x" + std::to_string(k.height) +
+                      " is over the renderer's cap of " + std::to_string(kMaxRenderSide) + "x" +
+                      std::to_string(kMaxRenderSide) + " (give --size)");
+  }
 }
 
 namespace {
@@ -200,6 +211,14 @@ nlohmann::json pieces_to_json(const std::vector<TruthPiece>& pieces) {
   return out;
 }
 
+// A finite number, or a ConfigError naming `what` (JSON parsers read 1e999 as infinity).
+double finite_number(const nlohmann::json& value, const std::string& source, const std::string& what) {
+  if (!value.is_number()) throw ConfigError(source + ": " + what + " must be a number");
+  const double number = value.get<double>();
+  if (!std::isfinite(number)) throw ConfigError(source + ": " + what + " must be finite");
+  return number;
+}
+
 std::vector<TruthPiece> pieces_from_json(const nlohmann::json& json, const std::string& source, const char* key) {
   std::vector<TruthPiece> pieces;
   if (!json.contains(key) || !json[key].is_array()) throw ConfigError(source + ": '" + key + "' must be a list");
@@ -208,16 +227,37 @@ std::vector<TruthPiece> pieces_from_json(const nlohmann::json& json, const std::
     if (!piece.is_object() || !piece.contains("samples") || !piece["samples"].is_array()) {
       throw ConfigError(source + ": each entry of '" + key + "' needs a 'samples' list");
     }
-    out.line = piece.value("line", std::string());
+    if (piece.contains("line")) {
+      if (!piece["line"].is_string()) throw ConfigError(source + ": a '" + key + "' entry's 'line' must be a string");
+      out.line = piece["line"].get<std::string>();
+    }
     for (const auto& s : piece["samples"]) {
       if (!s.is_array() || s.size() != 3 || !s[0].is_number() || !s[1].is_number() || !s[2].is_number()) {
-        throw ConfigError(source + ": a sample of '" + out.line + "' is not [u, v, half_width]");
+        throw ConfigError(source + ": a sample of '" + yaml::one_line(out.line) + "' is not [u, v, half_width]");
       }
-      out.samples.push_back({s[0].get<double>(), s[1].get<double>(), s[2].get<double>()});
+      const std::string what = "a sample of '" + yaml::one_line(out.line) + "'";
+      out.samples.push_back({finite_number(s[0], source, what), finite_number(s[1], source, what),
+                             finite_number(s[2], source, what)});
     }
     pieces.push_back(std::move(out));
   }
   return pieces;
+}
+
+// An integer field in 1..kMaxImageSide, range-checked before it is converted (4294967306 is not 10).
+int image_side(const nlohmann::json& json, const std::string& source, const char* key) {
+  const nlohmann::json& value = json[key];
+  std::int64_t side = 0;
+  if (value.is_number_unsigned()) {
+    side = value.get<std::uint64_t>() <= std::uint64_t(kMaxImageSide) ? static_cast<std::int64_t>(value.get<std::uint64_t>()) : -1;
+  } else if (value.is_number_integer()) {
+    side = value.get<std::int64_t>();
+  }
+  if (side < 1 || side > kMaxImageSide) {
+    throw ConfigError(source + ": '" + key + "' must be an integer in 1.." + std::to_string(kMaxImageSide) + ", got " +
+                      yaml::one_line(value.dump(), 30));
+  }
+  return static_cast<int>(side);
 }
 }  // namespace
 
@@ -232,13 +272,15 @@ GroundTruth truth_from_json(const nlohmann::json& json, const std::string& sourc
     throw ConfigError(source + ": not a ground-truth file (needs integer 'width' and 'height')");
   }
   GroundTruth truth;
-  truth.width = json["width"].get<int>();
-  truth.height = json["height"].get<int>();
-  if (truth.width < 1 || truth.height < 1 || truth.width > kMaxImageSide || truth.height > kMaxImageSide) {
-    throw ConfigError(source + ": width and height must be in 1.." + std::to_string(kMaxImageSide));
-  }
-  if (json.contains("pose") && json["pose"].is_object()) {
-    truth.pose = {json["pose"].value("x", 0.0), json["pose"].value("y", 0.0), json["pose"].value("theta", 0.0)};
+  truth.width = image_side(json, source, "width");
+  truth.height = image_side(json, source, "height");
+  if (json.contains("pose")) {
+    const nlohmann::json& pose = json["pose"];
+    if (!pose.is_object()) throw ConfigError(source + ": 'pose' must be an object {x, y, theta}");
+    const auto field = [&](const char* key) {
+      return pose.contains(key) ? finite_number(pose[key], source, std::string("pose.") + key) : 0.0;
+    };
+    truth.pose = {field("x"), field("y"), field("theta")};
   }
   truth.lines = pieces_from_json(json, source, "lines");
   truth.limits = pieces_from_json(json, source, "limits");

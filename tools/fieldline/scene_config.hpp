@@ -48,8 +48,13 @@ nlohmann::json pose_to_json(const RobotPose& pose);
 
 /// "X,Y,THETA" (metres, metres, radians). Throws ConfigError.
 RobotPose parse_pose(const std::string& text);
-/// "WxH". Throws ConfigError.
+/// Largest width or height `render` and suites draw: the renderer needs about 24 bytes per
+/// pixel, so 4096x4096 is about 400 MB and 16384x16384 would be 6.4 GB.
+inline constexpr int kMaxRenderSide = 4096;
+/// "WxH", each in 2..kMaxRenderSide. Throws ConfigError.
 std::pair<int, int> parse_size(const std::string& text);
+/// Throws ConfigError (naming `source`) if the camera's image is over kMaxRenderSide.
+void check_render_size(const PinholeCamera& camera, const std::string& source);
 
 /// Ground truth file: {"width", "height", "pose", "camera", "look", "seed", "field",
 /// "lines": [{"line": name, "samples": [[u, v, half_width], ...]}], "limits": [...]}.

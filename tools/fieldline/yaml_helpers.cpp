@@ -8,8 +8,37 @@
 
 namespace fieldline::cli::yaml {
 
+std::string one_line(const std::string& value, std::size_t max_length) {
+  std::string out;
+  std::size_t kept = 0;
+  for (const char c : value) {
+    if (kept == max_length) {
+      out += "...";
+      break;
+    }
+    ++kept;
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (byte < 0x20 || byte == 0x7F) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[byte >> 4];
+      out += kHex[byte & 0xF];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 [[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem) {
-  throw ConfigError(source + ": " + path + ": " + problem);
+  // Whatever reached the message (a key, a value, a library's text) is kept on one line.
+  throw ConfigError(source + ": " + one_line(path, 200) + ": " + one_line(problem, 300));
 }
 
 std::string text(const YAML::Node& node, const std::string& source, const std::string& path) {
@@ -22,9 +51,9 @@ int integer(const YAML::Node& node, const std::string& source, const std::string
   errno = 0;
   char* end = nullptr;
   const long value = std::strtol(value_text.c_str(), &end, 10);
-  if (value_text.empty() || *end != '\0') fail(source, path, "expected an integer, got '" + value_text + "'");
+  if (value_text.empty() || *end != '\0') fail(source, path, "expected an integer, got '" + one_line(value_text) + "'");
   if (errno == ERANGE || value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max()) {
-    fail(source, path, "integer '" + value_text + "' is out of range");
+    fail(source, path, "integer '" + one_line(value_text) + "' is out of range");
   }
   return static_cast<int>(value);
 }
@@ -37,7 +66,7 @@ double number(const YAML::Node& node, const std::string& source, const std::stri
   if (value_text == "-.inf" || value_text == "-.Inf") return -std::numeric_limits<double>::infinity();
   char* end = nullptr;
   const double value = std::strtod(value_text.c_str(), &end);
-  if (value_text.empty() || *end != '\0') fail(source, path, "expected a number, got '" + value_text + "'");
+  if (value_text.empty() || *end != '\0') fail(source, path, "expected a number, got '" + one_line(value_text) + "'");
   return value;
 }
 
@@ -45,7 +74,7 @@ bool boolean(const YAML::Node& node, const std::string& source, const std::strin
   const std::string value = text(node, source, path);
   if (value == "true" || value == "yes" || value == "on") return true;
   if (value == "false" || value == "no" || value == "off") return false;
-  fail(source, path, "expected true or false, got '" + value + "'");
+  fail(source, path, "expected true or false, got '" + one_line(value) + "'");
 }
 
 YAML::Node parse(const std::string& yaml_text, const std::string& source) {

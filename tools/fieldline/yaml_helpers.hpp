@@ -10,6 +10,10 @@
 
 namespace fieldline::cli::yaml {
 
+/// A value from a file made fit for a one-line message: control characters (a block scalar's
+/// newlines) escaped as \n, \t or \xHH, and at most `max_length` characters kept ("..." after).
+std::string one_line(const std::string& value, std::size_t max_length = 60);
+
 [[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem);
 std::string text(const YAML::Node& node, const std::string& source, const std::string& path);
 int integer(const YAML::Node& node, const std::string& source, const std::string& path);
@@ -27,8 +31,12 @@ template <typename Handler>
 void for_each_key(const YAML::Node& map, const std::string& source, const std::string& prefix, Handler handle) {
   if (!map.IsMap()) fail(source, prefix.empty() ? std::string("(top level)") : prefix, "expected a mapping of keys");
   for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
-    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    // A key may be any node in YAML (`? [a, b]`); ours are all plain names.
+    if (!entry.first.IsScalar()) {
+      fail(source, prefix.empty() ? std::string("(top level)") : prefix, "a key must be a plain name, not a list or mapping");
+    }
+    const std::string key = entry.first.Scalar();
+    const std::string path = prefix.empty() ? one_line(key) : prefix + "." + one_line(key);
     if (!handle(key, entry.second, path)) fail(source, path, "unknown key");
   }
 }
