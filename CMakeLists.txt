@@ -14,6 +14,14 @@ option(FIELDLINE_BUILD_TESTS "Build the GoogleTest suite" ${FIELDLINE_TOP_LEVEL}
 option(FIELDLINE_BUILD_TOOLS "Build the fieldline command-line tool" ${FIELDLINE_TOP_LEVEL})
 option(FIELDLINE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark)" ${FIELDLINE_TOP_LEVEL})
 option(FIELDLINE_WERROR "Treat warnings as errors" ${FIELDLINE_TOP_LEVEL})
+option(FIELDLINE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
+if(FIELDLINE_FUZZ)
+  # Everything instrumented for libFuzzer's coverage and checked by ASan and UBSan, including the
+  # float-to-int overflow check that -fsanitize=undefined leaves out.
+  add_compile_options(-g -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -145,4 +153,8 @@ endif()
 if(FIELDLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(FIELDLINE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

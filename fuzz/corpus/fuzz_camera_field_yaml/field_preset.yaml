@@ -1,0 +1,2 @@
+preset: spl
+letters: {A: 9.0}

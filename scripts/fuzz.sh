@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang-14, ASan + UBSan incl. float-cast-overflow) into build-fuzz
+# and runs each for SECONDS on its seed corpus (fuzz/corpus/<target>, copied so the repo's seeds
+# stay small). Findings (crash-*, timeout-*, oom-*) land in build-fuzz/findings/<target>/ and make
+# the script fail.
+#   usage: scripts/fuzz.sh [SECONDS per target (default 60)] [target ...]
+# Needs: clang-14 libclang-rt-14-dev (apt-get install -y clang-14 libclang-rt-14-dev).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-60}
+shift || true
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  targets=(fuzz_decode_detect fuzz_image_view fuzz_params_yaml fuzz_camera_field_yaml fuzz_truth_scoring)
+fi
+CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFIELDLINE_FUZZ=ON \
+  -DFIELDLINE_BUILD_TESTS=OFF -DFIELDLINE_BUILD_BENCH=OFF -DFIELDLINE_WERROR=OFF > /dev/null
+cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]}"
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+status=0
+for target in "${targets[@]}"; do
+  corpus=build-fuzz/corpus/$target findings=build-fuzz/findings/$target
+  mkdir -p "$corpus" "$findings"
+  cp -n fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
+  echo "== $target: ${seconds}s"
+  # -timeout: one input may take at most 10 s; -rss_limit_mb: 2 GB in all; -max_len: 64 KiB.
+  if ! build-fuzz/fuzz/"$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+       -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 2> "build-fuzz/$target.log"; then
+    status=1
+    echo "   FINDING: see build-fuzz/$target.log and $findings/"
+  fi
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "build-fuzz/$target.log" | sed 's/^/   /'
+done
+exit $status
