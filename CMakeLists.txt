@@ -18,6 +18,14 @@ option(FIELDLINE_WERROR "Treat warnings as errors" ${FIELDLINE_TOP_LEVEL})
 # cross builds (scripts/test_arm64.sh): the standard-library-only libraries and their tests remain.
 option(FIELDLINE_BUILD_IO "Build fieldline::io (needs libpng and TurboJPEG)" ON)
 option(FIELDLINE_BUILD_CLI "Build the command's code when tools or tests are on (needs CLI11, nlohmann_json, yaml-cpp)" ON)
+option(FIELDLINE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
+if(FIELDLINE_FUZZ)
+  # Everything instrumented for libFuzzer's coverage and checked by ASan and UBSan, including the
+  # float-to-int overflow check that -fsanitize=undefined leaves out.
+  add_compile_options(-g -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=undefined,float-cast-overflow)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -176,4 +184,8 @@ endif()
 if(FIELDLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(FIELDLINE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -29,7 +29,7 @@ fieldline_test(test_no_allocation core/test_no_allocation.cpp)
 
 if(TARGET fieldline_io)
 fieldline_test(test_image_file io/test_image_file.cpp)
-target_link_libraries(test_image_file PRIVATE fieldline_io)
+target_link_libraries(test_image_file PRIVATE fieldline_io PkgConfig::TURBOJPEG)
 fieldline_test(test_field_view io/test_field_view.cpp)
 target_link_libraries(test_field_view PRIVATE fieldline_io fieldline_geometry)
 endif()
@@ -117,4 +117,13 @@ if(TARGET fieldline_io)
   add_executable(fieldline_frame_workload arch/frame_workload.cpp)  # scripts/count_arm64_instructions.sh
   target_link_libraries(fieldline_frame_workload PRIVATE fieldline_io)
   fieldline_warnings(fieldline_frame_workload)
+endif()
+
+# Hardening (issue 13): the command's refusals, exit codes and time bounds on hostile input.
+if(TARGET fieldline_cli_support)
+  fieldline_test(test_cli_hardening cli/test_cli_hardening.cpp)
+  target_link_libraries(test_cli_hardening PRIVATE fieldline_cli_support)
+  target_compile_definitions(test_cli_hardening PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
+                             FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(test_cli_hardening fieldline)
 endif()

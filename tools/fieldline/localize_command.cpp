@@ -14,6 +14,7 @@
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/localization/observations.hpp"
 #include "fieldline/localization/tracker.hpp"
+#include "json_output.hpp"
 #include "localization_files.hpp"
 #include "scene_config.hpp"
 
@@ -92,7 +93,7 @@ class NdjsonOutput {
     }
   }
   void write(const nlohmann::json& line) {
-    *out_ << line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    *out_ << json_text(line) << "\n";
     out_->flush();
     if (!*out_) throw std::runtime_error("cannot write the output");
   }

@@ -10,6 +10,7 @@
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/truth/suite.hpp"
 #include "fieldline/truth/trajectory.hpp"
+#include "json_output.hpp"
 #include "scene_config.hpp"
 
 namespace fieldline::cli {
@@ -55,7 +56,7 @@ std::string write_scene(const std::filesystem::path& dir, const std::string& nam
   const std::vector<std::uint8_t> png = io::encode_png(image.view());
   const std::filesystem::path image_path = dir / (name + ".png");
   write_bytes(image_path, std::string(png.begin(), png.end()));
-  write_bytes(dir / (name + ".truth.json"), scene_json(scene, truth, image_path.filename().string(), field).dump() + "\n");
+  write_bytes(dir / (name + ".truth.json"), json_text(scene_json(scene, truth, image_path.filename().string(), field)) + "\n");
   return image_path.string();
 }
 
@@ -108,7 +109,7 @@ void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& 
                      {"truth", name + ".truth.json"}, {"pose", pose_to_json(step.pose)},
                      {"odometry", odometry_to_json(step.odometry)}, {"kidnapped", step.kidnapped}});
     if (step.kidnapped) kidnaps.push_back(step.frame);
-    out << nlohmann::json{{"image", image}}.dump() << "\n";
+    out << json_text(nlohmann::json{{"image", image}}) << "\n";
   }
   const nlohmann::json motion = {{"max_speed", params.max_speed},
                                  {"max_acceleration", params.max_acceleration},
@@ -126,7 +127,7 @@ void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& 
                                    {"odometry_noise", noise_to_json(params.odometry_noise)},
                                    {"kidnap_frames", kidnaps},
                                    {"steps", steps}};
-  write_bytes(dir / "sequence.json", sequence.dump(1) + "\n");
+  write_bytes(dir / "sequence.json", json_text(sequence, 1) + "\n");
 }
 
 }  // namespace
@@ -181,6 +182,7 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
       const auto [w, h] = parse_size(o.size);
       camera = camera.resized(w, h);
     }
+    check_render_size(camera, o.size.empty() ? o.camera : "--size");
     pose = parse_pose(o.pose);
     look = look_from_name(o.look);
   } catch (const ConfigError& error) {
@@ -218,10 +220,12 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
       if (!o.random_poses) scene.truth = ground_truth(scene.scene);
       const std::string name = "render_" + std::to_string(10000 + i).substr(1);
       const std::string image = write_scene(dir, name, scene.scene, scene.truth, o.colour, o.supersampling, o.field);
-      out << nlohmann::json{{"image", image}, {"truth", (dir / (name + ".truth.json")).string()}}.dump() << "\n";
+      out << json_text(nlohmann::json{{"image", image}, {"truth", (dir / (name + ".truth.json")).string()}}) << "\n";
     }
   } catch (const std::exception& e) {
-    err << "fieldline: " << o.out_dir << ": " << e.what() << "\n";
+    // write_bytes' messages already name the file inside the folder: the folder is not repeated.
+    const std::string what = e.what();
+    err << "fieldline: " << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what) << "\n";
     return kExitOutput;
   }
   return kExitOk;
