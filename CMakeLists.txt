@@ -89,6 +89,7 @@ add_library(fieldline_truth
   src/truth/scoring.cpp
   src/truth/mask_scoring.cpp
   src/truth/trajectory.cpp
+  src/truth/ground_points.cpp
   src/truth/localization_scoring.cpp)
 add_library(fieldline::truth ALIAS fieldline_truth)
 set_target_properties(fieldline_truth PROPERTIES EXPORT_NAME truth OUTPUT_NAME fieldline_truth

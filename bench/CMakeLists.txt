@@ -29,3 +29,7 @@ endif()
 add_executable(fieldline_instruction_count instruction_count.cpp)
 target_link_libraries(fieldline_instruction_count PRIVATE fieldline_io)
 fieldline_warnings(fieldline_instruction_count)
+
+add_executable(fieldline_bench_localization bench_localization.cpp)
+target_link_libraries(fieldline_bench_localization PRIVATE fieldline_localization fieldline_truth benchmark::benchmark)
+fieldline_warnings(fieldline_bench_localization)

@@ -68,6 +68,8 @@ fieldline_test(test_localization localization/test_distance_map.cpp localization
                localization/test_pose_refinement.cpp localization/test_global_search.cpp
                localization/test_tracker.cpp)
 target_link_libraries(test_localization PRIVATE fieldline_localization fieldline_truth Eigen3::Eigen)
+fieldline_test(test_localization_no_allocation localization/test_localization_no_allocation.cpp)
+target_link_libraries(test_localization_no_allocation PRIVATE fieldline_localization fieldline_truth)
 fieldline_test(test_renderer truth/test_renderer.cpp)
 target_link_libraries(test_renderer PRIVATE fieldline_truth)
 fieldline_test(test_scoring truth/test_scoring.cpp)

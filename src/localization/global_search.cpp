@@ -172,9 +172,12 @@ void GlobalLocalizer::search(const std::vector<GroundObservation>& observations,
       }
     }
   }
-  std::stable_sort(refined_.begin(), refined_.end(), [](const PoseHypothesis& a, const PoseHypothesis& b) {
-    return a.estimate.quality > b.estimate.quality;
-  });
+  // Stable (mirror pairs keep their order); an insertion sort, as std::stable_sort allocates.
+  for (std::size_t i = 1; i < refined_.size(); ++i) {
+    for (std::size_t j = i; j > 0 && refined_[j].estimate.quality > refined_[j - 1].estimate.quality; --j) {
+      std::swap(refined_[j], refined_[j - 1]);
+    }
+  }
   if (refined_.size() > static_cast<std::size_t>(params_.max_hypotheses)) refined_.resize(params_.max_hypotheses);
   // Weights: the likelihood ratio of the fits' qualities, as if each observation were an
   // independent vote (quality is the mean per observation).

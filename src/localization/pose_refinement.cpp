@@ -61,8 +61,12 @@ PoseEstimate mirrored(const PoseEstimate& estimate) {
   return out;
 }
 
-ObservationResidual observation_residual(const FieldDistanceMap& map, const RobotPose& pose, const FieldPoint& q) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+namespace {
+
+// The residual with the heading's cosine and sine given: the fit evaluates every observation at
+// one pose, so they are computed once per pass, not once per observation.
+ObservationResidual residual_at(const FieldDistanceMap& map, const RobotPose& pose, double c, double s,
+                                const FieldPoint& q) {
   const double px = pose.x + c * q.x - s * q.y, py = pose.y + s * q.x + c * q.y;
   const LineOffset o = map.offset(px, py);
   // d(field point)/d(pose) = [[1, 0, -s qx - c qy], [0, 1, c qx - s qy]]; chain with the map's.
@@ -77,6 +81,12 @@ ObservationResidual observation_residual(const FieldDistanceMap& map, const Robo
     r.jacobian[3 * k + 2] = a * dpx_dtheta + b * dpy_dtheta;
   }
   return r;
+}
+
+}  // namespace
+
+ObservationResidual observation_residual(const FieldDistanceMap& map, const RobotPose& pose, const FieldPoint& q) {
+  return residual_at(map, pose, std::cos(pose.theta), std::sin(pose.theta), q);
 }
 
 PoseRefiner::PoseRefiner(const FieldDistanceMap& map, const RefinementParams& params) : map_(map), params_(params) {
@@ -128,17 +138,24 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
   // Cost and (optionally) normal equations at a pose for one robust scale.
   auto evaluate = [&](const Vector3d& x, double scale, Matrix3d* hessian, Vector3d* gradient) {
     const RobotPose pose{x(0), x(1), x(2)};
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
     double cost = 0;
     if (hessian) {
       hessian->setZero();
       gradient->setZero();
     }
     for (const GroundObservation& ob : observations) {
-      const ObservationResidual r = observation_residual(map_, pose, ob.point);
-      const double d2 = r.x * r.x + r.y * r.y;
       const double information = 1 / (ob.sigma * ob.sigma);
+      if (!hessian) {
+        // The cost alone needs no Jacobian.
+        const LineOffset o = map_.offset(pose.x + c * ob.point.x - s * ob.point.y, pose.y + s * ob.point.x + c * ob.point.y);
+        cost += information * robust_cost(o.x * o.x + o.y * o.y, scale);
+        continue;
+      }
+      const ObservationResidual r = residual_at(map_, pose, c, s, ob.point);
+      const double d2 = r.x * r.x + r.y * r.y;
       cost += information * robust_cost(d2, scale);
-      if (hessian) {
+      {
         const double w = information * robust_weight(d2, scale);
         const Eigen::Map<const Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(r.jacobian);
         *hessian += w * j.transpose() * j;
@@ -193,11 +210,12 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
   // Covariance from the information at the end, with the data's part deflated when the residuals
   // scatter more than their sigmas say (reduced chi-square of the weighted fit above 1).
   const RobotPose pose{x(0), x(1), wrap_angle(x(2))};
+  const double cosine = std::cos(pose.theta), sine = std::sin(pose.theta);
   Matrix3d data_information = Matrix3d::Zero();
   double chi_square = 0, weight_sum = 0, quality_sum = 0;
   int inliers = 0;
   for (const GroundObservation& ob : observations) {
-    const ObservationResidual r = observation_residual(map_, pose, ob.point);
+    const ObservationResidual r = residual_at(map_, pose, cosine, sine, ob.point);
     const double d2 = r.x * r.x + r.y * r.y;
     const double w = robust_weight(d2, scale);
     const Eigen::Map<const Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(r.jacobian);

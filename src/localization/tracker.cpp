@@ -165,9 +165,13 @@ void PoseTracker::normalise_and_prune() {
   if (hypotheses_.empty()) return;
   // Merge close pairs into the heavier one.
   const double merge_angle = params_.merge_angle_deg * kPi / 180;
-  // Stable: between equal weights (a mirror pair) the order, and so the reported pose, stays.
-  std::stable_sort(hypotheses_.begin(), hypotheses_.end(),
-                   [](const TrackedHypothesis& a, const TrackedHypothesis& b) { return a.log_weight > b.log_weight; });
+  // Stable, so that between equal weights (a mirror pair) the order stays; an insertion sort
+  // because std::stable_sort allocates and the bank holds a few dozen at most.
+  for (std::size_t i = 1; i < hypotheses_.size(); ++i) {
+    for (std::size_t j = i; j > 0 && hypotheses_[j].log_weight > hypotheses_[j - 1].log_weight; --j) {
+      std::swap(hypotheses_[j], hypotheses_[j - 1]);
+    }
+  }
   for (std::size_t i = 0; i < hypotheses_.size(); ++i) {
     for (std::size_t j = i + 1; j < hypotheses_.size();) {
       const TrackedHypothesis& a = hypotheses_[i];

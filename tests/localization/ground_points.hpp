@@ -1,6 +1,6 @@
 #pragma once
-// Test support: the ground points a robot would see of a field's lines (robot frame), with a
-// fixed-seed noise, and simple error measures.
+// Test support: shared distance maps, the ground points a robot would see as observations, and
+// simple error measures.
 
 #include <cmath>
 #include <map>
@@ -12,6 +12,7 @@
 #include "fieldline/localization/distance_map.hpp"
 #include "fieldline/localization/observations.hpp"
 #include "fieldline/localization/pose_refinement.hpp"
+#include "fieldline/truth/ground_points.hpp"
 #include "fieldline/truth/scene.hpp"
 
 namespace fieldline::test {
@@ -25,45 +26,13 @@ inline const FieldDistanceMap& preset_map(const std::string& preset) {
   return *slot;
 }
 
-struct ViewParams {
-  double min_range = 0.3, max_range = 6.0;
-  double half_fov = 1.0;   ///< radians each side of the heading (pi: all around)
-  double spacing = 0.1;    ///< metres along the lines
-  double sigma = 0.0;      ///< Gaussian noise on each point, metres
-};
+using ViewParams = LineView;
 
-inline void add_if_visible(const RobotPose& pose, const FieldPoint& field_point, const ViewParams& view,
-                           SplitMix64& noise, std::vector<GroundObservation>& out) {
-  FieldPoint q = field_to_robot(pose, field_point);
-  const double range = std::hypot(q.x, q.y);
-  if (range < view.min_range || range > view.max_range || std::abs(std::atan2(q.y, q.x)) > view.half_fov) return;
-  q.x += view.sigma * noise.normal();
-  q.y += view.sigma * noise.normal();
-  out.push_back({q, std::max(0.01, view.sigma)});
-}
-
-/// Every line and arc of `field`, sampled every `view.spacing` metres, as seen from `pose`.
+/// visible_line_points as observations (sigma at least 1 cm).
 inline std::vector<GroundObservation> visible_points(const FieldModel& field, const RobotPose& pose,
                                                      const ViewParams& view = {}, std::uint64_t seed = 1) {
-  SplitMix64 noise(seed);
   std::vector<GroundObservation> out;
-  for (const FieldLine& line : field.lines) {
-    const double length = std::hypot(line.end.x - line.start.x, line.end.y - line.start.y);
-    const int n = std::max(1, static_cast<int>(length / view.spacing));
-    for (int i = 0; i <= n; ++i) {
-      const double t = double(i) / n;
-      add_if_visible(pose, {line.start.x + t * (line.end.x - line.start.x), line.start.y + t * (line.end.y - line.start.y)},
-                     view, noise, out);
-    }
-  }
-  for (const FieldArc& arc : field.arcs) {
-    const int n = std::max(1, static_cast<int>(arc.radius * (arc.end_angle - arc.start_angle) / view.spacing));
-    for (int i = 0; i <= n; ++i) {
-      const double a = arc.start_angle + (arc.end_angle - arc.start_angle) * i / n;
-      add_if_visible(pose, {arc.centre.x + arc.radius * std::cos(a), arc.centre.y + arc.radius * std::sin(a)}, view,
-                     noise, out);
-    }
-  }
+  for (const LinePoint& p : visible_line_points(field, pose, view, seed)) out.push_back({p.point, std::max(0.01, p.sigma)});
   return out;
 }
 

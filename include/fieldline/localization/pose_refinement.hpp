@@ -25,7 +25,7 @@ struct RefinementParams {
   double robust_scale = 0.15;
   double robust_scale_start = 1.0;
   int max_iterations = 30;          ///< cap per refinement (1..200)
-  double step_tolerance = 1e-5;     ///< stop when the step is below this (metres and radians)
+  double step_tolerance = 1e-4;     ///< stop when the step is below this (metres and radians)
   /// An observation counts towards quality as c^2 / (c^2 + e^2) with c = max(quality_scale,
   /// 2 sigma): quality is 1 when every point lies on a line, near 0 when none does.
   double quality_scale = 0.1;
