@@ -57,6 +57,7 @@ void validate(const TrackerParams& p) {
           p.quality_smoothing);
   require(p.confident_quality >= 0 && p.confident_quality <= 1, "tracker.confident_quality", "in 0..1",
           p.confident_quality);
+  require(p.doubt_handicap >= 0 && p.doubt_handicap <= 100, "tracker.doubt_handicap", "in 0..100", p.doubt_handicap);
   require(p.lost_quality >= 0 && p.lost_quality <= 1, "tracker.lost_quality", "in 0..1", p.lost_quality);
   require(p.lost_frames >= 1 && p.lost_frames <= 10000, "tracker.lost_frames", "in 1..10000", p.lost_frames);
   require(p.min_observations >= 3 && p.min_observations <= 10000, "tracker.min_observations", "in 3..10000",
@@ -250,8 +251,12 @@ TrackerUpdate PoseTracker::add_observations(double time, const std::vector<Groun
       }
     } else if (enough) {
       const Clock::time_point update_start = Clock::now();
-      double best_quality = 0;
+      double best_quality = 0, best_predicted = 0;
       for (TrackedHypothesis& h : hypotheses_) {
+        // The weight follows how well the prediction explains the frame, before the fit moves it:
+        // a hypothesis that must slide every frame to fit (a wrong place with a loose covariance)
+        // then loses to one that odometry carries onto the lines.
+        h.predicted_quality = refiner_.quality(observations, h.pose);
         const PosePrior prior{h.pose, h.covariance};
         const PoseEstimate e = refiner_.refine(observations, h.pose, &prior);
         h.pose = e.pose;
@@ -263,10 +268,11 @@ TrackerUpdate PoseTracker::add_observations(double time, const std::vector<Groun
         h.poor_frames = h.smoothed_quality < params_.lost_quality ? h.poor_frames + 1 : 0;
         ++h.age;
         best_quality = std::max(best_quality, e.quality);
+        best_predicted = std::max(best_predicted, h.predicted_quality);
       }
       const double gain = params_.weight_gain * double(observations.size());
       for (TrackedHypothesis& h : hypotheses_) {
-        h.log_weight = params_.weight_memory * h.log_weight + gain * (h.quality - best_quality);
+        h.log_weight = params_.weight_memory * h.log_weight + gain * (h.predicted_quality - best_predicted);
       }
       update.timing.update_us = microseconds(update_start, Clock::now());
       normalise_and_prune();
@@ -290,7 +296,7 @@ TrackerUpdate PoseTracker::add_observations(double time, const std::vector<Groun
       const bool doubtful = decided < params_.decided_weight || best.smoothed_quality < params_.confident_quality;
       const bool undecided = doubtful && frames_since_search_ >= params_.research_frames;
       if (lost || undecided) {
-        add_global_hypotheses(observations, best.log_weight - 1.0, update.timing);
+        add_global_hypotheses(observations, best.log_weight - (lost ? 1.0 : params_.doubt_handicap), update.timing);
         update.global_search = true;
       }
     }

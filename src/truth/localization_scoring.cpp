@@ -81,6 +81,25 @@ LocalizationScore score_localization(const std::vector<RobotPose>& truth,
     }
     score.kidnaps.push_back(recovery);
   }
+
+  // Tracking accuracy: the same statistics without the frames between each kidnap and its
+  // recovery (to the end of the sequence when it never recovers).
+  std::vector<char> recovering(static_cast<std::size_t>(frames), 0);
+  for (const KidnapRecovery& k : score.kidnaps) {
+    const int end = k.frames_to_recover ? k.frame + *k.frames_to_recover : frames;
+    for (int i = k.frame; i < end; ++i) recovering[static_cast<std::size_t>(i)] = 1;
+  }
+  std::vector<double> tracked_position, tracked_heading;
+  for (const FrameLocalizationError& e : score.per_frame) {
+    if (!e.estimated || recovering[static_cast<std::size_t>(e.frame)]) continue;
+    tracked_position.push_back(e.position_error);
+    tracked_heading.push_back(e.heading_error);
+  }
+  score.tracked_frames = static_cast<int>(tracked_position.size());
+  score.tracked_median_position_error = percentile(tracked_position, 0.5);
+  score.tracked_p95_position_error = percentile(tracked_position, 0.95);
+  score.tracked_median_heading_error = percentile(tracked_heading, 0.5);
+  score.tracked_p95_heading_error = percentile(tracked_heading, 0.95);
   return score;
 }
 

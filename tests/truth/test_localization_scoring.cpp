@@ -110,3 +110,29 @@ TEST(LocalizationScoring, DegenerateInputs) {
 
 }  // namespace
 }  // namespace fieldline
+
+namespace fieldline {
+namespace {
+
+TEST(LocalizationScoringTracking, FramesFromAKidnapToItsRecoveryAreLeftOutOfTrackingAccuracy) {
+  // 20 frames; a kidnap at 5 recovered at 8 (frames 8..17 within 0.3 m): frames 5, 6, 7 are
+  // recovery. Errors by hand: 0.01 everywhere except the recovery frames (5 m off).
+  std::vector<RobotPose> truth(20);
+  std::vector<std::optional<RobotPose>> estimates(20);
+  for (int i = 0; i < 20; ++i) estimates[static_cast<std::size_t>(i)] = RobotPose{0.01, 0, 0};
+  for (int i = 5; i < 8; ++i) estimates[static_cast<std::size_t>(i)] = RobotPose{5, 0, 0};
+  const LocalizationScore score = score_localization(truth, estimates, {5});
+  ASSERT_EQ(score.kidnaps.size(), 1u);
+  EXPECT_EQ(score.kidnaps[0].frames_to_recover, 3);
+  EXPECT_EQ(score.tracked_frames, 17);
+  EXPECT_NEAR(score.tracked_p95_position_error, 0.01, 1e-12);
+  EXPECT_GT(score.p95_position_error, 1.0);  // all frames: the recovery shows
+  // Never recovered: everything after the kidnap is left out.
+  for (int i = 5; i < 20; ++i) estimates[static_cast<std::size_t>(i)] = RobotPose{5, 0, 0};
+  const LocalizationScore lost = score_localization(truth, estimates, {5});
+  EXPECT_FALSE(lost.kidnaps[0].frames_to_recover.has_value());
+  EXPECT_EQ(lost.tracked_frames, 5);
+}
+
+}  // namespace
+}  // namespace fieldline

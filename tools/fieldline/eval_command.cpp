@@ -384,7 +384,12 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
                           {"off_frames", score.off_frames},
                           {"off_share", score.off_share},
                           {"recovery_hold_frames", params.recovery_hold},
-                          {"kidnaps", kidnaps}}
+                          {"kidnaps", kidnaps},
+                          {"tracking", {{"frames", score.tracked_frames},
+                                        {"position_error_m", {{"median", finite_or_null(score.tracked_median_position_error)},
+                                                              {"p95", finite_or_null(score.tracked_p95_position_error)}}},
+                                        {"heading_error_deg", {{"median", finite_or_null(score.tracked_median_heading_error)},
+                                                               {"p95", finite_or_null(score.tracked_p95_heading_error)}}}}}}
                .dump()
         << "\n";
     return kExitOk;
@@ -409,6 +414,11 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
     out << "kidnaps: none\n";
     return kExitOk;
   }
+  out << "tracking, without the frames from each kidnap to its recovery (" << score.tracked_frames
+      << " frames): position error median " << fixed(score.tracked_median_position_error, 3) << " m, p95 "
+      << fixed(score.tracked_p95_position_error, 3) << " m; heading error median "
+      << fixed(score.tracked_median_heading_error, 2) << " deg, p95 " << fixed(score.tracked_p95_heading_error, 2)
+      << " deg\n";
   out << "\n| kidnap frame | frames to recover (within " << threshold << " m for " << params.recovery_hold
       << " frames) |\n|---|---|\n";
   for (const KidnapRecovery& k : score.kidnaps) {

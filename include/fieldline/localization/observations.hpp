@@ -23,7 +23,7 @@ struct ObservationParams {
   /// The detector's centre-line noise, pixels: propagated through the projection, it makes far
   /// points less certain (their ground distance changes fast per pixel).
   double pixel_sigma = 1.0;
-  double min_sigma = 0.01;        ///< metres, added in quadrature (map resolution, calibration)
+  double min_sigma = 0.03;        ///< metres, added in quadrature (map resolution, calibration)
   /// Calibration error that grows with range (a mount pitch off by a fraction of a degree moves far
   /// points most): sigma += range * this, in quadrature.
   double range_sigma_fraction = 0.01;

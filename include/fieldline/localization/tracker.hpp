@@ -29,8 +29,9 @@ struct TrackerParams {
   double merge_distance = 0.25;     ///< hypotheses closer than this (m) ...
   double merge_angle_deg = 10;      ///< ... and this merge into the heavier one
   double min_weight = 1e-4;         ///< lighter hypotheses are pruned (never the last one)
-  /// Each frame, log weight = weight_memory * log weight + (quality - best quality) * observations
-  /// * weight_gain: past frames count less and less, so a hypothesis can win back.
+  /// Each frame, log weight = weight_memory * log weight + (predicted quality - best predicted
+  /// quality) * observations * weight_gain: past frames count less and less, so a hypothesis can
+  /// win back. The predicted quality is the quality at the pose odometry predicts, before the fit.
   double weight_memory = 0.9;
   double weight_gain = 0.15;
   /// Each hypothesis's quality is smoothed over frames (this weight for the newest), because a
@@ -42,6 +43,11 @@ struct TrackerParams {
   /// every research_frames frames and its finds join the bank (a wrong track that fits half the
   /// time is found out this way, not only a lost one).
   double confident_quality = 0.8;
+  /// Log-weight handicap of what such a search (the track doubtful, not lost) adds, against the
+  /// best hypothesis: a place that fits one sparse view better must keep fitting better for
+  /// several frames before it takes over a track that odometry has carried. A lost track's
+  /// searches add theirs with a handicap of 1.
+  double doubt_handicap = 5;
   int min_observations = 8;         ///< fewer: prediction only
   /// Undecided: the heaviest hypothesis and its mirror image together hold less than this share
   /// of the weight (several places fit what was seen so far). Then a global search runs every
@@ -59,6 +65,7 @@ struct TrackedHypothesis {
   PoseCovariance covariance{};
   double weight = 0;      ///< normalised over the bank
   double quality = 0;     ///< of its last update
+  double predicted_quality = 0;  ///< of its prediction, before the last update moved it (drives the weight)
   double smoothed_quality = -1;  ///< over its updates (see quality_smoothing); -1 before the first
   int poor_frames = 0;    ///< updates since the smoothed quality fell below lost_quality
   int age = 0;            ///< updates since it was created

@@ -8,6 +8,8 @@
 //  - the worst frame: the largest position error (the first of equals);
 //  - off frames: frames more than off_threshold away, plus every frame without an estimate (a
 //    failed frame or a missing line is never "right");
+//  - tracking accuracy: median and 95th percentile once more, without the frames from each kidnap
+//    to its recovery (a kidnap's own frames measure recovery, not tracking);
 //  - recovery after a kidnap at frame K: the smallest n >= 0 such that frames K + n up to
 //    K + n + recovery_hold - 1 all have an estimate within off_threshold. If the sequence ends
 //    before such a run, the kidnap is "not recovered".
@@ -51,6 +53,13 @@ struct LocalizationScore {
   int off_frames = 0;   ///< including the frames without an estimate
   double off_share = 0; ///< off_frames / frames (0 without frames)
   std::vector<KidnapRecovery> kidnaps;
+  /// Tracking accuracy: the statistics above over the estimated frames outside every recovery
+  /// (a kidnap frame up to its recovery, or to the end when it never recovers).
+  int tracked_frames = 0;
+  double tracked_median_position_error = 0;  ///< metres; NaN without such frames
+  double tracked_p95_position_error = 0;
+  double tracked_median_heading_error = 0;   ///< degrees
+  double tracked_p95_heading_error = 0;
   std::vector<FrameLocalizationError> per_frame;  ///< one per frame, in frame order
 };
 
