@@ -6,6 +6,7 @@
 //
 //   build/bench/fieldline_compare_peers [--rounds 4] [--scenes 25] [--out docs/BENCHMARKS.md]
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <ctime>
@@ -335,12 +336,24 @@ int main(int argc, char** argv) {
          << " us: " << fixed(percentile(reference_times, 50) / percentile(fast_times, 50), 1) << "x faster, results "
          << (identical ? "identical" : "DIFFERENT (a bug)") << ".\n";
 
+  // Sections that other commands write (ARM64 instruction counts, localization) are kept: the
+  // report replaces the file up to the first of their headings.
+  std::string kept;
+  {
+    std::ifstream existing(out_path);
+    std::stringstream text;
+    text << existing.rdbuf();
+    const std::string old = text.str();
+    std::size_t first = std::string::npos;
+    for (const char* heading : {"\n## ARM64", "\n## Localization"}) first = std::min(first, old.find(heading));
+    if (first != std::string::npos) kept = old.substr(first);
+  }
   std::ofstream file(out_path);
   if (!file) {
     std::cerr << "fieldline_compare_peers: " << out_path << ": cannot write\n";
     return 5;
   }
-  file << report.str();
+  file << report.str() << kept;
   std::cout << report.str();
   return identical ? 0 : 1;
 }
