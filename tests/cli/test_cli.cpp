@@ -797,6 +797,11 @@ TEST_F(Cli, LocalizeBadInputsAreOneLineErrors) {
   expect_one_line_error("localize --sequence " + path("no_steps.json"), 2, "no_steps.json: not a sequence file");
   expect_one_line_error("localize --sequence " + path("bad_step.json"), 2, "step 1: 'time' must increase");
   expect_one_line_error("localize --sequence " + path("no_camera.json"), 2, "give --camera");
+  write_text("bad_camera.yaml", "type: pinhole\nwidth: 640\nheight: 480\nfx: -1\nfy: 320\ncx: 319.5\ncy: 239.5\n");
+  expect_one_line_error("localize --sequence " + path("no_camera.json") + " --camera " + path("bad_camera.yaml"), 2,
+                        "bad_camera.yaml");
+  expect_one_line_error("localize --sequence " + path("no_camera.json") + " --camera " + path("none.yaml"), 2,
+                        "none.yaml");
   expect_one_line_error("localize --points " + path("bad_points.json"), 2, "landmarks[0]: 'y' must be a finite number");
   expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --initial 1,2", 2,
                         "--initial");
