@@ -14,7 +14,8 @@
 
 int main(int argc, char** argv) {
   using namespace fieldline::cli;
-  CLI::App app{"fieldline: finds the lines of a soccer field in camera images (Ribeiro & Lopes' method).\n"
+  CLI::App app{"fieldline: finds the lines of a soccer field in camera images (Ribeiro & Lopes' method) and\n"
+               "the robot's pose on the field from them.\n"
                "Exit codes: 0 ok, 2 usage or config error, 3 an input image failed, 4 internal error,\n"
                "5 an output could not be written.",
                "fieldline"};
