@@ -6,15 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "validation.hpp"
+
 namespace fieldline {
+
+using detail::require;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-void require(bool ok, const char* field, const char* range, double value) {
-  if (!ok) throw std::invalid_argument(std::string(field) + " must be " + range + ", got " + std::to_string(value));
-}
 
 double microseconds_since(std::chrono::steady_clock::time_point from) {
   return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - from).count();

@@ -5,13 +5,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "validation.hpp"
+
 namespace fieldline {
 
-namespace {
+using detail::require;
 
-void require(bool ok, const char* field, const char* range, double value) {
-  if (!ok) throw std::invalid_argument(std::string(field) + " must be " + range + ", got " + std::to_string(value));
-}
+namespace {
 
 double segment_length(const ImageSegment& s) { return std::hypot(s.end.u - s.start.u, s.end.v - s.start.v); }
 

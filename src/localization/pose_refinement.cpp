@@ -9,13 +9,13 @@
 
 #include "localization_math.hpp"
 
+#include "validation.hpp"
+
 namespace fieldline {
 
-namespace {
+using detail::require;
 
-void require(bool ok, const char* field, const char* range, double value) {
-  if (!ok) throw std::invalid_argument(std::string(field) + " must be " + range + ", got " + std::to_string(value));
-}
+namespace {
 
 double robust_weight(double distance_squared, double scale) {
   const double c2 = scale * scale;

@@ -8,7 +8,11 @@
 
 #include "localization_math.hpp"
 
+#include "validation.hpp"
+
 namespace fieldline {
+
+using detail::require;
 
 namespace {
 
@@ -17,10 +21,6 @@ using Clock = std::chrono::steady_clock;
 
 double microseconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::micro>(to - from).count();
-}
-
-void require(bool ok, const char* field, const char* range, double value) {
-  if (!ok) throw std::invalid_argument(std::string(field) + " must be " + range + ", got " + std::to_string(value));
 }
 
 Odometry scaled(const Odometry& m, double fraction) { return {m.dx * fraction, m.dy * fraction, m.dtheta * fraction}; }

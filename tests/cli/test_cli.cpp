@@ -14,81 +14,30 @@
 
 #include "fieldline/io/image_file.hpp"
 #include "render_command.hpp"
+#include "cli_test_support.hpp"
 #include "support/synthetic.hpp"
 
 namespace fieldline {
 namespace {
 
 namespace fs = std::filesystem;
+using test::camera_file;
+using test::CliRun;
+using test::count_lines;
+using test::slurp;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-int count_lines(const std::string& text) {
-  int lines = 0;
-  for (char c : text) lines += c == '\n';
-  return lines;
-}
-
-class Cli : public ::testing::Test {
+class Cli : public test::CliTest {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    // The process id too: several checkouts may run their suites at once on one machine.
-    dir_ = fs::temp_directory_path() / (std::string("fieldline_cli_") + std::to_string(::getpid()) + "_" +
-                                        info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliTest::SetUp();
     const Image rectangle = test::rectangle_image(320, 200, 60, 40, 259, 159, 40, 200);
     write_bytes("good.png", io::encode_png(rectangle.view()));
     write_bytes("good.pgm", io::encode_pnm(rectangle.view()));
     write_bytes("good.jpg", io::encode_jpeg(rectangle.view(), 95));
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  void write_bytes(const std::string& name, const std::vector<std::uint8_t>& bytes) const {
-    std::ofstream(dir_ / name, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  }
-  void write_text(const std::string& name, const std::string& text) const { std::ofstream(dir_ / name) << text; }
   void write_truncated(const std::string& name, const std::vector<std::uint8_t>& bytes, std::size_t keep) const {
     write_bytes(name, std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(keep)));
   }
-
-  CliRun run(const std::string& arguments) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = std::string(FIELDLINE_EXE) + " " + arguments + " > " + out.string() + " 2> " +
-                                err.string() + " < /dev/null";
-    const int status = std::system(command.c_str());
-    CliRun result;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = slurp(out);
-    result.err = slurp(err);
-    return result;
-  }
-
-  // A bad input gives exit `code`, exactly one stderr line naming `what`, and no stdout.
-  void expect_one_line_error(const std::string& arguments, int code, const std::string& what) const {
-    const CliRun r = run(arguments);
-    EXPECT_EQ(r.exit_code, code) << arguments << "\n" << r.err;
-    EXPECT_EQ(count_lines(r.err), 1) << arguments << "\n" << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << arguments << "\n" << r.err;
-    EXPECT_TRUE(r.out.empty()) << arguments << "\n" << r.out;
-  }
-
-  fs::path dir_;
 };
 
 TEST_F(Cli, JsonShapeForOneImage) {
@@ -345,8 +294,6 @@ TEST_F(Cli, BundledSampleRuns) {
   EXPECT_FALSE(json["segments"].empty());
 }
 
-
-std::string camera_file() { return std::string(FIELDLINE_DATA_DIR) + "/cameras/msl_front.yaml"; }
 
 TEST_F(Cli, RenderWritesImagesWithTruthThatEvalReads) {
   const CliRun render = run("render --camera " + camera_file() + " --pose -3,0.5,0.2 --size 320x200 --look noisy --seed 4 --count 2 --out " +

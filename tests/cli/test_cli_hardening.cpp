@@ -14,80 +14,25 @@
 #include <string>
 
 #include "fieldline/io/image_file.hpp"
+#include "cli_test_support.hpp"
 #include "support/synthetic.hpp"
 
 namespace fieldline {
 namespace {
 
 namespace fs = std::filesystem;
+using test::camera_file;
+using test::CliRun;
+using test::count_lines;
+using test::slurp;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-  double seconds = 0;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-int count_lines(const std::string& text) {
-  int lines = 0;
-  for (char c : text) lines += c == '\n';
-  return lines;
-}
-
-std::string camera_file() { return std::string(FIELDLINE_DATA_DIR) + "/cameras/msl_front.yaml"; }
-
-class Hardening : public ::testing::Test {
+class Hardening : public test::CliTest {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("fieldline_hardening_") + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliTest::SetUp();
     const Image rectangle = test::rectangle_image(320, 200, 60, 40, 259, 159, 40, 200);
     write_bytes("good.pgm", io::encode_pnm(rectangle.view()));
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  void write_bytes(const std::string& name, const std::vector<std::uint8_t>& bytes) const {
-    std::ofstream(dir_ / name, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  }
-  void write_text(const std::string& name, const std::string& text) const { std::ofstream(dir_ / name) << text; }
-
-  // Runs the command under `timeout` so that a hang fails the test (exit 124) instead of the run.
-  CliRun run(const std::string& arguments, int timeout_seconds = 120) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = "timeout " + std::to_string(timeout_seconds) + " " + std::string(FIELDLINE_EXE) + " " +
-                                arguments + " > " + out.string() + " 2> " + err.string() + " < /dev/null";
-    const auto start = std::chrono::steady_clock::now();
-    const int status = std::system(command.c_str());
-    CliRun result;
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.out = slurp(out);
-    result.err = slurp(err);
-    return result;
-  }
-
-  // A bad input gives exit `code`, exactly one stderr line naming `what`, and no stdout.
-  void expect_one_line_error(const std::string& arguments, int code, const std::string& what) const {
-    const CliRun r = run(arguments);
-    EXPECT_EQ(r.exit_code, code) << arguments << "\n" << r.err;
-    EXPECT_EQ(count_lines(r.err), 1) << arguments << "\n" << r.err;
-    EXPECT_NE(r.err.find(what), std::string::npos) << arguments << "\n" << r.err;
-    EXPECT_TRUE(r.out.empty()) << arguments << "\n" << r.out;
-  }
-
-  fs::path dir_;
 };
 
 // Defect 1.
