@@ -2,7 +2,8 @@
 # Runs two builds' fieldline_dump_segments (tests/arch/dump_segments.cpp) on the same inputs and
 # compares their output line by line: the image lines (size, pixel hash) and paper mode's segments
 # (integers) must be identical; robust mode's segments must have the same count, order and support,
-# with every coordinate, width and confidence within TOLERANCE (floating point may round
+# with every coordinate, width and confidence within TOLERANCE, and localization's poses, qualities and
+# variances too (floating point may round
 # differently on another architecture, e.g. where the compiler fuses a multiply and an add).
 #
 # Usage: compare_arch.sh BASELINE_COMMAND CANDIDATE_COMMAND [IMAGE...]
@@ -24,6 +25,18 @@ awk -v tolerance="$tolerance" '
     candidate_lines = FNR
     if (!(FNR in baseline)) { print "extra line in the candidate: " $0; failed = 1; next }
     split(baseline[FNR], b, " ")
+    if ($1 == "localization") {
+      if (b[1] != "localization" || b[2] != $2 || NF != length(b)) {
+        print "localization differs:\n  baseline:  " baseline[FNR] "\n  candidate: " $0; failed = 1; next
+      }
+      localization++
+      for (i = 3; i <= NF; ++i) {
+        d = abs($i - b[i])
+        if (d > largest_localization) largest_localization = d
+        if (d > tolerance) { print "localization value " i - 2 " beyond the tolerance:\n  baseline:  " baseline[FNR] "\n  candidate: " $0; failed = 1; break }
+      }
+      next
+    }
     if ($1 != "robust") {
       if ($0 != baseline[FNR]) { print "differs:\n  baseline:  " baseline[FNR] "\n  candidate: " $0; failed = 1 }
       else if ($1 == "image") images++; else paper++
@@ -41,7 +54,7 @@ awk -v tolerance="$tolerance" '
   }
   END {
     if (candidate_lines < lines) { print "the candidate has " lines - candidate_lines " lines fewer"; failed = 1 }
-    printf "compare_arch: %d images, %d paper segments identical, %d robust segments within %s (largest difference %.3g)\n",
-           images, paper, robust, tolerance, largest
+    printf "compare_arch: %d images, %d paper segments identical, %d robust segments within %s (largest difference %.3g), %d localization results within %s (largest difference %.3g)\n",
+           images, paper, robust, tolerance, largest, localization, tolerance, largest_localization
     if (failed) { print "compare_arch: FAILED"; exit 1 }
   }' "$out/baseline.txt" "$out/candidate.txt"

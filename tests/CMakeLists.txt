@@ -109,7 +109,7 @@ endif()
 
 # Segments as text for scripts/compare_arch.sh, which compares an x86-64 and an arm64 build.
 add_executable(fieldline_dump_segments arch/dump_segments.cpp)
-target_link_libraries(fieldline_dump_segments PRIVATE fieldline_truth)
+target_link_libraries(fieldline_dump_segments PRIVATE fieldline_truth fieldline_localization)
 if(TARGET fieldline_io)
   target_link_libraries(fieldline_dump_segments PRIVATE fieldline_io)
   target_compile_definitions(fieldline_dump_segments PRIVATE FIELDLINE_DUMP_WITH_IO)

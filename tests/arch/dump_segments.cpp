@@ -1,4 +1,4 @@
-// Paper-mode and robust-mode segments of fixed inputs as text, one line per segment, so that two
+// Paper-mode and robust-mode segments of fixed inputs, and localization on fixed ground points, as text, one line per segment, so that two
 // builds (x86-64 and arm64, scripts/compare_arch.sh) can be compared line by line.
 //
 //   fieldline_dump_segments [IMAGE...]
@@ -15,8 +15,10 @@
 #include <exception>
 #include <string>
 
+#include "fieldline/localization/tracker.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
+#include "fieldline/truth/ground_points.hpp"
 #include "fieldline/truth/suite.hpp"
 #if defined(FIELDLINE_DUMP_WITH_IO)
 #include "fieldline/io/image_file.hpp"
@@ -52,6 +54,50 @@ void dump(const std::string& name, const fieldline::ImageView& image) {
                 s.start.y, s.end.x, s.end.y, s.width, s.confidence);
 }
 
+// Localization on ground points of fixed poses: the global search's best pose and a 30-frame
+// track. Floating point throughout, so compared within the tolerance.
+void dump_localization() {
+  for (const char* preset : {"spl", "msl"}) {
+    const fieldline::FieldModel field = fieldline::field_preset(preset);
+    const fieldline::FieldDistanceMap map(field);
+    const fieldline::PoseRefiner refiner(map);
+    fieldline::GlobalLocalizer global(refiner);
+    fieldline::SplitMix64 rng(7);
+    for (int i = 0; i < 3; ++i) {
+      fieldline::RobotPose truth = fieldline::random_pose(field, rng);
+      fieldline::LineView view;
+      view.half_fov = 3.14159265358979323846;
+      view.sigma = 0.01;
+      auto to_observations = [](const std::vector<fieldline::LinePoint>& points) {
+        std::vector<fieldline::GroundObservation> out;
+        for (const fieldline::LinePoint& p : points) out.push_back({p.point, 0.02});
+        return out;
+      };
+      std::vector<fieldline::PoseHypothesis> hypotheses;
+      global.search(to_observations(fieldline::visible_line_points(field, truth, view, 10 + i)), hypotheses);
+      if (!hypotheses.empty()) {
+        const fieldline::RobotPose& p = hypotheses.front().estimate.pose;
+        std::printf("localization global_%s_%d %.17g %.17g %.17g %.17g\n", preset, i, p.x, p.y, p.theta,
+                    hypotheses.front().estimate.quality);
+      }
+      fieldline::PoseTracker tracker(refiner);
+      fieldline::PoseCovariance start{};
+      start[0][0] = start[1][1] = 0.01;
+      start[2][2] = 0.001;
+      tracker.reset(truth, start, 0);
+      const fieldline::Odometry step{0.03, 0.005, 0.01};
+      for (int frame = 1; frame <= 30; ++frame) {
+        truth = fieldline::apply_odometry(truth, step);
+        tracker.add_odometry(frame / 30.0, step);
+        tracker.add_observations(frame / 30.0, to_observations(fieldline::visible_line_points(field, truth, view, 100 + frame)));
+      }
+      const fieldline::TrackedHypothesis h = tracker.current();
+      std::printf("localization track_%s_%d %.17g %.17g %.17g %.17g %.17g\n", preset, i, h.pose.x, h.pose.y, h.pose.theta,
+                  h.covariance[0][0], h.covariance[1][1]);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,6 +131,7 @@ int main(int argc, char** argv) {
              fieldline::render_scene(scene.scene).view());
       }
     }
+    dump_localization();
   } catch (const std::exception& error) {
     std::fprintf(stderr, "fieldline_dump_segments: %s\n", error.what());
     return 3;
