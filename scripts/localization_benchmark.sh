@@ -27,7 +27,7 @@ while [ $# -gt 0 ]; do
     *) echo "localization_benchmark: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-exe=build/fieldline
+exe=${FIELDLINE_EXE:-build/fieldline}  # another build's command can be named here
 [ -x "$exe" ] || { echo "localization_benchmark: build first (bash scripts/setup.sh)" >&2; exit 2; }
 case "$split" in
   tuning) seed_offset=0 ;;
@@ -51,10 +51,10 @@ for field in msl spl; do
     seed=$((seed + 1))
     render "$field" "$look" "$seed" &
     jobs+=($!)
-    if [ ${#jobs[@]} -ge 2 ]; then wait "${jobs[0]}"; jobs=("${jobs[@]:1}"); fi
+    if [ ${#jobs[@]} -ge 2 ]; then wait "${jobs[0]}" || exit 1; jobs=("${jobs[@]:1}"); fi
   done
 done
-wait
+for job in "${jobs[@]}"; do wait "$job" || exit 1; done
 
 table=$(mktemp)
 {
