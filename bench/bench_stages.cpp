@@ -256,6 +256,53 @@ void BM_CollinearNoiseReference(benchmark::State& state) {
   });
 }
 
+// Issue 13's slowest corner: the kept points of 640x480 uniform-noise frames with every
+// work-scaling paper parameter at its cap (trigger 0, cell 2, 1024 rays, 256 search points) and
+// the paper's tolerance 5, where millions of nearly collinear triples go through rule (c).
+PaperParams worst_case_params() {
+  PaperParams params;
+  params.transitions.trigger = 0;
+  params.selection_grid.cell_size = 2;
+  params.detection_lines.ray_count = 1024;
+  params.collinearity.tolerance = 5;
+  params.collinearity.max_search_points = kMaxSearchPoints;
+  return params;
+}
+
+std::vector<std::vector<ScanPoint>> worst_case_points() {
+  std::vector<std::vector<ScanPoint>> sets;
+  PaperDetector detector(worst_case_params());
+  PaperResult result;
+  for (const Image& frame : noise_frames(640, 480)) {
+    detector.detect(frame.view(), result);
+    sets.push_back(result.points);
+  }
+  return sets;
+}
+
+void BM_CollinearWorstCase(benchmark::State& state) {
+  const auto sets = worst_case_points();
+  CollinearitySearch search(worst_case_params().collinearity);
+  std::vector<Segment> segments;
+  segments.reserve(1 << 16);
+  double triples = 0;
+  run_frames(state, sets.size(), [&](std::size_t i) {
+    search.run(sets[i], segments);
+    benchmark::DoNotOptimize(segments.data());
+    triples += static_cast<double>(search.stats().collinear_triples);
+  });
+  state.counters["collinear_triples"] = triples / static_cast<double>(state.iterations());
+  state.counters["segments"] = static_cast<double>(segments.size());
+}
+
+void BM_WorstCaseFrame(benchmark::State& state) {
+  const auto frames = noise_frames(640, 480);
+  PaperDetector detector(worst_case_params());
+  PaperResult result;
+  detector.detect(frames.front().view(), result);  // builds the per-layout tables
+  run_frames(state, frames.size(), [&](std::size_t i) { detector.detect(frames[i].view(), result); });
+}
+
 // Growth with the number of points entering the search (random points, 320x200, 64 rays).
 void BM_CollinearPoints(benchmark::State& state) {
   std::mt19937 engine(7);
@@ -293,6 +340,8 @@ BENCHMARK(BM_Collinear)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_UniformNoiseFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CollinearNoiseFast)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CollinearNoiseReference)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CollinearWorstCase)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorstCaseFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CollinearPoints)->RangeMultiplier(2)->Range(20, 320)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
