@@ -117,9 +117,13 @@ void find_segments_reference(const std::vector<ScanPoint>& sorted_points, const 
 /// The same search with the same result, faster: points in structure-of-arrays form; per i the
 /// offsets of later points from p_i as 16-bit pairs, so that the inner loop computes four
 /// determinants with one SSE2 multiply-add (exact: coordinates are capped at 16384, so |d| < 2^30)
-/// and tests them with one mask; a portable scalar loop elsewhere. The rule (b) lookup is O(1)
-/// because only segments inserted for the current i can start at p_i. Buffers live in the object
-/// and are reused across frames.
+/// and tests them with one mask; NEON does eight, a portable scalar loop elsewhere. With distinct
+/// points (the selection grid's output) the segment update is O(1) per triple: rule (b)'s segment
+/// is the one inserted for the current i (at most one is: after it, every triple of that i takes
+/// rule (b)); until it exists the earlier segments are frozen but for their counters, so rule (c)'s
+/// segment for (p_i, p_k) is found once per k, among the segments collinear with p_i, and
+/// remembered. Other input takes merge_triple's scans. Buffers live in the object and are reused
+/// across frames.
 class CollinearitySearch {
  public:
   explicit CollinearitySearch(const CollinearityParams& params = {});
@@ -133,6 +137,9 @@ class CollinearitySearch {
   std::int32_t max_abs_determinant_;
   std::vector<std::int32_t> xs_, ys_, rays_;
   std::vector<std::int16_t> relative_;
+  std::vector<std::int32_t> candidates_;     // per i: segments whose start, end and p_i are collinear
+  std::vector<std::int32_t> answer_;         // per k: rule (c)'s segment for (p_i, p_k), or -1
+  std::vector<std::uint32_t> answer_stamp_;  // per k: i + 1 while answer_[k] holds for this i
   CollinearityStats stats_;
 };
 

@@ -63,6 +63,78 @@ std::size_t search_size(const std::vector<ScanPoint>& points, const Collinearity
   const std::size_t n = points.size();
   return std::min(n, static_cast<std::size_t>(params.max_search_points));
 }
+
+// The segment update of CollinearitySearch for distinct sorted points, one i at a time.
+//
+// With distinct points, every segment inserted while i is current starts at p_i and none inserted
+// earlier does (starts never change). So the first insertion for i (rule (a) or (d)) is also the
+// last: every later triple of this i finds that segment by rule (b), O(1), at `first_of_i`. Until
+// that insertion the segments [0, first_of_i) are frozen but for their counters (rule (c) moves no
+// end), so rule (c)'s answer for (p_i, p_k) depends on k alone: the first segment collinear with
+// p_i that is also collinear with p_k. It is remembered per k, and the segments collinear with p_i
+// are listed once, as far as the queries need. The same segment as merge_triple's scan finds, in
+// O(1) per triple after the first of each k (on uniform noise at the caps, about two million
+// triples against 28 segments).
+struct DistinctMerge {
+  const std::int32_t* xs;
+  const std::int32_t* ys;
+  std::int32_t* answer;          // per k: rule (c)'s segment for (p_i, p_k), or -1
+  std::uint32_t* answer_stamp;   // per k: i + 1 while answer[k] holds for the current i
+  std::vector<std::int32_t>* candidates;  // in order, the segments of [0, scanned) collinear with p_i
+  const CollinearityTest* collinear;
+  PixelPoint p_i{};
+  std::uint32_t stamp = 0;
+  std::size_t first_of_i = 0;
+  std::size_t scanned = 0;
+
+  void start(std::size_t i, const std::vector<Segment>& segments) {
+    p_i = {xs[i], ys[i]};
+    stamp = static_cast<std::uint32_t>(i) + 1;
+    first_of_i = segments.size();
+    scanned = 0;
+    candidates->clear();
+  }
+
+  // Out of line, so that the vector loop that calls it keeps its registers.
+  [[gnu::noinline]] void add(std::vector<Segment>& segments, std::size_t k) {
+    const PixelPoint p_k{xs[k], ys[k]};
+    if (segments.size() > first_of_i) {  // (b): the one segment inserted for this i
+      Segment& segment = segments[first_of_i];
+      segment.end = p_k;
+      ++segment.count;
+      return;
+    }
+    const std::int32_t s = absorbing_segment(segments, k, p_k);
+    if (s >= 0) {
+      ++segments[static_cast<std::size_t>(s)].count;  // (c)
+    } else {
+      segments.push_back({p_i, p_k, 1});  // (a) on an empty list, else (d)
+    }
+  }
+
+  std::int32_t absorbing_segment(const std::vector<Segment>& segments, std::size_t k, PixelPoint p_k) {
+    if (answer_stamp[k] == stamp) return answer[k];
+    std::int32_t found = -1;
+    for (const std::int32_t s : *candidates) {
+      const Segment& segment = segments[static_cast<std::size_t>(s)];
+      if ((*collinear)(segment.start, segment.end, p_k)) {
+        found = s;
+        break;
+      }
+    }
+    while (found < 0 && scanned < first_of_i) {
+      const Segment& segment = segments[scanned];
+      if ((*collinear)(segment.start, segment.end, p_i)) {
+        candidates->push_back(static_cast<std::int32_t>(scanned));
+        if ((*collinear)(segment.start, segment.end, p_k)) found = static_cast<std::int32_t>(scanned);
+      }
+      ++scanned;
+    }
+    answer_stamp[k] = stamp;
+    answer[k] = found;
+    return found;
+  }
+};
 }  // namespace
 
 void find_segments_reference(const std::vector<ScanPoint>& sorted_points, const CollinearityParams& params,
@@ -137,6 +209,12 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
   // (SSE2 reads 4, NEON 8).
   relative_.assign(2 * (n + 8), 0);
   std::int16_t* relative = relative_.data();
+  // Rule (c)'s answers per k, valid while answer_stamp_[k] is the current i + 1. At most one
+  // segment per i, so the candidates never outgrow n.
+  answer_.resize(n);
+  answer_stamp_.assign(n, 0);
+  candidates_.reserve(n);
+  DistinctMerge distinct_merge{xs, ys, answer_.data(), answer_stamp_.data(), &candidates_, &collinear};
 
   for (std::size_t i = 0; i + 2 < n; ++i) {
     const std::int32_t xi = xs[i], yi = ys[i], ri = rays[i];
@@ -144,12 +222,14 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
       relative[2 * k] = static_cast<std::int16_t>(ys[k] - yi);
       relative[2 * k + 1] = static_cast<std::int16_t>(xs[k] - xi);
     }
-    // With distinct points, every segment inserted from here on starts at p_i and none inserted
-    // earlier does (starts never change): rule (b) needs to look only from `first_of_i`, O(1).
-    const std::size_t first_of_i = segments.size();
+    distinct_merge.start(i, segments);
     const auto merge = [&](std::size_t k) {
       ++stats_.collinear_triples;
-      merge_triple(segments, {xi, yi}, {xs[k], ys[k]}, collinear, distinct_sorted ? first_of_i : 0);
+      if (distinct_sorted) {
+        distinct_merge.add(segments, k);
+      } else {
+        merge_triple(segments, {xi, yi}, {xs[k], ys[k]}, collinear, 0);
+      }
     };
     for (std::size_t j = i + 1; j + 1 < n; ++j) {
       const std::int32_t rj = rays[j];

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -171,6 +173,81 @@ TEST(CollinearitySearchOracle, RandomImagesThroughThePipeline) {
     find_segments_reference(result.points, params.collinearity, expected);
     rank_segments(expected);
     ASSERT_EQ(result.segments, expected) << "trial " << trial;
+  }
+}
+
+// Replays the reference's loop and counts the rule each collinear triple took, so that a test can
+// show it exercises what it claims to.
+std::array<std::int64_t, 4> merge_cases(const std::vector<ScanPoint>& points, const CollinearityParams& params) {
+  std::array<std::int64_t, 4> cases{};
+  SegmentAccumulator accumulator(params.tolerance);
+  const CollinearityTest collinear(params.tolerance);
+  const std::size_t n = std::min(points.size(), static_cast<std::size_t>(params.max_search_points));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      for (std::size_t k = j + 1; k < n; ++k) {
+        const ScanPoint &a = points[i], &b = points[j], &c = points[k];
+        if (a.ray == b.ray || b.ray == c.ray || a.ray == c.ray) continue;
+        if (!collinear({a.x, a.y}, {b.x, b.y}, {c.x, c.y})) continue;
+        ++cases[static_cast<std::size_t>(accumulator.add({a.x, a.y}, {c.x, c.y}))];
+      }
+  return cases;
+}
+
+// Issue 13's slowest corner, where rule (c) dominates: 640x480 uniform noise with every paper
+// parameter that scales work at its cap (trigger 0, cell 2, 1024 rays, 256 search points) and the
+// paper's tolerance 5. The fast search's rule (c) answers from a per-k memo over the segments
+// collinear with p_i; here it must still equal the naive scan, at the cap and below it.
+TEST(CollinearitySearchOracle, UniformNoiseAtTheCapsRuleCHeavy) {
+  PaperParams params;
+  params.transitions.trigger = 0;
+  params.selection_grid.cell_size = 2;
+  params.detection_lines.ray_count = 1024;
+  params.collinearity.tolerance = 5;
+  params.collinearity.max_search_points = kMaxSearchPoints;
+  PaperDetector detector(params);
+  PaperResult result;
+  for (const std::uint32_t seed : {13u, 2024u}) {
+    const Image image = test::noise_image(640, 480, seed);
+    detector.detect(image.view(), result);
+    ASSERT_GE(result.points.size(), static_cast<std::size_t>(kMaxSearchPoints));
+    const auto cases = merge_cases(result.points, params.collinearity);
+    // Rule (c) is the bulk of the work: over a million absorbed triples (of about two million
+    // collinear ones), each of which the naive update scans the stored segments (about 28) for.
+    EXPECT_GT(cases[static_cast<std::size_t>(MergeCase::absorbed)], 1000000) << "seed " << seed;
+    EXPECT_GT(cases[static_cast<std::size_t>(MergeCase::inserted)], 20) << "seed " << seed;
+    RecordProperty("absorbed_seed_" + std::to_string(seed), std::to_string(cases[static_cast<std::size_t>(MergeCase::absorbed)]));
+    for (const int cap : {kMaxSearchPoints, 192, 160, 128}) {
+      for (const double tolerance : {5.0, 2.0, 12.5}) {
+        CollinearityParams search_params = params.collinearity;
+        search_params.max_search_points = cap;
+        search_params.tolerance = tolerance;
+        expect_same_as_reference(result.points, search_params,
+                                 "seed " + std::to_string(seed) + ", cap " + std::to_string(cap) +
+                                     ", tolerance " + std::to_string(tolerance));
+      }
+    }
+    // And through the detector: its ranked segments equal the ranked reference.
+    std::vector<Segment> expected;
+    find_segments_reference(result.points, params.collinearity, expected);
+    rank_segments(expected);
+    ASSERT_EQ(result.segments, expected) << "seed " << seed;
+  }
+}
+
+// 256 distinct points packed into small boxes: many stored segments are collinear with each p_i,
+// so rule (c)'s candidate lists are long and its first match often lies deep in them.
+TEST(CollinearitySearchOracle, DenseLatticesAtTheCap) {
+  std::mt19937 engine(131313);
+  for (int trial = 0; trial < 40; ++trial) {
+    CollinearityParams params;
+    params.max_search_points = kMaxSearchPoints;
+    params.tolerance = static_cast<double>(test::uniform(engine, 1, 120)) / 4.0;
+    const int width = test::uniform(engine, 17, 64);
+    const int height = test::uniform(engine, 17, 64);
+    const int rays = test::uniform(engine, 2, 64);
+    const auto points = test::random_points(engine, kMaxSearchPoints, width, height, rays, true);
+    expect_same_as_reference(points, params, "lattice trial " + std::to_string(trial));
   }
 }
 
