@@ -95,8 +95,20 @@ struct DistinctMerge {
     candidates->clear();
   }
 
+  // The common case inline: rule (c) for a k already answered while no segment of i exists.
+  void add(std::vector<Segment>& segments, std::size_t k) {
+    if (answer_stamp[k] == stamp) {
+      const std::int32_t s = answer[k];
+      if (s >= 0 && segments.size() == first_of_i) {
+        ++segments[static_cast<std::size_t>(s)].count;
+        return;
+      }
+    }
+    add_slow(segments, k);
+  }
+
   // Out of line, so that the vector loop that calls it keeps its registers.
-  [[gnu::noinline]] void add(std::vector<Segment>& segments, std::size_t k) {
+  [[gnu::noinline]] void add_slow(std::vector<Segment>& segments, std::size_t k) {
     const PixelPoint p_k{xs[k], ys[k]};
     if (segments.size() > first_of_i) {  // (b): the one segment inserted for this i
       Segment& segment = segments[first_of_i];
