@@ -9,16 +9,20 @@
 # Usage: compare_arch.sh BASELINE_COMMAND CANDIDATE_COMMAND [IMAGE...]
 #   e.g. compare_arch.sh build/tests/fieldline_dump_segments \
 #          "qemu-aarch64 -L /usr/aarch64-linux-gnu build-arm64/tests/fieldline_dump_segments" data/samples/torso21_1.png
-# FIELDLINE_ARCH_TOLERANCE (default 1e-6) is the tolerance, in pixels (and for the confidence).
+# FIELDLINE_ARCH_TOLERANCE (default 1e-6) is the tolerance, in pixels (and for the confidence);
+# FIELDLINE_ARCH_LOCALIZATION_TOLERANCE (default 1e-3: metres, radians, variances) localization's.
 set -euo pipefail
 baseline_command=$1 candidate_command=$2
 shift 2
 tolerance=${FIELDLINE_ARCH_TOLERANCE:-1e-6}
+# Localization stops iterating when a step is below 1e-4 (m, rad): two builds whose last digits
+# differ may stop one step apart, so its results agree to that order, not to round-off.
+localization_tolerance=${FIELDLINE_ARCH_LOCALIZATION_TOLERANCE:-1e-3}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 $baseline_command "$@" >"$out/baseline.txt"
 $candidate_command "$@" >"$out/candidate.txt"
-awk -v tolerance="$tolerance" '
+awk -v tolerance="$tolerance" -v localization_tolerance="$localization_tolerance" '
   function abs(v) { return v < 0 ? -v : v }
   NR == FNR { baseline[FNR] = $0; lines = FNR; next }
   {
@@ -33,7 +37,7 @@ awk -v tolerance="$tolerance" '
       for (i = 3; i <= NF; ++i) {
         d = abs($i - b[i])
         if (d > largest_localization) largest_localization = d
-        if (d > tolerance) { print "localization value " i - 2 " beyond the tolerance:\n  baseline:  " baseline[FNR] "\n  candidate: " $0; failed = 1; break }
+        if (d > localization_tolerance) { print "localization value " i - 2 " beyond the tolerance:\n  baseline:  " baseline[FNR] "\n  candidate: " $0; failed = 1; break }
       }
       next
     }
@@ -55,6 +59,6 @@ awk -v tolerance="$tolerance" '
   END {
     if (candidate_lines < lines) { print "the candidate has " lines - candidate_lines " lines fewer"; failed = 1 }
     printf "compare_arch: %d images, %d paper segments identical, %d robust segments within %s (largest difference %.3g), %d localization results within %s (largest difference %.3g)\n",
-           images, paper, robust, tolerance, largest, localization, tolerance, largest_localization
+           images, paper, robust, tolerance, largest, localization, localization_tolerance, largest_localization
     if (failed) { print "compare_arch: FAILED"; exit 1 }
   }' "$out/baseline.txt" "$out/candidate.txt"
