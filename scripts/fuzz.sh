@@ -11,24 +11,30 @@ seconds=${1:-60}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(fuzz_decode_detect fuzz_image_view fuzz_params_yaml fuzz_camera_field_yaml fuzz_truth_scoring)
+  targets=(fuzz_decode_detect fuzz_image_view fuzz_params_yaml fuzz_camera_field_yaml fuzz_truth_scoring
+           fuzz_localization)
 fi
-CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFIELDLINE_FUZZ=ON \
-  -DFIELDLINE_BUILD_TESTS=OFF -DFIELDLINE_BUILD_BENCH=OFF -DFIELDLINE_WERROR=OFF > /dev/null
-cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]}"
+# FIELDLINE_FUZZ_BUILD: an existing build tree configured with -DFIELDLINE_FUZZ=ON to use instead
+# (scripts/test_sanitizers.sh passes build-sanitize, which also holds the sanitized test suite).
+build=${FIELDLINE_FUZZ_BUILD:-build-fuzz}
+if [ -z "${FIELDLINE_FUZZ_BUILD:-}" ]; then
+  CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFIELDLINE_FUZZ=ON \
+    -DFIELDLINE_BUILD_TESTS=OFF -DFIELDLINE_BUILD_BENCH=OFF -DFIELDLINE_WERROR=OFF > /dev/null
+fi
+cmake --build "$build" -j"$(nproc)" --target "${targets[@]}"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
 for target in "${targets[@]}"; do
-  corpus=build-fuzz/corpus/$target findings=build-fuzz/findings/$target
+  corpus=$build/corpus/$target findings=$build/findings/$target
   mkdir -p "$corpus" "$findings"
   cp -n fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
   echo "== $target: ${seconds}s"
   # -timeout: one input may take at most 10 s; -rss_limit_mb: 2 GB in all; -max_len: 64 KiB.
-  if ! build-fuzz/fuzz/"$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-       -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 2> "build-fuzz/$target.log"; then
+  if ! "$build"/fuzz/"$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+       -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 2> "$build/$target.log"; then
     status=1
-    echo "   FINDING: see build-fuzz/$target.log and $findings/"
+    echo "   FINDING: see $build/$target.log and $findings/"
   fi
-  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "build-fuzz/$target.log" | sed 's/^/   /'
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$build/$target.log" | sed 's/^/   /'
 done
 exit $status
