@@ -177,8 +177,10 @@ LineOffset FieldDistanceMap::offset(double x, double y) const {
   // The cell's corners, clamped to the grid; what lies beyond is added as plain displacement.
   const double gx = (x - min_x_) * inverse_resolution_;
   const double gy = (y - min_y_) * inverse_resolution_;
-  const double cx = std::clamp(gx, 0.0, columns_ - 1.000001);
-  const double cy = std::clamp(gy, 0.0, rows_ - 1.000001);
+  // NaN (a non-finite point or pose) takes the first node instead of reaching the int conversion
+  // below (undefined behaviour); the NaN then stays in the offset, as the displacement.
+  const double cx = gx > 0 ? std::min(gx, columns_ - 1.000001) : 0.0;
+  const double cy = gy > 0 ? std::min(gy, rows_ - 1.000001) : 0.0;
   const int column = static_cast<int>(cx), row = static_cast<int>(cy);
   const double px = min_x_ + cx * params_.resolution, py = min_y_ + cy * params_.resolution;
   const Node* corner = &nodes_[static_cast<std::size_t>(row) * columns_ + column];

@@ -24,9 +24,25 @@ double robust_weight(double distance_squared, double scale) {
 }
 
 // The robust cost whose IRLS weights are robust_weight: sum of c^2 e^2 / (c^2 + e^2) / sigma^2.
+// Its limit c^2 for a residual that overflowed (a point near the double range): inf / inf is NaN.
 double robust_cost(double distance_squared, double scale) {
   const double c2 = scale * scale;
+  if (distance_squared > 1e300) return c2;
   return c2 * distance_squared / (c2 + distance_squared);
+}
+
+// An observation the fit can use: finite coordinates and a finite, positive information
+// 1 / sigma^2. The others (NaN or infinite coordinates; a sigma that is 0, NaN, infinite, or so
+// small or large that its square is 0 or infinite) are left out of the fit, the quality and the
+// counts: one such point would otherwise turn the pose, covariance and quality into NaN, and a
+// tracker's prior with them for good.
+bool usable(const GroundObservation& ob) {
+  const double information = 1 / (ob.sigma * ob.sigma);
+  return std::isfinite(ob.point.x) && std::isfinite(ob.point.y) && std::isfinite(information) && information > 0;
+}
+
+int usable_count(const std::vector<GroundObservation>& observations) {
+  return static_cast<int>(std::count_if(observations.begin(), observations.end(), usable));
 }
 
 }  // namespace
@@ -84,15 +100,17 @@ PoseRefiner::PoseRefiner(const FieldDistanceMap& map, const RefinementParams& pa
 }
 
 double PoseRefiner::quality(const std::vector<GroundObservation>& observations, const RobotPose& pose) const {
-  if (observations.empty()) return 0;
+  const int count = usable_count(observations);
+  if (count == 0) return 0;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   double sum = 0;
   for (const GroundObservation& ob : observations) {
+    if (!usable(ob)) continue;
     const double d = map_.distance(pose.x + c * ob.point.x - s * ob.point.y, pose.y + s * ob.point.x + c * ob.point.y);
     const double scale = std::max(params_.quality_scale, 2 * ob.sigma);
     sum += scale * scale / (scale * scale + d * d);
   }
-  return sum / double(observations.size());
+  return sum / double(count);
 }
 
 PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observations, const RobotPose& start,
@@ -117,8 +135,8 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
 
   PoseEstimate estimate;
   estimate.pose = start;
-  estimate.observations = static_cast<int>(observations.size());
-  if (static_cast<int>(observations.size()) < params_.min_observations) {
+  estimate.observations = usable_count(observations);
+  if (estimate.observations < params_.min_observations) {
     estimate.pose = prior ? prior->pose : start;
     estimate.covariance = detail::from_eigen(detail::inverse_covariance(prior_information));
     estimate.quality = quality(observations, estimate.pose);
@@ -134,11 +152,13 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
       gradient->setZero();
     }
     for (const GroundObservation& ob : observations) {
+      if (!usable(ob)) continue;
       const ObservationResidual r = observation_residual(map_, pose, ob.point);
       const double d2 = r.x * r.x + r.y * r.y;
       const double information = 1 / (ob.sigma * ob.sigma);
       cost += information * robust_cost(d2, scale);
-      if (hessian) {
+      // A weight of 0 (an overflowed residual) adds nothing, also not 0 * inf = NaN.
+      if (hessian && robust_weight(d2, scale) > 0) {
         const double w = information * robust_weight(d2, scale);
         const Eigen::Map<const Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(r.jacobian);
         *hessian += w * j.transpose() * j;
@@ -197,12 +217,15 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
   double chi_square = 0, weight_sum = 0, quality_sum = 0;
   int inliers = 0;
   for (const GroundObservation& ob : observations) {
+    if (!usable(ob)) continue;
     const ObservationResidual r = observation_residual(map_, pose, ob.point);
     const double d2 = r.x * r.x + r.y * r.y;
     const double w = robust_weight(d2, scale);
-    const Eigen::Map<const Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(r.jacobian);
-    data_information += (w / (ob.sigma * ob.sigma)) * j.transpose() * j;
-    chi_square += w * d2 / (ob.sigma * ob.sigma);
+    if (w > 0) {
+      const Eigen::Map<const Eigen::Matrix<double, 2, 3, Eigen::RowMajor>> j(r.jacobian);
+      data_information += (w / (ob.sigma * ob.sigma)) * j.transpose() * j;
+      chi_square += w * d2 / (ob.sigma * ob.sigma);
+    }
     weight_sum += w;
     const double q = std::max(params_.quality_scale, 2 * ob.sigma);
     quality_sum += q * q / (q * q + d2);
@@ -212,7 +235,7 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
   if (reduced_chi_square > 1) data_information /= reduced_chi_square;
   estimate.pose = pose;
   estimate.covariance = detail::from_eigen(detail::inverse_covariance(data_information + prior_information));
-  estimate.quality = quality_sum / double(observations.size());
+  estimate.quality = quality_sum / double(estimate.observations);
   estimate.inliers = inliers;
   estimate.iterations = iteration;
   estimate.updated = true;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "fieldline/localization/distance_map.hpp"
 #include "fieldline/truth/scene.hpp"
@@ -99,6 +100,20 @@ TEST(DistanceMap, GrowsBeyondTheGrid) {
   EXPECT_NEAR(map.distance(edge_x + 2.0, 0.0), d0 + 2.0, 1e-3);
   EXPECT_NEAR(map.distance(-edge_x - 5.0, 0.0), d0 + 5.0, 1e-3);
   EXPECT_EQ(map.offset(edge_x + 2.0, 0.0).jacobian[0], 1.0);
+}
+
+// Found by fuzz_localization: a NaN point (or a pose with a NaN) reached static_cast<int>(NaN),
+// undefined behaviour (on x86-64 an index of INT_MIN, a read far outside the grid).
+TEST(DistanceMap, NonFinitePointsGiveANonFiniteOffsetWithoutLeavingTheGrid) {
+  const FieldModel field = field_preset("spl");
+  const FieldDistanceMap map(field);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (const FieldPoint p : {FieldPoint{nan, 0.0}, FieldPoint{0.0, nan}, FieldPoint{nan, nan}, FieldPoint{inf, -inf},
+                             FieldPoint{-inf, 1.0}}) {
+    const LineOffset o = map.offset(p.x, p.y);
+    EXPECT_FALSE(std::isfinite(o.x) && std::isfinite(o.y)) << p.x << ", " << p.y;
+  }
+  EXPECT_TRUE(std::isnan(map.distance(nan, 1.0)));
 }
 
 TEST(DistanceMap, RejectsBadParamsAndEmptyFields) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 
 #include "fieldline/localization/pose_refinement.hpp"
 #include "ground_points.hpp"
@@ -169,6 +170,54 @@ TEST_F(PoseRefinement, MirrorImageFitsEqually) {
   EXPECT_NEAR(wrap_angle(m.pose.theta - e.pose.theta - 3.14159265358979323846), 0, 1e-12);
   EXPECT_DOUBLE_EQ(m.covariance[0][2], -e.covariance[0][2]);
   EXPECT_DOUBLE_EQ(m.covariance[0][1], e.covariance[0][1]);
+}
+
+// Found by fuzz_localization: one observation with a NaN or infinite coordinate, or a sigma of
+// 0 or NaN, made the pose, covariance and quality NaN (and a NaN point was undefined behaviour
+// in the distance map). Such observations are left out: the fit is the one without them.
+TEST_F(PoseRefinement, NonFiniteObservationsAndSigmasAreLeftOutOfTheFit) {
+  const RobotPose truth{2.3, -1.4, 2.6};
+  const RobotPose start{truth.x + 0.25, truth.y - 0.2, truth.theta + 0.1};
+  const auto clean = visible_points(field, truth);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  auto dirty = clean;
+  const std::vector<GroundObservation> bad = {{{nan, 1.0}, 0.05}, {{1.0, inf}, 0.05}, {{-inf, nan}, 0.05},
+                                              {{1.0, 2.0}, 0.0},   {{1.0, 2.0}, nan},  {{1.0, 2.0}, inf},
+                                              {{1.0, 2.0}, 1e-200}, {{1.0, 2.0}, -0.0}};
+  for (std::size_t k = 0; k < bad.size(); ++k) dirty.insert(dirty.begin() + static_cast<std::ptrdiff_t>(7 * k), bad[k]);
+  const PoseEstimate a = refiner.refine(clean, start), b = refiner.refine(dirty, start);
+  EXPECT_EQ(b.observations, a.observations);
+  EXPECT_DOUBLE_EQ(b.pose.x, a.pose.x);
+  EXPECT_DOUBLE_EQ(b.pose.y, a.pose.y);
+  EXPECT_DOUBLE_EQ(b.pose.theta, a.pose.theta);
+  EXPECT_DOUBLE_EQ(b.quality, a.quality);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(b.covariance[r][c], a.covariance[r][c]);
+  EXPECT_DOUBLE_EQ(refiner.quality(dirty, truth), refiner.quality(clean, truth));
+  // Only bad observations: too few to fit, the start is returned with a finite covariance.
+  const PoseEstimate none = refiner.refine(bad, start);
+  EXPECT_FALSE(none.updated);
+  EXPECT_EQ(none.observations, 0);
+  EXPECT_EQ(none.quality, 0.0);
+}
+
+// Found by fuzz_localization: a finite point near the double range (1e300 m) overflowed its
+// squared residual to infinity, and inf / inf (robust cost) and 0 * inf (its zero weight times its
+// Jacobian) made the fit NaN. It is an outlier like any far point: the fit stays on the others.
+TEST_F(PoseRefinement, PointsNearTheDoubleRangeAreOutliersNotNaN) {
+  const RobotPose truth{2.3, -1.4, 2.6};
+  auto observations = visible_points(field, truth);
+  for (const double v : {1e300, -1e308, 1.7e308}) {
+    observations.push_back({{v, 1.0}, 0.05});
+    observations.push_back({{-v, v}, 0.05});
+  }
+  const PoseEstimate e = refiner.refine(observations, {truth.x + 0.25, truth.y - 0.2, truth.theta + 0.1});
+  ASSERT_TRUE(std::isfinite(e.pose.x) && std::isfinite(e.pose.y) && std::isfinite(e.pose.theta));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(e.covariance[r][c]));
+  EXPECT_LT(position_error(e.pose, truth), 0.01);
+  EXPECT_TRUE(std::isfinite(e.quality));
+  EXPECT_EQ(e.inliers, e.observations - 6);
 }
 
 TEST(PoseRefinementParams, RejectsOutOfRange) {

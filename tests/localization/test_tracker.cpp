@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fieldline/localization/tracker.hpp"
 #include "ground_points.hpp"
@@ -161,6 +162,30 @@ TEST_F(Tracker, GlobalStartGivesTheMirrorPairAndAKidnapIsRecovered) {
   EXPECT_TRUE(old_kept_at_search);
   ASSERT_GE(recovered_at, 0);
   EXPECT_LE(recovered_at, 30);
+}
+
+// Found by fuzz_localization: one NaN observation in a frame made the hypothesis's pose and
+// covariance NaN, and since each update's prior is the last estimate, the track stayed NaN for
+// good. Such points are now left out of the fit (PoseRefiner), so the track goes on.
+TEST_F(Tracker, ANonFiniteObservationDoesNotPoisonTheTrack) {
+  PoseTracker tracker(refiner);
+  RobotPose truth{-6, -2, 0.3};
+  tracker.reset(truth, diagonal(0.05, 0.02), 0);
+  const Odometry step{0.04, 0.0, 0.01};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int frame = 1; frame <= 20; ++frame) {
+    truth = apply_odometry(truth, step);
+    tracker.add_odometry(frame / 30.0, step);
+    auto observations = visible_points(field, truth, {}, frame);
+    observations.push_back({{nan, 1.0}, 0.05});
+    observations.push_back({{1.0, 1.0}, 0.0});
+    const TrackerUpdate u = tracker.add_observations(frame / 30.0, observations);
+    ASSERT_EQ(u.status, TrackerStatus::tracking);
+    ASSERT_TRUE(std::isfinite(u.pose.x) && std::isfinite(u.pose.y) && std::isfinite(u.pose.theta)) << frame;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(u.covariance[r][c])) << frame;
+    EXPECT_LT(position_error(u.pose, truth), 0.05);
+  }
 }
 
 TEST(TrackerParamsValidation, RejectsOutOfRange) {
