@@ -328,7 +328,9 @@ SuiteSpec load_suite(const std::string& path) {
       suite.name = yaml::text(value, path, p);
     } else if (key == "field") {
       const std::string field = yaml::text(value, path, p);
-      const bool preset = std::find(field_preset_names().begin(), field_preset_names().end(), field) != field_preset_names().end();
+      // One vector: begin() and end() of two temporaries are a heap overflow (found by ASan).
+      const std::vector<std::string> presets = field_preset_names();
+      const bool preset = std::find(presets.begin(), presets.end(), field) != presets.end();
       suite.field = preset ? field : (base / field).string();
     } else if (key == "camera") {
       suite.camera = (base / yaml::text(value, path, p)).string();
