@@ -88,7 +88,10 @@ int observation_specials = 0;  // of Source::specials, those that went into obse
 void make_observations(Source& in, std::vector<GroundObservation>& out) {
   const int before = in.specials;
   out.clear();
-  const int count = in.u16() % 401;  // 400: the observation caps (ObservationParams, GroundPointNoise)
+  // Mostly up to 40 (more inputs per second), one in eight up to 400, the observation caps
+  // (ObservationParams, GroundPointNoise).
+  const std::uint8_t size_class = in.byte();
+  const int count = size_class < 224 ? size_class % 41 : in.u16() % 401;
   for (int k = 0; k < count; ++k) {
     GroundObservation ob;
     ob.point = {in.number(10), in.number(10)};

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 exe=$(realpath "${1:-build/fieldline}")
 out=fuzz/corpus
 rm -rf "$out"
-mkdir -p "$out"/{fuzz_decode_detect,fuzz_image_view,fuzz_params_yaml,fuzz_camera_field_yaml,fuzz_truth_scoring}
+mkdir -p "$out"/{fuzz_decode_detect,fuzz_image_view,fuzz_params_yaml,fuzz_camera_field_yaml,fuzz_truth_scoring,fuzz_localization}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -52,4 +52,57 @@ printf 'league: msl\nmeasured_to: outer_line_edge\nletters: {A: 22, B: 14, C: 6.
 { head -c -1 "$work/scene/render_0000.truth.json"; printf '\n'; cat "$work/detections.json"; } > "$out/fuzz_truth_scoring/render.txt"
 printf '{"width": 60, "height": 40, "pose": {"x": 1, "y": 2, "theta": 0}, "lines": [{"line": "a", "samples": [[0, 20, 1.5], [59, 20, 1.5]]}], "limits": []}\n{"segments": [{"start": [-1e9, 20], "end": [1e9, 20]}, {"start": [1e308, 5], "end": [3, 4]}]}\n' \
   > "$out/fuzz_truth_scoring/hostile.txt"
+
+# Localization programs (the byte format is fuzz/fuzz_localization.cpp's): a robot on the SPL field
+# tracked over a few frames, a global search, and a hostile mix of special numbers.
+python3 - "$out/fuzz_localization" <<'PY'
+import sys, math, struct
+out = sys.argv[1]
+def plain(v, scale):  # 0xFF: always a plausible number, whatever the hostility byte
+    u = max(0, min(65535, round((v / scale + 1) * 32767.5)))
+    return bytes([0xFF]) + struct.pack('<H', u)
+def special(tag):  # needs a hostility byte above 0
+    return bytes([0, tag])
+NAN, INF, NINF, BIG, NBIG, ZERO, NZERO, DENORM = range(8)
+def line_points(pose):  # SPL centre lines (9 x 6 m, circle 0.75 m) seen from pose, within 4 m
+    x0, y0, t = pose
+    pts = [(0, y / 10) for y in range(-30, 31, 2)] + [(x / 10, 3) for x in range(-45, 46, 3)]
+    pts += [(0.75 * math.cos(a / 10), 0.75 * math.sin(a / 10)) for a in range(0, 63, 3)]
+    pts += [(-4.5, y / 10) for y in range(-30, 31, 3)]
+    c, s = math.cos(t), math.sin(t)
+    robot = [(c * (x - x0) + s * (y - y0), -s * (x - x0) + c * (y - y0)) for x, y in pts]
+    return [(x, y) for x, y in robot if math.hypot(x, y) < 4 and abs(x) < 10 and abs(y) < 10]
+def observations(points, sigma=0.05):
+    b = bytes([0xFF]) + struct.pack('<H', len(points))  # 0xFF: a count up to 400 follows
+    for x, y in points:
+        b += plain(x, 10) + plain(y, 10) + plain(sigma, 0.5) + bytes([0])
+    return b
+def pose(p):
+    return plain(p[0], 6) + plain(p[1], 4) + plain(p[2], 4)
+def covariance(diagonal):
+    return bytes([0]) + b''.join(plain(v, 1) for v in diagonal)
+def op(code, dt=0.1):
+    return bytes([code, round(dt * 256)])
+truth = (-2.0, 1.0, 0.3)
+seen = observations(line_points(truth))
+track = bytes([0]) + op(6) + bytes([1]) + pose((-1.9, 1.1, 0.25)) + covariance((0.04, 0.04, 0.01))
+for frame in range(4):
+    track += op(2) + plain(0, 1) + plain(0, 1) + plain(0, 1) + op(4) + seen
+track += op(7) + op(0) + seen + pose((-1.8, 0.9, 0.2)) + bytes([0]) + op(1) + seen + bytes([255])
+open(f'{out}/track.bin', 'wb').write(track)
+search = bytes([0]) + op(1) + seen + bytes([0]) + op(6) + bytes([0]) + op(4) + seen + op(4) + seen
+open(f'{out}/search.bin', 'wb').write(search)
+hostile = bytes([128]) + op(0) + bytes([9])  # 9 observations
+for x, y, sigma in [(special(NAN), plain(1, 10), plain(0.05, 0.5)), (special(INF), special(NINF), plain(0.05, 0.5)),
+                    (special(BIG), special(NBIG), special(ZERO)), (plain(1, 10), plain(2, 10), special(NAN)),
+                    (plain(1, 10), plain(-2, 10), plain(-0.1, 0.5)), (special(DENORM), special(NZERO), special(INF)),
+                    (plain(3, 10), plain(0, 10), plain(0.05, 0.5)), (plain(0, 10), plain(3, 10), plain(0.05, 0.5)),
+                    (plain(-1, 10), plain(1, 10), plain(0.05, 0.5))]:
+    hostile += x + y + sigma + bytes([255])
+hostile += special(NAN) + plain(0, 4) + special(BIG) + bytes([1]) + pose((0, 0, 0)) + bytes([1])  # prior: all-zero covariance
+hostile += op(6) + bytes([1]) + pose((0, 0, 0)) + bytes([3]) + special(NAN) * 9
+hostile += op(2) + special(INF) + plain(0, 1) + plain(0, 1) + bytes([2, 180]) + plain(1, 1) * 3  # then back in time
+hostile += op(4) + seen + bytes([5, 230]) + bytes([7])
+open(f'{out}/hostile.bin', 'wb').write(hostile)
+PY
 du -sh "$out"
