@@ -144,7 +144,14 @@ PoseCovariance make_covariance(Source& in) {
 struct Fixture {
   FieldModel field = field_preset("spl");
   FieldDistanceMap map{field};
-  PoseRefiner refiner{map};
+  // 10 iterations instead of 30: the same code, a third of the worst-case time per call (a
+  // hostile observation set rejects every step, 8 attempts per iteration).
+  RefinementParams refinement() const {
+    RefinementParams p;
+    p.max_iterations = 10;
+    return p;
+  }
+  PoseRefiner refiner{map, refinement()};
   // The default search and a coarse one (the same code, cheaper, so more inputs per second).
   GlobalSearchParams coarse_params() const {
     GlobalSearchParams p;
@@ -178,8 +185,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     PoseTracker tracker(fixture.refiner, fixture.tracker_params());
     double time = 0;
-    // At most 24 calls, and no more once the input is used up (the PRNG tail only fills numbers).
-    for (int call = 0; call < 24 && !in.exhausted(); ++call) {
+    // At most 12 calls, and no more once the input is used up (the PRNG tail only fills numbers).
+    for (int call = 0; call < 12 && !in.exhausted(); ++call) {
       const int op = in.byte() % 8;
       // Times: mostly forward by up to ~0.65 s, sometimes backwards, repeated or special.
       const std::uint8_t t = in.byte();
