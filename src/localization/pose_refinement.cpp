@@ -31,14 +31,15 @@ double robust_cost(double distance_squared, double scale) {
   return c2 * distance_squared / (c2 + distance_squared);
 }
 
-// An observation the fit can use: finite coordinates and a finite, positive information
-// 1 / sigma^2. The others (NaN or infinite coordinates; a sigma that is 0, NaN, infinite, or so
-// small or large that its square is 0 or infinite) are left out of the fit, the quality and the
-// counts: one such point would otherwise turn the pose, covariance and quality into NaN, and a
-// tracker's prior with them for good.
+// An observation the fit can use: finite coordinates and a sigma of at least a micrometre whose
+// information 1 / sigma^2 is positive. The others (NaN or infinite coordinates; a sigma that is
+// NaN, infinite, 0 or below a micrometre) are left out of the fit, the quality and the counts: one
+// such point would otherwise turn the pose, covariance and quality into NaN, and a tracker's prior
+// with them for good. (An information above 1e12, from sigma 1e-150 say, overflows the cost's sum
+// to infinity, and then every step, however wild, looks no worse.)
 bool usable(const GroundObservation& ob) {
-  const double information = 1 / (ob.sigma * ob.sigma);
-  return std::isfinite(ob.point.x) && std::isfinite(ob.point.y) && std::isfinite(information) && information > 0;
+  return std::isfinite(ob.point.x) && std::isfinite(ob.point.y) && std::abs(ob.sigma) >= 1e-6 &&
+         1 / (ob.sigma * ob.sigma) > 0;
 }
 
 int usable_count(const std::vector<GroundObservation>& observations) {

@@ -220,6 +220,25 @@ TEST_F(PoseRefinement, PointsNearTheDoubleRangeAreOutliersNotNaN) {
   EXPECT_EQ(e.inliers, e.observations - 6);
 }
 
+// Found by fuzz_localization (after the two fixes above): a sigma of 1e-150 is finite with a
+// finite information (1e300), but a few of them overflow the cost's sum to infinity, every step
+// then looks no worse, and a global search's refinement walked to 1e43 m with a NaN covariance.
+// Sigmas below a micrometre are left out like a sigma of 0.
+TEST_F(PoseRefinement, SigmasBelowAMicrometreAreLeftOutSoTheCostCannotOverflow) {
+  const RobotPose truth{2.3, -1.4, 2.6};
+  const RobotPose start{truth.x + 0.25, truth.y - 0.2, truth.theta + 0.1};
+  const auto clean = visible_points(field, truth);
+  auto dirty = clean;
+  for (int k = 0; k < 5; ++k) dirty.push_back({{1e3 * (k + 1), -2.0e40}, 1e-150});
+  const PoseEstimate a = refiner.refine(clean, start), b = refiner.refine(dirty, start);
+  EXPECT_EQ(b.observations, a.observations);
+  EXPECT_DOUBLE_EQ(b.pose.x, a.pose.x);
+  EXPECT_DOUBLE_EQ(b.pose.y, a.pose.y);
+  EXPECT_DOUBLE_EQ(b.pose.theta, a.pose.theta);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(b.covariance[r][c]));
+}
+
 TEST(PoseRefinementParams, RejectsOutOfRange) {
   RefinementParams p;
   p.robust_scale = 0;
