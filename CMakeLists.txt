@@ -21,8 +21,9 @@ option(FIELDLINE_BUILD_CLI "Build the command's code when tools or tests are on 
 option(FIELDLINE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 if(FIELDLINE_FUZZ)
   # Everything instrumented for libFuzzer's coverage and checked by ASan and UBSan, including the
-  # float-to-int overflow check that -fsanitize=undefined leaves out.
-  add_compile_options(-g -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+  # float-to-int overflow check that -fsanitize=undefined leaves out. Line tables are all the
+  # reports' stacks need (and compile much faster than full debug information).
+  add_compile_options(-gline-tables-only -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
                       -fno-sanitize-recover=undefined,float-cast-overflow)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
