@@ -3,7 +3,9 @@
 # and runs each for SECONDS on its seed corpus (fuzz/corpus/<target>, copied so the repo's seeds
 # stay small). Findings (crash-*, timeout-*, oom-*) land in build-fuzz/findings/<target>/ and make
 # the script fail.
-#   usage: scripts/fuzz.sh [SECONDS per target (default 60)] [target ...]
+#   usage: scripts/fuzz.sh [SECONDS per target (default 60; 0 = no time limit)] [target ...]
+# FUZZ_RUNS=N stops each target after N executions instead (the nightly run:
+# FUZZ_RUNS=10000000 bash scripts/fuzz.sh 0).
 # Needs: clang-14 libclang-rt-14-dev (apt-get install -y clang-14 libclang-rt-14-dev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,9 +30,11 @@ for target in "${targets[@]}"; do
   corpus=$build/corpus/$target findings=$build/findings/$target
   mkdir -p "$corpus" "$findings"
   cp -n fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
-  echo "== $target: ${seconds}s"
+  echo "== $target: ${seconds}s${FUZZ_RUNS:+ or $FUZZ_RUNS runs}"
   # -timeout: one input may take at most 10 s; -rss_limit_mb: 2 GB in all; -max_len: 64 KiB.
-  if ! "$build"/fuzz/"$target" "$corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  extra=()
+  if [ -n "${FUZZ_RUNS:-}" ]; then extra+=(-runs="$FUZZ_RUNS"); fi
+  if ! "$build"/fuzz/"$target" "$corpus" "${extra[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
        -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 2> "$build/$target.log"; then
     status=1
     echo "   FINDING: see $build/$target.log and $findings/"
