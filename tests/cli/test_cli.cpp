@@ -664,7 +664,7 @@ TEST_F(Cli, LocalizeMraSyntheticPointsExactly) {
 TEST_F(Cli, LocalizeMraRealPointsFromTheBadGuess) {
   // The Falcons' solver answers (0.5965, 3.0038, 1.7375 rad) on their robot's 142 real points.
   // fieldline lands 6.9 cm and 0.3 degrees from it: across the field (MRA x) the points leave a
-  // shallow valley with a second minimum near x = 0.27 (see the README), and neither answer is
+  // shallow valley with more than one minimum along it (see the README), and neither answer is
   // surveyed truth. This pins today's result.
   const CliRun r = run("localize --points " + localize::mra_file("test3_grabs_r5_20191219_210335_bad_init.json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;

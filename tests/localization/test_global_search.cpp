@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "fieldline/localization/global_search.hpp"
 #include "ground_points.hpp"
@@ -99,6 +100,9 @@ TEST(GlobalSearch, RightOrAmbiguousOnAtLeast95PercentOfFramesWithTwoNonParallelL
         if (hypotheses[0].estimate.quality >= truth_quality - 0.005) ++right_or_ambiguous;
       }
     }
+    // The figures the README quotes: this test prints them.
+    std::printf("global search, %s: right %d %%, right or ambiguous %d %%, truth among the hypotheses %d %% of %d frames\n",
+                preset, right, right_or_ambiguous, listed, frames);
     EXPECT_GE(right_or_ambiguous, 95) << preset;
     EXPECT_GE(listed, 90) << preset;
     EXPECT_GE(right, 80) << preset;

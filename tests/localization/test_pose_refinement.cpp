@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "fieldline/localization/pose_refinement.hpp"
@@ -95,12 +96,15 @@ int converged_percent(const FieldModel& field, const PoseRefiner& refiner, doubl
 }
 
 TEST_F(PoseRefinement, BasinOfConvergence) {
-  // Measured: 0.4 m / 5 deg 98 %, 0.5 m / 5 deg 97 %, 0.3 m / 10 deg 92 %, 0.5 m / 15 deg 77 %.
   // The heading is what limits the basin: 15 degrees move a point 6 m away by 1.6 m, onto other
   // lines. The global search's grid (0.4 m, 10 degrees) leaves at most 0.28 m and 5 degrees.
-  EXPECT_GE(converged_percent(field, refiner, 0.4, 5), 95);
-  EXPECT_GE(converged_percent(field, refiner, 0.3, 10), 88);
-  EXPECT_GE(converged_percent(field, refiner, 0.5, 15), 70);
+  const int small = converged_percent(field, refiner, 0.4, 5);
+  const int medium = converged_percent(field, refiner, 0.3, 10);
+  const int large = converged_percent(field, refiner, 0.5, 15);
+  std::printf("basin: 0.4 m / 5 deg %d %%, 0.3 m / 10 deg %d %%, 0.5 m / 15 deg %d %%\n", small, medium, large);
+  EXPECT_GE(small, 95);
+  EXPECT_GE(medium, 88);
+  EXPECT_GE(large, 70);
 }
 
 TEST_F(PoseRefinement, OutliersDoNotPullTheFit) {
