@@ -131,24 +131,42 @@ target_link_libraries(fieldline_io PUBLIC fieldline_core fieldline_geometry PRIV
 fieldline_warnings(fieldline_io)
 endif()
 
+# ---- fieldline::config: the files robot code and the command share. -------------------------
+# The params YAML of both modes, camera files (fieldline's, OpenCV's calibration YAML, ROS
+# camera_info), field and suite files, and the renderer's truth and sequence JSON. yaml-cpp stays
+# private; nlohmann_json is in the public headers (its JSON objects are the codecs' values).
+if(FIELDLINE_BUILD_CLI)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  add_library(fieldline_config
+    src/config/yaml_reading.cpp
+    src/config/json_reading.cpp
+    src/config/detector_config.cpp
+    src/config/result_json.cpp
+    src/config/scene_files.cpp
+    src/config/camera_files.cpp
+    src/config/truth_json.cpp
+    src/config/sequence_files.cpp)
+  add_library(fieldline::config ALIAS fieldline_config)
+  set_target_properties(fieldline_config PROPERTIES EXPORT_NAME config OUTPUT_NAME fieldline_config
+                                                    POSITION_INDEPENDENT_CODE ON)
+  target_link_libraries(fieldline_config PUBLIC fieldline_core fieldline_geometry fieldline_truth
+                                                nlohmann_json::nlohmann_json
+                                         PRIVATE yaml-cpp)
+  fieldline_warnings(fieldline_config)
+endif()
+
 # ---- The command-line tool. ------------------------------------------------------------
 if((FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS) AND FIELDLINE_BUILD_CLI AND FIELDLINE_BUILD_IO)
   find_package(CLI11 CONFIG REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED)
-  find_package(yaml-cpp REQUIRED)
   add_library(fieldline_cli_support STATIC
-    tools/fieldline/config.cpp
-    tools/fieldline/yaml_helpers.cpp
-    tools/fieldline/scene_config.cpp
     tools/fieldline/render_command.cpp
     tools/fieldline/eval_command.cpp
-    tools/fieldline/json_output.cpp
     tools/fieldline/detect_command.cpp
-    tools/fieldline/localization_files.cpp
     tools/fieldline/localize_command.cpp)
   target_include_directories(fieldline_cli_support PUBLIC tools/fieldline)
-  target_link_libraries(fieldline_cli_support PUBLIC fieldline_io fieldline_truth fieldline_localization CLI11::CLI11
-                        nlohmann_json::nlohmann_json yaml-cpp)
+  target_link_libraries(fieldline_cli_support PUBLIC fieldline_config fieldline_io fieldline_truth fieldline_localization
+                        CLI11::CLI11)
   fieldline_warnings(fieldline_cli_support)
   add_executable(fieldline tools/fieldline/main.cpp)
   target_link_libraries(fieldline PRIVATE fieldline_cli_support)
@@ -160,6 +178,9 @@ endif()
 set(FIELDLINE_INSTALLED_LIBRARIES fieldline_core fieldline_geometry fieldline_localization fieldline_truth)
 if(TARGET fieldline_io)
   list(APPEND FIELDLINE_INSTALLED_LIBRARIES fieldline_io)
+endif()
+if(TARGET fieldline_config)
+  list(APPEND FIELDLINE_INSTALLED_LIBRARIES fieldline_config)
 endif()
 install(TARGETS ${FIELDLINE_INSTALLED_LIBRARIES} EXPORT fieldlineTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -3,7 +3,7 @@ find_package(benchmark REQUIRED)
 
 add_library(fieldline_bench_support STATIC bench_support.cpp)
 target_include_directories(fieldline_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fieldline_bench_support PUBLIC fieldline_truth fieldline_cli_support)
+target_link_libraries(fieldline_bench_support PUBLIC fieldline_truth fieldline_config)
 fieldline_warnings(fieldline_bench_support)
 
 add_executable(fieldline_bench_stages bench_stages.cpp)

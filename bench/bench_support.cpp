@@ -6,15 +6,17 @@
 #include <thread>
 
 #include "fieldline/truth/suite.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 
 namespace fieldline::bench {
 
 std::vector<BenchImage> suite_images(const std::string& suite_path, int scenes_per_look,
                                      std::vector<std::pair<int, int>> sizes) {
-  const cli::SuiteSpec suite = cli::load_suite(suite_path);
-  const FieldModel field = cli::load_field(suite.field);
-  const PinholeCamera base = cli::load_pinhole_camera(suite.camera);
+  const config::SuiteSpec suite = config::load_suite(suite_path);
+  const FieldModel field = config::load_field(suite.field);
+  const PinholeCamera base = config::load_pinhole_camera(suite.camera);
   if (sizes.empty()) sizes = suite.sizes;
   struct Job {
     Look look;

@@ -27,7 +27,7 @@
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/robust_detector.hpp"
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "fieldline/truth/scoring.hpp"
 
 namespace fieldline::bench {
@@ -145,11 +145,11 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   std::cerr << "rendering the standard suite (" << scenes << " scenes per look)...\n";
   const std::vector<BenchImage> images = suite_images(FIELDLINE_SUITE, scenes);
-  cli::DetectorConfig config;
+  config::DetectorConfig config;
   if (!robust_config.empty()) {
     try {
-      cli::apply_config_file(robust_config, config);
-    } catch (const cli::ConfigError& error) {
+      config::apply_config_file(robust_config, config);
+    } catch (const config::ConfigError& error) {
       std::cerr << "fieldline_compare_peers: " << error.what() << "\n";
       return 2;
     }

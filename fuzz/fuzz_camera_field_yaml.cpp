@@ -4,36 +4,38 @@
 #include <string>
 
 #include "fieldline/geometry/camera.hpp"
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "fuzz_support.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fieldline;
   const std::string path = fuzz::write_temp("fieldline_fuzz_camera_field", data, size);
-  const auto refused = [](const cli::ConfigError& error) {
+  const auto refused = [](const config::ConfigError& error) {
     if (std::string(error.what()).find('\n') != std::string::npos) std::abort();  // one line
   };
   try {
-    const PinholeCamera camera = cli::load_pinhole_camera(path);
+    const PinholeCamera camera = config::load_pinhole_camera(path);
     if (static_cast<long long>(camera.intrinsics().width) * camera.intrinsics().height <= (1 << 22)) {
       expected_stripe_widths(camera, 0.125);
     }
-  } catch (const cli::ConfigError& error) {
+  } catch (const config::ConfigError& error) {
     refused(error);
   } catch (const std::exception& error) {
     fuzz::unexpected("load_pinhole_camera", error);
   }
   try {
-    cli::load_omni_camera(path);
-  } catch (const cli::ConfigError& error) {
+    config::load_omni_camera(path);
+  } catch (const config::ConfigError& error) {
     refused(error);
   } catch (const std::exception& error) {
     fuzz::unexpected("load_omni_camera", error);
   }
   try {
-    cli::load_field(path);
-  } catch (const cli::ConfigError& error) {
+    config::load_field(path);
+  } catch (const config::ConfigError& error) {
     refused(error);
   } catch (const std::exception& error) {
     fuzz::unexpected("load_field", error);

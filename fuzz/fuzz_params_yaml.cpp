@@ -2,17 +2,17 @@
 #include <cstdint>
 #include <string>
 
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fieldline;
-  cli::DetectorConfig config;
+  config::DetectorConfig config;
   try {
-    cli::apply_yaml_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml", config);
-  } catch (const cli::ConfigError& error) {
+    config::apply_yaml_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml", config);
+  } catch (const config::ConfigError& error) {
     // Exit 2 in the command; its message must be one line.
     if (std::string(error.what()).find('\n') != std::string::npos) std::abort();
     return 0;

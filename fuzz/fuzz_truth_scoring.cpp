@@ -6,9 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "fieldline/truth/scoring.hpp"
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "fuzz_support.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fieldline;
@@ -24,16 +26,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   std::vector<DetectedSegment> segments;
   try {
-    segments = cli::segments_from_json(detections_json, "detections.json");
-  } catch (const cli::ConfigError&) {
+    segments = config::segments_from_json(detections_json, "detections.json");
+  } catch (const config::ConfigError&) {
     return 0;
   } catch (const std::exception& error) {
     fuzz::unexpected("segments_from_json", error);
   }
   try {
-    const GroundTruth truth = cli::truth_from_json(truth_json, "truth.json");
+    const GroundTruth truth = config::truth_from_json(truth_json, "truth.json");
     score_segments(truth, segments);
-  } catch (const cli::ConfigError&) {
+  } catch (const config::ConfigError&) {
   } catch (const std::exception& error) {
     fuzz::unexpected("score_segments", error);
   }

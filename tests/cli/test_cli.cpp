@@ -517,14 +517,20 @@ TEST_F(EvalLocalization, BadInputsAreOneLineUsageErrors) {
     write_text("bad_sequence.json", text);
     expect_one_line_error("eval" + result + " --sequence " + path("bad_sequence.json"), 2, "bad_sequence.json: " + what);
   };
-  bad_sequence("{\"steps\": [", "malformed JSON");
+  // The command reads sequences with the library's loader (fieldline::config::load_sequence_file).
+  const std::string pose = "\"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}";
+  bad_sequence("{\"steps\": [", "not JSON");
   bad_sequence("{\"field\": \"msl\"}", "not a sequence file");
   bad_sequence("{\"steps\": []}", "not a sequence file");
-  bad_sequence("{\"steps\": [{\"image\": \"a.png\"}]}", "steps[0]: needs a 'pose'");
-  bad_sequence("{\"steps\": [{\"pose\": {\"x\": 0, \"y\": \"1\", \"theta\": 0}}]}", "steps[0]: 'pose' needs finite numbers");
-  bad_sequence("{\"steps\": [{\"frame\": 3, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}]}", "steps[0]: 'frame' must be");
-  bad_sequence("{\"kidnap_frames\": [4], \"steps\": [{\"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}]}",
-               "kidnap_frames: 4 is not a frame");
+  bad_sequence("{\"steps\": [{\"image\": \"a.png\"}]}", "step 0: needs a 'pose'");
+  bad_sequence("{\"steps\": [{\"image\": \"a.png\", \"pose\": {\"x\": 0, \"y\": \"1\", \"theta\": 0}}]}",
+               "step 0: pose: 'y' must be a finite number");
+  bad_sequence("{\"steps\": [{\"frame\": 3, \"image\": \"a.png\", " + pose + "}]}", "step 0: 'frame' must be");
+  bad_sequence("{\"steps\": [{" + pose + "}]}", "step 0: needs an 'image' file name");
+  bad_sequence("{\"kidnap_frames\": [4], \"steps\": [{\"image\": \"a.png\", " + pose + "}]}",
+               "'kidnap_frames' must be frame indices");
+  bad_sequence("{\"steps\": [{\"image\": \"a.png\", \"kidnapped\": 1, " + pose + "}]}",
+               "step 0: 'kidnapped' must be true or false");
   const auto bad_result = [&](const std::string& text, const std::string& what) {
     write_text("bad.ndjson", text);
     expect_one_line_error("eval --localization " + path("bad.ndjson") + sequence, 2, "bad.ndjson:" + what);

@@ -7,14 +7,19 @@
 #include <map>
 #include <optional>
 
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/debug_figures.hpp"
 #include "fieldline/io/image_file.hpp"
-#include "json_output.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/result_json.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 
 namespace fieldline::cli {
+
+// The loaders and codecs the commands share with robot code (fieldline::config).
+using namespace fieldline::config;
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include "fieldline/geometry/camera.hpp"
 
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "fieldline/paper_detector.hpp"
 
 namespace fieldline::cli {
@@ -37,7 +37,7 @@ void add_param_flags(CLI::App& command, ParamFlags& flags);
 
 /// defaults < config file < flags, validated. Throws ConfigError naming the source; the paper
 /// mode's flags (--rays, --trigger, ...) in robust mode are an error, not silently ignored.
-DetectorConfig effective_params(const ParamFlags& flags);
+config::DetectorConfig effective_params(const ParamFlags& flags);
 
 struct DetectOptions {
   std::vector<std::string> images;

@@ -12,16 +12,22 @@
 
 #include <unistd.h>
 
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/truth/localization_scoring.hpp"
 #include "fieldline/truth/suite.hpp"
-#include "json_output.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/result_json.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/sequence_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 
 namespace fieldline::cli {
+
+// The loaders and codecs the commands share with robot code (fieldline::config).
+using namespace fieldline::config;
 
 namespace {
 
@@ -213,69 +219,22 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
 
 // ---- eval --localization: a localizer's NDJSON against a sequence's true poses. ----------
 
+// The true poses of a sequence, by frame (every step must have one), and its kidnaps.
 struct SequenceTruth {
-  std::vector<RobotPose> poses;     // by frame
-  std::vector<std::string> images;  // by frame, as written in the sequence
+  std::vector<RobotPose> poses;
+  std::vector<std::string> images;  // by frame, as resolved by load_sequence_file
   std::vector<int> kidnap_frames;
 };
 
-bool is_number(const nlohmann::json& value) { return value.is_number() && std::isfinite(value.get<double>()); }
-
-// A {"x", "y", "theta"} object of finite numbers; `where` names it in the error.
-RobotPose pose_from_json(const nlohmann::json& json, const std::string& where) {
-  if (!json.is_object() || !json.contains("x") || !json.contains("y") || !json.contains("theta") ||
-      !is_number(json["x"]) || !is_number(json["y"]) || !is_number(json["theta"])) {
-    throw ConfigError(where + ": 'pose' needs finite numbers x, y and theta");
-  }
-  return {json["x"].get<double>(), json["y"].get<double>(), json["theta"].get<double>()};
-}
-
-// sequence.json as fieldline render --sequence writes it. Steps must be in frame order; a step's
-// "frame", when present, must be its index.
 SequenceTruth load_sequence_truth(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw ConfigError(path + ": cannot open");
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(file);
-  } catch (const nlohmann::json::exception& error) {
-    throw ConfigError(path + ": malformed JSON: " + error.what());
-  }
-  if (!json.is_object() || !json.contains("steps") || !json["steps"].is_array() || json["steps"].empty()) {
-    throw ConfigError(path + ": not a sequence file (needs a non-empty 'steps' list)");
-  }
+  const SequenceFile file = load_sequence_file(path);
   SequenceTruth sequence;
-  const nlohmann::json& steps = json["steps"];
-  std::vector<int> flagged;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    const std::string where = path + ": steps[" + std::to_string(i) + "]";
-    const nlohmann::json& step = steps[i];
-    if (!step.is_object() || !step.contains("pose")) throw ConfigError(where + ": needs a 'pose'");
-    if (step.contains("frame") && (!step["frame"].is_number_integer() || step["frame"].get<long long>() != static_cast<long long>(i))) {
-      throw ConfigError(where + ": 'frame' must be the step's index " + std::to_string(i));
-    }
-    if (step.contains("image") && !step["image"].is_string()) throw ConfigError(where + ": 'image' must be a string");
-    if (step.contains("kidnapped") && !step["kidnapped"].is_boolean()) {
-      throw ConfigError(where + ": 'kidnapped' must be true or false");
-    }
-    sequence.poses.push_back(pose_from_json(step["pose"], where));
-    sequence.images.push_back(step.value("image", std::string()));
-    if (step.value("kidnapped", false)) flagged.push_back(static_cast<int>(i));
+  for (const SequenceStep& step : file.steps) {
+    if (!step.pose) throw ConfigError(path + ": step " + std::to_string(step.frame) + ": needs a 'pose'");
+    sequence.poses.push_back(*step.pose);
+    sequence.images.push_back(step.image);
   }
-  // The list, when there is one, is what the sequence was asked for; the per-step flags otherwise.
-  if (json.contains("kidnap_frames")) {
-    if (!json["kidnap_frames"].is_array()) throw ConfigError(path + ": 'kidnap_frames' must be a list of frames");
-    for (const nlohmann::json& frame : json["kidnap_frames"]) {
-      if (!frame.is_number_integer() || frame.get<long long>() < 0 ||
-          frame.get<long long>() >= static_cast<long long>(steps.size())) {
-        throw ConfigError(path + ": kidnap_frames: " + frame.dump() + " is not a frame of the " +
-                          std::to_string(steps.size()) + " steps");
-      }
-      sequence.kidnap_frames.push_back(frame.get<int>());
-    }
-  } else {
-    sequence.kidnap_frames = flagged;
-  }
+  sequence.kidnap_frames = file.kidnap_frames;
   return sequence;
 }
 

@@ -8,17 +8,22 @@
 #include <fstream>
 #include <memory>
 
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/io/field_view.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/localization/observations.hpp"
 #include "fieldline/localization/tracker.hpp"
-#include "json_output.hpp"
-#include "localization_files.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/result_json.hpp"
+#include "fieldline/config/sequence_files.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 
 namespace fieldline::cli {
+
+// The loaders and codecs the commands share with robot code (fieldline::config).
+using namespace fieldline::config;
 
 namespace {
 

@@ -5,15 +5,21 @@
 #include <filesystem>
 #include <fstream>
 
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/truth/suite.hpp"
 #include "fieldline/truth/trajectory.hpp"
-#include "json_output.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/result_json.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/sequence_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 
 namespace fieldline::cli {
+
+// The loaders and codecs the commands share with robot code (fieldline::config).
+using namespace fieldline::config;
 
 namespace {
 
@@ -27,25 +33,6 @@ void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
   std::filesystem::rename(temporary, path);
 }
 
-nlohmann::json scene_json(const Scene& scene, const GroundTruth& truth, const std::string& image, const std::string& field) {
-  nlohmann::json json = truth_to_json(truth);
-  json["image"] = image;
-  json["field"] = field;
-  json["look"] = look_name(scene.look);
-  json["seed"] = scene.seed;
-  json["camera"] = camera_to_json(scene.camera);
-  nlohmann::json robots = nlohmann::json::array();
-  for (const BoxObstacle& r : scene.robots) {
-    robots.push_back({{"x", r.centre.x}, {"y", r.centre.y}, {"yaw", r.yaw}, {"half_length", r.half_length},
-                      {"half_width", r.half_width}, {"height", r.height}});
-  }
-  json["robots"] = robots;
-  json["ball"] = scene.ball ? nlohmann::json{{"x", scene.ball->centre.x}, {"y", scene.ball->centre.y},
-                                             {"radius", scene.ball->radius}}
-                            : nlohmann::json(nullptr);
-  return json;
-}
-
 // Writes NAME.png and NAME.truth.json; returns the image path.
 std::string write_scene(const std::filesystem::path& dir, const std::string& name, const Scene& scene,
                         const GroundTruth& truth, bool colour, int supersampling, const std::string& field) {
@@ -56,7 +43,7 @@ std::string write_scene(const std::filesystem::path& dir, const std::string& nam
   const std::vector<std::uint8_t> png = io::encode_png(image.view());
   const std::filesystem::path image_path = dir / (name + ".png");
   write_bytes(image_path, std::string(png.begin(), png.end()));
-  write_bytes(dir / (name + ".truth.json"), json_text(scene_json(scene, truth, image_path.filename().string(), field)) + "\n");
+  write_bytes(dir / (name + ".truth.json"), json_text(scene_to_json(scene, truth, image_path.filename().string(), field)) + "\n");
   return image_path.string();
 }
 
@@ -79,55 +66,41 @@ std::string trajectory_flag(const std::string& message) {
   return "--sequence";
 }
 
-nlohmann::json odometry_to_json(const Odometry& odometry) {
-  return {{"dx", odometry.dx}, {"dy", odometry.dy}, {"dtheta", odometry.dtheta}};
-}
-
-nlohmann::json noise_to_json(const OdometryNoise& noise) {
-  return {{"model", OdometryNoise::model()},
-          {"translation_per_metre", noise.translation_per_metre},
-          {"translation_floor", noise.translation_floor},
-          {"rotation_per_radian", noise.rotation_per_radian},
-          {"rotation_floor", noise.rotation_floor},
-          {"rotation_per_metre", noise.rotation_per_metre}};
-}
-
 // A rendered trajectory: an image and a truth file per frame, and sequence.json with the true
 // poses, the noisy odometry and the noise model.
 void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& dir, const FieldModel& field,
                     const PinholeCamera& camera, Look look, const std::vector<TrajectoryStep>& trajectory,
                     std::ostream& out) {
   const TrajectoryParams params = trajectory_params(o);
-  nlohmann::json steps = nlohmann::json::array();
-  nlohmann::json kidnaps = nlohmann::json::array();
+  SequenceFile sequence;
+  sequence.field = o.field;
+  sequence.frame_rate = params.frame_rate;
+  sequence.camera = camera;
+  sequence.odometry_noise = params.odometry_noise;
+  std::vector<std::string> truth_files;
   const int frames = static_cast<int>(trajectory.size());
   for (const TrajectoryStep& step : trajectory) {
     const Scene scene = make_scene(field, camera, step.pose, look, o.seed + static_cast<std::uint64_t>(step.frame));
     const std::string name = sequence_step_name(step.frame, frames);
     const std::string image = write_scene(dir, name, scene, ground_truth(scene), o.colour, o.supersampling, o.field);
-    steps.push_back({{"frame", step.frame}, {"time", step.time}, {"image", name + ".png"},
-                     {"truth", name + ".truth.json"}, {"pose", pose_to_json(step.pose)},
-                     {"odometry", odometry_to_json(step.odometry)}, {"kidnapped", step.kidnapped}});
-    if (step.kidnapped) kidnaps.push_back(step.frame);
+    sequence.steps.push_back({step.frame, step.time, name + ".png", step.pose, step.odometry, step.kidnapped});
+    if (step.kidnapped) sequence.kidnap_frames.push_back(step.frame);
+    truth_files.push_back(name + ".truth.json");
     out << json_text(nlohmann::json{{"image", image}}) << "\n";
   }
-  const nlohmann::json motion = {{"max_speed", params.max_speed},
-                                 {"max_acceleration", params.max_acceleration},
-                                 {"max_turn_rate", params.max_turn_rate},
-                                 {"max_angular_acceleration", params.max_angular_acceleration},
-                                 {"field_margin", params.field_margin},
-                                 {"kidnap_min_distance", params.kidnap_min_distance},
-                                 {"kidnap_to_own_half", params.kidnap_to_own_half}};
-  const nlohmann::json sequence = {{"field", o.field},
-                                   {"frame_rate", params.frame_rate},
-                                   {"seed", o.seed},
-                                   {"look", look_name(look)},
-                                   {"camera", camera_to_json(camera)},
-                                   {"motion", motion},
-                                   {"odometry_noise", noise_to_json(params.odometry_noise)},
-                                   {"kidnap_frames", kidnaps},
-                                   {"steps", steps}};
-  write_bytes(dir / "sequence.json", json_text(sequence, 1) + "\n");
+  nlohmann::json json = sequence_to_json(sequence);
+  // What made the sequence, for the record: the seed, the look and the motion limits.
+  json["seed"] = o.seed;
+  json["look"] = look_name(look);
+  json["motion"] = {{"max_speed", params.max_speed},
+                    {"max_acceleration", params.max_acceleration},
+                    {"max_turn_rate", params.max_turn_rate},
+                    {"max_angular_acceleration", params.max_angular_acceleration},
+                    {"field_margin", params.field_margin},
+                    {"kidnap_min_distance", params.kidnap_min_distance},
+                    {"kidnap_to_own_half", params.kidnap_to_own_half}};
+  for (std::size_t i = 0; i < truth_files.size(); ++i) json["steps"][i]["truth"] = truth_files[i];
+  write_bytes(dir / "sequence.json", json_text(json, 1) + "\n");
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 
-#include "yaml_helpers.hpp"
+#include "yaml_reading.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-namespace fieldline::cli {
+namespace fieldline::config {
 
 namespace {
 
@@ -334,4 +334,4 @@ std::string params_to_yaml(const DetectorConfig& config) {
   return std::string(out.c_str()) + "\n";
 }
 
-}  // namespace fieldline::cli
+}  // namespace fieldline::config

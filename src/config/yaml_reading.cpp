@@ -1,12 +1,13 @@
-#include "yaml_helpers.hpp"
+#include "yaml_reading.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
-namespace fieldline::cli::yaml {
+namespace fieldline::config::yaml {
 
 std::string one_line(const std::string& value, std::size_t max_length) {
   std::string out;
@@ -96,4 +97,23 @@ YAML::Node load_file(const std::string& path) {
   return parse(content.str(), path);
 }
 
-}  // namespace fieldline::cli::yaml
+std::vector<double> parse_numbers(const std::string& text, char separator, std::size_t count, const std::string& what) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = text.find(separator, start);
+    const std::string item = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    char* stop = nullptr;
+    const double value = std::strtod(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0' || !std::isfinite(value)) break;
+    values.push_back(value);
+    if (end == std::string::npos) {
+      if (values.size() == count) return values;
+      break;
+    }
+    start = end + 1;
+  }
+  throw ConfigError(what + " '" + yaml::one_line(text) + "' is malformed");
+}
+
+}  // namespace fieldline::config::yaml

@@ -15,28 +15,22 @@
 //
 // Unknown keys are rejected with their full path. Precedence: defaults < file < flags.
 
-#include <stdexcept>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "fieldline/config/config_error.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
 
-namespace fieldline::cli {
-
-/// A problem with the configuration; the message is one line and names the key.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace fieldline::config {
 
 enum class DetectorMode { robust, paper };
 const char* mode_name(DetectorMode mode);
 /// "robust" or "paper"; throws ConfigError.
 DetectorMode mode_from_name(const std::string& name);
 
-/// Everything `fieldline detect` can be configured with.
+/// Everything a detector is configured with: which mode, and both modes' parameters.
 struct DetectorConfig {
   DetectorMode mode = DetectorMode::robust;
   PaperParams paper;
@@ -63,4 +57,4 @@ nlohmann::json params_to_json(const DetectorConfig& config);
 nlohmann::json params_to_json(const PaperParams& params);
 nlohmann::json params_to_json(const RobustParams& params);
 
-}  // namespace fieldline::cli
+}  // namespace fieldline::config

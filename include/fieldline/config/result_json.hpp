@@ -1,15 +1,15 @@
 #pragma once
-// detect's JSON: one object per image (one line each when several images are given).
+// The detectors' results as JSON, the objects `fieldline detect` writes (one per image).
 
 #include <string>
 
 #include <nlohmann/json.hpp>
 
-#include "config.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
 
-namespace fieldline::cli {
+namespace fieldline::config {
 
 /// JSON text for output. Strings that are not valid UTF-8 (a file name in another encoding)
 /// get U+FFFD for each bad byte instead of making dump() throw.
@@ -26,4 +26,4 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
 /// {reason: count}, "timing_us"}.
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const RobustResult& result);
 
-}  // namespace fieldline::cli
+}  // namespace fieldline::config

@@ -1,6 +1,6 @@
 #pragma once
-// The files `fieldline localize` reads: a rendered sequence (sequence.json) and ground points in
-// the Falcons' MRA test format.
+// The files localization reads: a rendered sequence (sequence.json, as `fieldline render --sequence`
+// writes it) and ground points in the Falcons' MRA test format.
 
 #include <optional>
 #include <string>
@@ -8,11 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fieldline/config/config_error.hpp"
 #include "fieldline/geometry/camera.hpp"
 #include "fieldline/geometry/field_model.hpp"
 #include "fieldline/geometry/odometry.hpp"
 
-namespace fieldline::cli {
+namespace fieldline::config {
 
 struct SequenceStep {
   int frame = 0;
@@ -20,6 +21,7 @@ struct SequenceStep {
   std::string image;              ///< path, resolved against the sequence's folder
   std::optional<RobotPose> pose;  ///< the true pose, when the sequence has it
   Odometry odometry;              ///< measured motion since the previous step
+  bool kidnapped = false;         ///< the robot was carried to a new pose before this step
 };
 
 struct SequenceFile {
@@ -27,7 +29,7 @@ struct SequenceFile {
   double frame_rate = 30;
   std::optional<PinholeCamera> camera;       ///< "camera", when present
   std::optional<OdometryNoise> odometry_noise;
-  std::vector<int> kidnap_frames;
+  std::vector<int> kidnap_frames;  ///< "kidnap_frames", or else the steps flagged "kidnapped"
   std::vector<SequenceStep> steps;
 };
 
@@ -35,9 +37,9 @@ struct SequenceFile {
 /// increasing; "time" defaults to frame / frame_rate). Throws ConfigError naming the file and the
 /// step for anything malformed.
 SequenceFile load_sequence_file(const std::string& path);
-
-/// A pinhole camera from camera_to_json's object. Throws ConfigError naming `where`.
-PinholeCamera camera_from_json(const nlohmann::json& json, const std::string& where);
+/// sequence.json's object: load_sequence_file(what this writes) gives `sequence` back (image paths
+/// as given; write them relative to the file's folder).
+nlohmann::json sequence_to_json(const SequenceFile& sequence);
 
 /// MRA test files (RoboCup-MSL/MRA-components, localization_vision testdata). Their frame: x
 /// across the field (to the right, seen from the own goal), y along it towards the opponent,
@@ -56,4 +58,4 @@ RobotPose fieldline_to_mra(const RobotPose& pose);
 /// Throws ConfigError naming the file and the key.
 MraPoints load_mra_points(const std::string& path);
 
-}  // namespace fieldline::cli
+}  // namespace fieldline::config

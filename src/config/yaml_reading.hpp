@@ -1,14 +1,16 @@
 #pragma once
-// Strict YAML reading shared by every config file of the command: exact types, full key paths
+// Strict YAML reading shared by every file fieldline::config reads (private to the library): exact types, full key paths
 // in messages, unknown keys rejected.
 
 #include <yaml-cpp/yaml.h>
 
+#include <stdexcept>
 #include <string>
+#include <vector>
 
-#include "config.hpp"
+#include "fieldline/config/config_error.hpp"
 
-namespace fieldline::cli::yaml {
+namespace fieldline::config::yaml {
 
 /// A value from a file made fit for a one-line message: control characters (a block scalar's
 /// newlines) escaped as \n, \t or \xHH, and at most `max_length` characters kept ("..." after).
@@ -41,4 +43,19 @@ void for_each_key(const YAML::Node& map, const std::string& source, const std::s
   }
 }
 
-}  // namespace fieldline::cli::yaml
+/// `build()`, with the library's std::invalid_argument (a value out of range) turned into a
+/// ConfigError naming `source`.
+template <typename Build>
+auto wrap_invalid(const std::string& source, Build build) {
+  try {
+    return build();
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError(source + ": " + yaml::one_line(error.what(), 300));
+  }
+}
+
+/// `count` finite numbers separated by `separator` ("1.5,2,0.3"); `what` names the value in the
+/// ConfigError otherwise.
+std::vector<double> parse_numbers(const std::string& text, char separator, std::size_t count, const std::string& what);
+
+}  // namespace fieldline::config::yaml

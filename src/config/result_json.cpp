@@ -1,10 +1,9 @@
-#include "json_output.hpp"
+#include "fieldline/config/result_json.hpp"
 
 #include <cmath>
 
-#include "config.hpp"
 
-namespace fieldline::cli {
+namespace fieldline::config {
 
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const PaperResult& result) {
   nlohmann::json points = nlohmann::json::array();
@@ -69,4 +68,4 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
   };
 }
 
-}  // namespace fieldline::cli
+}  // namespace fieldline::config

@@ -1,82 +1,17 @@
-#include "localization_files.hpp"
+#include "fieldline/config/sequence_files.hpp"
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
-#include "config.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/truth_json.hpp"
+#include "json_reading.hpp"
 
-namespace fieldline::cli {
-
-namespace {
-
-nlohmann::json read_json(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw ConfigError(path + ": cannot open");
-  try {
-    return nlohmann::json::parse(file);
-  } catch (const nlohmann::json::exception& error) {
-    throw ConfigError(path + ": not JSON (" + std::string(error.what()).substr(0, 200) + ")");
-  }
-}
-
-double finite_number(const nlohmann::json& object, const char* key, const std::string& where) {
-  if (!object.is_object() || !object.contains(key) || !object[key].is_number() ||
-      !std::isfinite(object[key].get<double>())) {
-    throw ConfigError(where + ": '" + key + "' must be a finite number");
-  }
-  return object[key].get<double>();
-}
-
-RobotPose pose_from(const nlohmann::json& json, const char* angle_key, const std::string& where) {
-  return {finite_number(json, "x", where), finite_number(json, "y", where), finite_number(json, angle_key, where)};
-}
-
-}  // namespace
-
-PinholeCamera camera_from_json(const nlohmann::json& json, const std::string& where) {
-  if (!json.is_object()) throw ConfigError(where + ": 'camera' must be an object");
-  if (json.contains("type") && json["type"] != "pinhole") throw ConfigError(where + ": only pinhole cameras are supported");
-  PinholeIntrinsics k;
-  const double width = finite_number(json, "width", where), height = finite_number(json, "height", where);
-  if (width != std::floor(width) || height != std::floor(height) || width < 2 || height < 2 || width > 16384 ||
-      height > 16384) {
-    throw ConfigError(where + ": camera width and height must be integers in 2..16384");
-  }
-  k.width = static_cast<int>(width);
-  k.height = static_cast<int>(height);
-  k.fx = finite_number(json, "fx", where);
-  k.fy = finite_number(json, "fy", where);
-  k.cx = finite_number(json, "cx", where);
-  k.cy = finite_number(json, "cy", where);
-  if (json.contains("distortion")) {
-    const nlohmann::json& d = json["distortion"];
-    if (!d.is_array() || d.size() != 5) throw ConfigError(where + ": 'distortion' must be [k1, k2, p1, p2, k3]");
-    double* targets[5] = {&k.k1, &k.k2, &k.p1, &k.p2, &k.k3};
-    for (std::size_t i = 0; i < 5; ++i) {
-      if (!d[i].is_number() || !std::isfinite(d[i].get<double>())) throw ConfigError(where + ": 'distortion' must be numbers");
-      *targets[i] = d[i].get<double>();
-    }
-  }
-  CameraMount mount;
-  if (!json.contains("mount") || !json["mount"].is_object()) throw ConfigError(where + ": camera needs a 'mount' object");
-  const nlohmann::json& m = json["mount"];
-  const std::string mount_where = where + ": mount";
-  mount.height = finite_number(m, "height", mount_where);
-  mount.pitch = finite_number(m, "pitch", mount_where);
-  for (const auto& [key, target] : {std::pair<const char*, double*>{"roll", &mount.roll}, {"yaw", &mount.yaw},
-                                    {"x_offset", &mount.x_offset}, {"y_offset", &mount.y_offset}}) {
-    if (m.contains(key)) *target = finite_number(m, key, mount_where);
-  }
-  try {
-    return PinholeCamera(k, mount);
-  } catch (const std::invalid_argument& error) {
-    throw ConfigError(where + ": " + error.what());
-  }
-}
+namespace fieldline::config {
 
 SequenceFile load_sequence_file(const std::string& path) {
-  const nlohmann::json root = read_json(path);
+  const nlohmann::json root = json::read_file(path);
   if (!root.is_object() || !root.contains("steps") || !root["steps"].is_array() || root["steps"].empty()) {
     throw ConfigError(path + ": not a sequence file (needs a non-empty 'steps' list)");
   }
@@ -86,7 +21,7 @@ SequenceFile load_sequence_file(const std::string& path) {
     sequence.field = root["field"].get<std::string>();
   }
   if (root.contains("frame_rate")) {
-    sequence.frame_rate = finite_number(root, "frame_rate", path);
+    sequence.frame_rate = json::finite_member(root, "frame_rate", path);
     if (!(sequence.frame_rate > 0 && sequence.frame_rate <= 10000)) {
       throw ConfigError(path + ": 'frame_rate' must be in (0, 10000]");
     }
@@ -96,11 +31,11 @@ SequenceFile load_sequence_file(const std::string& path) {
     const nlohmann::json& n = root["odometry_noise"];
     const std::string where = path + ": odometry_noise";
     OdometryNoise noise;
-    noise.translation_per_metre = finite_number(n, "translation_per_metre", where);
-    noise.translation_floor = finite_number(n, "translation_floor", where);
-    noise.rotation_per_radian = finite_number(n, "rotation_per_radian", where);
-    noise.rotation_floor = finite_number(n, "rotation_floor", where);
-    noise.rotation_per_metre = finite_number(n, "rotation_per_metre", where);
+    noise.translation_per_metre = json::finite_member(n, "translation_per_metre", where);
+    noise.translation_floor = json::finite_member(n, "translation_floor", where);
+    noise.rotation_per_radian = json::finite_member(n, "rotation_per_radian", where);
+    noise.rotation_floor = json::finite_member(n, "rotation_floor", where);
+    noise.rotation_per_metre = json::finite_member(n, "rotation_per_metre", where);
     try {
       validate(noise);
     } catch (const std::invalid_argument& error) {
@@ -121,7 +56,7 @@ SequenceFile load_sequence_file(const std::string& path) {
     if (s.contains("frame") && (!s["frame"].is_number_integer() || s["frame"].get<long long>() != static_cast<long long>(i))) {
       throw ConfigError(where + ": 'frame' must be the step's index " + std::to_string(i));
     }
-    step.time = s.contains("time") ? finite_number(s, "time", where) : double(i) / sequence.frame_rate;
+    step.time = s.contains("time") ? json::finite_member(s, "time", where) : double(i) / sequence.frame_rate;
     if (!(step.time > previous_time)) throw ConfigError(where + ": 'time' must increase from step to step");
     previous_time = step.time;
     if (!s.contains("image") || !s["image"].is_string() || s["image"].get<std::string>().empty()) {
@@ -129,23 +64,59 @@ SequenceFile load_sequence_file(const std::string& path) {
     }
     const std::filesystem::path image = s["image"].get<std::string>();
     step.image = image.is_absolute() ? image.string() : (folder / image).string();
-    if (s.contains("pose") && !s["pose"].is_null()) step.pose = pose_from(s["pose"], "theta", where + ": pose");
+    if (s.contains("pose") && !s["pose"].is_null()) step.pose = json::pose_member(s["pose"], "theta", where + ": pose");
     if (s.contains("odometry") && !s["odometry"].is_null()) {
       const std::string w = where + ": odometry";
-      step.odometry = {finite_number(s["odometry"], "dx", w), finite_number(s["odometry"], "dy", w),
-                       finite_number(s["odometry"], "dtheta", w)};
+      step.odometry = {json::finite_member(s["odometry"], "dx", w), json::finite_member(s["odometry"], "dy", w),
+                       json::finite_member(s["odometry"], "dtheta", w)};
+    }
+    if (s.contains("kidnapped")) {
+      if (!s["kidnapped"].is_boolean()) throw ConfigError(where + ": 'kidnapped' must be true or false");
+      step.kidnapped = s["kidnapped"].get<bool>();
     }
     sequence.steps.push_back(step);
   }
-  if (root.contains("kidnap_frames") && root["kidnap_frames"].is_array()) {
+  // The list, when there is one, is what the sequence was asked for; the per-step flags otherwise.
+  if (root.contains("kidnap_frames")) {
+    if (!root["kidnap_frames"].is_array()) throw ConfigError(path + ": 'kidnap_frames' must be a list of frames");
     for (const nlohmann::json& k : root["kidnap_frames"]) {
       if (!k.is_number_integer() || k.get<long long>() < 0 || k.get<long long>() >= static_cast<long long>(steps.size())) {
         throw ConfigError(path + ": 'kidnap_frames' must be frame indices of the sequence");
       }
       sequence.kidnap_frames.push_back(k.get<int>());
     }
+  } else {
+    for (const SequenceStep& step : sequence.steps) {
+      if (step.kidnapped) sequence.kidnap_frames.push_back(step.frame);
+    }
   }
   return sequence;
+}
+
+nlohmann::json sequence_to_json(const SequenceFile& sequence) {
+  nlohmann::json steps = nlohmann::json::array();
+  for (const SequenceStep& step : sequence.steps) {
+    nlohmann::json json = {{"frame", step.frame},
+                           {"time", step.time},
+                           {"image", step.image},
+                           {"odometry", {{"dx", step.odometry.dx}, {"dy", step.odometry.dy}, {"dtheta", step.odometry.dtheta}}},
+                           {"kidnapped", step.kidnapped}};
+    json["pose"] = step.pose ? pose_to_json(*step.pose) : nlohmann::json(nullptr);
+    steps.push_back(json);
+  }
+  nlohmann::json json = {{"field", sequence.field}, {"frame_rate", sequence.frame_rate},
+                         {"kidnap_frames", sequence.kidnap_frames}, {"steps", steps}};
+  json["camera"] = sequence.camera ? camera_to_json(*sequence.camera) : nlohmann::json(nullptr);
+  if (sequence.odometry_noise) {
+    const OdometryNoise& noise = *sequence.odometry_noise;
+    json["odometry_noise"] = {{"model", OdometryNoise::model()},
+                              {"translation_per_metre", noise.translation_per_metre},
+                              {"translation_floor", noise.translation_floor},
+                              {"rotation_per_radian", noise.rotation_per_radian},
+                              {"rotation_floor", noise.rotation_floor},
+                              {"rotation_per_metre", noise.rotation_per_metre}};
+  }
+  return json;
 }
 
 FieldPoint mra_to_fieldline(const FieldPoint& mra) { return {mra.y, -mra.x}; }
@@ -155,7 +126,7 @@ RobotPose mra_to_fieldline(const RobotPose& mra_pose) { return {mra_pose.y, -mra
 RobotPose fieldline_to_mra(const RobotPose& pose) { return {-pose.y, pose.x, pose.theta}; }
 
 MraPoints load_mra_points(const std::string& path) {
-  const nlohmann::json root = read_json(path);
+  const nlohmann::json root = json::read_file(path);
   if (!root.is_object() || !root.contains("Input") || !root["Input"].is_object() ||
       !root["Input"].contains("landmarks") || !root["Input"]["landmarks"].is_array()) {
     throw ConfigError(path + ": not an MRA points file (needs Input.landmarks, a list of {x, y})");
@@ -165,17 +136,17 @@ MraPoints load_mra_points(const std::string& path) {
   if (landmarks.size() > 100000) throw ConfigError(path + ": more than 100,000 landmarks");
   for (std::size_t i = 0; i < landmarks.size(); ++i) {
     const std::string where = path + ": Input.landmarks[" + std::to_string(i) + "]";
-    points.robot_points.push_back(mra_to_fieldline(FieldPoint{finite_number(landmarks[i], "x", where),
-                                                              finite_number(landmarks[i], "y", where)}));
+    points.robot_points.push_back(mra_to_fieldline(FieldPoint{json::finite_member(landmarks[i], "x", where),
+                                                              json::finite_member(landmarks[i], "y", where)}));
   }
   if (root["Input"].contains("guess") && !root["Input"]["guess"].is_null()) {
-    points.guess = mra_to_fieldline(pose_from(root["Input"]["guess"], "rz", path + ": Input.guess"));
+    points.guess = mra_to_fieldline(json::pose_member(root["Input"]["guess"], "rz", path + ": Input.guess"));
   }
   if (root.contains("Output") && root["Output"].is_object() && root["Output"].contains("candidates") &&
       root["Output"]["candidates"].is_array() && !root["Output"]["candidates"].empty()) {
     const nlohmann::json& best = root["Output"]["candidates"][0];
     if (best.is_object() && best.contains("pose")) {
-      points.expected = mra_to_fieldline(pose_from(best["pose"], "rz", path + ": Output.candidates[0].pose"));
+      points.expected = mra_to_fieldline(json::pose_member(best["pose"], "rz", path + ": Output.candidates[0].pose"));
     }
   }
   if (root.contains("Params") && root["Params"].is_object() && root["Params"].contains("model") &&
@@ -194,4 +165,4 @@ MraPoints load_mra_points(const std::string& path) {
   return points;
 }
 
-}  // namespace fieldline::cli
+}  // namespace fieldline::config

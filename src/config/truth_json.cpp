@@ -1,0 +1,166 @@
+#include "fieldline/config/truth_json.hpp"
+
+#include "fieldline/config/camera_files.hpp"
+
+#include <cmath>
+
+#include "json_reading.hpp"
+#include "yaml_reading.hpp"
+
+namespace fieldline::config {
+
+namespace {
+nlohmann::json pieces_to_json(const std::vector<TruthPiece>& pieces) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const TruthPiece& piece : pieces) {
+    nlohmann::json samples = nlohmann::json::array();
+    for (const TruthSample& s : piece.samples) {
+      // Rounded to 1/1000 px: enough for scoring, and keeps the files small.
+      samples.push_back({std::round(s.u * 1000) / 1000, std::round(s.v * 1000) / 1000,
+                         std::round(s.half_width * 1000) / 1000});
+    }
+    out.push_back({{"line", piece.line}, {"samples", samples}});
+  }
+  return out;
+}
+
+// A finite number, or a ConfigError naming `what` (JSON parsers read 1e999 as infinity).
+double finite_number(const nlohmann::json& value, const std::string& source, const std::string& what) {
+  if (!value.is_number()) throw ConfigError(source + ": " + what + " must be a number");
+  const double number = value.get<double>();
+  if (!std::isfinite(number)) throw ConfigError(source + ": " + what + " must be finite");
+  return number;
+}
+
+std::vector<TruthPiece> pieces_from_json(const nlohmann::json& json, const std::string& source, const char* key) {
+  std::vector<TruthPiece> pieces;
+  if (!json.contains(key) || !json[key].is_array()) throw ConfigError(source + ": '" + key + "' must be a list");
+  for (const auto& piece : json[key]) {
+    TruthPiece out;
+    if (!piece.is_object() || !piece.contains("samples") || !piece["samples"].is_array()) {
+      throw ConfigError(source + ": each entry of '" + key + "' needs a 'samples' list");
+    }
+    if (piece.contains("line")) {
+      if (!piece["line"].is_string()) throw ConfigError(source + ": a '" + key + "' entry's 'line' must be a string");
+      out.line = piece["line"].get<std::string>();
+    }
+    for (const auto& s : piece["samples"]) {
+      if (!s.is_array() || s.size() != 3 || !s[0].is_number() || !s[1].is_number() || !s[2].is_number()) {
+        throw ConfigError(source + ": a sample of '" + yaml::one_line(out.line) + "' is not [u, v, half_width]");
+      }
+      const std::string what = "a sample of '" + yaml::one_line(out.line) + "'";
+      out.samples.push_back({finite_number(s[0], source, what), finite_number(s[1], source, what),
+                             finite_number(s[2], source, what)});
+    }
+    pieces.push_back(std::move(out));
+  }
+  return pieces;
+}
+
+// An integer field in 1..kMaxImageSide, range-checked before it is converted (4294967306 is not 10).
+int image_side(const nlohmann::json& json, const std::string& source, const char* key) {
+  const nlohmann::json& value = json[key];
+  std::int64_t side = 0;
+  if (value.is_number_unsigned()) {
+    side = value.get<std::uint64_t>() <= std::uint64_t(kMaxImageSide) ? static_cast<std::int64_t>(value.get<std::uint64_t>()) : -1;
+  } else if (value.is_number_integer()) {
+    side = value.get<std::int64_t>();
+  }
+  if (side < 1 || side > kMaxImageSide) {
+    throw ConfigError(source + ": '" + key + "' must be an integer in 1.." + std::to_string(kMaxImageSide) + ", got " +
+                      yaml::one_line(value.dump(), 30));
+  }
+  return static_cast<int>(side);
+}
+}  // namespace
+
+nlohmann::json truth_to_json(const GroundTruth& truth) {
+  return {{"width", truth.width}, {"height", truth.height}, {"pose", pose_to_json(truth.pose)},
+          {"lines", pieces_to_json(truth.lines)}, {"limits", pieces_to_json(truth.limits)}};
+}
+
+GroundTruth truth_from_json(const nlohmann::json& json, const std::string& source) {
+  if (!json.is_object() || !json.contains("width") || !json.contains("height") || !json["width"].is_number_integer() ||
+      !json["height"].is_number_integer()) {
+    throw ConfigError(source + ": not a ground-truth file (needs integer 'width' and 'height')");
+  }
+  GroundTruth truth;
+  truth.width = image_side(json, source, "width");
+  truth.height = image_side(json, source, "height");
+  if (json.contains("pose")) {
+    const nlohmann::json& pose = json["pose"];
+    if (!pose.is_object()) throw ConfigError(source + ": 'pose' must be an object {x, y, theta}");
+    const auto field = [&](const char* key) {
+      return pose.contains(key) ? finite_number(pose[key], source, std::string("pose.") + key) : 0.0;
+    };
+    truth.pose = {field("x"), field("y"), field("theta")};
+  }
+  truth.lines = pieces_from_json(json, source, "lines");
+  truth.limits = pieces_from_json(json, source, "limits");
+  return truth;
+}
+
+std::vector<DetectedSegment> segments_from_json(const nlohmann::json& json, const std::string& source) {
+  if (!json.is_object() || !json.contains("segments") || !json["segments"].is_array()) {
+    throw ConfigError(source + ": not a detection result (needs a 'segments' list)");
+  }
+  std::vector<DetectedSegment> segments;
+  for (const auto& s : json["segments"]) {
+    const auto point = [&](const char* key) -> std::pair<double, double> {
+      if (!s.is_object() || !s.contains(key) || !s[key].is_array() || s[key].size() != 2 || !s[key][0].is_number() ||
+          !s[key][1].is_number()) {
+        throw ConfigError(source + ": a segment's '" + key + "' is not [x, y]");
+      }
+      return {s[key][0].get<double>(), s[key][1].get<double>()};
+    };
+    const auto [x0, y0] = point("start");
+    const auto [x1, y1] = point("end");
+    if (!std::isfinite(x0) || !std::isfinite(y0) || !std::isfinite(x1) || !std::isfinite(y1)) {
+      throw ConfigError(source + ": a segment has a non-finite coordinate");
+    }
+    segments.push_back({x0, y0, x1, y1});
+  }
+  return segments;
+}
+
+nlohmann::json score_to_json(const Score& score) {
+  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"precision", number(score.precision())}, {"recall", number(score.recall())}, {"f1", number(score.f1())},
+          {"endpoint_error_px", number(score.endpoint_error())}, {"fragmentation", number(score.fragmentation())},
+          {"segments", score.segments}, {"detected_length_px", score.detected_length},
+          {"correct_length_px", score.correct_length}, {"truth_length_px", score.truth_length},
+          {"covered_length_px", score.covered_length}};
+}
+
+nlohmann::json pose_to_json(const RobotPose& pose) { return {{"x", pose.x}, {"y", pose.y}, {"theta", pose.theta}}; }
+
+nlohmann::json scene_to_json(const Scene& scene, const GroundTruth& truth, const std::string& image, const std::string& field) {
+  nlohmann::json json = truth_to_json(truth);
+  json["image"] = image;
+  json["field"] = field;
+  json["look"] = look_name(scene.look);
+  json["seed"] = scene.seed;
+  json["camera"] = camera_to_json(scene.camera);
+  nlohmann::json robots = nlohmann::json::array();
+  for (const BoxObstacle& r : scene.robots) {
+    robots.push_back({{"x", r.centre.x}, {"y", r.centre.y}, {"yaw", r.yaw}, {"half_length", r.half_length},
+                      {"half_width", r.half_width}, {"height", r.height}});
+  }
+  json["robots"] = robots;
+  json["ball"] = scene.ball ? nlohmann::json{{"x", scene.ball->centre.x}, {"y", scene.ball->centre.y},
+                                             {"radius", scene.ball->radius}}
+                            : nlohmann::json(nullptr);
+  return json;
+}
+
+RobotPose pose_from_json(const nlohmann::json& json, const std::string& where) {
+  const auto finite = [&](const char* key) {
+    return json.contains(key) && json[key].is_number() && std::isfinite(json[key].get<double>());
+  };
+  if (!json.is_object() || !finite("x") || !finite("y") || !finite("theta")) {
+    throw ConfigError(where + ": 'pose' needs finite numbers x, y and theta");
+  }
+  return {json["x"].get<double>(), json["y"].get<double>(), json["theta"].get<double>()};
+}
+
+}  // namespace fieldline::config
