@@ -34,6 +34,12 @@ fieldline_test(test_field_view io/test_field_view.cpp)
 target_link_libraries(test_field_view PRIVATE fieldline_io fieldline_geometry)
 endif()
 
+if(TARGET fieldline_config)
+fieldline_test(test_config config/test_config.cpp)
+target_link_libraries(test_config PRIVATE fieldline_config)
+target_compile_definitions(test_config PRIVATE FIELDLINE_CONFIG_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/config/data")
+endif()
+
 if(NOT TARGET fieldline_cli_support)
   fieldline_skipped_test(cli.command "the command is not built here (FIELDLINE_BUILD_CLI or FIELDLINE_BUILD_IO is off)")
 else()

@@ -78,8 +78,18 @@ bool boolean(const YAML::Node& node, const std::string& source, const std::strin
   fail(source, path, "expected true or false, got '" + one_line(value) + "'");
 }
 
+YAML::Node member(const YAML::Node& node, const std::string& key) {
+  if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  for (const auto& entry : node) {
+    if (entry.first.IsScalar() && entry.first.Scalar() == key) return entry.second;
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
 YAML::Node parse(const std::string& yaml_text, const std::string& source) {
   try {
+    // cv::FileStorage's "%YAML:1.0" first line is not a standard directive; yaml-cpp skips it
+    // (ConfigFiles.OpenCvCalibrationYamlAsFileStorageWritesIt reads such a file).
     return YAML::Load(yaml_text);
   } catch (const YAML::Exception& error) {
     // error.what() already carries "yaml-cpp: error at line L, column C: ...".

@@ -22,6 +22,10 @@ int integer(const YAML::Node& node, const std::string& source, const std::string
 /// Accepts YAML's .nan/.inf spellings (range checks reject them later, with a clear message).
 double number(const YAML::Node& node, const std::string& source, const std::string& path);
 bool boolean(const YAML::Node& node, const std::string& source, const std::string& path);
+/// The value of `key` in a mapping, or an undefined node (false in a condition) when `node` is not a
+/// mapping or has no such plain key. Never throws: unlike yaml-cpp's operator[], it does not
+/// compare `key` with list or mapping keys (`? [a, b]`).
+YAML::Node member(const YAML::Node& node, const std::string& key);
 /// Parses `yaml_text`; malformed YAML becomes a one-line ConfigError naming `source`.
 YAML::Node parse(const std::string& yaml_text, const std::string& source);
 /// Reads and parses a file.

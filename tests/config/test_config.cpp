@@ -1,0 +1,195 @@
+// fieldline::config: the loaders robot code uses, on files written the way their tools write them.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/detector_config.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/sequence_files.hpp"
+#include "fieldline/config/truth_json.hpp"
+#include "fieldline/truth/renderer.hpp"
+
+namespace fieldline {
+namespace {
+
+const std::string kData = FIELDLINE_CONFIG_TEST_DATA;
+
+class ConfigFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("fieldline_config_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const std::string path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  // The message of the ConfigError that `load` throws (empty when it throws none).
+  template <typename Load>
+  static std::string error_of(Load load) {
+    try {
+      load();
+    } catch (const config::ConfigError& error) {
+      return error.what();
+    }
+    return "";
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(ConfigFiles, OpenCvCalibrationYamlAsFileStorageWritesIt) {
+  const PinholeCamera camera = config::load_pinhole_camera(kData + "/opencv_calibration.yaml");
+  const PinholeIntrinsics& k = camera.intrinsics();
+  EXPECT_EQ(k.width, 640);
+  EXPECT_EQ(k.height, 480);
+  EXPECT_DOUBLE_EQ(k.fx, 5.3591573396163199e+02);
+  EXPECT_DOUBLE_EQ(k.fy, 5.3619210205077112e+02);
+  EXPECT_DOUBLE_EQ(k.cx, 3.4228315473308373e+02);
+  EXPECT_DOUBLE_EQ(k.cy, 2.3557082909788173e+02);
+  EXPECT_DOUBLE_EQ(k.k1, -2.6637260909660682e-01);
+  EXPECT_DOUBLE_EQ(k.k2, -3.8588898922304653e-02);
+  EXPECT_DOUBLE_EQ(k.p1, 1.7831947042852964e-03);
+  EXPECT_DOUBLE_EQ(k.p2, -2.8122100441115472e-04);
+  EXPECT_DOUBLE_EQ(k.k3, 2.3839153080878486e-01);
+  EXPECT_DOUBLE_EQ(camera.mount().height, 0.55);
+  EXPECT_DOUBLE_EQ(camera.mount().pitch, 0.42);
+  EXPECT_DOUBLE_EQ(camera.mount().x_offset, 0.05);
+}
+
+TEST_F(ConfigFiles, RosCameraInfoWithTheMountFromItsOwnFile) {
+  const PinholeCamera camera = config::load_pinhole_camera(kData + "/camera_with_ros_intrinsics.yaml");
+  const PinholeIntrinsics& k = camera.intrinsics();
+  EXPECT_EQ(k.width, 640);
+  EXPECT_DOUBLE_EQ(k.fx, 414.868663);
+  EXPECT_DOUBLE_EQ(k.fy, 415.156735);
+  EXPECT_DOUBLE_EQ(k.cx, 325.941939);
+  EXPECT_DOUBLE_EQ(k.cy, 246.123248);
+  EXPECT_DOUBLE_EQ(k.k1, -0.326515);
+  EXPECT_DOUBLE_EQ(k.p1, 0.000716);
+  EXPECT_DOUBLE_EQ(k.k3, 0.0);
+  EXPECT_DOUBLE_EQ(camera.mount().height, 0.48);
+  EXPECT_DOUBLE_EQ(camera.mount().pitch, 0.61);
+  EXPECT_DOUBLE_EQ(camera.mount().x_offset, 0.02);
+  EXPECT_DOUBLE_EQ(camera.mount().roll, 0.0);  // not in the mount file: the default
+  // The intrinsics alone, and the mount alone.
+  EXPECT_DOUBLE_EQ(config::load_pinhole_intrinsics(kData + "/ros_camera_info.yaml").fx, 414.868663);
+  EXPECT_DOUBLE_EQ(config::load_camera_mount(kData + "/robot_mount.yaml").pitch, 0.61);
+}
+
+TEST_F(ConfigFiles, CalibrationWithoutAMountIsRefusedNotDefaulted) {
+  const std::string message = error_of([&] { config::load_pinhole_camera(kData + "/ros_camera_info.yaml"); });
+  EXPECT_NE(message.find("ros_camera_info.yaml: mount: missing"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+}
+
+TEST_F(ConfigFiles, DistortionTermsFieldlineCannotModelAreRefused) {
+  std::ifstream ros(kData + "/ros_camera_info.yaml");
+  std::string text((std::istreambuf_iterator<char>(ros)), std::istreambuf_iterator<char>());
+  text += "mount: {height: 0.5, pitch: 0.5}\n";
+  const auto with = [&](const std::string& from, const std::string& to) {
+    std::string changed = text;
+    changed.replace(changed.find(from), from.size(), to);
+    return write("changed.yaml", changed);
+  };
+  EXPECT_EQ(error_of([&] { config::load_pinhole_camera(with("plumb_bob", "plumb_bob")); }), "");
+  EXPECT_NE(error_of([&] { config::load_pinhole_camera(with("plumb_bob", "equidistant")); })
+                .find("distortion_model: 'equidistant' is not supported"),
+            std::string::npos);
+  const std::string rational = with("cols: 5\n  data: [-0.326515, 0.104372, 0.000716, -0.000296, 0]",
+                                    "cols: 8\n  data: [-0.326515, 0.104372, 0.000716, -0.000296, 0, 0.5, 0, 0]");
+  EXPECT_NE(error_of([&] { config::load_pinhole_camera(rational); }).find("coefficient 5 is not zero"),
+            std::string::npos);
+  const std::string zeros = with("cols: 5\n  data: [-0.326515, 0.104372, 0.000716, -0.000296, 0]",
+                                 "cols: 8\n  data: [-0.326515, 0.104372, 0.000716, -0.000296, 0, 0, 0, 0]");
+  EXPECT_EQ(error_of([&] { config::load_pinhole_camera(zeros); }), "");
+  EXPECT_NE(error_of([&] { config::load_pinhole_camera(with("0, 0, 1]", "0, 0, 2]")); }).find("camera_matrix"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { config::load_pinhole_camera(with("data: [414.868663, 0, 325.941939, 0,", "data: [414.868663, 0,")); })
+                .find("camera_matrix.data: expected rows x cols numbers"),
+            std::string::npos);
+}
+
+TEST_F(ConfigFiles, AFieldlineFileMayReferToACalibrationButNotToAnotherFieldlineFile) {
+  const std::string loop = write("loop.yaml", "type: pinhole\nintrinsics: loop.yaml\n");
+  EXPECT_NE(error_of([&] { config::load_pinhole_camera(loop); }).find("is not an OpenCV or ROS calibration file"),
+            std::string::npos);
+  std::filesystem::copy_file(kData + "/opencv_calibration.yaml", dir_ / "calibration.yaml");
+  const std::string both = write("both.yaml", "intrinsics: calibration.yaml\nfx: 500\n");
+  EXPECT_NE(error_of([&] { config::load_pinhole_camera(both); }).find("not both"), std::string::npos);
+  const std::string good = write("good.yaml", "intrinsics: calibration.yaml\nmount: {height: 0.9, pitch: 0.3}\n");
+  const PinholeCamera camera = config::load_pinhole_camera(good);
+  EXPECT_DOUBLE_EQ(camera.intrinsics().fx, 5.3591573396163199e+02);
+  EXPECT_DOUBLE_EQ(camera.mount().height, 0.9);
+}
+
+TEST_F(ConfigFiles, TunedParamsYamlRoundTripsThroughTheLibrary) {
+  config::DetectorConfig tuned;
+  tuned.robust.stripes.noise_factor = 3.25;
+  tuned.robust.grouping.min_support = 6;
+  tuned.robust.boundary.enabled = false;
+  const std::string path = write("tuned.yaml", config::params_to_yaml(tuned));
+  config::DetectorConfig loaded;
+  config::apply_config_file(path, loaded);
+  EXPECT_EQ(config::params_to_json(loaded), config::params_to_json(tuned));
+  EXPECT_DOUBLE_EQ(loaded.robust.stripes.noise_factor, 3.25);
+  EXPECT_EQ(loaded.robust.grouping.min_support, 6);
+  EXPECT_FALSE(loaded.robust.boundary.enabled);
+}
+
+TEST_F(ConfigFiles, SequenceJsonRoundTrips) {
+  config::SequenceFile sequence;
+  sequence.field = "spl";
+  sequence.frame_rate = 25;
+  sequence.camera = PinholeCamera(PinholeIntrinsics{}, CameraMount{});
+  sequence.odometry_noise = OdometryNoise{};
+  sequence.steps.push_back({0, 0.0, "step_0000.png", RobotPose{1, 2, 0.5}, Odometry{}, false});
+  sequence.steps.push_back({1, 0.04, "step_0001.png", RobotPose{1.1, 2, 0.55}, Odometry{0.1, 0, 0.05}, true});
+  sequence.steps.push_back({2, 0.08, "step_0002.png", std::nullopt, Odometry{0.1, 0.01, 0}, false});
+  sequence.kidnap_frames = {1};
+  const std::string path = write("sequence.json", config::sequence_to_json(sequence).dump());
+  const config::SequenceFile loaded = config::load_sequence_file(path);
+  EXPECT_EQ(loaded.field, "spl");
+  EXPECT_DOUBLE_EQ(loaded.frame_rate, 25);
+  ASSERT_TRUE(loaded.camera.has_value());
+  ASSERT_TRUE(loaded.odometry_noise.has_value());
+  ASSERT_EQ(loaded.steps.size(), 3u);
+  EXPECT_EQ(loaded.steps[1].image, (dir_ / "step_0001.png").string());  // resolved against the folder
+  EXPECT_DOUBLE_EQ(loaded.steps[1].time, 0.04);
+  EXPECT_DOUBLE_EQ(loaded.steps[1].pose->x, 1.1);
+  EXPECT_DOUBLE_EQ(loaded.steps[1].odometry.dtheta, 0.05);
+  EXPECT_TRUE(loaded.steps[1].kidnapped);
+  EXPECT_FALSE(loaded.steps[2].pose.has_value());
+  EXPECT_EQ(loaded.kidnap_frames, std::vector<int>{1});
+  // Without the list, the steps' flags give the kidnaps.
+  nlohmann::json without = config::sequence_to_json(sequence);
+  without.erase("kidnap_frames");
+  EXPECT_EQ(config::load_sequence_file(write("flags.json", without.dump())).kidnap_frames, std::vector<int>{1});
+}
+
+TEST_F(ConfigFiles, SceneTruthRoundTrips) {
+  const FieldModel field = config::load_field("msl");
+  const PinholeCamera camera(PinholeIntrinsics{}, CameraMount{});
+  const Scene scene = make_scene(field, camera, RobotPose{-2, 1, 0.3}, Look::hard, 7);
+  const GroundTruth truth = ground_truth(scene);
+  const nlohmann::json json = config::scene_to_json(scene, truth, "a.png", "msl");
+  EXPECT_EQ(json["look"], "hard");
+  EXPECT_EQ(json["robots"].size(), scene.robots.size());
+  const GroundTruth back = config::truth_from_json(json, "a.truth.json");
+  ASSERT_EQ(back.lines.size(), truth.lines.size());
+  ASSERT_FALSE(truth.lines.empty());
+  EXPECT_EQ(back.lines[0].line, truth.lines[0].line);
+  EXPECT_NEAR(back.lines[0].samples[0].u, truth.lines[0].samples[0].u, 1e-3);  // written to 1/1000 px
+  EXPECT_DOUBLE_EQ(config::camera_from_json(json["camera"], "a").intrinsics().fx, camera.intrinsics().fx);
+}
+
+}  // namespace
+}  // namespace fieldline
