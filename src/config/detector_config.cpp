@@ -1,6 +1,7 @@
 #include "fieldline/config/detector_config.hpp"
 
 #include "yaml_reading.hpp"
+#include "fieldline/params_table.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 namespace fieldline::config {
 
@@ -16,98 +18,73 @@ namespace {
 using yaml::fail;
 using yaml::for_each_key;
 
-// Robust mode's parameters, one entry per field: the YAML path, and how to read and write it.
-struct RobustField {
-  const char* section;
-  const char* key;
-  enum Kind { integer, number, flag } kind;
-  int* i = nullptr;
-  double* d = nullptr;
-  bool* b = nullptr;
-};
-
-std::vector<RobustField> robust_fields(RobustParams& p) {
-  using F = RobustField;
-  return {
-      {"scan", "column_spacing", F::integer, &p.scan.column_spacing},
-      {"scan", "row_spacing", F::integer, &p.scan.row_spacing},
-      {"scan", "column_step", F::integer, &p.scan.column_step},
-      {"scan", "top_row_spacing_fraction", F::number, nullptr, &p.scan.top_row_spacing_fraction},
-      {"stripes", "noise_factor", F::number, nullptr, &p.stripes.noise_factor},
-      {"stripes", "trigger_min", F::integer, &p.stripes.trigger_min},
-      {"stripes", "trigger_max", F::integer, &p.stripes.trigger_max},
-      {"stripes", "max_width_top", F::number, nullptr, &p.stripes.max_width_top},
-      {"stripes", "max_width_bottom_fraction", F::number, nullptr, &p.stripes.max_width_bottom_fraction},
-      {"stripes", "fall_fraction", F::number, nullptr, &p.stripes.fall_fraction},
-      {"stripes", "flank_px", F::integer, &p.stripes.flank_px},
-      {"stripes", "direction_scale_max", F::integer, &p.stripes.direction_scale_max},
-      {"stripes", "edge_span", F::integer, &p.stripes.edge_span},
-      {"stripes", "smoothing", F::flag, nullptr, nullptr, &p.stripes.smoothing},
-      {"stripes", "box_radius_fraction", F::number, nullptr, &p.stripes.box_radius_fraction},
-      {"stripes", "box_radius_max", F::integer, &p.stripes.box_radius_max},
-      {"stripes", "contrast_fraction", F::number, nullptr, &p.stripes.contrast_fraction},
-      {"stripes", "green_side_fraction", F::number, nullptr, &p.stripes.green_side_fraction},
-      {"stripes", "white_chroma_ratio", F::number, nullptr, &p.stripes.white_chroma_ratio},
-      {"stripes", "use_colour", F::flag, nullptr, nullptr, &p.stripes.use_colour},
-      {"stripes", "max_candidates", F::integer, &p.stripes.max_candidates},
-      {"boundary", "enabled", F::flag, nullptr, nullptr, &p.boundary.enabled},
-      {"boundary", "run_fraction", F::number, nullptr, &p.boundary.run_fraction},
-      {"boundary", "margin_px", F::number, nullptr, &p.boundary.margin_px},
-      {"grouping", "distance_px", F::number, nullptr, &p.grouping.distance_px},
-      {"grouping", "width_factor", F::number, nullptr, &p.grouping.width_factor},
-      {"grouping", "angle_deg", F::number, nullptr, &p.grouping.angle_deg},
-      {"grouping", "min_support", F::integer, &p.grouping.min_support},
-      {"grouping", "max_gap_px", F::number, nullptr, &p.grouping.max_gap_px},
-      {"grouping", "min_length_px", F::number, nullptr, &p.grouping.min_length_px},
-      {"grouping", "extend_px", F::number, nullptr, &p.grouping.extend_px},
-      {"grouping", "max_segments", F::integer, &p.grouping.max_segments},
-      {"grouping", "max_hypotheses", F::integer, &p.grouping.max_hypotheses},
-      {"grouping", "merge_angle_deg", F::number, nullptr, &p.grouping.merge_angle_deg},
-      {"grouping", "merge_distance_px", F::number, nullptr, &p.grouping.merge_distance_px},
-      {"grouping", "merge_gap_px", F::number, nullptr, &p.grouping.merge_gap_px},
-  };
+// A number in the fewest digits that read back to exactly the same double: 20, 0.5, 1e+09,
+// 500000002.5 (the printed configuration must reproduce the run).
+std::string number_text(double value) {
+  std::string text;
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::ostringstream out;
+    out.precision(precision);
+    out << value;
+    text = out.str();
+    if (std::strtod(text.c_str(), nullptr) == value) break;
+  }
+  return text;
 }
 
-bool is_robust_section(const std::string& key) {
-  return key == "scan" || key == "stripes" || key == "boundary" || key == "grouping";
-}
-
-// One of two named values.
-template <typename Enum>
-Enum choice(const YAML::Node& value, const std::string& source, const std::string& path, const char* first_name,
-            Enum first, const char* second_name, Enum second) {
-  const std::string text = yaml::text(value, source, path);
-  if (text == first_name) return first;
-  if (text != second_name) fail(source, path, std::string("expected ") + first_name + " or " + second_name + ", got '" + yaml::one_line(text) + "'");
-  return second;
-}
-
-// Reads one robust section; the scan pattern, the radial rays and the scan signal are handled here too.
-void read_robust_section(const YAML::Node& section, const std::string& source, const std::string& name,
-                         RobustParams& params) {
-  std::vector<RobustField> fields = robust_fields(params);
-  for_each_key(section, source, name, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
-    if (name == "scan" && k == "pattern") {
-      params.scan.pattern = choice(v, source, p, "grid", ScanPattern::grid, "radial", ScanPattern::radial);
-      return true;
+// Reads `value` into the table's field `section.key` of `params`; false when there is no such field.
+template <typename Params>
+bool read_param(Params& params, const std::string& section, const std::string& key, const YAML::Node& value,
+                const std::string& source, const std::string& path) {
+  bool found = false;
+  for_each_param(params, [&](const ParamInfo& info, auto& field) {
+    if (found || section != info.section || key != info.key) return;
+    found = true;
+    using Field = std::decay_t<decltype(field)>;
+    if constexpr (std::is_same_v<Field, bool>) {
+      field = yaml::boolean(value, source, path);
+    } else if constexpr (std::is_enum_v<Field>) {
+      const std::string name = yaml::text(value, source, path);
+      std::string names;
+      for (int i = 0; info.choices[i] != nullptr; ++i) {
+        if (name == info.choices[i]) {
+          field = static_cast<Field>(i);
+          return;
+        }
+        names += std::string(names.empty() ? "" : " or ") + info.choices[i];
+      }
+      fail(source, path, "expected " + names + ", got '" + yaml::one_line(name) + "'");
+    } else if constexpr (std::is_integral_v<Field>) {
+      field = yaml::integer(value, source, path);
+    } else {
+      field = yaml::number(value, source, path);
     }
-    if (name == "stripes" && k == "signal") {
-      params.stripes.signal = choice(v, source, p, "min_channel", ScanSignal::min_channel, "luma", ScanSignal::luma);
-      return true;
-    }
-    if (name == "scan" && k == "rays") {
-      params.scan.radial.ray_count = yaml::integer(v, source, p);
-      return true;
-    }
-    for (RobustField& field : fields) {
-      if (name != field.section || k != field.key) continue;
-      if (field.kind == RobustField::integer) *field.i = yaml::integer(v, source, p);
-      if (field.kind == RobustField::number) *field.d = yaml::number(v, source, p);
-      if (field.kind == RobustField::flag) *field.b = yaml::boolean(v, source, p);
-      return true;
-    }
-    return false;
   });
+  return found;
+}
+
+template <typename Params>
+bool has_section(const std::string& name) {
+  bool found = false;
+  const Params defaults{};
+  for_each_param(defaults, [&](const ParamInfo& info, const auto&) { found = found || name == info.section; });
+  return found;
+}
+
+// A field's value as JSON: numbers, flags, and an enum by its name.
+template <typename Field>
+nlohmann::json value_json(const ParamInfo& info, const Field& field) {
+  if constexpr (std::is_enum_v<Field>) {
+    return info.choices[static_cast<int>(field)];
+  } else {
+    return field;
+  }
+}
+
+// The paper's origin: "bottom", "centre" or [x, y].
+nlohmann::json origin_json(const DetectionLineParams& params) {
+  if (params.origin == RayOrigin::pixel) return nlohmann::json::array({params.origin_x, params.origin_y});
+  return origin_text(params);
 }
 
 template <typename Params>
@@ -185,15 +162,9 @@ void apply_yaml_config(const std::string& yaml_text, const std::string& source, 
       }
       return true;
     }
-    if (is_robust_section(key)) {
-      read_robust_section(section, source, key, robust);
-      return true;
-    }
-    if (key == "detection_lines") {
+    if (key == "detection_lines" || has_section<PaperParams>(key) || has_section<RobustParams>(key)) {
       for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
-        if (k == "ray_count") {
-          updated.detection_lines.ray_count = yaml::integer(v, source, p);
-        } else if (k == "origin") {
+        if (key == "detection_lines" && k == "origin") {
           try {
             if (v.IsSequence() && v.size() == 2) {
               parse_origin(yaml::text(v[0], source, p) + "," + yaml::text(v[1], source, p), updated.detection_lines);
@@ -204,39 +175,9 @@ void apply_yaml_config(const std::string& yaml_text, const std::string& source, 
             if (std::string(error.what()).rfind(source, 0) == 0) throw;
             fail(source, p, error.what());
           }
-        } else {
-          return false;
+          return true;
         }
-        return true;
-      });
-      return true;
-    }
-    if (key == "transitions") {
-      for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
-        if (k != "trigger") return false;
-        updated.transitions.trigger = yaml::integer(v, source, p);
-        return true;
-      });
-      return true;
-    }
-    if (key == "selection_grid") {
-      for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
-        if (k != "cell_size") return false;
-        updated.selection_grid.cell_size = yaml::integer(v, source, p);
-        return true;
-      });
-      return true;
-    }
-    if (key == "collinearity") {
-      for_each_key(section, source, path, [&](const std::string& k, const YAML::Node& v, const std::string& p) {
-        if (k == "tolerance") {
-          updated.collinearity.tolerance = yaml::number(v, source, p);
-        } else if (k == "max_search_points") {
-          updated.collinearity.max_search_points = yaml::integer(v, source, p);
-        } else {
-          return false;
-        }
-        return true;
+        return read_param(updated, key, k, v, source, p) || read_param(robust, key, k, v, source, p);
       });
       return true;
     }
@@ -258,33 +199,15 @@ void apply_config_file(const std::string& path, DetectorConfig& config) {
 }
 
 nlohmann::json params_to_json(const PaperParams& params) {
-  nlohmann::json origin;
-  if (params.detection_lines.origin == RayOrigin::pixel) {
-    origin = nlohmann::json::array({params.detection_lines.origin_x, params.detection_lines.origin_y});
-  } else {
-    origin = origin_text(params.detection_lines);
-  }
-  return {
-      {"detection_lines", {{"ray_count", params.detection_lines.ray_count}, {"origin", origin}}},
-      {"transitions", {{"trigger", params.transitions.trigger}}},
-      {"selection_grid", {{"cell_size", params.selection_grid.cell_size}}},
-      {"collinearity",
-       {{"tolerance", params.collinearity.tolerance}, {"max_search_points", params.collinearity.max_search_points}}},
-  };
+  nlohmann::json json;
+  for_each_param(params, [&](const ParamInfo& info, const auto& field) { json[info.section][info.key] = value_json(info, field); });
+  json["detection_lines"]["origin"] = origin_json(params.detection_lines);
+  return json;
 }
 
 nlohmann::json params_to_json(const RobustParams& params) {
-  RobustParams copy = params;
   nlohmann::json json;
-  json["scan"]["pattern"] = copy.scan.pattern == ScanPattern::radial ? "radial" : "grid";
-  json["scan"]["rays"] = copy.scan.radial.ray_count;
-  json["stripes"]["signal"] = copy.stripes.signal == ScanSignal::luma ? "luma" : "min_channel";
-  for (const RobustField& field : robust_fields(copy)) {
-    nlohmann::json& value = json[field.section][field.key];
-    if (field.kind == RobustField::integer) value = *field.i;
-    if (field.kind == RobustField::number) value = *field.d;
-    if (field.kind == RobustField::flag) value = *field.b;
-  }
+  for_each_param(params, [&](const ParamInfo& info, const auto& field) { json[info.section][info.key] = value_json(info, field); });
   return json;
 }
 
@@ -295,43 +218,100 @@ nlohmann::json params_to_json(const DetectorConfig& config) {
 }
 
 namespace {
-// JSON scalars and objects as YAML, keys in the JSON's (sorted) order; origin pairs stay flow lists.
-void emit_yaml(YAML::Emitter& out, const nlohmann::json& value) {
-  if (value.is_object()) {
-    out << YAML::BeginMap;
-    for (const auto& [key, item] : value.items()) {
-      out << YAML::Key << key << YAML::Value;
-      emit_yaml(out, item);
-    }
-    out << YAML::EndMap;
-  } else if (value.is_array()) {
-    out << YAML::Flow << YAML::BeginSeq;
-    for (const auto& item : value) emit_yaml(out, item);
-    out << YAML::EndSeq;
-  } else if (value.is_boolean()) {
-    out << value.get<bool>();
-  } else if (value.is_number_integer()) {
-    out << value.get<long long>();
-  } else if (value.is_number()) {
-    out << value.get<double>();
+
+// "0..255 grey levels", "(0, 1] of the height", "grid | radial", "true | false".
+template <typename Field>
+std::string range_comment(const ParamInfo& info) {
+  if constexpr (std::is_enum_v<Field>) {
+    std::string names;
+    for (int i = 0; info.choices[i] != nullptr; ++i) names += std::string(i ? " | " : "") + info.choices[i];
+    return names;
+  } else if constexpr (std::is_same_v<Field, bool>) {
+    return "true | false";
   } else {
-    out << value.get<std::string>();
+    std::string text = info.min_exclusive ? "(" + number_text(info.min) + ", " + number_text(info.max) + "]"
+                                          : number_text(info.min) + ".." + number_text(info.max);
+    if (info.unit[0] != '\0') text += std::string(" ") + info.unit;
+    return text;
   }
 }
+
+template <typename Field>
+std::string value_text(const ParamInfo& info, const Field& field) {
+  if constexpr (std::is_enum_v<Field>) {
+    return info.choices[static_cast<int>(field)];
+  } else if constexpr (std::is_same_v<Field, bool>) {
+    return field ? "true" : "false";
+  } else {
+    return number_text(static_cast<double>(field));
+  }
+}
+
+// One section per table section, in the table's order, each value with its range and meaning.
+template <typename Params>
+void write_sections(const Params& params, std::string& out) {
+  std::string section;
+  for_each_param(params, [&](const ParamInfo& info, const auto& field) {
+    using Field = std::decay_t<decltype(field)>;
+    if (section != info.section) {
+      section = info.section;
+      out += section + ":\n";
+      if constexpr (std::is_same_v<Params, PaperParams>) {
+        if (section == "detection_lines") {
+          const DetectionLineParams& rays = params.detection_lines;
+          const std::string origin = rays.origin == RayOrigin::pixel
+                                         ? "[" + std::to_string(rays.origin_x) + ", " + std::to_string(rays.origin_y) + "]"
+                                         : origin_text(rays);
+          out += "  origin: " + origin +
+                 "  # bottom | centre | [x, y]: where the rays start (the paper: the bottom centre)\n";
+        }
+      }
+    }
+    out += std::string("  ") + info.key + ": " + value_text(info, field) + "  # " + range_comment<Field>(info) + ": " +
+           info.meaning + "\n";
+  });
+}
+
 }  // namespace
 
 std::string params_to_yaml(const DetectorConfig& config) {
-  nlohmann::json json = params_to_json(config);
-  YAML::Emitter out;
-  out.SetDoublePrecision(10);
-  out << YAML::BeginMap << YAML::Key << "mode" << YAML::Value << mode_name(config.mode);
-  for (const auto& [key, item] : json.items()) {
-    if (key == "mode") continue;
-    out << YAML::Key << key << YAML::Value;
-    emit_yaml(out, item);
+  std::string out = std::string("mode: ") + mode_name(config.mode) + "  # robust | paper\n";
+  if (config.mode == DetectorMode::paper) {
+    write_sections(config.paper, out);
+  } else {
+    write_sections(config.robust, out);
   }
-  out << YAML::EndMap;
-  return std::string(out.c_str()) + "\n";
+  return out;
+}
+
+namespace {
+// A Markdown table cell: a '|' would end it.
+std::string table_cell(std::string text) {
+  for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
+  return text;
+}
+
+template <typename Params>
+void write_markdown(const Params& params, std::string& out) {
+  out += "| parameter | default | range | meaning |\n|---|---|---|---|\n";
+  for_each_param(params, [&](const ParamInfo& info, const auto& field) {
+    using Field = std::decay_t<decltype(field)>;
+    out += std::string("| `") + info.section + "." + info.key + "` | " + value_text(info, field) + " | " +
+           table_cell(range_comment<Field>(info)) + " | " + table_cell(info.meaning) + " |\n";
+  });
+}
+}  // namespace
+
+std::string params_markdown(DetectorMode mode) {
+  std::string out;
+  if (mode == DetectorMode::paper) {
+    const PaperParams defaults{};
+    write_markdown(defaults, out);
+  } else {
+    const RobustParams defaults{};
+    write_markdown(defaults, out);
+  }
+  return out;
 }
 
 }  // namespace fieldline::config

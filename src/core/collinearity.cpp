@@ -12,18 +12,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "param_ranges.hpp"
+
 namespace fieldline {
 
 void validate(const CollinearityParams& params) {
-  if (!(params.tolerance >= 0.0 && params.tolerance <= kMaxTolerance)) {  // also rejects NaN
-    throw std::invalid_argument("collinearity.tolerance must be a number in 0..1e9, got " +
-                                std::to_string(params.tolerance));
-  }
-  if (params.max_search_points < 1 || params.max_search_points > kMaxSearchPoints) {
-    throw std::invalid_argument("collinearity.max_search_points must be in 1.." +
-                                std::to_string(kMaxSearchPoints) + ", got " +
-                                std::to_string(params.max_search_points));
-  }
+  detail::check_param_ranges(params);
 }
 
 CollinearityTest::CollinearityTest(double tolerance)

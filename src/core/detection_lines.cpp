@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "param_ranges.hpp"
+
 namespace fieldline {
 
 namespace {
@@ -14,10 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 }
 
 void validate(const DetectionLineParams& params) {
-  if (params.ray_count < 2 || params.ray_count > kMaxRayCount) {
-    throw std::invalid_argument("detection_lines.ray_count must be in 2.." + std::to_string(kMaxRayCount) +
-                                ", got " + std::to_string(params.ray_count));
-  }
+  detail::check_param_ranges(params);
   if (params.origin == RayOrigin::pixel && (params.origin_x < 0 || params.origin_y < 0)) {
     throw std::invalid_argument("detection_lines.origin must not be negative, got " +
                                 std::to_string(params.origin_x) + "," + std::to_string(params.origin_y));

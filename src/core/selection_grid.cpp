@@ -4,14 +4,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "param_ranges.hpp"
+
 namespace fieldline {
 
 void validate(const SelectionGridParams& params) {
-  if (params.cell_size < kMinCellSize || params.cell_size > kMaxCellSize) {
-    throw std::invalid_argument("selection_grid.cell_size must be in " + std::to_string(kMinCellSize) + ".." +
-                                std::to_string(kMaxCellSize) +
-                                ", got " + std::to_string(params.cell_size));
-  }
+  detail::check_param_ranges(params);
 }
 
 void SelectionGrid::reset(int width, int height, int cell_size) {

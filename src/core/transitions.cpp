@@ -3,12 +3,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "param_ranges.hpp"
+
 namespace fieldline {
 
 void validate(const TransitionParams& params) {
-  if (params.trigger < 0 || params.trigger > 255) {
-    throw std::invalid_argument("transitions.trigger must be in 0..255, got " + std::to_string(params.trigger));
-  }
+  detail::check_param_ranges(params);
 }
 
 void make_ray_offsets(const DetectionLines& lines, const ImageView& image, RayOffsets& offsets) {

@@ -9,6 +9,7 @@
 
 #include "../core/stage_clock.hpp"
 #include "robust_stages.hpp"
+#include "../core/param_ranges.hpp"
 
 namespace fieldline {
 
@@ -175,52 +176,16 @@ int histogram_median(const std::uint32_t* histogram, int size) {
 
 void validate(const RobustParams& p) {
   validate(p.scan);
+  detail::check_param_ranges(p.stripes);
+  detail::check_param_ranges(p.boundary);
+  detail::check_param_ranges(p.grouping);
+  // What a range cannot say.
   const StripeParams& s = p.stripes;
-  require(s.noise_factor >= 0 && s.noise_factor <= 100, "stripes.noise_factor must be in 0..100, got " + num(s.noise_factor));
-  require(s.trigger_min >= 1 && s.trigger_min <= 255, "stripes.trigger_min must be in 1..255, got " + num(s.trigger_min));
-  require(s.trigger_max >= s.trigger_min && s.trigger_max <= 255,
-          "stripes.trigger_max must be in trigger_min..255, got " + num(s.trigger_max));
-  require(s.max_width_top >= 1 && s.max_width_top <= 4096, "stripes.max_width_top must be in 1..4096, got " + num(s.max_width_top));
-  require(s.max_width_bottom_fraction > 0 && s.max_width_bottom_fraction <= 1,
-          "stripes.max_width_bottom_fraction must be in (0, 1], got " + num(s.max_width_bottom_fraction));
+  require(s.trigger_max >= s.trigger_min, "stripes.trigger_max must be at least trigger_min (" + num(s.trigger_min) +
+                                              "), got " + num(s.trigger_max));
   for (float w : s.max_width_by_row) {
     require(std::isfinite(w) && w >= 1 && w <= 4096, "stripes.max_width_by_row entries must be in 1..4096 px");
   }
-  require(s.fall_fraction >= 0 && s.fall_fraction <= 1, "stripes.fall_fraction must be in 0..1, got " + num(s.fall_fraction));
-  require(s.direction_scale_max >= 1 && s.direction_scale_max <= 8,
-          "stripes.direction_scale_max must be in 1..8, got " + num(s.direction_scale_max));
-  require(s.box_radius_fraction >= 0 && s.box_radius_fraction <= 1,
-          "stripes.box_radius_fraction must be in 0..1, got " + num(s.box_radius_fraction));
-  require(s.box_radius_max >= 0 && s.box_radius_max <= robust::kMaxBoxRadius,
-          "stripes.box_radius_max must be in 0..8, got " + num(s.box_radius_max));
-  require(s.edge_span >= 1 && s.edge_span <= 4, "stripes.edge_span must be in 1..4, got " + num(s.edge_span));
-  require(s.flank_px >= 0 && s.flank_px <= 64, "stripes.flank_px must be in 0..64, got " + num(s.flank_px));
-  require(s.contrast_fraction >= 0 && s.contrast_fraction <= 10,
-          "stripes.contrast_fraction must be in 0..10, got " + num(s.contrast_fraction));
-  require(s.white_chroma_ratio >= 0 && s.white_chroma_ratio <= 10,
-          "stripes.white_chroma_ratio must be in 0..10, got " + num(s.white_chroma_ratio));
-  require(s.green_side_fraction >= 0 && s.green_side_fraction <= 4,
-          "stripes.green_side_fraction must be in 0..4, got " + num(s.green_side_fraction));
-  require(s.max_candidates >= 1 && s.max_candidates <= 1 << 20,
-          "stripes.max_candidates must be in 1..1048576, got " + num(s.max_candidates));
-  const BoundaryParams& b = p.boundary;
-  require(b.run_fraction > 0 && b.run_fraction <= 1, "boundary.run_fraction must be in (0, 1], got " + num(b.run_fraction));
-  require(b.margin_px >= 0 && b.margin_px <= 4096, "boundary.margin_px must be in 0..4096, got " + num(b.margin_px));
-  const GroupingParams& g = p.grouping;
-  require(g.distance_px > 0 && g.distance_px <= 100, "grouping.distance_px must be in (0, 100], got " + num(g.distance_px));
-  require(g.width_factor >= 0 && g.width_factor <= 10, "grouping.width_factor must be in 0..10, got " + num(g.width_factor));
-  require(g.angle_deg > 0 && g.angle_deg <= 90, "grouping.angle_deg must be in (0, 90], got " + num(g.angle_deg));
-  require(g.min_support >= 2 && g.min_support <= 10000, "grouping.min_support must be in 2..10000, got " + num(g.min_support));
-  require(g.max_gap_px > 0 && g.max_gap_px <= 1e5, "grouping.max_gap_px must be in (0, 1e5], got " + num(g.max_gap_px));
-  require(g.min_length_px >= 0 && g.min_length_px <= 1e5, "grouping.min_length_px must be in 0..1e5, got " + num(g.min_length_px));
-  require(g.extend_px >= 0 && g.extend_px <= 1000, "grouping.extend_px must be in 0..1000, got " + num(g.extend_px));
-  require(g.max_segments >= 1 && g.max_segments <= 4096, "grouping.max_segments must be in 1..4096, got " + num(g.max_segments));
-  require(g.max_hypotheses >= 1 && g.max_hypotheses <= 1 << 20,
-          "grouping.max_hypotheses must be in 1..1048576, got " + num(g.max_hypotheses));
-  require(g.merge_angle_deg >= 0 && g.merge_angle_deg <= 90, "grouping.merge_angle_deg must be in 0..90, got " + num(g.merge_angle_deg));
-  require(g.merge_distance_px >= 0 && g.merge_distance_px <= 1e5,
-          "grouping.merge_distance_px must be in 0..1e5, got " + num(g.merge_distance_px));
-  require(g.merge_gap_px >= 0 && g.merge_gap_px <= 1e5, "grouping.merge_gap_px must be in 0..1e5, got " + num(g.merge_gap_px));
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fieldline/params_table.hpp"
 #include "fieldline/robust_detector.hpp"
 
 // Loops that the compiler vectorises get an AVX2 clone beside the baseline (SSE2) one, picked
@@ -40,7 +41,7 @@ void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict 
 
 /// In-place box mean of radius radius[i] (0: unchanged, at most kMaxBoxRadius) at each sample i;
 /// windows are cut at the ends of the line. `scratch` holds `count` bytes.
-constexpr int kMaxBoxRadius = 8;
+constexpr int kMaxBoxRadius = kMaxStripeBoxRadius;  // the parameter table's bound
 void smooth_box(std::uint8_t* __restrict y, int count, const std::uint8_t* radius, std::uint8_t* __restrict scratch);
 
 /// out[i] for i in [a, b): the box mean of radius `radius` (0..kMaxBoxRadius) of in[0, count)

@@ -5,24 +5,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "../core/param_ranges.hpp"
+
 namespace fieldline {
 
 void validate(const ScanLineParams& params) {
-  if (params.column_spacing < 0 || params.column_spacing > 1024) {
-    throw std::invalid_argument("scan.column_spacing must be in 0..1024 (0 = automatic), got " +
-                                std::to_string(params.column_spacing));
-  }
-  if (params.row_spacing < 0 || params.row_spacing > 1024) {
-    throw std::invalid_argument("scan.row_spacing must be in 0..1024 (0 = automatic), got " +
-                                std::to_string(params.row_spacing));
-  }
-  if (params.column_step < 1 || params.column_step > 4) {
-    throw std::invalid_argument("scan.column_step must be in 1..4, got " + std::to_string(params.column_step));
-  }
-  if (!(params.top_row_spacing_fraction >= 0.1 && params.top_row_spacing_fraction <= 1.0)) {
-    throw std::invalid_argument("scan.top_row_spacing_fraction must be in 0.1..1, got " +
-                                std::to_string(params.top_row_spacing_fraction));
-  }
+  detail::check_param_ranges(params);  // the rays' count too, as scan.rays
   validate(params.radial);
 }
 

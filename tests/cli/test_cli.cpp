@@ -201,7 +201,7 @@ TEST_F(Cli, EveryParameterOutOfRangeFromYamlIsAUsageError) {
   yaml_error("grouping: {min_support: 1}", "grouping.min_support must be in 2..10000, got 1");
   yaml_error("stripes: {trigger_min: 300}", "stripes.trigger_min must be in 1..255");
   yaml_error("stripes: {noise_factor: .nan}", "stripes.noise_factor");
-  yaml_error("stripes: {signal: blue}", "expected min_channel or luma, got 'blue'");
+  yaml_error("stripes: {signal: blue}", "stripes.signal: expected luma or min_channel, got 'blue'");
   yaml_error("stripes: {box_radius_max: 20}", "stripes.box_radius_max must be in 0..8, got 20\n");
   yaml_error("scan: {pattern: spiral}", "scan.pattern: expected grid or radial, got 'spiral'");
   yaml_error("scan: {column_spacing: -4}", "scan.column_spacing");
@@ -216,7 +216,13 @@ TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
   ASSERT_EQ(robust.exit_code, 0) << robust.err;
   EXPECT_NE(robust.out.find("mode: robust"), std::string::npos) << robust.out;
   EXPECT_NE(robust.out.find("min_support: 4"), std::string::npos) << robust.out;
-  EXPECT_NE(robust.out.find("run_fraction: 0.08\n"), std::string::npos) << robust.out;
+  // Each value with its range, unit and meaning from the parameter table, in the table's order.
+  EXPECT_NE(robust.out.find("  run_fraction: 0.08  # (0, 1] of the height: a non-green run this long ends the carpet\n"),
+            std::string::npos)
+      << robust.out;
+  EXPECT_LT(robust.out.find("scan:"), robust.out.find("stripes:"));
+  EXPECT_LT(robust.out.find("stripes:"), robust.out.find("boundary:"));
+  EXPECT_LT(robust.out.find("boundary:"), robust.out.find("grouping:"));
   EXPECT_NE(robust.out.find("signal: min_channel"), std::string::npos) << robust.out;
   write_text("robust.yaml", robust.out);
   EXPECT_EQ(run("config --config " + path("robust.yaml")).out, robust.out);

@@ -133,9 +133,10 @@ DetectorConfig effective_params(const ParamFlags& flags) {
   return config;
 }
 
-int run_config(const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+int run_config(const ParamFlags& flags, bool markdown, std::ostream& out, std::ostream& err) {
   try {
-    out << params_to_yaml(effective_params(flags));
+    const DetectorConfig config = effective_params(flags);
+    out << (markdown ? params_markdown(config.mode) : params_to_yaml(config));
     return kExitOk;
   } catch (const ConfigError& error) {
     err << "fieldline: " << error.what() << "\n";

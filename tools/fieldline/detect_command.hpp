@@ -64,6 +64,8 @@ class RobustDetectors {
 };
 
 /// Prints the effective configuration as YAML; returns the exit code.
-int run_config(const ParamFlags& flags, std::ostream& out, std::ostream& err);
+/// `fieldline config`: the effective configuration as commented YAML, or with `markdown` the mode's
+/// parameter table (defaults, ranges, meanings) as the README shows it.
+int run_config(const ParamFlags& flags, bool markdown, std::ostream& out, std::ostream& err);
 
 }  // namespace fieldline::cli

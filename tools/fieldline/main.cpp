@@ -34,8 +34,12 @@ int main(int argc, char** argv) {
   detect->add_option("--debug-dir", detect_options.debug_dir, "write figures as PNG here (paper mode: the paper's Fig. 3, 4, 5, 8; robust mode: candidates with rejection reasons, segments)");
 
   ParamFlags config_flags;
-  CLI::App* config = app.add_subcommand("config", "print the effective configuration as YAML");
+  bool config_markdown = false;
+  CLI::App* config = app.add_subcommand(
+      "config", "print the effective configuration as YAML, each value commented with its range, unit and meaning");
   add_param_flags(*config, config_flags);
+  config->add_flag("--markdown", config_markdown,
+                   "print the mode's parameter table instead (defaults, ranges, meanings; the README's tables)");
 
   RenderCommandOptions render_options;
   CLI::App* render = app.add_subcommand("render", "render synthetic field images with ground truth");
@@ -66,7 +70,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*detect) return run_detect(detect_options, detect_flags, std::cout, std::cerr);
-    if (*config) return run_config(config_flags, std::cout, std::cerr);
+    if (*config) return run_config(config_flags, config_markdown, std::cout, std::cerr);
     if (*render) return run_render(render_options, std::cout, std::cerr);
     if (*eval) return run_eval(eval_options, eval_flags, std::cout, std::cerr);
     if (*localize) return run_localize(localize_options, localize_flags, std::cout, std::cerr);

@@ -50,11 +50,16 @@ void parse_origin(const std::string& text, DetectionLineParams& params);
 /// The origin as the config writes it: "bottom", "centre" or "X,Y".
 std::string origin_text(const DetectionLineParams& params);
 
-/// The effective configuration as YAML text (what `fieldline config` prints) and as JSON (the
-/// "params" object of detect's output): the mode and its sections, same tree, same keys.
+/// The effective configuration as YAML text (what `fieldline config` prints: the mode's sections in
+/// the parameter table's order, each value commented with its range, unit and meaning) and as
+/// JSON (the "params" object of detect's output): the mode and its sections, same tree, same keys.
 std::string params_to_yaml(const DetectorConfig& config);
 nlohmann::json params_to_json(const DetectorConfig& config);
 nlohmann::json params_to_json(const PaperParams& params);
 nlohmann::json params_to_json(const RobustParams& params);
+
+/// The defaults of one mode as a Markdown table (parameter, default, range, meaning): the README's
+/// parameter tables are this text (`fieldline config --markdown`).
+std::string params_markdown(DetectorMode mode);
 
 }  // namespace fieldline::config
