@@ -204,6 +204,10 @@ if(FIELDLINE_BUILD_BENCH AND TARGET fieldline_cli_support)
   add_subdirectory(bench)
 endif()
 
+if(FIELDLINE_BUILD_TESTS AND TARGET fieldline_config AND TARGET fieldline_io)
+  add_subdirectory(examples)
+endif()
+
 if(FIELDLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

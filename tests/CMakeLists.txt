@@ -43,6 +43,15 @@ target_link_libraries(test_params_table PRIVATE fieldline_config)
 target_compile_definitions(test_params_table PRIVATE FIELDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# The README's programs (examples/): in the README verbatim, built, and run on a rendered frame.
+fieldline_test(test_readme_examples examples/test_readme_examples.cpp)
+target_compile_definitions(test_readme_examples PRIVATE FIELDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET fieldline_example_on_your_robot AND TARGET fieldline)
+  add_test(NAME examples.on_your_robot
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_on_your_robot.sh
+                   $<TARGET_FILE:fieldline_example_on_your_robot> $<TARGET_FILE:fieldline> ${PROJECT_SOURCE_DIR})
+endif()
+
 if(NOT TARGET fieldline_cli_support)
   fieldline_skipped_test(cli.command "the command is not built here (FIELDLINE_BUILD_CLI or FIELDLINE_BUILD_IO is off)")
 else()

@@ -397,7 +397,7 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
   command.add_option("--suite", o.suite, "suite YAML (bench/standard_suite.yaml): render, detect and score");
   command.add_option("--cmd", o.command,
                      "detector command for --suite, {image} replaced by the image path; prints detect's JSON "
-                     "(default: the built-in paper mode with the parameter flags)");
+                     "(default: the built-in detector, robust mode unless --mode paper, with the parameter flags)");
   command.add_option("--localization", o.localization,
                      "NDJSON written by fieldline localize, scored against --sequence: median and 95th-percentile "
                      "position and heading error, the worst frame, the share of frames more than 0.3 m off (frames "
