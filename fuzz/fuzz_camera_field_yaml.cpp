@@ -1,14 +1,12 @@
-// Camera (pinhole, omni) and field YAML -> their loaders; a loaded pinhole camera also gives the
+// Camera (pinhole in fieldline's, OpenCV's and ROS's formats, omni), mount and field YAML -> their loaders; a loaded pinhole camera also gives the
 // expected stripe widths, as detect --camera does.
 #include <cstdint>
 #include <string>
 
 #include "fieldline/geometry/camera.hpp"
-#include "fieldline/config/detector_config.hpp"
 #include "fuzz_support.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/scene_files.hpp"
-#include "fieldline/config/truth_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fieldline;
@@ -25,6 +23,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     refused(error);
   } catch (const std::exception& error) {
     fuzz::unexpected("load_pinhole_camera", error);
+  }
+  try {
+    config::load_pinhole_intrinsics(path);
+  } catch (const config::ConfigError& error) {
+    refused(error);
+  } catch (const std::exception& error) {
+    fuzz::unexpected("load_pinhole_intrinsics", error);
+  }
+  try {
+    config::load_camera_mount(path);
+  } catch (const config::ConfigError& error) {
+    refused(error);
+  } catch (const std::exception& error) {
+    fuzz::unexpected("load_camera_mount", error);
   }
   try {
     config::load_omni_camera(path);

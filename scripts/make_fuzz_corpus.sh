@@ -42,6 +42,9 @@ printf 'mode: paper\ndetection_lines: {ray_count: 32, origin: [10, 20]}\ncolline
 
 # Camera and field YAML.
 cp data/cameras/*.yaml "$out/fuzz_camera_field_yaml/"
+# OpenCV's calibration YAML and ROS camera_info, as those tools write them, and a mount file.
+cp tests/config/data/opencv_calibration.yaml tests/config/data/ros_camera_info.yaml tests/config/data/robot_mount.yaml \
+   "$out/fuzz_camera_field_yaml/"
 printf 'preset: spl\nletters: {A: 9.0}\n' > "$out/fuzz_camera_field_yaml/field_preset.yaml"
 printf 'league: msl\nmeasured_to: outer_line_edge\nletters: {A: 22, B: 14, C: 6.9, D: 3.9, E: 2.25, F: 0.75, G: 0.75, H: 4, I: 3.6, J: 0.15, K: 0.125, L: 1, M: 1, N: 7.5, O: 1, P: 0.5, Q: 3.5}\n' \
   > "$out/fuzz_camera_field_yaml/field_msl.yaml"
