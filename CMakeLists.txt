@@ -159,14 +159,16 @@ endif()
 # ---- The command-line tool. ------------------------------------------------------------
 if((FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS) AND FIELDLINE_BUILD_CLI AND FIELDLINE_BUILD_IO)
   find_package(CLI11 CONFIG REQUIRED)
+  find_package(Threads REQUIRED)
   add_library(fieldline_cli_support STATIC
+    tools/fieldline/batch.cpp
     tools/fieldline/render_command.cpp
     tools/fieldline/eval_command.cpp
     tools/fieldline/detect_command.cpp
     tools/fieldline/localize_command.cpp)
   target_include_directories(fieldline_cli_support PUBLIC tools/fieldline)
   target_link_libraries(fieldline_cli_support PUBLIC fieldline_config fieldline_io fieldline_truth fieldline_localization
-                        CLI11::CLI11)
+                        CLI11::CLI11 Threads::Threads)
   fieldline_warnings(fieldline_cli_support)
   add_executable(fieldline tools/fieldline/main.cpp)
   target_link_libraries(fieldline PRIVATE fieldline_cli_support)

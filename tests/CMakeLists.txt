@@ -141,6 +141,11 @@ endif()
 
 # Hardening (issue 13): the command's refusals, exit codes and time bounds on hostile input.
 if(TARGET fieldline_cli_support)
+  fieldline_test(test_cli_batch cli/test_cli_batch.cpp)
+  target_link_libraries(test_cli_batch PRIVATE fieldline_cli_support)
+  target_compile_definitions(test_cli_batch PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
+                             FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(test_cli_batch fieldline)
   fieldline_test(test_cli_hardening cli/test_cli_hardening.cpp)
   target_link_libraries(test_cli_hardening PRIVATE fieldline_cli_support)
   target_compile_definitions(test_cli_hardening PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"

@@ -112,13 +112,14 @@ TEST_F(Cli, FormatsAgreeAndSeveralImagesGiveOneLineEach) {
 }
 
 TEST_F(Cli, GoodImagesStillProduceResultsBesideBadOnes) {
-  const CliRun r = run("detect --mode paper " + path("missing.png") + " " + path("good.png") + " " + dir_.string());
+  write_text("broken.png", "\x89PNG\r\n\x1a\n cut short");
+  const CliRun r = run("detect --mode paper " + path("missing.png") + " " + path("good.png") + " " + path("broken.png"));
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(count_lines(r.out), 1);
   EXPECT_EQ(nlohmann::json::parse(r.out)["image"], path("good.png"));
   EXPECT_EQ(count_lines(r.err), 2) << r.err;
   EXPECT_NE(r.err.find(path("missing.png") + ": no such file"), std::string::npos);
-  EXPECT_NE(r.err.find(dir_.string() + ": is a directory"), std::string::npos);
+  EXPECT_NE(r.err.find(path("broken.png") + ": "), std::string::npos);
 }
 
 TEST_F(Cli, EveryBadImageIsAOneLineInputError) {
@@ -136,7 +137,9 @@ TEST_F(Cli, EveryBadImageIsAOneLineInputError) {
   write_text("zero.pgm", "P5 0 10 255\n");
   write_text("huge.pgm", "P5 100000 10 255\n");
   expect_one_line_error("detect " + path("missing.png"), 3, "no such file");
-  expect_one_line_error("detect " + dir_.string(), 3, "is a directory");
+  // A folder is its images (test_cli_batch.cpp); one without any is a usage error.
+  std::filesystem::create_directories(dir_ / "empty");
+  expect_one_line_error("detect " + path("empty"), 2, "empty: no images");
   expect_one_line_error("detect " + path("empty.png"), 3, "empty.png: file is empty");
   expect_one_line_error("detect " + path("unknown.img"), 3, "unknown image format");
   expect_one_line_error("detect " + path("cut.png"), 3, "cut.png: malformed or truncated PNG");

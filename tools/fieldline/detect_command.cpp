@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "fieldline/config/detector_config.hpp"
+#include "batch.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/debug_figures.hpp"
 #include "fieldline/io/image_file.hpp"
@@ -191,12 +192,88 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
       return kExitUsage;
     }
   }
-  PaperDetector detector(params);
-  PaperResult result;
-  RobustDetectors robust(config.robust, camera ? &*camera : nullptr);
-  RobustResult robust_result;
+  install_interrupt_handlers();  // before the folders are read: a Ctrl-C from here on is a clean stop
+  ExpandedInputs inputs;
+  try {
+    inputs = expand_inputs(options.images);
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  for (const std::string& note : inputs.notes) err << "fieldline: " << note << "\n";
+  const std::vector<std::string>& images = inputs.files;
   const bool paper = config.mode == DetectorMode::paper;
-  std::map<std::string, int> stems_used;
+  // Figure names are fixed in input order, so that they do not depend on which thread runs first.
+  std::vector<std::string> stems(images.size());
+  if (!options.debug_dir.empty()) {
+    std::map<std::string, int> stems_used;
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      stems[i] = std::filesystem::path(images[i]).stem().string();
+      if (const int seen = stems_used[stems[i]]++; seen > 0) stems[i] += "-" + std::to_string(seen + 1);
+    }
+  }
+  // One detector of each mode per thread, with its reused buffers.
+  struct Worker {
+    Worker(const PaperParams& paper_params, const RobustParams& robust_params, const PinholeCamera* camera_model)
+        : paper(paper_params), robust(robust_params, camera_model) {}
+    PaperDetector paper;
+    PaperResult paper_result;
+    RobustDetectors robust;
+    RobustResult robust_result;
+  };
+  struct Outcome {
+    std::string line;      // the JSON object, whole, or empty
+    std::string messages;  // one-line diagnostics
+    int code = kExitOk;
+  };
+  const auto make_worker = [&] {
+    return std::make_unique<Worker>(params, config.robust, camera ? &*camera : nullptr);
+  };
+  const auto detect_one = [&](std::unique_ptr<Worker>& worker, std::size_t index) {
+    Outcome outcome;
+    const std::string& path = images[index];
+    try {
+      const Image image = io::read_image(path);
+      if (paper && params.detection_lines.origin == RayOrigin::pixel && image.width() >= 2 && image.height() >= 2) {
+        // A pixel origin outside the image is the parameter's fault, not the image's.
+        try {
+          ray_origin(image.width(), image.height(), params.detection_lines);
+        } catch (const std::invalid_argument& error) {
+          outcome.messages = "fieldline: " + path + ": --origin/detection_lines.origin does not fit: " + error.what() + "\n";
+          outcome.code = kExitUsage;
+          return outcome;
+        }
+      }
+      // Serialised whole before writing: a failure cannot leave half an object behind.
+      if (paper) {
+        worker->paper.detect(image.view(), worker->paper_result);
+        outcome.line = json_text(result_to_json(path, config, worker->paper_result));
+      } else {
+        worker->robust.for_size(image.width(), image.height()).detect(image.view(), worker->robust_result);
+        outcome.line = json_text(result_to_json(path, config, worker->robust_result));
+      }
+      if (!options.debug_dir.empty()) {
+        if (paper) {
+          write_figures(debug_dir, stems[index], image, worker->paper_result, params);
+        } else {
+          write_robust_figures(debug_dir, stems[index], image, worker->robust_result);
+        }
+      }
+    } catch (const io::ImageFileError& error) {
+      outcome.messages = "fieldline: " + path + ": " + error.what() + "\n";
+      outcome.code = kExitInput;
+    } catch (const std::invalid_argument& error) {
+      outcome.messages = "fieldline: " + path + ": " + error.what() + "\n";
+      outcome.code = kExitInput;
+    } catch (const OutputError& error) {
+      outcome.messages = std::string("fieldline: ") + error.what() + "\n";
+      outcome.code = kExitOutput;
+    } catch (const std::exception& error) {
+      outcome.messages = "fieldline: " + path + ": internal error: " + error.what() + "\n";
+      outcome.code = kExitInternal;
+    }
+    return outcome;
+  };
   int exit_code = kExitOk;
   const auto note_failure = [&exit_code](int code) {
     // The most serious failure wins: internal > output > usage (a parameter that does not fit an
@@ -206,53 +283,23 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     };
     if (rank(code) > rank(exit_code)) exit_code = code;
   };
-  for (const std::string& path : options.images) {
-    try {
-      const Image image = io::read_image(path);
-      if (paper && params.detection_lines.origin == RayOrigin::pixel && image.width() >= 2 && image.height() >= 2) {
-        // A pixel origin outside the image is the parameter's fault, not the image's.
-        try {
-          ray_origin(image.width(), image.height(), params.detection_lines);
-        } catch (const std::invalid_argument& error) {
-          err << "fieldline: " << path << ": --origin/detection_lines.origin does not fit: " << error.what() << "\n";
-          note_failure(kExitUsage);
-          continue;
-        }
-      }
-      // Serialised whole before writing: a failure cannot leave half an object behind.
-      std::string line;
-      if (paper) {
-        detector.detect(image.view(), result);
-        line = json_text(result_to_json(path, config, result));
-      } else {
-        robust.for_size(image.width(), image.height()).detect(image.view(), robust_result);
-        line = json_text(result_to_json(path, config, robust_result));
-      }
-      *json << line << "\n";
-      json->flush();
-      if (!*json) throw OutputError(options.json_path + ": cannot write the JSON output");
-      if (!options.debug_dir.empty()) {
-        std::string stem = std::filesystem::path(path).stem().string();
-        if (const int seen = stems_used[stem]++; seen > 0) stem += "-" + std::to_string(seen + 1);
-        if (paper) {
-          write_figures(debug_dir, stem, image, result, params);
-        } else {
-          write_robust_figures(debug_dir, stem, image, robust_result);
-        }
-      }
-    } catch (const io::ImageFileError& error) {
-      err << "fieldline: " << path << ": " << error.what() << "\n";
-      note_failure(kExitInput);
-    } catch (const std::invalid_argument& error) {
-      err << "fieldline: " << path << ": " << error.what() << "\n";
-      note_failure(kExitInput);
-    } catch (const OutputError& error) {
-      err << "fieldline: " << error.what() << "\n";
-      note_failure(kExitOutput);
-    } catch (const std::exception& error) {
-      err << "fieldline: " << path << ": internal error: " << error.what() << "\n";
-      note_failure(kExitInternal);
-    }
+  Progress progress("detect", images.size(), options.quiet);
+  const std::size_t emitted = run_in_order(
+      images.size(), worker_count(options.jobs), make_worker, detect_one, [&](std::size_t, Outcome outcome) {
+        progress.advance();
+        err << outcome.messages;
+        note_failure(outcome.code);
+        if (outcome.line.empty()) return true;
+        *json << outcome.line << "\n";
+        json->flush();
+        if (*json) return true;
+        err << "fieldline: " << options.json_path << ": cannot write the JSON output\n";
+        note_failure(kExitOutput);
+        return false;
+      });
+  if (emitted < images.size() && interrupted()) {
+    err << "fieldline: interrupted after " << emitted << " of " << images.size() << " images; the output holds those\n";
+    return kExitInterrupted;
   }
   return exit_code;
 }

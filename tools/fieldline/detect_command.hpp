@@ -44,9 +44,12 @@ struct DetectOptions {
   std::string json_path = "-";  ///< "-" = stdout
   std::string debug_dir;        ///< empty = no figures
   std::string camera;           ///< robust mode: a pinhole camera file for the expected line widths
+  int jobs = 0;                 ///< worker threads; 0 = every core
+  bool quiet = false;           ///< no progress line
 };
 
-/// Runs detection over every image; returns the exit code. JSON goes to `out` (or the file),
+/// Runs detection over every image (folders and numbered patterns expanded), on `jobs` threads with
+/// the output in input order; returns the exit code. JSON goes to `out` (or the file),
 /// one line per image; one-line diagnostics go to `err`.
 int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err);
 

@@ -6,4 +6,6 @@ inline constexpr int kExitUsage = 2;     ///< bad flags, bad config file or para
 inline constexpr int kExitInput = 3;     ///< at least one input image could not be read or used
 inline constexpr int kExitInternal = 4;  ///< a bug: an unexpected exception
 inline constexpr int kExitOutput = 5;    ///< an output file or folder could not be written
+/// Ctrl-C (SIGINT) or SIGTERM: stopped after the current frames; every output written is whole.
+inline constexpr int kExitInterrupted = 130;
 }  // namespace fieldline::cli

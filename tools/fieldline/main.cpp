@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fieldline: finds the lines of a soccer field in camera images (Ribeiro & Lopes' method) and\n"
                "the robot's pose on the field from them.\n"
                "Exit codes: 0 ok, 2 usage or config error, 3 an input image failed, 4 internal error,\n"
-               "5 an output could not be written.",
+               "5 an output could not be written, 130 interrupted (Ctrl-C, SIGTERM).",
                "fieldline"};
   app.set_version_flag("--version", std::string("fieldline ") + fieldline::kVersion);
   app.require_subcommand(1);
@@ -25,12 +25,15 @@ int main(int argc, char** argv) {
   ParamFlags detect_flags;
   DetectOptions detect_options;
   CLI::App* detect = app.add_subcommand("detect", "detect field-line segments in images (robust mode; --mode paper for the paper's method)");
-  detect->add_option("images", detect_options.images, "image files (PGM/PPM, PNG, JPEG)")->required();
+  detect->add_option("images", detect_options.images, "image files (PGM/PPM, PNG, JPEG), folders (their images in name order) or numbered patterns (frames/%05d.png)")->required();
   add_param_flags(*detect, detect_flags);
   detect->add_option("--json", detect_options.json_path, "write JSON here, one object per line; - = stdout (default)");
   detect->add_option("--camera", detect_options.camera,
                      "robust mode: pinhole camera YAML; sets the expected line width per image row")
       ->check(CLI::ExistingFile);
+  detect->add_option("-j,--jobs", detect_options.jobs, "worker threads, one detector each; output in input order (0 = every core, the default)")
+      ->check(CLI::Range(0, 256));
+  detect->add_flag("--quiet", detect_options.quiet, "no progress line on stderr (there is none when stderr is not a terminal)");
   detect->add_option("--debug-dir", detect_options.debug_dir, "write figures as PNG here (paper mode: the paper's Fig. 3, 4, 5, 8; robust mode: candidates with rejection reasons, segments)");
 
   ParamFlags config_flags;
