@@ -18,6 +18,14 @@ option(FIELDLINE_WERROR "Treat warnings as errors" ${FIELDLINE_TOP_LEVEL})
 # cross builds (scripts/test_arm64.sh): the standard-library-only libraries and their tests remain.
 option(FIELDLINE_BUILD_IO "Build fieldline::io (needs libpng and TurboJPEG)" ON)
 option(FIELDLINE_BUILD_CLI "Build the command's code when tools or tests are on (needs CLI11, nlohmann_json, yaml-cpp)" ON)
+# The Python module (python/, pybind11): native top-level builds only. A cross build cannot load it
+# into the host's Python, nor can a sanitizer build (Python itself is not instrumented).
+if(FIELDLINE_TOP_LEVEL AND NOT CMAKE_CROSSCOMPILING AND NOT CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  set(FIELDLINE_PYTHON_DEFAULT ON)
+else()
+  set(FIELDLINE_PYTHON_DEFAULT OFF)
+endif()
+option(FIELDLINE_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, python3-numpy)" ${FIELDLINE_PYTHON_DEFAULT})
 option(FIELDLINE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 if(FIELDLINE_FUZZ)
   # Everything instrumented for libFuzzer's coverage and checked by ASan and UBSan, including the
@@ -186,6 +194,14 @@ endif()
 if(FIELDLINE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(FIELDLINE_BUILD_PYTHON AND NOT FIELDLINE_FUZZ)
+  if(TARGET fieldline_cli_support)
+    add_subdirectory(python)
+  else()
+    message(FATAL_ERROR "FIELDLINE_BUILD_PYTHON needs the command's code (FIELDLINE_BUILD_CLI and FIELDLINE_BUILD_IO on), for the YAML loader")
+  endif()
 endif()
 
 if(FIELDLINE_FUZZ)

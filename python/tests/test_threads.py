@@ -1,0 +1,110 @@
+"""The GIL is released during detection: other Python threads run while a frame is detected."""
+
+import threading
+import time
+
+import numpy as np
+
+import fieldline
+
+
+def big_frame():
+    # A large rendered-looking frame: detection takes long enough to measure whether Python runs meanwhile.
+    image, _ = fieldline.render((-3.0, 1.0, 0.3), look="noisy", seed=3, supersampling=1)
+    return np.ascontiguousarray(np.tile(image, (6, 6, 1)))  # 3840 x 2880
+
+
+def test_python_runs_while_a_frame_is_detected():
+    frame = big_frame()
+    detector = fieldline.RobustDetector()
+    detector.detect(frame)  # warm up: buffers sized
+    start = time.perf_counter()
+    detector.detect(frame)
+    duration = time.perf_counter() - start
+    assert duration > 0.02, "the frame is too small to tell"
+
+    done = threading.Event()
+
+    def worker():
+        detector.detect(frame)
+        done.set()
+
+    ticks = []
+    thread = threading.Thread(target=worker)
+    thread.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+    thread.join()
+    # With the GIL held for the whole call, this loop would stall for about `duration`; released, it
+    # keeps ticking (the worker spends its time in C++).
+    gaps = np.diff(ticks) if len(ticks) > 1 else np.array([duration])
+    assert len(ticks) > 100
+    assert gaps.max() < 0.5 * duration, (gaps.max(), duration)
+
+
+def test_two_threads_two_detectors_give_the_same_result():
+    frame, _ = fieldline.render((-2.0, -1.0, 0.5), look="clean", seed=1)
+    expected = fieldline.RobustDetector().detect(frame).segments
+    results = []
+
+    def worker():
+        detector = fieldline.RobustDetector()
+        for _ in range(20):
+            results.append(detector.detect(frame).segments)
+
+    threads = [threading.Thread(target=worker) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(results) == 40
+    for segments in results:
+        np.testing.assert_array_equal(segments, expected)
+
+
+def test_fieldline_detect_caches_a_detector_per_thread():
+    frame, _ = fieldline.render((-2.0, -1.0, 0.5), look="clean", seed=1)
+    errors = []
+
+    def worker():
+        try:
+            for _ in range(20):
+                fieldline.detect(frame)
+        except Exception as error:  # pragma: no cover - the failure being tested for
+            errors.append(error)
+
+    threads = [threading.Thread(target=worker) for _ in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == []
+
+
+def test_one_detector_in_two_threads_at_once_is_refused():
+    frame = big_frame()
+    detector = fieldline.RobustDetector()
+    detector.detect(frame)
+    errors = []
+    started = threading.Event()
+
+    def worker():
+        started.set()
+        try:
+            for _ in range(3):
+                detector.detect(frame)
+        except RuntimeError as error:  # whichever thread comes second is refused
+            errors.append(str(error))
+
+    thread = threading.Thread(target=worker)
+    thread.start()
+    started.wait()
+    deadline = time.perf_counter() + 5
+    while thread.is_alive() and time.perf_counter() < deadline:
+        try:
+            detector.detect(frame)
+        except RuntimeError as error:
+            errors.append(str(error))
+            break
+    thread.join()
+    assert errors and "running in another thread" in errors[0]

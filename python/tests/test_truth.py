@@ -1,0 +1,75 @@
+"""The renderer, its ground truth and the scorer."""
+
+import math
+
+import numpy as np
+import pytest
+
+import fieldline
+
+
+def test_render_gives_an_image_and_its_truth():
+    image, truth = fieldline.render((-4.0, 1.5, 0.2), look="clean", seed=2)
+    assert image.shape == (480, 640, 3) and image.dtype == np.uint8
+    assert (truth.width, truth.height) == (640, 480)
+    assert truth.pose == pytest.approx((-4.0, 1.5, 0.2))
+    assert len(truth.lines) > 0 and all(samples.shape[1] == 3 for _, samples in truth.lines)
+    assert truth.visible_line_length() > 300
+    grey, _ = fieldline.render((-4.0, 1.5, 0.2), colour=False)
+    assert grey.shape == (480, 640)
+    # Another camera: its image size.
+    small, _ = fieldline.render((0.0, 0.0, 0.0), camera=fieldline.Camera(width=320, height=240, fx=250, fy=250,
+                                                                         cx=159.5, cy=119.5))
+    assert small.shape == (240, 320, 3)
+    with pytest.raises(ValueError, match="look"):
+        fieldline.render((0.0, 0.0, 0.0), look="foggy")
+
+
+def test_render_and_score_robust_mode():
+    # Micro-averaged over a few suite-like scenes per look; measured F1 (this build): see the asserts.
+    totals = {}
+    for look in ("clean", "noisy", "sun"):
+        correct = detected = covered = required = 0.0
+        for seed in range(4):
+            image, truth = fieldline.random_scene(look, seed)
+            s = fieldline.score(truth, fieldline.detect(image).segments)
+            correct += s["correct_length"]
+            detected += s["detected_length"]
+            covered += s["covered_length"]
+            required += s["truth_length"]
+        precision, recall = correct / detected, covered / required
+        totals[look] = 2 * precision * recall / (precision + recall)
+    assert totals["clean"] > 0.9, totals
+    assert totals["noisy"] > 0.85, totals
+    assert totals["sun"] > 0.85, totals
+
+
+def test_score_is_length_based():
+    image, truth = fieldline.random_scene("clean", 1)
+    segments = fieldline.detect(image).segments
+    perfect = fieldline.score(truth, segments)
+    assert 0 < perfect["precision"] <= 1 and 0 < perfect["recall"] <= 1
+    assert perfect["segments"] == len(segments)
+    # Segments shifted far off every line are wrong: precision drops, recall drops.
+    shifted = fieldline.score(truth, segments + np.array([0, 40, 0, 40], np.float32))
+    assert shifted["precision"] < perfect["precision"] and shifted["recall"] < perfect["recall"]
+    nothing = fieldline.score(truth, np.zeros((0, 4)))
+    assert math.isnan(nothing["precision"]) and nothing["f1"] == 0
+    with pytest.raises(ValueError, match="N x 4"):
+        fieldline.score(truth, np.zeros((3, 3)))
+
+
+def test_score_against_the_torso21_mask(sample):
+    from conftest import SOURCE_DIR
+    mask = fieldline.read_image(str(SOURCE_DIR / "data" / "samples" / "torso21_1_mask.png"))
+    if mask.ndim == 3:
+        mask = np.ascontiguousarray(mask[..., 0])
+    values = set(np.unique(mask).tolist())
+    line_value = max(values)
+    s = fieldline.score_against_mask(mask, line_value, fieldline.detect(sample).segments)
+    assert s["precision"] > 0.5 and s["recall"] > 0.3, s
+
+
+def test_read_image_errors(tmp_path):
+    with pytest.raises(ValueError, match="missing.png"):
+        fieldline.read_image(str(tmp_path / "missing.png"))
