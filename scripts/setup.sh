@@ -11,6 +11,8 @@ packages=(
   libeigen3-dev                        # fieldline::localization: small matrices
   libgtest-dev libbenchmark-dev        # tests and benchmarks
   valgrind                             # the instruction-count regression test (callgrind)
+  pybind11-dev python3-dev python3-numpy   # the Python module (python/), for Debian's /usr/bin/python3
+  python3-pytest python3-matplotlib        # its tests, and the README's Python example
 )
 # Peers for bench/compare_peers.cpp (OpenCV's line detectors), only when asked for: they are large.
 if [ "${FIELDLINE_WITH_OPENCV:-0}" = "1" ]; then

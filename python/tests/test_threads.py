@@ -8,15 +8,19 @@ import numpy as np
 import fieldline
 
 
+# A large frame scanned densely: one detection takes long enough (tens of milliseconds) to see
+# whether Python runs meanwhile.
+DENSE = {"scan": {"column_spacing": 1, "row_spacing": 1}}
+
+
 def big_frame():
-    # A large rendered-looking frame: detection takes long enough to measure whether Python runs meanwhile.
     image, _ = fieldline.render((-3.0, 1.0, 0.3), look="noisy", seed=3, supersampling=1)
-    return np.ascontiguousarray(np.tile(image, (6, 6, 1)))  # 3840 x 2880
+    return np.ascontiguousarray(np.tile(image, (4, 4, 1)))  # 2560 x 1920
 
 
 def test_python_runs_while_a_frame_is_detected():
     frame = big_frame()
-    detector = fieldline.RobustDetector()
+    detector = fieldline.RobustDetector(DENSE)
     detector.detect(frame)  # warm up: buffers sized
     start = time.perf_counter()
     detector.detect(frame)
@@ -83,7 +87,7 @@ def test_fieldline_detect_caches_a_detector_per_thread():
 
 def test_one_detector_in_two_threads_at_once_is_refused():
     frame = big_frame()
-    detector = fieldline.RobustDetector()
+    detector = fieldline.RobustDetector(DENSE)
     detector.detect(frame)
     errors = []
     started = threading.Event()

@@ -26,11 +26,12 @@ def test_render_gives_an_image_and_its_truth():
 
 
 def test_render_and_score_robust_mode():
-    # Micro-averaged over a few suite-like scenes per look; measured F1 (this build): see the asserts.
+    # Micro-averaged over two suite-like scenes per look. Measured (4 scenes per look): F1 0.992
+    # clean, 0.996 noisy, 0.993 sun (0.897 hard, 0.994 dim).
     totals = {}
     for look in ("clean", "noisy", "sun"):
         correct = detected = covered = required = 0.0
-        for seed in range(4):
+        for seed in range(2):
             image, truth = fieldline.random_scene(look, seed)
             s = fieldline.score(truth, fieldline.detect(image).segments)
             correct += s["correct_length"]
@@ -39,16 +40,14 @@ def test_render_and_score_robust_mode():
             required += s["truth_length"]
         precision, recall = correct / detected, covered / required
         totals[look] = 2 * precision * recall / (precision + recall)
-    assert totals["clean"] > 0.9, totals
-    assert totals["noisy"] > 0.85, totals
-    assert totals["sun"] > 0.85, totals
+    assert min(totals.values()) > 0.97, totals
 
 
 def test_score_is_length_based():
     image, truth = fieldline.random_scene("clean", 1)
     segments = fieldline.detect(image).segments
     perfect = fieldline.score(truth, segments)
-    assert 0 < perfect["precision"] <= 1 and 0 < perfect["recall"] <= 1
+    assert 0.9 < perfect["precision"] < 1 + 1e-9 and 0.5 < perfect["recall"] < 1 + 1e-9
     assert perfect["segments"] == len(segments)
     # Segments shifted far off every line are wrong: precision drops, recall drops.
     shifted = fieldline.score(truth, segments + np.array([0, 40, 0, 40], np.float32))
@@ -62,12 +61,12 @@ def test_score_is_length_based():
 def test_score_against_the_torso21_mask(sample):
     from conftest import SOURCE_DIR
     mask = fieldline.read_image(str(SOURCE_DIR / "data" / "samples" / "torso21_1_mask.png"))
-    if mask.ndim == 3:
-        mask = np.ascontiguousarray(mask[..., 0])
-    values = set(np.unique(mask).tolist())
-    line_value = max(values)
-    s = fieldline.score_against_mask(mask, line_value, fieldline.detect(sample).segments)
-    assert s["precision"] > 0.5 and s["recall"] > 0.3, s
+    # The mask's colours to grey with the library's integer BT.601 luma: lines are 127 (as tests/robust/test_torso21.cpp).
+    r, g, b = (mask[..., i].astype(np.uint32) for i in range(3))
+    grey = ((77 * r + 150 * g + 29 * b + 128) >> 8).astype(np.uint8)
+    s = fieldline.score_against_mask(grey, 127, fieldline.detect(sample).segments)
+    # The C++ test's figures for this sample: precision 0.96, recall 0.82.
+    assert s["precision"] >= 0.93 and s["recall"] >= 0.78, s
 
 
 def test_read_image_errors(tmp_path):
