@@ -36,7 +36,7 @@ def main():
 
     cpp, method, convenience = [], [], []
     for _ in range(args.rounds):
-        cpp.extend(_core._bench_cpp_detect(detector, image, None, args.block).tolist())
+        cpp.extend(_core._bench_cpp_detect(detector, image, "rgb", args.block).tolist())
         for _ in range(args.block):
             start = time.perf_counter_ns()
             detector.detect(image)

@@ -49,4 +49,9 @@ if(FIELDLINE_BUILD_TESTS)
   set_tests_properties(python.pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};FIELDLINE_EXE=$<TARGET_FILE:fieldline>;FIELDLINE_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 300)
+  # The offline install the README gives: into a scratch prefix, then imported from there alone.
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/install-test)
+  add_test(NAME python.install
+           COMMAND bash -c "rm -rf '${scratch}' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --component python --prefix '${scratch}' >/dev/null && cd / && PYTHONPATH='${scratch}/${FIELDLINE_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c 'import fieldline, numpy; assert fieldline.__file__.startswith(\"${scratch}/\"), fieldline.__file__; print(len(fieldline.detect(numpy.zeros((48, 64, 3), numpy.uint8)).segments), \"segments from\", fieldline.__file__)'")
+  set_tests_properties(python.install PROPERTIES PASS_REGULAR_EXPRESSION "0 segments from" TIMEOUT 120)
 endif()

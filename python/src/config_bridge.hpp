@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "fieldline/geometry/camera.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
 
@@ -22,5 +23,9 @@ DetectorParams params_from_yaml(const std::string& yaml_text, const std::string&
 
 /// The effective parameters as JSON text (the "params" object of `fieldline detect --json`).
 std::string params_to_json_text(const DetectorParams& params);
+
+/// A pinhole camera YAML file (data/cameras/*.yaml, the command's --camera). Throws
+/// std::invalid_argument with the loader's message.
+PinholeCamera load_camera_file(const std::string& path);
 
 }  // namespace fieldline::python

@@ -1,6 +1,8 @@
 // The two detectors: numpy arrays in (a view, no copy), the GIL released during detection, results
 // as numpy arrays. Parameters from a dict or a YAML file, through the command's loader.
 
+#include <memory>
+#include <optional>
 #include <string>
 
 #include <pybind11/stl.h>
@@ -165,26 +167,49 @@ RobustOutput robust_output(const RobustResult& r) {
   return o;
 }
 
+// The widest painted line of the leagues (MSL's 0.125 m), as the command's --camera uses it.
+constexpr double kLineWidthMetres = 0.125;
+
 class PyRobustDetector {
  public:
-  explicit PyRobustDetector(const py::object& params) : params_(parse_params(params)), detector_(params_.robust) {}
+  PyRobustDetector(const py::object& params, const py::object& camera)
+      : params_(parse_params(params)), detector_(std::make_unique<RobustDetector>(params_.robust)) {
+    if (camera.is_none()) return;
+    if (py::isinstance<PinholeCamera>(camera)) {
+      camera_ = camera.cast<PinholeCamera>();
+    } else {
+      camera_ = load_camera_file(py::module_::import("os").attr("fspath")(camera).cast<std::string>());
+    }
+  }
 
   RobustOutput detect(const py::array& image, const py::object& format) {
     BusyGuard guard(busy_, "RobustDetector");
     const ImageView view = view_of(image, format_arg(format));  // `image` (a reference we hold) keeps the pixels alive
+    if (camera_ && (view.width != width_ || view.height != height_)) {
+      // As the command's --camera: the expected stripe width per row, for this image size.
+      RobustParams params = params_.robust;
+      if (view.width >= 2 && view.height >= 2) {
+        params.stripes.max_width_by_row = expected_stripe_widths(camera_->resized(view.width, view.height), kLineWidthMetres);
+      }
+      detector_ = std::make_unique<RobustDetector>(params);
+      width_ = view.width;
+      height_ = view.height;
+    }
     {
       py::gil_scoped_release release;
-      detector_.detect(view, result_);
+      detector_->detect(view, result_);
     }
     return robust_output(result_);
   }
 
   py::dict params() const { return params_dict(params_); }
-  RobustDetector& detector() { return detector_; }
+  RobustDetector& detector() { return *detector_; }
 
  private:
   DetectorParams params_;
-  RobustDetector detector_;
+  std::unique_ptr<RobustDetector> detector_;
+  std::optional<PinholeCamera> camera_;
+  int width_ = -1, height_ = -1;
   RobustResult result_;
   bool busy_ = false;
 };
@@ -312,10 +337,13 @@ void bind_detectors(py::module_& m) {
   py::class_<PyRobustDetector>(m, "RobustDetector",
                                "Robust mode (the default). Reuse one object per camera stream: its buffers are kept "
                                "across frames. Not usable from two threads at once (use one per thread).")
-      .def(py::init<const py::object&>(), py::arg("params") = py::none(),
+      .def(py::init<const py::object&, const py::object&>(), py::arg("params") = py::none(), py::kw_only(),
+           py::arg("camera") = py::none(),
            "params: None (defaults), a dict mirroring the YAML config's sections "
            "({'stripes': {'noise_factor': 3}}), or the path of a YAML file. Raises ValueError with the "
-           "command's message for unknown keys, wrong types and out-of-range values.")
+           "command's message for unknown keys, wrong types and out-of-range values. camera: None, a "
+           "fieldline.Camera or the path of a camera YAML file (as the command's --camera): the expected "
+           "line width per image row then comes from the camera, rescaled to each image's size.")
       .def("detect", &PyRobustDetector::detect, py::arg("image"), py::arg("format") = py::none(),
            "image: uint8 numpy array, H x W (grey), H x W x 3 ('rgb' by default, or 'bgr') or H x W x 2 ('yuyv'). "
            "Read in place, never copied: channels and pixels must be packed, rows may have any stride of at "

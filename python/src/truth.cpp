@@ -6,6 +6,7 @@
 #include <pybind11/stl.h>
 
 #include "common.hpp"
+#include "config_bridge.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/truth/renderer.hpp"
 #include "fieldline/truth/scoring.hpp"
@@ -102,6 +103,8 @@ void bind_truth(py::module_& m) {
            py::arg("k2") = 0.0, py::arg("p1") = 0.0, py::arg("p2") = 0.0, py::arg("k3") = 0.0,
            py::arg("mount_height") = 0.7, py::arg("x_offset") = 0.0, py::arg("y_offset") = 0.0,
            py::arg("pitch") = 0.4, py::arg("roll") = 0.0, py::arg("yaw") = 0.0)
+      .def_static("load", &load_camera_file, py::arg("path"),
+                  "A pinhole camera YAML file (type: pinhole; data/cameras/msl_front.yaml), as the command reads it.")
       .def_property_readonly("width", &PinholeCamera::width)
       .def_property_readonly("height", &PinholeCamera::height)
       .def("project",

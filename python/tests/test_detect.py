@@ -116,3 +116,17 @@ def test_stride_and_dtype_errors(sample):
 def test_small_and_empty_images():
     assert len(fieldline.detect(np.zeros((0, 0, 3), np.uint8)).segments) == 0
     assert fieldline.detect(np.zeros((4, 4), np.uint8)).segments.shape == (0, 4)
+
+
+def test_camera_gives_the_commands_line_widths(sample):
+    from conftest import SOURCE_DIR
+    camera_file = SOURCE_DIR / "data" / "cameras" / "msl_front.yaml"
+    expected = cli_json(SAMPLE, "--camera", camera_file)
+    result = fieldline.RobustDetector(camera=str(camera_file)).detect(sample)
+    segments = np.array([s["start"] + s["end"] for s in expected["segments"]], dtype=np.float64).reshape(-1, 4)
+    np.testing.assert_allclose(result.segments, segments, atol=6e-4)
+    camera = fieldline.Camera.load(str(camera_file))
+    assert (camera.width, camera.height) == (640, 480)
+    np.testing.assert_array_equal(fieldline.RobustDetector(camera=camera).detect(sample).segments, result.segments)
+    # The camera changes the expected widths, hence the result (this sample: not the same segments).
+    assert not np.array_equal(result.segments, fieldline.detect(sample).segments)

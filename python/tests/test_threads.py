@@ -27,23 +27,30 @@ def test_python_runs_while_a_frame_is_detected():
     duration = time.perf_counter() - start
     assert duration > 0.02, "the frame is too small to tell"
 
-    done = threading.Event()
+    go, done = threading.Event(), threading.Event()
+    interval = []
 
     def worker():
+        go.wait()
+        start = time.perf_counter()
         detector.detect(frame)
+        interval.extend([start, time.perf_counter()])
         done.set()
 
-    ticks = []
     thread = threading.Thread(target=worker)
     thread.start()
+    ticks = []
+    go.set()
     while not done.is_set():
         ticks.append(time.perf_counter())
     thread.join()
-    # With the GIL held for the whole call, this loop would stall for about `duration`; released, it
-    # keeps ticking (the worker spends its time in C++).
-    gaps = np.diff(ticks) if len(ticks) > 1 else np.array([duration])
-    assert len(ticks) > 100
-    assert gaps.max() < 0.5 * duration, (gaps.max(), duration)
+    # The longest stretch of the worker's call in which this thread made no progress: with the GIL
+    # held for the whole call it would be about `duration`; released, the loop keeps ticking.
+    start, end = interval
+    inside = [start] + [t for t in ticks if start < t < end] + [end]
+    stall = max(b - a for a, b in zip(inside, inside[1:]))
+    assert len(inside) > 100
+    assert stall < 0.5 * duration, (stall, duration)
 
 
 def test_two_threads_two_detectors_give_the_same_result():
