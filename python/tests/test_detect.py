@@ -130,3 +130,11 @@ def test_camera_gives_the_commands_line_widths(sample):
     np.testing.assert_array_equal(fieldline.RobustDetector(camera=camera).detect(sample).segments, result.segments)
     # The camera changes the expected widths, hence the result (this sample: not the same segments).
     assert not np.array_equal(result.segments, fieldline.detect(sample).segments)
+
+
+def test_read_only_and_foreign_buffers_are_read_in_place(sample):
+    # A read-only array over bytes (a camera driver's buffer): nothing is written, nothing copied.
+    frozen = np.frombuffer(sample.tobytes(), np.uint8).reshape(sample.shape)
+    assert not frozen.flags.writeable
+    assert fieldline._core._input_view(frozen)[0] == frozen.ctypes.data
+    np.testing.assert_array_equal(fieldline.detect(frozen).segments, fieldline.detect(sample).segments)
