@@ -9,9 +9,6 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 set(PYBIND11_FINDPYTHON ON)
 find_package(pybind11 CONFIG REQUIRED)
 
-# The command's YAML loader (fieldline::cli, a static library) goes into a shared module.
-set_target_properties(fieldline_cli_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
 pybind11_add_module(fieldline_python MODULE
   src/module.cpp
   src/image_input.cpp
@@ -24,9 +21,9 @@ set_target_properties(fieldline_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fieldline)
 target_include_directories(fieldline_python PRIVATE src)
-# The only user of fieldline::cli is src/config_bridge.cpp (see the note there).
+# The only user of fieldline::config (params YAML, camera files) is src/config_bridge.cpp.
 target_link_libraries(fieldline_python PRIVATE fieldline_core fieldline_truth fieldline_localization fieldline_io
-                      fieldline_cli_support)
+                      fieldline_config)
 fieldline_warnings(fieldline_python)
 
 # The pure-Python layer, copied next to the extension so that the build tree is an importable package.

@@ -1,21 +1,16 @@
-// The one file of the bindings that uses the command's YAML loader (tools/fieldline/config.hpp,
-// namespace fieldline::cli, static library fieldline_cli_support). When the loader moves into the
-// library (target fieldline::config, header fieldline/config/detector_config.hpp, namespace
-// fieldline::config, same names), change the include and the namespace alias below, and the
-// target in python/CMakeLists.txt; nothing else. (load_camera_file uses the command's camera file
-// reader, scene_config.hpp, which is not part of that move: keep it from fieldline_cli_support or
-// move it too.)
+// The one file of the bindings that uses fieldline::config, the loader the command uses too (its
+// params YAML and camera files), so that Python gets the same keys, validation and messages.
 
 #include "config_bridge.hpp"
 
 #include <stdexcept>
 
-#include "config.hpp"
-#include "scene_config.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/detector_config.hpp"
 
 namespace fieldline::python {
 
-namespace loader = fieldline::cli;
+namespace loader = fieldline::config;
 
 namespace {
 
@@ -45,7 +40,7 @@ DetectorParams params_from_yaml(const std::string& yaml_text, const std::string&
 
 PinholeCamera load_camera_file(const std::string& path) {
   try {
-    return fieldline::cli::load_pinhole_camera(path);
+    return loader::load_pinhole_camera(path);
   } catch (const loader::ConfigError& error) {
     throw std::invalid_argument(error.what());
   }

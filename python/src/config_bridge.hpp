@@ -1,7 +1,7 @@
 #pragma once
-// Detector parameters from YAML text, and back as JSON text: the command's loader, so that Python
-// gets exactly its keys, validation and one-line messages. Nothing here names fieldline::cli; only
-// config_bridge.cpp does (see the note there).
+// Detector parameters from YAML text, and back as JSON text: fieldline::config, the command's
+// loader, so that Python gets exactly its keys, validation and one-line messages. Only
+// config_bridge.cpp names fieldline::config.
 
 #include <string>
 

@@ -1,12 +1,13 @@
-#include "yaml_helpers.hpp"
+#include "yaml_reading.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
 
-namespace fieldline::cli::yaml {
+namespace fieldline::config::yaml {
 
 std::string one_line(const std::string& value, std::size_t max_length) {
   std::string out;
@@ -77,8 +78,18 @@ bool boolean(const YAML::Node& node, const std::string& source, const std::strin
   fail(source, path, "expected true or false, got '" + one_line(value) + "'");
 }
 
+YAML::Node member(const YAML::Node& node, const std::string& key) {
+  if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  for (const auto& entry : node) {
+    if (entry.first.IsScalar() && entry.first.Scalar() == key) return entry.second;
+  }
+  return YAML::Node(YAML::NodeType::Undefined);
+}
+
 YAML::Node parse(const std::string& yaml_text, const std::string& source) {
   try {
+    // cv::FileStorage's "%YAML:1.0" first line is not a standard directive; yaml-cpp skips it
+    // (ConfigFiles.OpenCvCalibrationYamlAsFileStorageWritesIt reads such a file).
     return YAML::Load(yaml_text);
   } catch (const YAML::Exception& error) {
     // error.what() already carries "yaml-cpp: error at line L, column C: ...".
@@ -96,4 +107,23 @@ YAML::Node load_file(const std::string& path) {
   return parse(content.str(), path);
 }
 
-}  // namespace fieldline::cli::yaml
+std::vector<double> parse_numbers(const std::string& text, char separator, std::size_t count, const std::string& what) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = text.find(separator, start);
+    const std::string item = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    char* stop = nullptr;
+    const double value = std::strtod(item.c_str(), &stop);
+    if (item.empty() || *stop != '\0' || !std::isfinite(value)) break;
+    values.push_back(value);
+    if (end == std::string::npos) {
+      if (values.size() == count) return values;
+      break;
+    }
+    start = end + 1;
+  }
+  throw ConfigError(what + " '" + yaml::one_line(text) + "' is malformed");
+}
+
+}  // namespace fieldline::config::yaml

@@ -1,14 +1,16 @@
 #pragma once
-// Strict YAML reading shared by every config file of the command: exact types, full key paths
+// Strict YAML reading shared by every file fieldline::config reads (private to the library): exact types, full key paths
 // in messages, unknown keys rejected.
 
 #include <yaml-cpp/yaml.h>
 
+#include <stdexcept>
 #include <string>
+#include <vector>
 
-#include "config.hpp"
+#include "fieldline/config/config_error.hpp"
 
-namespace fieldline::cli::yaml {
+namespace fieldline::config::yaml {
 
 /// A value from a file made fit for a one-line message: control characters (a block scalar's
 /// newlines) escaped as \n, \t or \xHH, and at most `max_length` characters kept ("..." after).
@@ -20,6 +22,10 @@ int integer(const YAML::Node& node, const std::string& source, const std::string
 /// Accepts YAML's .nan/.inf spellings (range checks reject them later, with a clear message).
 double number(const YAML::Node& node, const std::string& source, const std::string& path);
 bool boolean(const YAML::Node& node, const std::string& source, const std::string& path);
+/// The value of `key` in a mapping, or an undefined node (false in a condition) when `node` is not a
+/// mapping or has no such plain key. Never throws: unlike yaml-cpp's operator[], it does not
+/// compare `key` with list or mapping keys (`? [a, b]`).
+YAML::Node member(const YAML::Node& node, const std::string& key);
 /// Parses `yaml_text`; malformed YAML becomes a one-line ConfigError naming `source`.
 YAML::Node parse(const std::string& yaml_text, const std::string& source);
 /// Reads and parses a file.
@@ -41,4 +47,19 @@ void for_each_key(const YAML::Node& map, const std::string& source, const std::s
   }
 }
 
-}  // namespace fieldline::cli::yaml
+/// `build()`, with the library's std::invalid_argument (a value out of range) turned into a
+/// ConfigError naming `source`.
+template <typename Build>
+auto wrap_invalid(const std::string& source, Build build) {
+  try {
+    return build();
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError(source + ": " + yaml::one_line(error.what(), 300));
+  }
+}
+
+/// `count` finite numbers separated by `separator` ("1.5,2,0.3"); `what` names the value in the
+/// ConfigError otherwise.
+std::vector<double> parse_numbers(const std::string& text, char separator, std::size_t count, const std::string& what);
+
+}  // namespace fieldline::config::yaml
