@@ -1,6 +1,7 @@
 """Shared fixtures: the repository's data and the command built beside the module (ctest sets
 FIELDLINE_EXE and FIELDLINE_SOURCE_DIR; run by hand, the defaults are build/fieldline and the checkout)."""
 
+import functools
 import json
 import os
 import pathlib
@@ -32,3 +33,12 @@ def cli_json(*args):
 def sample():
     import fieldline
     return fieldline.read_image(str(SAMPLE))
+
+
+@functools.lru_cache(maxsize=None)
+def suite_scene(look, seed):
+    """fieldline.random_scene(look, seed), rendered once per session (rendering is the tests' main cost)."""
+    import fieldline
+    image, truth = fieldline.random_scene(look, seed)
+    image.setflags(write=False)
+    return image, truth

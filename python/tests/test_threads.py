@@ -1,5 +1,6 @@
 """The GIL is released during detection: other Python threads run while a frame is detected."""
 
+import functools
 import threading
 import time
 
@@ -13,9 +14,12 @@ import fieldline
 DENSE = {"scan": {"column_spacing": 1, "row_spacing": 1}}
 
 
+@functools.lru_cache(maxsize=None)
 def big_frame():
     image, _ = fieldline.render((-3.0, 1.0, 0.3), look="noisy", seed=3, supersampling=1)
-    return np.ascontiguousarray(np.tile(image, (4, 4, 1)))  # 2560 x 1920
+    frame = np.ascontiguousarray(np.tile(image, (4, 4, 1)))  # 2560 x 1920
+    frame.setflags(write=False)
+    return frame
 
 
 def test_python_runs_while_a_frame_is_detected():

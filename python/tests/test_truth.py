@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import fieldline
+from conftest import suite_scene
 
 
 def test_render_gives_an_image_and_its_truth():
@@ -32,7 +33,7 @@ def test_render_and_score_robust_mode():
     for look in ("clean", "noisy", "sun"):
         correct = detected = covered = required = 0.0
         for seed in range(2):
-            image, truth = fieldline.random_scene(look, seed)
+            image, truth = suite_scene(look, seed)
             s = fieldline.score(truth, fieldline.detect(image).segments)
             correct += s["correct_length"]
             detected += s["detected_length"]
@@ -44,7 +45,7 @@ def test_render_and_score_robust_mode():
 
 
 def test_score_is_length_based():
-    image, truth = fieldline.random_scene("clean", 1)
+    image, truth = suite_scene("clean", 1)
     segments = fieldline.detect(image).segments
     perfect = fieldline.score(truth, segments)
     assert 0.9 < perfect["precision"] < 1 + 1e-9 and 0.5 < perfect["recall"] < 1 + 1e-9
