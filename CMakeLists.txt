@@ -147,6 +147,8 @@ if((FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS) AND FIELDLINE_BUILD_CLI AND 
     tools/fieldline/localization_files.cpp
     tools/fieldline/localize_command.cpp)
   target_include_directories(fieldline_cli_support PUBLIC tools/fieldline)
+  # Always static, also with BUILD_SHARED_LIBS; PIC so that a shared object may link it too.
+  set_target_properties(fieldline_cli_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(fieldline_cli_support PUBLIC fieldline_io fieldline_truth fieldline_localization CLI11::CLI11
                         nlohmann_json::nlohmann_json yaml-cpp)
   fieldline_warnings(fieldline_cli_support)
@@ -156,28 +158,26 @@ if((FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS) AND FIELDLINE_BUILD_CLI AND 
   install(TARGETS fieldline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
-# ---- Install and export: find_package(fieldline CONFIG) gives fieldline::core/io. ------
-set(FIELDLINE_INSTALLED_LIBRARIES fieldline_core fieldline_geometry fieldline_localization fieldline_truth)
+# ---- Install and export: find_package(fieldline CONFIG [COMPONENTS ...]), fieldline.pc. ------
+# One component per installed library (cmake/FieldlinePackaging.cmake). A component's export set
+# is only loaded, and its dependencies only looked up, when it (or a component needing it) is
+# requested; no COMPONENTS means every installed component.
+include(cmake/FieldlinePackaging.cmake)
+fieldline_component(core TARGETS fieldline_core)
+fieldline_component(geometry TARGETS fieldline_geometry REQUIRES core)
+fieldline_component(truth TARGETS fieldline_truth REQUIRES geometry)
+# Eigen is header-only and private (build interface only): no dependency for consumers.
+fieldline_component(localization TARGETS fieldline_localization REQUIRES geometry)
 if(TARGET fieldline_io)
-  list(APPEND FIELDLINE_INSTALLED_LIBRARIES fieldline_io)
+  # libpng and TurboJPEG are private: a consumer needs them only to link the static archives.
+  fieldline_component(io TARGETS fieldline_io REQUIRES core geometry
+                      FIND_STATIC "find_dependency(PNG)" "fieldline_find_pkg_config(TURBOJPEG libturbojpeg)"
+                      PKG_CONFIG_PRIVATE libpng libturbojpeg)
 endif()
-install(TARGETS ${FIELDLINE_INSTALLED_LIBRARIES} EXPORT fieldlineTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+fieldline_install_package()
 install(DIRECTORY include/fieldline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_BINARY_DIR}/include/fieldline/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fieldline)
-install(EXPORT fieldlineTargets NAMESPACE fieldline::
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
-configure_package_config_file(cmake/fieldlineConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/fieldlineConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
-write_basic_package_version_file(${PROJECT_BINARY_DIR}/fieldlineConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/fieldlineConfig.cmake
-              ${PROJECT_BINARY_DIR}/fieldlineConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
 
 if(FIELDLINE_BUILD_BENCH AND TARGET fieldline_cli_support)
   add_subdirectory(bench)

@@ -45,10 +45,11 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Excluded, with the reason:
 #  - package.find_package_consumer: installs the tree and builds a consumer project with the
 #    default compiler and no -fsanitize, which cannot link the instrumented static libraries; the
-#    native ctest run covers it.
+#    native ctest run covers it. package.shared_libraries: an uninstrumented build of its own,
+#    which the native run covers too.
 #  - perf.callgrind_instructions*: not built (they belong to the benchmarks, off here); instruction
 #    counts of a sanitized build would not match the baselines anyway.
-ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -E '^package\.find_package_consumer$'
+ctest --test-dir build-sanitize -j"$jobs" --output-on-failure -E '^package\.(find_package_consumer|shared_libraries)$'
 tested=$(date +%s)
 
 FIELDLINE_FUZZ_BUILD=build-sanitize bash scripts/fuzz.sh "$fuzz_seconds"

@@ -45,14 +45,21 @@ target_compile_definitions(test_cli PRIVATE
 add_dependencies(test_cli fieldline)
 endif()
 
-# find_package(fieldline CONFIG) from an installed tree, in a downstream project.
+# The installed package in a downstream project (find_package with and without COMPONENTS,
+# pkg-config): this tree's install, and a second build of the libraries alone as shared objects.
+# Each builds with 2 jobs, so ctest gives it 2 processors.
 if(CMAKE_CROSSCOMPILING)
-  fieldline_skipped_test(package.find_package_consumer
-    "check_install.sh builds its consumer project with the host compiler, not the cross toolchain")
+  foreach(name package.find_package_consumer package.shared_libraries)
+    fieldline_skipped_test(${name}
+      "check_install.sh builds its consumer project with the host compiler, not the cross toolchain")
+  endforeach()
 else()
 add_test(NAME package.find_package_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(package.find_package_consumer PROPERTIES PASS_REGULAR_EXPRESSION "segments" TIMEOUT 300)
+set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 300 PROCESSORS 2)
+add_test(NAME package.shared_libraries
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.sh --shared ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.shared_libraries PROPERTIES TIMEOUT 900 PROCESSORS 2)
 endif()
 
 fieldline_test(test_field_model geometry/test_field_model.cpp)
