@@ -59,7 +59,7 @@ add_test(NAME package.find_package_consumer
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 300 PROCESSORS 2)
 add_test(NAME package.shared_libraries
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_install.sh --shared ${PROJECT_SOURCE_DIR})
-set_tests_properties(package.shared_libraries PROPERTIES TIMEOUT 900 PROCESSORS 2)
+set_tests_properties(package.shared_libraries PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()
 
 fieldline_test(test_field_model geometry/test_field_model.cpp)

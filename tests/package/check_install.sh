@@ -12,7 +12,7 @@
 #   2. COMPONENTS core alone, with PNG, pkg-config and Eigen disabled: core needs none of them, and
 #      its exported targets do not name them.
 #   3. io with PNG disabled: refused for static archives (they need libpng to link), accepted for
-#      shared libraries (which link it themselves).
+#      shared libraries (which link it themselves); as an OPTIONAL_COMPONENTS, left out (static).
 #   4. pkg-config: the same program compiled and linked by hand with `pkg-config --cflags --libs
 #      fieldline` (--static for archives) and run.
 #   5. the libraries are what the variant says: shared objects with SONAME lib*.so.MAJOR.MINOR that
@@ -62,7 +62,7 @@ libdir=$(cd "$cmake_dir/../.." && pwd)
 
 # 1. Every component, no COMPONENTS.
 quiet cmake -S "$consumer_src" -B "$scratch/all" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON
+      -DFIELDLINE_CONSUMER_DATA_DIR="$source_dir/data" -DCMAKE_DISABLE_FIND_PACKAGE_Eigen3=ON
 quiet cmake --build "$scratch/all"
 "$scratch/all/consumer" || fail "the consumer of every component"
 
@@ -78,16 +78,25 @@ quiet cmake --build "$scratch/core"
 "$scratch/core/consumer" | grep -q 'ok: core: robust' || fail "the core-only consumer"
 echo "check_install: COMPONENTS core configured and ran with PNG, PkgConfig and Eigen disabled"
 
-# 3. io without PNG: only shared libraries can do without it.
+# 3. io without PNG: only shared libraries can do without it. As an optional component, io is then
+#    left out of a static install's consumer, which still builds with core.
 if cmake -S "$consumer_src" -B "$scratch/io-no-png" -DCMAKE_PREFIX_PATH="$prefix" \
          -DFIELDLINE_CONSUMER_COMPONENTS=io -DCMAKE_DISABLE_FIND_PACKAGE_PNG=ON >"$scratch/log" 2>&1; then
   [ "$variant" = shared ] || fail "COMPONENTS io was accepted without PNG, but static archives need it"
   echo "check_install: COMPONENTS io configured with PNG disabled (shared)"
 else
   [ "$variant" = static ] || { cat "$scratch/log"; fail "COMPONENTS io needs PNG with shared libraries"; }
-  grep -q 'dependency PNG could not be found' "$scratch/log" || { cat "$scratch/log"; fail "unexpected refusal"; }
+  grep -q 'PNG' "$scratch/log" || { cat "$scratch/log"; fail "COMPONENTS io refused, but not for PNG"; }
   echo "check_install: COMPONENTS io refused with PNG disabled (static archives need libpng)"
 fi
+quiet cmake -S "$consumer_src" -B "$scratch/optional-io" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DFIELDLINE_CONSUMER_COMPONENTS=core -DFIELDLINE_CONSUMER_OPTIONAL_COMPONENTS=io -DCMAKE_DISABLE_FIND_PACKAGE_PNG=ON
+expected="core io"
+if [ "$variant" = static ]; then expected="core"; fi
+grep -q "fieldline components used: ${expected// /;}\$" "$scratch/log" || { cat "$scratch/log"; fail "OPTIONAL_COMPONENTS io"; }
+quiet cmake --build "$scratch/optional-io"
+"$scratch/optional-io/consumer" >/dev/null || fail "the consumer with optional io"
+echo "check_install: OPTIONAL_COMPONENTS io without PNG: used components $expected"
 
 # 4. pkg-config.
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
@@ -97,7 +106,7 @@ rpath=""
 if [ "$variant" = static ]; then static_flag="--static"; else rpath="-Wl,-rpath,$(pkg-config --variable=libdir fieldline)"; fi
 # shellcheck disable=SC2046  # the flags are words
 quiet c++ -std=c++17 -O1 -o "$scratch/pc_consumer" "$consumer_src/main.cpp" \
-      -DFIELDLINE_CONSUMER_IO -DFIELDLINE_CONSUMER_LOCALIZATION \
+      -DFIELDLINE_CONSUMER_IO -DFIELDLINE_CONSUMER_LOCALIZATION -DFIELDLINE_CONSUMER_DATA_DIR="\"$source_dir/data\"" \
       $(pkg-config --cflags fieldline) $(pkg-config --libs $static_flag fieldline) $rpath
 "$scratch/pc_consumer" >/dev/null || fail "the pkg-config consumer"
 echo "check_install: pkg-config fieldline $version: compiled, linked ($variant) and ran"

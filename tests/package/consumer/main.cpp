@@ -85,6 +85,7 @@ int main() {
         "localization: the distance map is zero on the halfway line, not beside it");
 #endif
 
-  // (config: load a tuned YAML and an OpenCV calibration file here, under FIELDLINE_CONSUMER_CONFIG.)
+  // config (to come): under FIELDLINE_CONSUMER_CONFIG, load a tuned YAML and an OpenCV calibration
+  // file from FIELDLINE_CONSUMER_DATA_DIR and check() what they hold.
   return failures == 0 ? 0 : 1;
 }
