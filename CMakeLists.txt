@@ -162,7 +162,7 @@ endif()
 # One component per installed library (cmake/FieldlinePackaging.cmake). A component's export set
 # is only loaded, and its dependencies only looked up, when it (or a component needing it) is
 # requested; no COMPONENTS means every installed component.
-include(cmake/FieldlinePackaging.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/FieldlinePackaging.cmake)
 fieldline_component(core TARGETS fieldline_core)
 fieldline_component(geometry TARGETS fieldline_geometry REQUIRES core)
 fieldline_component(truth TARGETS fieldline_truth REQUIRES geometry)
