@@ -8,9 +8,9 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 "$fieldline" render --camera "$source_dir/data/cameras/msl_front.yaml" --pose -2,1,0.3 --colour --supersampling 1 \
   --seed 3 --out "$scratch" > /dev/null
-"$fieldline" config --config "$source_dir/tests/examples/tuned.yaml" > "$scratch/tuned.yaml"
+"$fieldline" config --config "$source_dir/data/configs/robust_tuned_example.yaml" > "$scratch/tuned.yaml"
 frame=$scratch/render_0000.png
-"$example" "$scratch/tuned.yaml" "$source_dir/tests/examples/msl_front_opencv.yaml" "$frame" "$frame" "$frame" "$frame" \
+"$example" "$scratch/tuned.yaml" "$source_dir/data/cameras/msl_front_opencv.yaml" "$frame" "$frame" "$frame" "$frame" \
   "$frame" | tee "$scratch/out.txt"
 tail -n 1 "$scratch/out.txt" | awk '
   { x = $(NF - 7); y = $(NF - 4); theta = $(NF - 1) }
