@@ -125,6 +125,35 @@ TEST_F(Batch, CtrlCStopsAfterTheCurrentFramesWithWholeLinesAndExitCode130) {
   }
 }
 
+TEST_F(Batch, ASuiteOnTwoJobsGivesTheTableOfOne) {
+  write_text("suite.yaml", "name: tiny\nfield: msl\ncamera: " + test::camera_file() +
+                               "\nseed: 5\nscenes_per_look: 3\nlooks: [clean, noisy, hard]\nsizes: [160x100, 320x200]\n");
+  const CliRun one = run("eval --suite " + path("suite.yaml") + " --format json -j 1");
+  const CliRun two = run("eval --suite " + path("suite.yaml") + " --format json -j 2");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  // Bit for bit: the scores are added in scene order whatever thread finished first.
+  EXPECT_EQ(two.out, one.out);
+  EXPECT_EQ(nlohmann::json::parse(one.out)["rows"].size(), 6u);
+}
+
+TEST_F(Batch, AnInterruptedSuiteLeavesNoTableAndNoTemporaryFolder) {
+  write_text("suite.yaml", "name: long\nfield: msl\ncamera: " + test::camera_file() +
+                               "\nseed: 5\nscenes_per_look: 200\nlooks: [clean]\nsizes: [640x480]\n");
+  const std::string out = path("out.txt"), err = path("err.txt"), status_file = path("status.txt");
+  // SIGTERM once the run is under way (its temporary folder exists), as a job scheduler would.
+  const std::string command = "( " + std::string(FIELDLINE_EXE) + " eval --suite " + path("suite.yaml") + " -j 2 > " +
+                              out + " 2> " + err + " & pid=$!; " +
+                              "for i in $(seq 600); do [ -d /tmp/fieldline-suite-$pid ] && break; sleep 0.05; done; " +
+                              "sleep 0.5; kill -TERM $pid; wait $pid; echo $? > " + status_file + "; " +
+                              "[ -e /tmp/fieldline-suite-$pid ] && echo left >> " + status_file + "; true )";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(test::slurp(status_file), "130\n") << test::slurp(err);
+  EXPECT_EQ(test::slurp(out), "");
+  EXPECT_NE(test::slurp(err).find("interrupted after "), std::string::npos) << test::slurp(err);
+  EXPECT_NE(test::slurp(err).find(" of 200 scenes; no table"), std::string::npos) << test::slurp(err);
+}
+
 TEST_F(Batch, NoProgressLineWhenStderrIsNotATerminal) {
   const CliRun r = run("detect " + path("frames") + " --json " + path("out.ndjson"));
   EXPECT_EQ(r.exit_code, 0);

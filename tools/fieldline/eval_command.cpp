@@ -7,12 +7,14 @@
 #include <fstream>
 #include <iomanip>
 #include <map>
+#include <memory>
 #include <optional>
 #include <sstream>
 
 #include <unistd.h>
 
 #include "fieldline/config/detector_config.hpp"
+#include "batch.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
@@ -125,63 +127,105 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     return kExitOutput;
   }
   const bool external = !options.command.empty();
-  PaperDetector detector(config.paper);
-  PaperResult result;
-  RobustDetectors robust(config.robust, options.camera_widths ? &base : nullptr);
-  RobustResult robust_result;
+  const std::string detector_name =
+      external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
   struct Row {
     Score score;
     int scenes = 0;
   };
   std::map<std::pair<int, int>, Row> rows;  // (size index, look index)
   int failures = 0;
-  for (std::size_t l = 0; l < suite.looks.size(); ++l) {
+  // One scene (a look and an index) at every size per task; one detector of each mode per thread.
+  struct Worker {
+    Worker(const PaperParams& paper_params, const RobustParams& robust_params, const PinholeCamera* camera)
+        : detector(paper_params), robust(robust_params, camera) {}
+    PaperDetector detector;
+    PaperResult result;
+    RobustDetectors robust;
+    RobustResult robust_result;
+  };
+  struct SceneScores {
+    std::vector<std::optional<Score>> by_size;  // none: the detector failed on it
+    std::string messages;
+  };
+  const std::size_t scenes = suite.looks.size() * static_cast<std::size_t>(suite.scenes_per_look);
+  const auto make_worker = [&] {
+    return std::make_unique<Worker>(config.paper, config.robust, options.camera_widths ? &base : nullptr);
+  };
+  const auto score_scene = [&](std::unique_ptr<Worker>& worker, std::size_t task) {
+    SceneScores scores;
+    const std::size_t l = task / static_cast<std::size_t>(suite.scenes_per_look);
+    const int i = static_cast<int>(task % static_cast<std::size_t>(suite.scenes_per_look));
     const Look look = suite.looks[l];
-    for (int i = 0; i < suite.scenes_per_look; ++i) {
-      const std::uint64_t seed = suite_scene_seed(suite.seed, static_cast<int>(look), i);
-      // The pose is chosen at the first size and kept for the others, so sizes compare like for like.
-      const auto [w0, h0] = suite.sizes.front();
-      const SuiteScene chosen = random_scene(field, base.resized(w0, h0), look, seed, suite.min_visible_line_px);
-      for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
-        const auto [w, h] = suite.sizes[s];
-        Scene scene = chosen.scene;
-        scene.camera = base.resized(w, h);
-        const GroundTruth truth = s == 0 ? chosen.truth : ground_truth(scene);
-        fieldline::RenderOptions render;
-        render.colour = suite.colour;
-        const Image image = render_scene(scene, render);
-        std::vector<DetectedSegment> segments;
-        Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
-        try {
-          if (external) {
-            const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) +
-                                     "_" + std::to_string(1000 + i).substr(1) + ".png";
-            const std::filesystem::path path = image_dir / name;
-            const auto png = io::encode_png(image.view());
-            std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
-                                                        static_cast<std::streamsize>(png.size()));
-            segments = segments_from_json(run_detector_command(options.command, path.string()), name);
-          } else if (config.mode == DetectorMode::paper) {
-            detector.detect(image.view(), result);
-            for (const Segment& seg : result.segments) {
-              segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
-            }
-          } else {
-            robust.for_size(image.width(), image.height()).detect(image.view(), robust_result);
-            for (const RobustSegment& seg : robust_result.segments) {
-              segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
-            }
+    const std::uint64_t seed = suite_scene_seed(suite.seed, static_cast<int>(look), i);
+    // The pose is chosen at the first size and kept for the others, so sizes compare like for like.
+    const auto [w0, h0] = suite.sizes.front();
+    const SuiteScene chosen = random_scene(field, base.resized(w0, h0), look, seed, suite.min_visible_line_px);
+    for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
+      const auto [w, h] = suite.sizes[s];
+      Scene scene = chosen.scene;
+      scene.camera = base.resized(w, h);
+      const GroundTruth truth = s == 0 ? chosen.truth : ground_truth(scene);
+      fieldline::RenderOptions render;
+      render.colour = suite.colour;
+      const Image image = render_scene(scene, render);
+      std::vector<DetectedSegment> segments;
+      try {
+        if (external) {
+          const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) +
+                                   "_" + std::to_string(1000 + i).substr(1) + ".png";
+          const std::filesystem::path path = image_dir / name;
+          const auto png = io::encode_png(image.view());
+          std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
+                                                      static_cast<std::streamsize>(png.size()));
+          segments = segments_from_json(run_detector_command(options.command, path.string()), name);
+        } else if (config.mode == DetectorMode::paper) {
+          worker->detector.detect(image.view(), worker->result);
+          for (const Segment& seg : worker->result.segments) {
+            segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
           }
-        } catch (const std::exception& error) {
-          err << "fieldline: " << options.suite << ": " << look_name(look) << " scene " << i << ": " << error.what()
-              << "\n";
-          ++failures;
-          continue;
+        } else {
+          worker->robust.for_size(image.width(), image.height()).detect(image.view(), worker->robust_result);
+          for (const RobustSegment& seg : worker->robust_result.segments) {
+            segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
+          }
         }
-        row.score += score_segments(truth, segments);
-        ++row.scenes;
+      } catch (const std::exception& error) {
+        scores.messages += "fieldline: " + options.suite + ": " + look_name(look) + " scene " + std::to_string(i) +
+                           ": " + error.what() + "\n";
+        scores.by_size.emplace_back();
+        continue;
       }
+      scores.by_size.emplace_back(score_segments(truth, segments));
     }
+    return scores;
+  };
+  install_interrupt_handlers();
+  // Scores are added in scene order whatever the thread count, so the table is the same for any -j.
+  std::size_t done = 0;
+  {
+    Progress progress("eval " + suite.name + ": " + detector_name, scenes, options.quiet);
+    done = run_in_order(scenes, worker_count(options.jobs), make_worker, score_scene,
+                        [&](std::size_t task, SceneScores scores) {
+                          progress.advance();
+                          err << scores.messages;
+                          const int l = static_cast<int>(task / static_cast<std::size_t>(suite.scenes_per_look));
+                          for (std::size_t s = 0; s < scores.by_size.size(); ++s) {
+                            if (!scores.by_size[s]) {
+                              ++failures;
+                              continue;
+                            }
+                            Row& row = rows[{static_cast<int>(s), l}];
+                            row.score += *scores.by_size[s];
+                            ++row.scenes;
+                          }
+                          return true;
+                        });
+  }
+  if (done < scenes && interrupted()) {
+    if (temporary) std::filesystem::remove_all(image_dir);
+    err << "fieldline: interrupted after " << done << " of " << scenes << " scenes; no table (it would be partial)\n";
+    return kExitInterrupted;
   }
   if (temporary) std::filesystem::remove_all(image_dir);
 
@@ -208,7 +252,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     }
   }
   if (options.format == "json") {
-    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)"},
+    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name},
                           {"rows", json_rows}})
         << "\n";
   } else {
@@ -406,6 +450,9 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
   command.add_option("--sequence", o.sequence, "sequence.json written by fieldline render --sequence (with --localization)");
   command.add_option("--format", o.format, "suite and localization output: table (markdown) or json")->check(CLI::IsMember({"table", "json"}));
   command.add_option("--keep-dir", o.keep_dir, "keep the suite's rendered images here (with --cmd)");
+  command.add_option("-j,--jobs", o.jobs, "--suite: worker threads, one detector each (0 = every core, the default); the same table for any")
+      ->check(CLI::Range(0, 256));
+  command.add_flag("--quiet", o.quiet, "--suite: no progress line on stderr (none when stderr is not a terminal)");
   command.add_flag("--camera-widths", o.camera_widths,
                    "robust mode: take the expected line widths from the suite's camera model");
   add_param_flags(command, flags);

@@ -17,10 +17,12 @@ struct EvalOptions {
   int line_value = 127;
   std::string detections;
   std::string suite;
-  std::string command;  ///< detector command with {image}; empty = the built-in paper mode
+  std::string command;  ///< detector command with {image}; empty = the built-in detector
   std::string format = "table";
   std::string keep_dir;
   bool camera_widths = false;  ///< robust mode: expected line widths from the suite's camera
+  int jobs = 0;                ///< --suite: worker threads (0 = every core); the table is the same for any
+  bool quiet = false;          ///< no progress line
   std::string localization;  ///< NDJSON written by fieldline localize
   std::string sequence;      ///< the sequence.json the localization ran on
 };
