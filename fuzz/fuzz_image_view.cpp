@@ -15,7 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const int width = data[0] | (data[1] & 0x3) << 8;   // 0..1023
   const int height = data[2] | (data[3] & 0x3) << 8;  // 0..1023
   const int padding = data[4] % 16;
-  const auto format = static_cast<PixelFormat>(data[5] % 5);  // 4 = outside the enum
+  const auto format = static_cast<PixelFormat>(data[5] % 8);  // 0..6: grey8 .. uyvy8, 7 = outside the enum
   const std::uint8_t* pixels = data + 7;
   const std::size_t bytes = size - 7;
   int bpp = 3;
@@ -29,6 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       static_cast<long long>(height - 1) * stride + static_cast<long long>(width) * bpp > static_cast<long long>(bytes)) {
     return 0;
   }
+  // Raw fields, not ImageView::from: its stride 0 means packed, and a zero stride must be refused.
   const ImageView view{bytes > 0 ? pixels : nullptr, width, height, stride, format};
   try {
     validate_image(view);
@@ -40,7 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     static PaperDetector paper;
     static PaperResult paper_result;
-    if (format != PixelFormat::yuyv8) paper.detect(view, paper_result);
+    paper.detect(view, paper_result);
     static RobustDetector robust;
     static RobustResult robust_result;
     robust.detect(view, robust_result);

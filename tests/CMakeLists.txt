@@ -26,6 +26,8 @@ fieldline_test(test_selection_grid core/test_selection_grid.cpp)
 fieldline_test(test_collinearity core/test_collinearity.cpp)
 fieldline_test(test_paper_detector core/test_paper_detector.cpp)
 fieldline_test(test_no_allocation core/test_no_allocation.cpp)
+fieldline_test(test_pixel_formats core/test_pixel_formats.cpp)  # every format, both detectors
+target_link_libraries(test_pixel_formats PRIVATE fieldline_truth)
 
 if(TARGET fieldline_io)
 fieldline_test(test_image_file io/test_image_file.cpp)

@@ -18,7 +18,8 @@ void draw_line(Image& canvas, PixelPoint from, PixelPoint to, Rgb colour);
 /// A filled square of side 2 * radius + 1 centred on `at`.
 void draw_dot(Image& canvas, PixelPoint at, int radius, Rgb colour);
 
-/// `image` as an rgb8 canvas (grey is replicated; bgr8 is reordered; yuyv8 is converted).
+/// `image` as an rgb8 canvas (grey is replicated; bgr8 and bgra8 are reordered, alpha dropped;
+/// yuyv8 and uyvy8 are converted).
 Image to_rgb_canvas(const ImageView& image);
 
 /// Fig. 3: the detection lines on the image.

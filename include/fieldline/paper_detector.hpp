@@ -13,6 +13,7 @@
 // A view that cannot be read (null data, short stride, size over the caps in image.hpp) throws
 // std::invalid_argument, as does a pixel origin outside the image.
 
+#include <memory>
 #include <vector>
 
 #include "fieldline/collinearity.hpp"
@@ -59,28 +60,31 @@ struct PaperResult {
 };
 
 /// The paper mode as one object. Parameters are validated once, in the constructor. Working
-/// buffers are members: after the first frame of a given size no memory is allocated.
-/// Not thread-safe; use one detector per thread.
+/// buffers live in a private state: after the first frame of a given layout no memory is
+/// allocated. Not thread-safe; use one detector per thread.
 class PaperDetector {
  public:
   /// Throws std::invalid_argument for out-of-range parameters.
   explicit PaperDetector(const PaperParams& params = {});
+  ~PaperDetector();
+  PaperDetector(const PaperDetector& other);
+  PaperDetector& operator=(const PaperDetector& other);
+  PaperDetector(PaperDetector&& other) noexcept;
+  PaperDetector& operator=(PaperDetector&& other) noexcept;
 
-  /// Detects segments in `image` (grey8, rgb8 or bgr8; colour is read through `luma`).
-  /// `result` is overwritten; pass the same object every frame to reuse its memory.
+  /// Detects segments in `image` (any PixelFormat; colour is read through `luma`, yuyv8 and
+  /// uyvy8 through their Y). `result` is overwritten; pass the same object every frame to reuse
+  /// its memory.
   void detect(const ImageView& image, PaperResult& result);
 
   const PaperParams& params() const { return params_; }
   /// The detection lines of the last image size seen.
-  const DetectionLines& detection_lines() const { return lines_; }
+  const DetectionLines& detection_lines() const;
 
  private:
+  struct State;  // detection lines, ray offsets, grid, collinearity search, scratch (src/core)
   PaperParams params_;
-  DetectionLines lines_;
-  RayOffsets offsets_;
-  SelectionGrid grid_;
-  CollinearitySearch search_;
-  std::vector<Segment> rank_scratch_;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace fieldline

@@ -25,10 +25,10 @@
 // centres of the painted line's centre line.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "fieldline/image.hpp"
-#include "fieldline/robust/pixel_colour.hpp"
 #include "fieldline/robust/scan_lines.hpp"
 
 namespace fieldline {
@@ -158,43 +158,25 @@ struct RobustResult {
   RobustTimings timing;
 };
 
-/// Robust mode as one object: params validated in the constructor, buffers reused across frames.
-/// Input grey8, rgb8, bgr8 or yuyv8. Not thread-safe; use one per thread.
+/// Robust mode as one object: params validated in the constructor, buffers reused across frames
+/// (kept in a private state, allocated once per image layout). Input in any PixelFormat: grey8,
+/// rgb8, bgr8, rgba8, bgra8, yuyv8 or uyvy8. Not thread-safe; use one per thread.
 class RobustDetector {
  public:
   explicit RobustDetector(const RobustParams& params = {});
+  ~RobustDetector();
+  RobustDetector(const RobustDetector& other);
+  RobustDetector& operator=(const RobustDetector& other);
+  RobustDetector(RobustDetector&& other) noexcept;
+  RobustDetector& operator=(RobustDetector&& other) noexcept;
+
   void detect(const ImageView& image, RobustResult& result);
   const RobustParams& params() const { return params_; }
 
  private:
-  void prepare_layout(const ImageView& image);
-
+  struct State;  // the per-layout scan lines and every per-frame buffer (src/robust)
   RobustParams params_;
-  ScanLines lines_;
-  std::vector<std::uint8_t> luma_;              // every scan line's scan signal
-  std::vector<std::uint8_t> smoothing_scratch_; // one scan line's signal before smoothing
-  std::vector<std::uint8_t> radius_by_row_;     // box radius per image row
-  struct BoxRun {
-    int begin, end, radius;
-  };
-  std::vector<BoxRun> column_runs_;             // column samples [begin, end) of one box radius
-  std::vector<std::uint8_t> line_radius_;       // per sample of one row or ray
-  std::vector<PixelColour> colours_;            // the columns' colours (boundary, statistics)
-  std::vector<int> column_index_;               // scan line index of each column
-  std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels
-  std::vector<std::ptrdiff_t> column_bytes_;    // its byte offset within a row
-  int column_samples_ = 0;                      // samples per column
-  std::vector<std::uint8_t> chroma_scratch_;    // YUYV: one row's U and V at the columns
-  std::vector<std::int16_t> chroma_offsets_;    // and their min(R, G, B) - Y offsets
-  std::vector<std::uint32_t> gradient_histogram_;
-  std::vector<int> column_boundary_;            // per vertical scan line: boundary y
-  std::vector<SubpixelPoint> boundary_points_;
-  std::vector<float> boundary_by_x_;
-  std::vector<std::uint32_t> cell_start_, cell_items_;
-  std::vector<std::uint32_t> order_, inliers_, run_;
-  std::vector<std::uint8_t> used_;
-  std::vector<double> projections_;
-  std::vector<RobustSegment> pieces_;
+  std::unique_ptr<State> state_;
 };
 
 }  // namespace fieldline

@@ -58,7 +58,7 @@ void make_ray_offsets(const DetectionLines& lines, const ImageView& image, RayOf
 
 /// Appends to `points` (cleared first) every transition on every ray of `lines`, rays in index
 /// order, each from the origin outwards. The point is the current pixel B. Colour pixels are read
-/// as their `luma`, exactly as `to_grey` would convert them. `offsets` must match the image's
+/// as their `luma` (yuyv8 and uyvy8: their Y), exactly as `to_grey` would convert them. `offsets` must match the image's
 /// layout (see RayOffsets::matches; else std::invalid_argument).
 void find_transitions(const ImageView& image, const DetectionLines& lines, const RayOffsets& offsets,
                       const TransitionParams& params, std::vector<ScanPoint>& points);

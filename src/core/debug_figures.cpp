@@ -45,9 +45,20 @@ Image to_rgb_canvas(const ImageView& image) {
         case PixelFormat::bgr8:
           out[0] = in[3 * x + 2], out[1] = in[3 * x + 1], out[2] = in[3 * x];
           break;
+        case PixelFormat::rgba8:
+          out[0] = in[4 * x], out[1] = in[4 * x + 1], out[2] = in[4 * x + 2];
+          break;
+        case PixelFormat::bgra8:
+          out[0] = in[4 * x + 2], out[1] = in[4 * x + 1], out[2] = in[4 * x];
+          break;
         case PixelFormat::yuyv8: {
-          const std::uint8_t* pair = in + 4 * (x / 2);
+          const std::uint8_t* pair = in + 4 * (x / 2);  // Y0 U Y1 V
           yuv_to_rgb(in[2 * x], pair[1], pair[3], out[0], out[1], out[2]);
+          break;
+        }
+        case PixelFormat::uyvy8: {
+          const std::uint8_t* pair = in + 4 * (x / 2);  // U Y0 V Y1
+          yuv_to_rgb(in[2 * x + 1], pair[0], pair[2], out[0], out[1], out[2]);
           break;
         }
       }

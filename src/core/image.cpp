@@ -9,12 +9,8 @@
 namespace fieldline {
 
 int bytes_per_pixel(PixelFormat format) {
-  switch (format) {
-    case PixelFormat::grey8: return 1;
-    case PixelFormat::yuyv8: return 2;
-    case PixelFormat::rgb8:
-    case PixelFormat::bgr8: return 3;
-  }
+  const int bpp = detail::bytes_per_pixel_or_zero(format);
+  if (bpp > 0) return bpp;
   // A value outside the enum (a cast from a corrupt integer) is refused, not guessed.
   throw std::invalid_argument("unknown pixel format " + std::to_string(static_cast<int>(format)));
 }
@@ -39,8 +35,9 @@ void validate_image(const ImageView& view) {
   bytes_per_pixel(view.format);  // throws for a format outside the enum
   if (view.empty()) return;
   if (view.data == nullptr) throw std::invalid_argument("image data is null");
-  if (view.format == PixelFormat::yuyv8 && view.width % 2 != 0) {
-    throw std::invalid_argument("a yuyv8 image needs an even width, got " + std::to_string(view.width));
+  if ((view.format == PixelFormat::yuyv8 || view.format == PixelFormat::uyvy8) && view.width % 2 != 0) {
+    throw std::invalid_argument(std::string(view.format == PixelFormat::yuyv8 ? "a yuyv8" : "a uyvy8") +
+                                " image needs an even width, got " + std::to_string(view.width));
   }
   if (view.stride < static_cast<std::ptrdiff_t>(view.width) * bytes_per_pixel(view.format)) {
     throw std::invalid_argument("image stride " + std::to_string(view.stride) +
@@ -79,8 +76,17 @@ void to_grey(const ImageView& source, Image& grey) {
       case PixelFormat::bgr8:
         for (int x = 0; x < source.width; ++x, in += 3) out[x] = luma(in[2], in[1], in[0]);
         break;
+      case PixelFormat::rgba8:
+        for (int x = 0; x < source.width; ++x, in += 4) out[x] = luma(in[0], in[1], in[2]);
+        break;
+      case PixelFormat::bgra8:
+        for (int x = 0; x < source.width; ++x, in += 4) out[x] = luma(in[2], in[1], in[0]);
+        break;
       case PixelFormat::yuyv8:
         for (int x = 0; x < source.width; ++x) out[x] = in[2 * x];
+        break;
+      case PixelFormat::uyvy8:
+        for (int x = 0; x < source.width; ++x) out[x] = in[2 * x + 1];
         break;
     }
   }

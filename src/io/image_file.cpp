@@ -78,19 +78,33 @@ Image packed_copy(const ImageView& image) {
   for (int y = 0; y < image.height; ++y) {
     const std::uint8_t* in = image.row(y);
     std::uint8_t* out = packed.row(y);
-    if (image.format == PixelFormat::yuyv8) {
-      for (int x = 0; x < image.width; ++x) {
-        const std::uint8_t* pair = in + 4 * (x / 2);
-        yuv_to_rgb(in[2 * x], pair[1], pair[3], out[3 * x], out[3 * x + 1], out[3 * x + 2]);
+    switch (image.format) {
+      case PixelFormat::grey8:
+      case PixelFormat::rgb8:
+        std::memcpy(out, in, static_cast<std::size_t>(packed.stride()));
+        break;
+      case PixelFormat::bgr8:
+      case PixelFormat::rgba8:
+      case PixelFormat::bgra8: {
+        const int bpp = bytes_per_pixel(image.format);
+        const int red = image.format == PixelFormat::rgba8 ? 0 : 2;  // alpha dropped
+        for (int x = 0; x < image.width; ++x) {
+          out[3 * x] = in[bpp * x + red];
+          out[3 * x + 1] = in[bpp * x + 1];
+          out[3 * x + 2] = in[bpp * x + 2 - red];
+        }
+        break;
       }
-    } else if (image.format == PixelFormat::bgr8) {
-      for (int x = 0; x < image.width; ++x) {
-        out[3 * x] = in[3 * x + 2];
-        out[3 * x + 1] = in[3 * x + 1];
-        out[3 * x + 2] = in[3 * x];
+      case PixelFormat::yuyv8:
+      case PixelFormat::uyvy8: {
+        const int y_at = image.format == PixelFormat::yuyv8 ? 0 : 1;  // Y0 U Y1 V or U Y0 V Y1
+        const int u_at = 1 - y_at, v_at = 3 - y_at;
+        for (int x = 0; x < image.width; ++x) {
+          const std::uint8_t* pair = in + 4 * (x / 2);
+          yuv_to_rgb(in[2 * x + y_at], pair[u_at], pair[v_at], out[3 * x], out[3 * x + 1], out[3 * x + 2]);
+        }
+        break;
       }
-    } else {
-      std::memcpy(out, in, static_cast<std::size_t>(packed.stride()));
     }
   }
   return packed;

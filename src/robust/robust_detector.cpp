@@ -72,7 +72,8 @@ void read_columns_as(const ImageView& image, const ScanLines& lines, const std::
                    });
 }
 
-// Three bytes per pixel with red at byte `R` and blue at byte `2 - R` (rgb8: R = 0, bgr8: R = 2).
+// Three (or four, alpha last) bytes per pixel with red at byte `R` and blue at byte `2 - R` (rgb8,
+// rgba8: R = 0; bgr8, bgra8: R = 2).
 template <int R>
 void read_columns_3(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
                     const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
@@ -95,50 +96,66 @@ void read_columns_3(const ImageView& image, const ScanLines& lines, const std::v
   }
 }
 
+// Two bytes per pixel, 4:2:2 with the byte layout L (yuyv8 or uyvy8): column k's pixel is
+// x = at[k] / 2, its pair starts at the even pixel.
+template <int Y, int U, int V>
+void read_columns_422(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
+                      const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
+                      std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out, std::vector<std::uint8_t>& scratch,
+                      std::vector<std::int16_t>& offsets) {
+  const std::ptrdiff_t* at = bytes.data();
+  constexpr Yuv422Layout layout{Y, U, V};
+  const auto colour = [at](const std::uint8_t* row, std::size_t k) {
+    return yuv422_colour(row + at[k], static_cast<int>(at[k] / 2), layout);
+  };
+  if (signal == ScanSignal::luma) {
+    read_columns_as(image, lines, first, n, colour_every, colours, out, colour,
+                    [at](const std::uint8_t* row, std::size_t k) { return row[at[k] + Y]; });
+    return;
+  }
+  // min(R, G, B) = clamp(Y + m(U, V)): the row's chroma bytes are gathered first, so that the
+  // offsets m are computed in one vectorised loop over the columns.
+  const std::size_t columns = first.size();
+  scratch.resize(2 * columns);
+  std::uint8_t* u = scratch.data();
+  std::uint8_t* v = u + columns;
+  offsets.resize(columns);
+  std::int16_t* m = offsets.data();
+  read_column_rows(image, lines, first, n, colour_every, colours, out, colour,
+                   [&](const std::uint8_t* row, std::uint8_t* signal_out) {
+                     for (std::size_t k = 0; k < columns; ++k) {
+                       const std::uint8_t* pair = row + at[k] - ((at[k] >> 1) & 1) * 2;
+                       u[k] = pair[U];
+                       v[k] = pair[V];
+                     }
+                     robust::yuv_min_offsets(u, v, m, static_cast<int>(columns));
+                     for (std::size_t k = 0; k < columns; ++k) signal_out[first[k]] = clamp_byte(row[at[k] + Y] + m[k]);
+                   });
+}
+
 // `bytes[k]`: column k's byte offset within a row.
-// `scratch` and `offsets`: buffers for the YUYV chroma (resized here, kept by the caller).
+// `scratch` and `offsets`: buffers for the YUYV or UYVY chroma (resized here, kept by the caller).
 void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
                   const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
                   std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out, std::vector<std::uint8_t>& scratch,
                   std::vector<std::int16_t>& offsets) {
-  const std::ptrdiff_t* at = bytes.data();
   switch (image.format) {
     case PixelFormat::rgb8:
+    case PixelFormat::rgba8:  // a column's pixel is at its byte offset; alpha is never read
       read_columns_3<0>(image, lines, first, bytes, n, colour_every, signal, colours, out);
       break;
     case PixelFormat::bgr8:
+    case PixelFormat::bgra8:
       read_columns_3<2>(image, lines, first, bytes, n, colour_every, signal, colours, out);
       break;
-    case PixelFormat::yuyv8: {
-      // Two bytes per pixel: column k's pixel is x = at[k] / 2, its pair starts at the even pixel.
-      const auto colour = [at](const std::uint8_t* row, std::size_t k) {
-        return read_colour(row, at[k], static_cast<int>(at[k] / 2), PixelFormat::yuyv8);
-      };
-      if (signal == ScanSignal::luma) {
-        read_columns_as(image, lines, first, n, colour_every, colours, out, colour,
-                        [at](const std::uint8_t* row, std::size_t k) { return row[at[k]]; });
-        break;
-      }
-      // min(R, G, B) = clamp(Y + m(U, V)): the row's chroma bytes are gathered first, so that the
-      // offsets m are computed in one vectorised loop over the columns.
-      const std::size_t columns = first.size();
-      scratch.resize(2 * columns);
-      std::uint8_t* u = scratch.data();
-      std::uint8_t* v = u + columns;
-      offsets.resize(columns);
-      std::int16_t* m = offsets.data();
-      read_column_rows(image, lines, first, n, colour_every, colours, out, colour,
-                       [&](const std::uint8_t* row, std::uint8_t* signal_out) {
-                         for (std::size_t k = 0; k < columns; ++k) {
-                           const std::uint8_t* pair = row + at[k] - ((at[k] >> 1) & 1) * 2;  // Y0 U Y1 V
-                           u[k] = pair[1];
-                           v[k] = pair[3];
-                         }
-                         robust::yuv_min_offsets(u, v, m, static_cast<int>(columns));
-                         for (std::size_t k = 0; k < columns; ++k) signal_out[first[k]] = clamp_byte(row[at[k]] + m[k]);
-                       });
+    case PixelFormat::yuyv8:
+      read_columns_422<kYuyvLayout.y, kYuyvLayout.u, kYuyvLayout.v>(image, lines, first, bytes, n, colour_every, signal,
+                                                                  colours, out, scratch, offsets);
       break;
-    }
+    case PixelFormat::uyvy8:
+      read_columns_422<kUyvyLayout.y, kUyvyLayout.u, kUyvyLayout.v>(image, lines, first, bytes, n, colour_every, signal,
+                                                                  colours, out, scratch, offsets);
+      break;
     case PixelFormat::grey8:  // no colour: there is no boundary to find, and this is not called
       break;
   }
@@ -230,10 +247,52 @@ const RobustParams& validated(const RobustParams& params) {
 }
 }  // namespace
 
-RobustDetector::RobustDetector(const RobustParams& params) : params_(validated(params)) {}
+// Everything a detector keeps between frames besides its params: the scan lines of the last
+// image layout and every per-frame buffer, allocated when the layout changes and reused.
+struct RobustDetector::State {
+  ScanLines lines_;
+  std::vector<std::uint8_t> luma_;              // every scan line's scan signal
+  std::vector<std::uint8_t> smoothing_scratch_; // one scan line's signal before smoothing
+  std::vector<std::uint8_t> radius_by_row_;     // box radius per image row
+  struct BoxRun {
+    int begin, end, radius;
+  };
+  std::vector<BoxRun> column_runs_;             // column samples [begin, end) of one box radius
+  std::vector<std::uint8_t> line_radius_;       // per sample of one row or ray
+  std::vector<PixelColour> colours_;            // the columns' colours (boundary, statistics)
+  std::vector<int> column_index_;               // scan line index of each column
+  std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels
+  std::vector<std::ptrdiff_t> column_bytes_;    // its byte offset within a row
+  int column_samples_ = 0;                      // samples per column
+  std::vector<std::uint8_t> chroma_scratch_;    // YUYV, UYVY: one row's U and V at the columns
+  std::vector<std::int16_t> chroma_offsets_;    // and their min(R, G, B) - Y offsets
+  std::vector<std::uint32_t> gradient_histogram_;
+  std::vector<int> column_boundary_;            // per vertical scan line: boundary y
+  std::vector<SubpixelPoint> boundary_points_;
+  std::vector<float> boundary_by_x_;
+  std::vector<std::uint32_t> cell_start_, cell_items_;
+  std::vector<std::uint32_t> order_, inliers_, run_;
+  std::vector<std::uint8_t> used_;
+  std::vector<double> projections_;
+  std::vector<RobustSegment> pieces_;
+
+  void prepare_layout(const ImageView& image, const RobustParams& params_);
+};
+
+RobustDetector::RobustDetector(const RobustParams& params) : params_(validated(params)), state_(std::make_unique<State>()) {}
+RobustDetector::~RobustDetector() = default;
+RobustDetector::RobustDetector(const RobustDetector& other)
+    : params_(other.params_), state_(std::make_unique<State>(other.state_ ? *other.state_ : State{})) {}
+RobustDetector& RobustDetector::operator=(const RobustDetector& other) {
+  if (this != &other) *this = RobustDetector(other);
+  return *this;
+}
+// A moved-from detector has no state; its next detect() makes a new one.
+RobustDetector::RobustDetector(RobustDetector&& other) noexcept = default;
+RobustDetector& RobustDetector::operator=(RobustDetector&& other) noexcept = default;
 
 // Everything that follows from the scan lines and the params alone, once per image layout.
-void RobustDetector::prepare_layout(const ImageView& image) {
+void RobustDetector::State::prepare_layout(const ImageView& image, const RobustParams& params_) {
   luma_.resize(lines_.pixels.size());
   // Scratch for one scan line (a Bresenham line has at most max(W, H) pixels).
   const std::size_t longest = static_cast<std::size_t>(std::max(image.width, image.height));
@@ -287,17 +346,19 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     result.timing.total_us = microseconds(start, Clock::now());
     return;
   }
-  if (!lines_.matches(image)) {
-    make_scan_lines(image, params_.scan, lines_);
-    prepare_layout(image);
+  if (!state_) state_ = std::make_unique<State>();  // after a move
+  State& st = *state_;
+  if (!st.lines_.matches(image)) {
+    make_scan_lines(image, params_.scan, st.lines_);
+    st.prepare_layout(image, params_);
   }
 
   const bool box = params_.stripes.box_radius_fraction > 0;
-  std::uint8_t* scratch = smoothing_scratch_.data();
+  std::uint8_t* scratch = st.smoothing_scratch_.data();
   const auto smooth_column = [&](std::uint8_t* y, int count) {
     if (box) {
       std::memcpy(scratch, y, static_cast<std::size_t>(count));
-      for (const BoxRun& run : column_runs_) {
+      for (const State::BoxRun& run : st.column_runs_) {
         if (run.radius > 0 && run.begin < count) robust::box_mean(scratch, y, run.begin, std::min(run.end, count), count, run.radius);
       }
     }
@@ -305,13 +366,13 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   };
   // A row has one radius; a ray one per pixel.
   const auto smooth_row_or_ray = [&](int scan, std::uint8_t* y, int count) {
-    const PixelPoint origin = lines_.start[static_cast<std::size_t>(scan)], step = lines_.step[static_cast<std::size_t>(scan)];
+    const PixelPoint origin = st.lines_.start[static_cast<std::size_t>(scan)], step = st.lines_.step[static_cast<std::size_t>(scan)];
     if (box && step.y == 0 && step.x != 0) {
       std::memcpy(scratch, y, static_cast<std::size_t>(count));
-      robust::box_mean(scratch, y, 0, count, count, radius_by_row_[static_cast<std::size_t>(origin.y)]);
+      robust::box_mean(scratch, y, 0, count, count, st.radius_by_row_[static_cast<std::size_t>(origin.y)]);
     } else if (box) {
-      for (int i = 0; i < count; ++i) line_radius_[static_cast<std::size_t>(i)] = radius_by_row_[static_cast<std::size_t>(lines_.pixel_of(scan, i).y)];
-      robust::smooth_box(y, count, line_radius_.data(), scratch);
+      for (int i = 0; i < count; ++i) st.line_radius_[static_cast<std::size_t>(i)] = st.radius_by_row_[static_cast<std::size_t>(st.lines_.pixel_of(scan, i).y)];
+      robust::smooth_box(y, count, st.line_radius_.data(), scratch);
     }
     if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
   };
@@ -319,31 +380,31 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   carpet.colour = image.format != PixelFormat::grey8;
   const bool use_boundary = carpet.colour && params_.boundary.enabled;
   const int run_limit = std::max(3, static_cast<int>(params_.boundary.run_fraction * image.height));
-  gradient_histogram_.assign(256 * 3, 0);
-  std::uint32_t* gradients = gradient_histogram_.data();
+  st.gradient_histogram_.assign(256 * 3, 0);
+  std::uint32_t* gradients = st.gradient_histogram_.data();
   std::uint32_t* chromas = gradients + 256;
   std::uint32_t* greens = gradients + 512;
-  boundary_points_.clear();
+  st.boundary_points_.clear();
   if (use_boundary) {
     // The columns' colours, read row by row (memory order) rather than column by column.
-    const std::size_t columns = column_index_.size();
-    const int n = column_samples_;
-    const int colour_every = std::max(1, kColourStep / lines_.column_step);
+    const std::size_t columns = st.column_index_.size();
+    const int n = st.column_samples_;
+    const int colour_every = std::max(1, kColourStep / st.lines_.column_step);
     const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
-    read_columns(image, lines_, column_first_, column_bytes_, n, colour_every, params_.stripes.signal, colours_, luma_,
-                 chroma_scratch_, chroma_offsets_);
-    const int run_samples = std::max(2, run_limit / (colour_every * lines_.column_step));
+    read_columns(image, st.lines_, st.column_first_, st.column_bytes_, n, colour_every, params_.stripes.signal, st.colours_, st.luma_,
+                 st.chroma_scratch_, st.chroma_offsets_);
+    const int run_samples = std::max(2, run_limit / (colour_every * st.lines_.column_step));
     for (std::size_t k = 0; k < columns; ++k) {
-      const std::uint32_t first = column_first_[k];
-      const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(samples);
-      std::uint8_t* y = luma_.data() + first;
+      const std::uint32_t first = st.column_first_[k];
+      const PixelColour* c = st.colours_.data() + k * static_cast<std::size_t>(samples);
+      std::uint8_t* y = st.luma_.data() + first;
       smooth_column(y, n);
       const int top_sample = robust::column_boundary(c, samples, run_samples);
       const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every * top_sample + colour_every - 1);
-      const PixelPoint column = lines_.start[static_cast<std::size_t>(column_index_[k])];
+      const PixelPoint column = st.lines_.start[static_cast<std::size_t>(st.column_index_[k])];
       // A column without any green (a vignetted corner, a robot filling it) says nothing about
       // where the carpet ends; the hull interpolates across it.
-      if (top >= 0) boundary_points_.push_back({double(column.x), double(lines_.pixel_of(column_index_[k], top).y)});
+      if (top >= 0) st.boundary_points_.push_back({double(column.x), double(st.lines_.pixel_of(st.column_index_[k], top).y)});
       // Statistics from every fourth carpet pixel: plenty for a median.
       const int span = params_.stripes.edge_span;
       for (int i = span; i + span <= top; i += 4) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
@@ -355,22 +416,22 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       }
     }
   } else {
-    for (int s = 0; s < lines_.count(); ++s) {
-      const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
-      const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
-      std::uint8_t* y = luma_.data() + first;
-      robust::read_signal(image, lines_, s, params_.stripes.signal, y);
+    for (int s = 0; s < st.lines_.count(); ++s) {
+      const std::uint32_t first = st.lines_.begin[static_cast<std::size_t>(s)];
+      const int count = static_cast<int>(st.lines_.begin[static_cast<std::size_t>(s) + 1] - first);
+      std::uint8_t* y = st.luma_.data() + first;
+      robust::read_signal(image, st.lines_, s, params_.stripes.signal, y);
       smooth_row_or_ray(s, y, count);
       const int span = params_.stripes.edge_span;
       for (int i = span; i + span < count; ++i) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
   }
-  if (use_boundary && !boundary_points_.empty()) {
-    robust::lower_hull(boundary_points_);
-    robust::boundary_by_column(boundary_points_, image.width, boundary_by_x_);
-    result.field_boundary.assign(boundary_points_.begin(), boundary_points_.end());
+  if (use_boundary && !st.boundary_points_.empty()) {
+    robust::lower_hull(st.boundary_points_);
+    robust::boundary_by_column(st.boundary_points_, image.width, st.boundary_by_x_);
+    result.field_boundary.assign(st.boundary_points_.begin(), st.boundary_points_.end());
   } else {
-    boundary_by_x_.clear();
+    st.boundary_by_x_.clear();
   }
   const double sigma = 1.4826 * histogram_median(gradients, 256);
   carpet.trigger = std::clamp(static_cast<int>(std::lround(params_.stripes.noise_factor * sigma)),
@@ -382,21 +443,21 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
 
   // Two-sided candidates on every scan line; rows entirely above the boundary are not read.
   float highest_field = 0;
-  if (!boundary_by_x_.empty()) highest_field = *std::min_element(boundary_by_x_.begin(), boundary_by_x_.end());
-  const robust::StripeContext context{&image, &lines_, &params_.stripes, &carpet, &boundary_by_x_, params_.boundary.margin_px};
-  for (int s = 0; s < lines_.count(); ++s) {
-    const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
-    const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
-    if (use_boundary && !lines_.vertical[static_cast<std::size_t>(s)]) {
-      if (lines_.start[static_cast<std::size_t>(s)].y < highest_field - params_.boundary.margin_px) continue;
-      robust::read_signal(image, lines_, s, params_.stripes.signal, luma_.data() + first);
-      smooth_row_or_ray(s, luma_.data() + first, count);
+  if (!st.boundary_by_x_.empty()) highest_field = *std::min_element(st.boundary_by_x_.begin(), st.boundary_by_x_.end());
+  const robust::StripeContext context{&image, &st.lines_, &params_.stripes, &carpet, &st.boundary_by_x_, params_.boundary.margin_px};
+  for (int s = 0; s < st.lines_.count(); ++s) {
+    const std::uint32_t first = st.lines_.begin[static_cast<std::size_t>(s)];
+    const int count = static_cast<int>(st.lines_.begin[static_cast<std::size_t>(s) + 1] - first);
+    if (use_boundary && !st.lines_.vertical[static_cast<std::size_t>(s)]) {
+      if (st.lines_.start[static_cast<std::size_t>(s)].y < highest_field - params_.boundary.margin_px) continue;
+      robust::read_signal(image, st.lines_, s, params_.stripes.signal, st.luma_.data() + first);
+      smooth_row_or_ray(s, st.luma_.data() + first, count);
     }
-    robust::find_stripes(context, s, luma_.data() + first, count, result.candidates, result.rejected);
+    robust::find_stripes(context, s, st.luma_.data() + first, count, result.candidates, result.rejected);
   }
   const Clock::time_point found = Clock::now();
 
-  robust::GroupingBuffers buffers{cell_start_, cell_items_, order_, inliers_, run_, used_, projections_, pieces_};
+  robust::GroupingBuffers buffers{st.cell_start_, st.cell_items_, st.order_, st.inliers_, st.run_, st.used_, st.projections_, st.pieces_};
   robust::group_candidates(result.candidates, image.width, image.height, params_.grouping,
                            static_cast<std::size_t>(params_.stripes.max_candidates), buffers, result.segments,
                            result.rejected);

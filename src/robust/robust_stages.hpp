@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "fieldline/robust_detector.hpp"
+#include "pixel_colour.hpp"
+#include "scan_line_layout.hpp"
 
 // Loops that the compiler vectorises get an AVX2 clone beside the baseline (SSE2) one, picked
 // once at load time by the CPU (GCC/Clang function multi-versioning on x86-64 ELF); elsewhere,
@@ -30,8 +32,14 @@ namespace fieldline::robust {
 void rgb_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
 void bgr_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
 void row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+/// The same for `count` packed RGBA (or BGRA) pixels; alpha is ignored.
+void rgba_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+void bgra_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+void row4_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
 /// min(R, G, B) of `count` (even) YUYV pixels, exactly as yuv_to_rgb's channels give it.
 void yuyv_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
+/// The same for UYVY pixels.
+void uyvy_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
 /// m[k] = yuv_min_offset(u[k], v[k]) for k < count.
 void yuv_min_offsets(const std::uint8_t* __restrict u, const std::uint8_t* __restrict v, std::int16_t* __restrict m, int count);
 

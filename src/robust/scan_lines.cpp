@@ -1,4 +1,4 @@
-#include "fieldline/robust/scan_lines.hpp"
+#include "scan_line_layout.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -83,10 +83,11 @@ void weighted_gradient(int r, Luma L, double& gx, double& gy) {
 
 void gradient_at(const ImageView& image, int x, int y, int r, double& gx, double& gy) {
   const bool inside = x - r >= 0 && y - r >= 0 && x + r < image.width && y + r < image.height;
-  if (inside && image.format != PixelFormat::yuyv8) {
+  const bool yuv = image.format == PixelFormat::yuyv8 || image.format == PixelFormat::uyvy8;
+  if (inside && !yuv) {
     // The common case, without clamping or a format switch per pixel.
     const int bpp = bytes_per_pixel(image.format);
-    const int red = image.format == PixelFormat::bgr8 ? 2 : 0;
+    const int red = image.format == PixelFormat::bgr8 || image.format == PixelFormat::bgra8 ? 2 : 0;
     const std::uint8_t* centre = image.row(y) + static_cast<std::ptrdiff_t>(x) * bpp;
     const std::ptrdiff_t stride = image.stride;
     weighted_gradient(
@@ -124,6 +125,27 @@ FIELDLINE_VECTOR_CLONES void yuyv_row_min_channel(const std::uint8_t* __restrict
   }
 }
 
+FIELDLINE_VECTOR_CLONES void rgba_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int i = 0; i < count; ++i) out[i] = luma(row[4 * i], row[4 * i + 1], row[4 * i + 2]);
+}
+
+FIELDLINE_VECTOR_CLONES void bgra_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int i = 0; i < count; ++i) out[i] = luma(row[4 * i + 2], row[4 * i + 1], row[4 * i]);
+}
+
+FIELDLINE_VECTOR_CLONES void row4_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int i = 0; i < count; ++i) out[i] = min_channel(row[4 * i], row[4 * i + 1], row[4 * i + 2]);
+}
+
+FIELDLINE_VECTOR_CLONES void uyvy_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+  for (int pair = 0; pair < count / 2; ++pair) {
+    const std::uint8_t* p = row + 4 * pair;  // U Y0 V Y1
+    const int m = yuv_min_offset(p[0], p[2]);
+    out[2 * pair] = clamp_byte(p[1] + m);
+    out[2 * pair + 1] = clamp_byte(p[3] + m);
+  }
+}
+
 FIELDLINE_VECTOR_CLONES void yuv_min_offsets(const std::uint8_t* __restrict u, const std::uint8_t* __restrict v,
                                              std::int16_t* __restrict m, int count) {
   for (int k = 0; k < count; ++k) m[k] = static_cast<std::int16_t>(yuv_min_offset(u[k], v[k]));
@@ -139,6 +161,7 @@ void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanS
   const bool whole_row = count == static_cast<std::uint32_t>(image.width) && step.x == 1 && step.y == 0 &&
                          lines.start[static_cast<std::size_t>(scan)].x == 0;
   const bool three_bytes = format == PixelFormat::rgb8 || format == PixelFormat::bgr8;
+  const bool four_bytes = format == PixelFormat::rgba8 || format == PixelFormat::bgra8;
   if (whole_row) {
     const std::uint8_t* row = data + lines.offset_of(scan, 0);
     const int n = static_cast<int>(count);
@@ -164,6 +187,26 @@ void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanS
     }
     if (format == PixelFormat::yuyv8 && n % 2 == 0) {  // yuyv8 rows have an even width
       yuyv_row_min_channel(row, out, n);
+      return;
+    }
+    if (four_bytes && signal == ScanSignal::min_channel) {
+      row4_min_channel(row, out, n);
+      return;
+    }
+    if (format == PixelFormat::rgba8 && signal == ScanSignal::luma) {
+      rgba_row_luma(row, out, n);
+      return;
+    }
+    if (format == PixelFormat::bgra8 && signal == ScanSignal::luma) {
+      bgra_row_luma(row, out, n);
+      return;
+    }
+    if (format == PixelFormat::uyvy8 && signal == ScanSignal::luma) {
+      for (int i = 0; i < n; ++i) out[i] = row[2 * i + 1];
+      return;
+    }
+    if (format == PixelFormat::uyvy8 && n % 2 == 0) {  // and so do uyvy8 rows
+      uyvy_row_min_channel(row, out, n);
       return;
     }
   }

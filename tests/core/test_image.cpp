@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <string>
 
 #include "fieldline/image.hpp"
 
@@ -93,7 +94,8 @@ TEST(Image, ResizeKeepsCapacityAndChecksCaps) {
 // Hardening (issue 13), defect 6: 0x0 images are valid and empty, with no memset on a null
 // pointer (caught by -fsanitize=undefined's nonnull-attribute check).
 TEST(Image, ZeroByZeroImagesAreEmptyWithoutUndefinedBehaviour) {
-  for (const PixelFormat format : {PixelFormat::grey8, PixelFormat::rgb8, PixelFormat::bgr8, PixelFormat::yuyv8}) {
+  for (const PixelFormat format : {PixelFormat::grey8, PixelFormat::rgb8, PixelFormat::bgr8, PixelFormat::yuyv8,
+                                   PixelFormat::rgba8, PixelFormat::bgra8, PixelFormat::uyvy8}) {
     const Image empty(0, 0, format, 7);
     EXPECT_TRUE(empty.empty());
     EXPECT_NO_THROW(validate_image(empty.view()));
@@ -114,6 +116,77 @@ TEST(Image, UnknownPixelFormatIsRejected) {
   EXPECT_THROW(bytes_per_pixel(unknown), std::invalid_argument);
   Image grey;
   EXPECT_THROW(to_grey(ImageView{pixels, 2, 2, 8, unknown}, grey), std::invalid_argument);
+}
+
+TEST(ImageView, NamedConstructorsSetFormatAndPackedOrGivenStride) {
+  const std::uint8_t pixels[64] = {};
+  const struct {
+    ImageView view;
+    PixelFormat format;
+    int bpp;
+  } cases[] = {{ImageView::grey8(pixels, 6, 2), PixelFormat::grey8, 1}, {ImageView::rgb8(pixels, 6, 2), PixelFormat::rgb8, 3},
+               {ImageView::bgr8(pixels, 6, 2), PixelFormat::bgr8, 3},   {ImageView::rgba8(pixels, 6, 2), PixelFormat::rgba8, 4},
+               {ImageView::bgra8(pixels, 6, 2), PixelFormat::bgra8, 4}, {ImageView::yuyv8(pixels, 6, 2), PixelFormat::yuyv8, 2},
+               {ImageView::uyvy8(pixels, 6, 2), PixelFormat::uyvy8, 2}};
+  for (const auto& c : cases) {
+    EXPECT_EQ(c.view.data, pixels);
+    EXPECT_EQ(c.view.width, 6);
+    EXPECT_EQ(c.view.height, 2);
+    EXPECT_EQ(c.view.format, c.format);
+    EXPECT_EQ(bytes_per_pixel(c.format), c.bpp);
+    EXPECT_EQ(c.view.stride, 6 * c.bpp) << "stride 0 means packed rows";
+    EXPECT_NO_THROW(validate_image(c.view));
+    const ImageView generic = ImageView::from(pixels, 6, 2, c.format);
+    EXPECT_EQ(generic.stride, c.view.stride);
+    EXPECT_EQ(generic.format, c.format);
+  }
+  // A given stride is kept as it is (and checked only by validate_image).
+  EXPECT_EQ(ImageView::bgra8(pixels, 3, 2, 30).stride, 30);
+  EXPECT_EQ(ImageView::from(pixels, 3, 2, PixelFormat::rgb8, 11).stride, 11);
+  EXPECT_THROW(validate_image(ImageView::rgba8(pixels, 3, 2, 11)), std::invalid_argument);
+  // Usable in constant expressions, and aggregate initialisation still works.
+  constexpr ImageView empty = ImageView::grey8(nullptr, 0, 0);
+  static_assert(empty.stride == 0 && empty.format == PixelFormat::grey8, "");
+  const ImageView aggregate{pixels, 2, 2, 8, PixelFormat::rgba8};
+  EXPECT_EQ(aggregate.stride, 8);
+  // Image::view() is packed.
+  const Image image(5, 3, PixelFormat::bgra8);
+  EXPECT_EQ(image.view().stride, 20);
+  EXPECT_EQ(image.view().format, PixelFormat::bgra8);
+}
+
+TEST(ValidateImage, NewFormatsAreCheckedLikeTheOthers) {
+  const std::uint8_t pixels[64] = {};
+  // Four bytes per pixel: a stride of three (an rgb8 row) is short.
+  EXPECT_NO_THROW(validate_image(ImageView{pixels, 3, 2, 12, PixelFormat::rgba8}));
+  EXPECT_THROW(validate_image(ImageView{pixels, 3, 2, 9, PixelFormat::rgba8}), std::invalid_argument);
+  EXPECT_THROW(validate_image(ImageView{pixels, 3, 2, 11, PixelFormat::bgra8}), std::invalid_argument);
+  // 4:2:2: an even width only, and two bytes per pixel.
+  EXPECT_NO_THROW(validate_image(ImageView{pixels, 4, 2, 8, PixelFormat::uyvy8}));
+  EXPECT_THROW(validate_image(ImageView{pixels, 3, 2, 8, PixelFormat::uyvy8}), std::invalid_argument);
+  EXPECT_THROW(validate_image(ImageView{pixels, 4, 2, 7, PixelFormat::uyvy8}), std::invalid_argument);
+  EXPECT_THROW(validate_image(ImageView{pixels, 3, 2, 8, PixelFormat::yuyv8}), std::invalid_argument);
+  try {
+    validate_image(ImageView{pixels, 3, 2, 8, PixelFormat::uyvy8});
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("uyvy8"), std::string::npos) << error.what();
+  }
+}
+
+TEST(ToGrey, NewFormatsGiveTheLumaOrY) {
+  // Two pixels, alpha 0 and 255 (ignored); the uyvy8 pair's Y0 = 50, Y1 = 60.
+  const std::uint8_t rgba[8] = {10, 20, 30, 0, 255, 0, 0, 255}, bgra[8] = {30, 20, 10, 255, 0, 0, 255, 0};
+  const std::uint8_t uyvy[4] = {90, 50, 200, 60};
+  Image grey;
+  to_grey(ImageView::rgba8(rgba, 2, 1), grey);
+  EXPECT_EQ(grey.row(0)[0], 18);
+  EXPECT_EQ(grey.row(0)[1], 77);
+  to_grey(ImageView::bgra8(bgra, 2, 1), grey);
+  EXPECT_EQ(grey.row(0)[0], 18);
+  EXPECT_EQ(grey.row(0)[1], 77);
+  to_grey(ImageView::uyvy8(uyvy, 2, 1), grey);
+  EXPECT_EQ(grey.row(0)[0], 50);
+  EXPECT_EQ(grey.row(0)[1], 60);
 }
 
 }  // namespace

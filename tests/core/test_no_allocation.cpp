@@ -1,7 +1,11 @@
 // Frames 2..N of the same size must not touch the heap: a replaced global operator new counts
-// every allocation made while counting is switched on.
+// every allocation made while counting is switched on. Both detectors, in every pixel format:
+// grey8, rgb8, bgr8, yuyv8, rgba8, bgra8 and uyvy8.
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
 
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
@@ -11,6 +15,35 @@
 
 namespace fieldline {
 namespace {
+
+constexpr PixelFormat kAllFormats[] = {PixelFormat::grey8, PixelFormat::rgb8,  PixelFormat::bgr8, PixelFormat::yuyv8,
+                                       PixelFormat::rgba8, PixelFormat::bgra8, PixelFormat::uyvy8};
+
+// `frames` (rgb8), each in every pixel format.
+std::vector<Image> in_every_format(const std::vector<Image>& frames) {
+  std::vector<Image> out;
+  for (const Image& frame : frames)
+    for (PixelFormat format : kAllFormats) out.push_back(test::in_format(frame, format));
+  return out;
+}
+
+// The warm-up shows the detector every frame once; then three rounds of them must not allocate.
+// Returns the allocations counted, and the formats seen (so that the test can check it covered all).
+template <typename Detector, typename Result>
+long long allocations_after_warm_up(Detector& detector, Result& result, const std::vector<Image>& frames,
+                                    std::vector<PixelFormat>& formats) {
+  for (const Image& frame : frames) detector.detect(frame.view(), result);
+  counting = true;
+  allocations = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (const Image& frame : frames) detector.detect(frame.view(), result);
+  }
+  counting = false;
+  formats.clear();
+  for (const Image& frame : frames)
+    if (std::find(formats.begin(), formats.end(), frame.format()) == formats.end()) formats.push_back(frame.format());
+  return allocations.load();
+}
 
 TEST(NoAllocation, CountingWorks) {
   counting = true;
@@ -69,6 +102,61 @@ TEST(NoAllocation, RobustModeFramesAfterTheFirstAllocateNothing) {
   }
   counting = false;
   EXPECT_EQ(allocations.load(), 0);
+}
+
+// Colour frames with white lines on green at several positions (they have segments, candidates
+// and a boundary, which size most buffers), and a noisy one.
+std::vector<Image> line_frames() {
+  std::vector<Image> frames;
+  for (int i = 0; i < 6; ++i) {
+    Image frame(320, 200, PixelFormat::rgb8);
+    for (int y = 0; y < 200; ++y)
+      for (int x = 0; x < 320; ++x) {
+        std::uint8_t* p = frame.row(y) + 3 * x;
+        const bool line = std::abs(y - (40 + 20 * i)) <= 2 || std::abs(x - (50 + 30 * i) - y / 3) <= 2;
+        p[0] = line ? 230 : 40, p[1] = line ? 230 : 130, p[2] = line ? 230 : 45;
+      }
+    frames.push_back(std::move(frame));
+  }
+  const Image noise = test::noise_image(320, 200, 7);
+  Image colour_noise(320, 200, PixelFormat::rgb8);
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 320; ++x)
+      for (int c = 0; c < 3; ++c) colour_noise.row(y)[3 * x + c] = noise.row(y)[(x + 97 * c) % 320];
+  frames.push_back(std::move(colour_noise));
+  return frames;
+}
+
+TEST(NoAllocation, PaperModeInEveryPixelFormat) {
+  PaperDetector detector;
+  PaperResult result;
+  std::vector<PixelFormat> formats;
+  EXPECT_EQ(allocations_after_warm_up(detector, result, in_every_format(line_frames()), formats), 0);
+  EXPECT_EQ(formats.size(), std::size(kAllFormats));
+}
+
+TEST(NoAllocation, RobustModeInEveryPixelFormat) {
+  RobustDetector detector;
+  RobustResult result;
+  std::vector<PixelFormat> formats;
+  EXPECT_EQ(allocations_after_warm_up(detector, result, in_every_format(line_frames()), formats), 0);
+  EXPECT_EQ(formats.size(), std::size(kAllFormats));
+}
+
+TEST(NoAllocation, EachFormatOnItsOwn) {
+  // A detector that only ever sees one format (a camera's) allocates nothing after its first frames.
+  for (PixelFormat format : kAllFormats) {
+    std::vector<Image> frames;
+    for (const Image& frame : line_frames()) frames.push_back(test::in_format(frame, format));
+    std::vector<PixelFormat> formats;
+    PaperDetector paper;
+    PaperResult paper_result;
+    EXPECT_EQ(allocations_after_warm_up(paper, paper_result, frames, formats), 0) << "paper, format " << int(format);
+    RobustDetector robust;
+    RobustResult robust_result;
+    EXPECT_EQ(allocations_after_warm_up(robust, robust_result, frames, formats), 0) << "robust, format " << int(format);
+    EXPECT_EQ(formats, std::vector<PixelFormat>{format});
+  }
 }
 
 }  // namespace

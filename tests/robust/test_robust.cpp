@@ -185,6 +185,34 @@ TEST(Stripes, ScanSignalOfEachFormatByHand) {
   EXPECT_NEAR(signal_at(yuyv, 0, 0, PixelFormat::yuyv8, ScanSignal::min_channel), 120, 1);
   EXPECT_NEAR(signal_at(yuyv, 2, 1, PixelFormat::yuyv8, ScanSignal::min_channel), 60, 1);
   EXPECT_EQ(signal_at(yuyv, 2, 1, PixelFormat::yuyv8, ScanSignal::luma), 60);
+  // Four bytes per pixel: alpha (here 0 and 255, the extremes) is ignored.
+  const std::uint8_t rgba[4] = {200, 90, 30, 0}, bgra[4] = {30, 90, 200, 255};
+  EXPECT_EQ(signal_at(rgba, 0, 0, PixelFormat::rgba8, ScanSignal::min_channel), 30);
+  EXPECT_EQ(signal_at(bgra, 0, 0, PixelFormat::bgra8, ScanSignal::min_channel), 30);
+  EXPECT_EQ(signal_at(rgba, 0, 0, PixelFormat::rgba8, ScanSignal::luma), (77 * 200 + 150 * 90 + 29 * 30 + 128) >> 8);
+  EXPECT_EQ(signal_at(bgra, 0, 0, PixelFormat::bgra8, ScanSignal::luma), (77 * 200 + 150 * 90 + 29 * 30 + 128) >> 8);
+  // U Y0 V Y1: the same pair as yuyv above, its bytes reordered.
+  const std::uint8_t uyvy[4] = {128, 120, 128, 60};
+  EXPECT_EQ(signal_at(uyvy, 0, 0, PixelFormat::uyvy8, ScanSignal::min_channel),
+            signal_at(yuyv, 0, 0, PixelFormat::yuyv8, ScanSignal::min_channel));
+  EXPECT_EQ(signal_at(uyvy, 2, 1, PixelFormat::uyvy8, ScanSignal::min_channel),
+            signal_at(yuyv, 2, 1, PixelFormat::yuyv8, ScanSignal::min_channel));
+  EXPECT_EQ(signal_at(uyvy, 0, 0, PixelFormat::uyvy8, ScanSignal::luma), 120);
+  EXPECT_EQ(signal_at(uyvy, 2, 1, PixelFormat::uyvy8, ScanSignal::luma), 60);
+  // Colour: a red pixel's chroma and greenness in every colour format.
+  const std::uint8_t red_rgba[4] = {220, 20, 30, 7}, red_bgra[4] = {30, 20, 220, 7};
+  const PixelColour c = read_colour(red_rgba, 0, 0, PixelFormat::rgba8);
+  EXPECT_EQ(c.chroma, 200);
+  EXPECT_EQ(c.greenness, 20 - 220);
+  EXPECT_EQ(read_colour(red_bgra, 0, 0, PixelFormat::bgra8).greenness, c.greenness);
+  const std::uint8_t yuyv_red[4] = {80, 90, 82, 240}, uyvy_red[4] = {90, 80, 240, 82};
+  for (int x = 0; x < 2; ++x) {
+    const PixelColour a = read_colour(yuyv_red, 2 * x, x, PixelFormat::yuyv8), b = read_colour(uyvy_red, 2 * x, x, PixelFormat::uyvy8);
+    EXPECT_EQ(a.luma, b.luma);
+    EXPECT_EQ(a.chroma, b.chroma);
+    EXPECT_EQ(a.greenness, b.greenness);
+    EXPECT_LT(b.greenness, -50);  // red
+  }
 }
 
 TEST(Stripes, YuyvMinChannelIsExactlyTheMinimumOfTheConvertedChannels) {
@@ -215,6 +243,20 @@ TEST(Stripes, YuyvMinChannelIsExactlyTheMinimumOfTheConvertedChannels) {
     EXPECT_EQ(m[static_cast<std::size_t>(x / 2)], yuv_min_offset(row[static_cast<std::size_t>(4 * (x / 2) + 1)],
                                                                  row[static_cast<std::size_t>(4 * (x / 2) + 3)]));
   }
+  // The same bytes read as UYVY, by the row helper and per pixel.
+  robust::uyvy_row_min_channel(row.data(), out.data(), 64);
+  for (int x = 0; x < 64; ++x) {
+    EXPECT_EQ(out[static_cast<std::size_t>(x)], signal_at(row.data(), 2 * x, x, PixelFormat::uyvy8, ScanSignal::min_channel)) << x;
+  }
+  // And the four-byte helpers against the per-pixel function.
+  std::vector<std::uint8_t> row4(4 * 48), out4(48);
+  for (std::uint8_t& byte : row4) byte = static_cast<std::uint8_t>(random() % 256);
+  robust::row4_min_channel(row4.data(), out4.data(), 48);
+  for (int x = 0; x < 48; ++x) EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::rgba8, ScanSignal::min_channel));
+  robust::rgba_row_luma(row4.data(), out4.data(), 48);
+  for (int x = 0; x < 48; ++x) EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::rgba8, ScanSignal::luma));
+  robust::bgra_row_luma(row4.data(), out4.data(), 48);
+  for (int x = 0; x < 48; ++x) EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::bgra8, ScanSignal::luma));
 }
 
 TEST(Stripes, ALineOnSunlitTexturedGrassIsFoundInMinChannel) {

@@ -1,6 +1,7 @@
 #include "support/synthetic.hpp"
 
 #include <set>
+#include <stdexcept>
 #include <utility>
 
 #include "fieldline/selection_grid.hpp"
@@ -13,6 +14,51 @@ Image rectangle_image(int width, int height, int x0, int y0, int x1, int y1, std
   for (int y = y0; y <= y1; ++y)
     for (int x = x0; x <= x1; ++x) image.row(y)[x] = foreground;
   return image;
+}
+
+Image in_format(const Image& rgb, PixelFormat format) {
+  if (rgb.format() != PixelFormat::rgb8) throw std::invalid_argument("in_format needs an rgb8 image");
+  Image out;
+  switch (format) {
+    case PixelFormat::grey8:
+      to_grey(rgb.view(), out);
+      return out;
+    case PixelFormat::rgb8:
+      return rgb;
+    case PixelFormat::yuyv8:
+      to_yuyv(rgb.view(), out);
+      return out;
+    case PixelFormat::uyvy8: {
+      Image yuyv;
+      to_yuyv(rgb.view(), yuyv);
+      out.resize(yuyv.width(), yuyv.height(), PixelFormat::uyvy8);
+      for (int y = 0; y < out.height(); ++y)
+        for (int x = 0; x < out.width(); x += 2) {
+          const std::uint8_t* in = yuyv.row(y) + 2 * x;  // Y0 U Y1 V
+          std::uint8_t* pair = out.row(y) + 2 * x;       // U Y0 V Y1
+          pair[0] = in[1], pair[1] = in[0], pair[2] = in[3], pair[3] = in[2];
+        }
+      return out;
+    }
+    case PixelFormat::bgr8:
+    case PixelFormat::rgba8:
+    case PixelFormat::bgra8: {
+      out.resize(rgb.width(), rgb.height(), format);
+      const int bpp = bytes_per_pixel(format);
+      const int red = format == PixelFormat::rgba8 ? 0 : 2;
+      for (int y = 0; y < rgb.height(); ++y)
+        for (int x = 0; x < rgb.width(); ++x) {
+          const std::uint8_t* in = rgb.row(y) + 3 * x;
+          std::uint8_t* p = out.row(y) + bpp * x;
+          p[red] = in[0];
+          p[1] = in[1];
+          p[2 - red] = in[2];
+          if (bpp == 4) p[3] = static_cast<std::uint8_t>(x * 37 + y * 101);  // alpha: must be ignored
+        }
+      return out;
+    }
+  }
+  throw std::invalid_argument("in_format: unknown pixel format");
 }
 
 int uniform(std::mt19937& engine, int low, int high) {

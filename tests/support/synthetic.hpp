@@ -18,6 +18,11 @@ Image rectangle_image(int width, int height, int x0, int y0, int x1, int y1, std
 /// Uniform grey noise in 0..255.
 Image noise_image(int width, int height, std::uint32_t seed);
 
+/// The same pixels as `rgb` (rgb8) in `format`: grey8 by to_grey, yuyv8 by to_yuyv, uyvy8 as that
+/// yuyv8 image with each pair's bytes reordered, bgr8/rgba8/bgra8 by reordering (alpha is set to
+/// a pattern that varies per pixel, so that a reader that does not ignore it changes the result).
+Image in_format(const Image& rgb, PixelFormat format);
+
 /// Uniform integer in [low, high] from the raw engine output (portable, unlike the distributions).
 int uniform(std::mt19937& engine, int low, int high);
 

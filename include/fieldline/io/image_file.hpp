@@ -53,7 +53,8 @@ Image decode_png(const std::uint8_t* bytes, std::size_t size);
 Image decode_jpeg(const std::uint8_t* bytes, std::size_t size);
 /// Throws ImageFileError if width x height is zero or over the caps.
 void check_decoded_size(long long width, long long height);
-/// A packed copy for the encoders: grey8 stays grey8, bgr8 and yuyv8 become rgb8.
+/// A packed copy for the encoders: grey8 stays grey8, every other format becomes rgb8 (alpha
+/// dropped, YUV converted).
 Image packed_copy(const ImageView& image);
 }  // namespace detail
 

@@ -2,19 +2,24 @@
 // Robust mode, stage 1: where to look. The paper's radial rays cover far parts of the field only
 // sparsely, so the default is a grid: vertical scan lines (bottom to top, outwards from the
 // robot, which also finds the field boundary) and horizontal ones, denser towards the top of the
-// image, where lines appear thinner.
+// image, where lines appear thinner. (The scan lines themselves are private to the library.)
 
 #include <cstdint>
-#include <vector>
 
 #include "fieldline/detection_lines.hpp"
-#include "fieldline/image.hpp"
 
 namespace fieldline {
 
 enum class ScanPattern : std::uint8_t {
   grid,    ///< vertical and horizontal scan lines
   radial,  ///< the paper's detection lines (DetectionLineParams)
+};
+
+/// What the stripes are found in, along each scan line (StripeParams::signal).
+enum class ScanSignal : std::uint8_t {
+  luma,         ///< Y of BT.601
+  min_channel,  ///< min(R, G, B): a white line is bright in all three channels, grass (sun-lit or
+                ///< not) in green mostly, so a line keeps its contrast under green-tinted light
 };
 
 struct ScanLineParams {
@@ -36,40 +41,5 @@ struct ScanLineParams {
 
 /// Throws std::invalid_argument naming the field when a value is out of range.
 void validate(const ScanLineParams& params);
-
-/// Scan lines as pixel runs, with their byte offsets for one image layout.
-struct ScanLines {
-  int width = 0, height = 0;
-  std::ptrdiff_t stride = 0;
-  PixelFormat format = PixelFormat::grey8;
-  std::vector<PixelPoint> pixels;
-  std::vector<std::ptrdiff_t> offsets;   ///< byte offset of each pixel in the layout
-  std::vector<std::uint32_t> begin;      ///< count() + 1 offsets into `pixels`
-  std::vector<std::uint8_t> vertical;    ///< per scan line: 1 for a bottom-to-top column
-  /// Per scan line: its first pixel and, for a grid line, the step to the next pixel ({0, 0} for
-  /// the radial pattern's rays). Per-frame code computes a grid line's pixels from these rather
-  /// than reading `pixels` and `offsets`, which are large and, in a frame's cold cache, slow.
-  std::vector<PixelPoint> start, step;
-  int column_step = 1;                   ///< pixels between two samples of a column
-  int count() const { return static_cast<int>(vertical.size()); }
-  /// Pixel i of scan line `scan`, and its byte offset in the layout.
-  PixelPoint pixel_of(int scan, int i) const {
-    const auto s = static_cast<std::size_t>(scan);
-    if (step[s].x == 0 && step[s].y == 0) return pixels[begin[s] + static_cast<std::uint32_t>(i)];
-    return {start[s].x + i * step[s].x, start[s].y + i * step[s].y};
-  }
-  std::ptrdiff_t offset_of(int scan, int i) const {
-    const auto s = static_cast<std::size_t>(scan);
-    if (step[s].x == 0 && step[s].y == 0) return offsets[begin[s] + static_cast<std::uint32_t>(i)];
-    const PixelPoint p = pixel_of(scan, i);
-    return p.y * stride + p.x * static_cast<std::ptrdiff_t>(bytes_per_pixel(format));
-  }
-  bool matches(const ImageView& image) const {
-    return width == image.width && height == image.height && stride == image.stride && format == image.format;
-  }
-};
-
-/// Builds the scan lines for `image`'s layout into `lines`, reusing memory.
-void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanLines& lines);
 
 }  // namespace fieldline

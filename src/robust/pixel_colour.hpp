@@ -1,11 +1,13 @@
 #pragma once
 // What robust mode needs of a pixel: its luma, how green it is, and how colourful, for every
 // input format (grey has no colour: greenness and chroma are 0 and colour tests are skipped).
+// Private to the library (src/robust): the robust stages and their tests include it.
 
 #include <algorithm>
 #include <cstdint>
 
 #include "fieldline/image.hpp"
+#include "fieldline/robust/scan_lines.hpp"  // ScanSignal
 
 namespace fieldline {
 
@@ -26,7 +28,26 @@ inline PixelColour colour_of_rgb(int r, int g, int b) {
   return c;
 }
 
-/// The pixel at byte offset `offset` of a pixel whose x is `x` (yuyv8 shares chroma per pair).
+/// Where a 4:2:2 format keeps its bytes: a pixel's Y at `y` from its 2-byte slot (byte offset
+/// 2 x), the pair's U and V at `u` and `v` from the pair's start (the even pixel's slot).
+struct Yuv422Layout {
+  int y, u, v;
+};
+constexpr Yuv422Layout kYuyvLayout{0, 1, 3};  // Y0 U Y1 V
+constexpr Yuv422Layout kUyvyLayout{1, 0, 2};  // U Y0 V Y1
+
+/// The colour of the pixel whose 2-byte slot is at `p` and whose x is `x`.
+inline PixelColour yuv422_colour(const std::uint8_t* p, int x, Yuv422Layout layout) {
+  const std::uint8_t* pair = p - (x & 1) * 2;
+  std::uint8_t r, g, b;
+  yuv_to_rgb(p[layout.y], pair[layout.u], pair[layout.v], r, g, b);
+  PixelColour c = colour_of_rgb(r, g, b);
+  c.luma = p[layout.y];
+  return c;
+}
+
+/// The pixel at byte offset `offset` of a pixel whose x is `x` (yuyv8 and uyvy8 share chroma per
+/// pair; rgba8 and bgra8 ignore alpha).
 inline PixelColour read_colour(const std::uint8_t* data, std::ptrdiff_t offset, int x, PixelFormat format) {
   const std::uint8_t* p = data + offset;
   switch (format) {
@@ -39,24 +60,17 @@ inline PixelColour read_colour(const std::uint8_t* data, std::ptrdiff_t offset, 
       return colour_of_rgb(p[0], p[1], p[2]);
     case PixelFormat::bgr8:
       return colour_of_rgb(p[2], p[1], p[0]);
-    case PixelFormat::yuyv8: {
-      const std::uint8_t* pair = p - (x & 1) * 2;  // Y0 U Y1 V
-      std::uint8_t r, g, b;
-      yuv_to_rgb(p[0], pair[1], pair[3], r, g, b);
-      PixelColour c = colour_of_rgb(r, g, b);
-      c.luma = p[0];
-      return c;
-    }
+    case PixelFormat::rgba8:
+      return colour_of_rgb(p[0], p[1], p[2]);
+    case PixelFormat::bgra8:
+      return colour_of_rgb(p[2], p[1], p[0]);
+    case PixelFormat::yuyv8:
+      return yuv422_colour(p, x, kYuyvLayout);
+    case PixelFormat::uyvy8:
+      return yuv422_colour(p, x, kUyvyLayout);
   }
   return {};
 }
-
-/// What the stripes are found in, along each scan line.
-enum class ScanSignal : std::uint8_t {
-  luma,         ///< Y of BT.601
-  min_channel,  ///< min(R, G, B): a white line is bright in all three channels, grass (sun-lit or
-                ///< not) in green mostly, so a line keeps its contrast under green-tinted light
-};
 
 inline std::uint8_t min_channel(std::uint8_t r, std::uint8_t g, std::uint8_t b) { return std::min({r, g, b}); }
 
@@ -73,15 +87,17 @@ inline std::uint8_t signal_at(const std::uint8_t* data, std::ptrdiff_t offset, i
   const std::uint8_t* p = data + offset;
   if (format == PixelFormat::grey8) return p[0];
   if (signal == ScanSignal::luma) {
-    if (format == PixelFormat::rgb8) return luma(p[0], p[1], p[2]);
-    if (format == PixelFormat::bgr8) return luma(p[2], p[1], p[0]);
+    if (format == PixelFormat::rgb8 || format == PixelFormat::rgba8) return luma(p[0], p[1], p[2]);
+    if (format == PixelFormat::bgr8 || format == PixelFormat::bgra8) return luma(p[2], p[1], p[0]);
+    if (format == PixelFormat::uyvy8) return p[1];  // Y
     return p[0];  // yuyv8: Y
   }
-  if (format == PixelFormat::yuyv8) {
-    const std::uint8_t* pair = p - (x & 1) * 2;  // Y0 U Y1 V
-    return clamp_byte(p[0] + yuv_min_offset(pair[1], pair[3]));
+  if (format == PixelFormat::yuyv8 || format == PixelFormat::uyvy8) {
+    const Yuv422Layout layout = format == PixelFormat::yuyv8 ? kYuyvLayout : kUyvyLayout;
+    const std::uint8_t* pair = p - (x & 1) * 2;
+    return clamp_byte(p[layout.y] + yuv_min_offset(pair[layout.u], pair[layout.v]));
   }
-  return min_channel(p[0], p[1], p[2]);  // the order of R and B does not matter
+  return min_channel(p[0], p[1], p[2]);  // the order of R and B does not matter (alpha ignored)
 }
 
 /// Luma at (x, y), clamped into the image.
