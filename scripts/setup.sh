@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev                        # fieldline::localization: small matrices
   libgtest-dev libbenchmark-dev        # tests and benchmarks
   valgrind                             # the instruction-count regression test (callgrind)
+  libopencv-core-dev                   # the OpenCV adapter's test (include/fieldline/opencv.hpp); core only, small
 )
 # Peers for bench/compare_peers.cpp (OpenCV's line detectors), only when asked for: they are large.
 if [ "${FIELDLINE_WITH_OPENCV:-0}" = "1" ]; then

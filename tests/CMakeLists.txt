@@ -29,6 +29,26 @@ fieldline_test(test_no_allocation core/test_no_allocation.cpp)
 fieldline_test(test_pixel_formats core/test_pixel_formats.cpp)  # every format, both detectors
 target_link_libraries(test_pixel_formats PRIVATE fieldline_truth)
 
+# ---- The OpenCV adapter (include/fieldline/opencv.hpp, header-only), where OpenCV's core is found:
+# by its CMake package, else by header and library (Debian's libopencv-core-dev ships no CMake
+# package; scripts/setup.sh installs it).
+find_package(OpenCV QUIET COMPONENTS core)
+if(OpenCV_FOUND)
+  set(FIELDLINE_OPENCV_CORE opencv_core)
+  set(FIELDLINE_OPENCV_INCLUDE ${OpenCV_INCLUDE_DIRS})
+else()
+  find_path(FIELDLINE_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4)
+  find_library(FIELDLINE_OPENCV_CORE opencv_core)
+endif()
+if(FIELDLINE_OPENCV_INCLUDE AND FIELDLINE_OPENCV_CORE)
+  fieldline_test(test_opencv_adapter opencv/test_opencv_adapter.cpp)
+  target_link_libraries(test_opencv_adapter PRIVATE fieldline_truth ${FIELDLINE_OPENCV_CORE})
+  target_include_directories(test_opencv_adapter SYSTEM PRIVATE ${FIELDLINE_OPENCV_INCLUDE})
+else()
+  fieldline_skipped_test(opencv.adapter "OpenCV not found (apt-get install libopencv-core-dev)")
+endif()
+# ---- end of the OpenCV adapter
+
 if(TARGET fieldline_io)
 fieldline_test(test_image_file io/test_image_file.cpp)
 target_link_libraries(test_image_file PRIVATE fieldline_io PkgConfig::TURBOJPEG)
