@@ -120,6 +120,65 @@ void BM_RobustFrameYuyv(benchmark::State& state) {
   run_frames(state, frames.size(), [&](std::size_t i) { detector.detect(frames[i].view(), result); });
 }
 
+// The suite's rgb8 frames in another format, as cameras deliver them (converted before timing):
+// rgba8/bgra8 with an alpha byte, uyvy8 as the yuyv8 conversion with each pair reordered.
+Image in_format(const Image& rgb, PixelFormat format) {
+  Image out;
+  if (format == PixelFormat::yuyv8 || format == PixelFormat::uyvy8) {
+    to_yuyv(rgb.view(), out);
+    if (format == PixelFormat::uyvy8) {
+      Image uyvy(out.width(), out.height(), PixelFormat::uyvy8);
+      for (int y = 0; y < out.height(); ++y)
+        for (int x = 0; x < 2 * out.width(); x += 4) {
+          const std::uint8_t* in = out.row(y) + x;
+          std::uint8_t* p = uyvy.row(y) + x;
+          p[0] = in[1], p[1] = in[0], p[2] = in[3], p[3] = in[2];
+        }
+      return uyvy;
+    }
+    return out;
+  }
+  if (format == PixelFormat::rgb8) return rgb;
+  const int bpp = bytes_per_pixel(format);
+  const int red = format == PixelFormat::rgba8 || format == PixelFormat::rgb8 ? 0 : 2;
+  out = Image(rgb.width(), rgb.height(), format, 255);
+  for (int y = 0; y < rgb.height(); ++y)
+    for (int x = 0; x < rgb.width(); ++x) {
+      const std::uint8_t* in = rgb.row(y) + 3 * x;
+      std::uint8_t* p = out.row(y) + bpp * x;
+      p[red] = in[0], p[1] = in[1], p[2 - red] = in[2];
+    }
+  return out;
+}
+
+// Robust and paper mode on the suite's frames in `format` (rgb8 and yuyv8 beside the others, in
+// the same run, so that their per-frame cost is compared like for like).
+void frames_in_format(benchmark::State& state, PixelFormat format, bool robust) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  std::vector<Image> frames;
+  for (const BenchImage* input : inputs) frames.push_back(in_format(input->colour, format));
+  if (robust) {
+    RobustDetector detector;
+    RobustResult result;
+    run_frames(state, frames.size(), [&](std::size_t i) { detector.detect(frames[i].view(), result); });
+  } else {
+    PaperDetector detector;
+    PaperResult result;
+    run_frames(state, frames.size(), [&](std::size_t i) { detector.detect(frames[i].view(), result); });
+  }
+}
+void BM_RobustFormat_rgb8(benchmark::State& state) { frames_in_format(state, PixelFormat::rgb8, true); }
+void BM_RobustFormat_bgr8(benchmark::State& state) { frames_in_format(state, PixelFormat::bgr8, true); }
+void BM_RobustFormat_rgba8(benchmark::State& state) { frames_in_format(state, PixelFormat::rgba8, true); }
+void BM_RobustFormat_bgra8(benchmark::State& state) { frames_in_format(state, PixelFormat::bgra8, true); }
+void BM_RobustFormat_yuyv8(benchmark::State& state) { frames_in_format(state, PixelFormat::yuyv8, true); }
+void BM_RobustFormat_uyvy8(benchmark::State& state) { frames_in_format(state, PixelFormat::uyvy8, true); }
+void BM_PaperFormat_rgb8(benchmark::State& state) { frames_in_format(state, PixelFormat::rgb8, false); }
+void BM_PaperFormat_rgba8(benchmark::State& state) { frames_in_format(state, PixelFormat::rgba8, false); }
+void BM_PaperFormat_bgra8(benchmark::State& state) { frames_in_format(state, PixelFormat::bgra8, false); }
+void BM_PaperFormat_yuyv8(benchmark::State& state) { frames_in_format(state, PixelFormat::yuyv8, false); }
+void BM_PaperFormat_uyvy8(benchmark::State& state) { frames_in_format(state, PixelFormat::uyvy8, false); }
+
 // Robust mode's worst case: colour noise, every scan pixel an edge; bounded by its caps.
 void BM_RobustUniformNoiseFrame(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
@@ -333,6 +392,17 @@ BENCHMARK(BM_PaperFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColourColdCache)->Apply(sizes)->Unit(benchmark::kMicrosecond)->Iterations(600);
 BENCHMARK(BM_RobustFrameYuyv)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFormat_rgb8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFormat_bgr8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFormat_rgba8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFormat_bgra8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFormat_yuyv8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RobustFormat_uyvy8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperFormat_rgb8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperFormat_rgba8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperFormat_bgra8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperFormat_yuyv8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PaperFormat_uyvy8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustUniformNoiseFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scan)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Select)->Apply(sizes)->Unit(benchmark::kMicrosecond);

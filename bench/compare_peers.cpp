@@ -49,8 +49,7 @@ std::vector<Peer> make_peers(const RobustParams& robust_params, std::shared_ptr<
   auto result = std::make_shared<PaperResult>();
   peers.push_back({"fieldline paper mode", "the paper's: 64 rays, trigger 50, cell 20, tolerance 5", false,
                    [detector, result](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
-                     detector->detect(ImageView{grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step),
-                                                PixelFormat::grey8},
+                     detector->detect(ImageView::grey8(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step)),
                                       *result);
                      out.clear();
                      for (const Segment& s : result->segments)
@@ -60,8 +59,9 @@ std::vector<Peer> make_peers(const RobustParams& robust_params, std::shared_ptr<
   robust_result = std::make_shared<RobustResult>();
   peers.push_back({"fieldline robust mode", "its defaults (RobustParams{}) unless --robust-config is given, RGB input", true,
                    [robust, robust_result](const cv::Mat& image, std::vector<DetectedSegment>& out) {
-                     robust->detect(ImageView{image.data, image.cols, image.rows, static_cast<std::ptrdiff_t>(image.step),
-                                              image.channels() == 3 ? PixelFormat::rgb8 : PixelFormat::grey8},
+                     robust->detect(ImageView::from(image.data, image.cols, image.rows,
+                                                    image.channels() == 3 ? PixelFormat::rgb8 : PixelFormat::grey8,
+                                                    static_cast<std::ptrdiff_t>(image.step)),
                                     *robust_result);
                      out.clear();
                      for (const RobustSegment& s : robust_result->segments) out.push_back({s.start.x, s.start.y, s.end.x, s.end.y});
