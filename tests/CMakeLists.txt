@@ -31,12 +31,12 @@ target_link_libraries(test_pixel_formats PRIVATE fieldline_truth)
 
 # ---- The OpenCV adapter (include/fieldline/opencv.hpp, header-only), where OpenCV's core is found:
 # by its CMake package, else by header and library (Debian's libopencv-core-dev ships no CMake
-# package; scripts/setup.sh installs it).
+# package; scripts/setup.sh installs it), not in a cross build unless OpenCV's package is found.
 find_package(OpenCV QUIET COMPONENTS core)
 if(OpenCV_FOUND)
   set(FIELDLINE_OPENCV_CORE opencv_core)
   set(FIELDLINE_OPENCV_INCLUDE ${OpenCV_INCLUDE_DIRS})
-else()
+elseif(NOT CMAKE_CROSSCOMPILING)  # a cross build could find the host's library this way
   find_path(FIELDLINE_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4)
   find_library(FIELDLINE_OPENCV_CORE opencv_core)
 endif()

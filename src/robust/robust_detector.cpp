@@ -96,7 +96,7 @@ void read_columns_3(const ImageView& image, const ScanLines& lines, const std::v
   }
 }
 
-// Two bytes per pixel, 4:2:2 with the byte layout L (yuyv8 or uyvy8): column k's pixel is
+// Two bytes per pixel, 4:2:2 with Y, U, V at Yuv422Layout's offsets (yuyv8 or uyvy8): column k's pixel is
 // x = at[k] / 2, its pair starts at the even pixel.
 template <int Y, int U, int V>
 void read_columns_422(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,

@@ -135,6 +135,16 @@ TEST(Png, RoundTripGreyAndColour) {
   EXPECT_EQ(decoded.data()[2], 1);
 }
 
+TEST(Png, FourByteAndUyvyFormatsAreStoredAsTheirRgb) {
+  // rgba8 and bgra8 as the rgb8 they hold (alpha dropped); uyvy8 as the yuyv8 it reorders.
+  const Image rgb = gradient(16, 9, PixelFormat::rgb8);
+  for (PixelFormat format : {PixelFormat::rgba8, PixelFormat::bgra8, PixelFormat::bgr8}) {
+    EXPECT_TRUE(same_pixels(decode(encode_png(test::in_format(rgb, format).view())), rgb)) << int(format);
+  }
+  const Image from_yuyv = decode(encode_png(test::in_format(rgb, PixelFormat::yuyv8).view()));
+  EXPECT_TRUE(same_pixels(decode(encode_png(test::in_format(rgb, PixelFormat::uyvy8).view())), from_yuyv));
+}
+
 TEST(Png, TruncatedOrCorrupt) {
   const auto png = encode_png(test::noise_image(64, 64, 3).view());
   for (std::size_t keep : {std::size_t{8}, std::size_t{20}, std::size_t{40}, png.size() / 2, png.size() - 12}) {

@@ -40,7 +40,8 @@ Image read_image(const std::string& path);
 /// Reads a whole file into memory (used by read_image). Throws ImageFileError.
 std::vector<std::uint8_t> read_file_bytes(const std::string& path);
 
-/// Encoders, for figures and test data. Colour is stored as RGB; bgr8 is reordered.
+/// Encoders, for figures and test data. Colour is stored as RGB; bgr8, rgba8 and bgra8 are
+/// reordered (alpha dropped), yuyv8 and uyvy8 converted.
 std::vector<std::uint8_t> encode_png(const ImageView& image);
 /// quality 1..100.
 std::vector<std::uint8_t> encode_jpeg(const ImageView& image, int quality = 90);
