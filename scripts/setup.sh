@@ -13,6 +13,7 @@ packages=(
   valgrind                             # the instruction-count regression test (callgrind)
   pybind11-dev python3-dev python3-numpy   # the Python module (python/), for Debian's /usr/bin/python3
   python3-pytest python3-matplotlib        # its tests, and the README's Python example
+  libopencv-core-dev                   # the OpenCV adapter's test (include/fieldline/opencv.hpp); core only, small
 )
 # Peers for bench/compare_peers.cpp (OpenCV's line detectors), only when asked for: they are large.
 if [ "${FIELDLINE_WITH_OPENCV:-0}" = "1" ]; then

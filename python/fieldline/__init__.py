@@ -60,8 +60,8 @@ def _params_key(params):
 def detect(image, params=None, mode=None, format=None):
     """Detects field lines in one image with a cached detector; returns a RobustResult or PaperResult.
 
-    image: uint8 numpy array: H x W grey, H x W x 3 RGB (format="bgr" for OpenCV's order) or
-    H x W x 2 YUYV; read in place (see RobustDetector.detect for the stride rules).
+    image: uint8 numpy array: H x W grey, H x W x 3 RGB (format="bgr" for OpenCV's order),
+    H x W x 4 RGBA (format="bgra"), or H x W x 2 YUYV (format="uyvy"); read in place (see RobustDetector.detect for the stride rules).
     params: None, a dict or a YAML file path (as RobustDetector). mode: "robust" or "paper"; None
     takes the params' `mode` (robust by default). Detectors are cached per thread and per
     (mode, params); a YAML file is read once, on first use (pass a dict to change it per call).

@@ -12,14 +12,18 @@ PixelFormat format_from_name(const std::string& name, int channels) {
     if (channels == 1) return PixelFormat::grey8;
     if (channels == 3) return PixelFormat::rgb8;
     if (channels == 2) return PixelFormat::yuyv8;
-    throw std::invalid_argument("image must be H x W (grey), H x W x 3 (rgb or bgr) or H x W x 2 (yuyv), got " +
-                                std::to_string(channels) + " channels");
+    if (channels == 4) return PixelFormat::rgba8;
+    throw std::invalid_argument("image must be H x W (grey), H x W x 3 (rgb or bgr), H x W x 4 (rgba or bgra) or "
+                                "H x W x 2 (yuyv or uyvy), got " + std::to_string(channels) + " channels");
   }
   if (name == "grey" || name == "gray") return PixelFormat::grey8;
   if (name == "rgb") return PixelFormat::rgb8;
   if (name == "bgr") return PixelFormat::bgr8;
   if (name == "yuyv") return PixelFormat::yuyv8;
-  throw std::invalid_argument("format must be 'grey', 'rgb', 'bgr' or 'yuyv', got '" + name + "'");
+  if (name == "rgba") return PixelFormat::rgba8;
+  if (name == "bgra") return PixelFormat::bgra8;
+  if (name == "uyvy") return PixelFormat::uyvy8;
+  throw std::invalid_argument("format must be 'grey', 'rgb', 'bgr', 'rgba', 'bgra', 'yuyv' or 'uyvy', got '" + name + "'");
 }
 
 const char* format_name(PixelFormat format) {
@@ -32,6 +36,12 @@ const char* format_name(PixelFormat format) {
       return "bgr";
     case PixelFormat::yuyv8:
       return "yuyv";
+    case PixelFormat::rgba8:
+      return "rgba";
+    case PixelFormat::bgra8:
+      return "bgra";
+    case PixelFormat::uyvy8:
+      return "uyvy";
   }
   return "unknown";
 }
@@ -42,7 +52,7 @@ ImageView view_of(const py::array& array, const std::string& format_text) {
   }
   const py::ssize_t ndim = array.ndim();
   if (ndim != 2 && ndim != 3) {
-    throw std::invalid_argument("image must be H x W, H x W x 3 or H x W x 2, got " + std::to_string(ndim) +
+    throw std::invalid_argument("image must be H x W, H x W x 2, 3 or 4, got " + std::to_string(ndim) +
                                 " dimensions");
   }
   const int channels = ndim == 2 ? 1 : static_cast<int>(array.shape(2));

@@ -53,6 +53,8 @@ def test_format_inference(sample):
     assert fieldline._core._input_view(sample)[4] == "rgb"
     assert fieldline._core._input_view(sample, "bgr")[4] == "bgr"
     assert fieldline._core._input_view(np.zeros((4, 8, 2), np.uint8))[4] == "yuyv"
+    assert fieldline._core._input_view(np.zeros((4, 8, 4), np.uint8))[4] == "rgba"
+    assert fieldline._core._input_view(np.zeros((4, 8, 2), np.uint8), "uyvy")[4] == "uyvy"
     # Grey input has no field boundary; colour does.
     assert len(fieldline.detect(grey).field_boundary) == 0
     assert len(fieldline.detect(sample).field_boundary) > 0
@@ -103,11 +105,11 @@ def test_stride_and_dtype_errors(sample):
         fieldline.detect(sample[::-1])
     with pytest.raises(ValueError, match="image must be a uint8 array, got dtype float32"):
         fieldline.detect(sample.astype(np.float32))
-    with pytest.raises(ValueError, match="got 4 channels"):
-        fieldline.detect(np.zeros((10, 10, 4), np.uint8))
+    with pytest.raises(ValueError, match="got 5 channels"):
+        fieldline.detect(np.zeros((10, 10, 5), np.uint8))
     with pytest.raises(ValueError, match="format 'rgb' needs an H x W x 3 array, got 1 channels"):
         fieldline.detect(np.zeros((10, 10), np.uint8), format="rgb")
-    with pytest.raises(ValueError, match="format must be 'grey', 'rgb', 'bgr' or 'yuyv', got 'hsv'"):
+    with pytest.raises(ValueError, match="format must be 'grey', 'rgb', 'bgr', 'rgba', 'bgra', 'yuyv' or 'uyvy', got 'hsv'"):
         fieldline.detect(sample, format="hsv")
     with pytest.raises(ValueError, match="odd width|even"):
         fieldline.detect(np.zeros((10, 9, 2), np.uint8))
@@ -138,3 +140,12 @@ def test_read_only_and_foreign_buffers_are_read_in_place(sample):
     assert not frozen.flags.writeable
     assert fieldline._core._input_view(frozen)[0] == frozen.ctypes.data
     np.testing.assert_array_equal(fieldline.detect(frozen).segments, fieldline.detect(sample).segments)
+
+
+def test_four_channel_input_gives_the_rgb_segments(sample):
+    """rgba (the default for 4 channels) and bgra read the same pixels as rgb."""
+    rgba = np.concatenate([sample, np.full(sample.shape[:2] + (1,), 255, np.uint8)], axis=2)
+    bgra = np.ascontiguousarray(rgba[..., [2, 1, 0, 3]])
+    expected = fieldline.detect(sample).segments
+    np.testing.assert_array_equal(fieldline.detect(rgba).segments, expected)
+    np.testing.assert_array_equal(fieldline.detect(bgra, format="bgra").segments, expected)
