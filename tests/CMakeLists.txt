@@ -68,6 +68,19 @@ endif()
 # The README's programs (examples/): in the README verbatim, built, and run on a rendered frame.
 fieldline_test(test_readme_examples examples/test_readme_examples.cpp)
 target_compile_definitions(test_readme_examples PRIVATE FIELDLINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET fieldline)
+  # The README's first quick-start command (after setup.sh), into a scratch folder: the JSON and
+  # both robust figures must be written.
+  add_test(NAME examples.readme_quick_start
+           COMMAND bash -c "out=$(mktemp -d) && trap 'rm -rf $out' EXIT && cd ${PROJECT_SOURCE_DIR} && \
+$<TARGET_FILE:fieldline> detect data/samples/torso21_1.png --json $out/torso21_1.json --debug-dir $out && \
+test -s $out/torso21_1.json && test -s $out/torso21_1.robust_segments.png && test -s $out/torso21_1.robust_candidates.png")
+endif()
+if(TARGET fieldline_example_camera_buffers)
+  # On the bundled TORSO-21 sample: both detectors find segments (the output names them).
+  add_test(NAME examples.camera_buffers COMMAND fieldline_example_camera_buffers ${PROJECT_SOURCE_DIR}/data/samples/torso21_1.png)
+  set_tests_properties(examples.camera_buffers PROPERTIES PASS_REGULAR_EXPRESSION "paper: .*robust: \\(.*robust: trigger")
+endif()
 if(TARGET fieldline_example_on_your_robot AND TARGET fieldline)
   add_test(NAME examples.on_your_robot
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_on_your_robot.sh
