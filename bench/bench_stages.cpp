@@ -368,7 +368,8 @@ void BM_CollinearPoints(benchmark::State& state) {
   std::vector<ScanPoint> points;
   std::map<std::pair<int, int>, bool> used;
   while (static_cast<long>(points.size()) < state.range(0)) {
-    const ScanPoint p{static_cast<int>(engine() % 320), static_cast<int>(engine() % 200), static_cast<int>(engine() % 64)};
+    const ScanPoint p{static_cast<int>(engine() % 320), static_cast<int>(engine() % 200),
+                      static_cast<int>(engine() % 64)};
     if (used.emplace(std::pair{p.x, p.y}, true).second) points.push_back(p);
   }
   sort_points(points);
@@ -429,7 +430,8 @@ int main(int argc, char** argv) {
   }
   int rest_count = static_cast<int>(rest.size());
   benchmark::Initialize(&rest_count, rest.data());
-  fieldline::bench::images() = fieldline::bench::suite_images(FIELDLINE_SUITE, scenes, {{320, 200}, {640, 480}, {1280, 960}});
+  fieldline::bench::images() =
+      fieldline::bench::suite_images(FIELDLINE_SUITE, scenes, {{320, 200}, {640, 480}, {1280, 960}});
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <thread>
 
-#include "fieldline/truth/suite.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/scene_files.hpp"
 #include "fieldline/config/truth_json.hpp"
+#include "fieldline/truth/suite.hpp"
 
 namespace fieldline::bench {
 

@@ -24,10 +24,10 @@
 #include <opencv2/ximgproc.hpp>
 
 #include "bench_support.hpp"
-#include "fieldline/paper_detector.hpp"
-#include "fieldline/io/image_file.hpp"
-#include "fieldline/robust_detector.hpp"
 #include "fieldline/config/detector_config.hpp"
+#include "fieldline/io/image_file.hpp"
+#include "fieldline/paper_detector.hpp"
+#include "fieldline/robust_detector.hpp"
 #include "fieldline/truth/scoring.hpp"
 
 namespace fieldline::bench {
@@ -49,56 +49,62 @@ std::vector<Peer> make_peers(const RobustParams& robust_params, std::shared_ptr<
   auto result = std::make_shared<PaperResult>();
   peers.push_back({"fieldline paper mode", "the paper's: 64 rays, trigger 50, cell 20, tolerance 5", false,
                    [detector, result](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
-                     detector->detect(ImageView::grey8(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step)),
-                                      *result);
+                     detector->detect(
+                         ImageView::grey8(grey.data, grey.cols, grey.rows, static_cast<std::ptrdiff_t>(grey.step)),
+                         *result);
                      out.clear();
                      for (const Segment& s : result->segments)
                        out.push_back({double(s.start.x), double(s.start.y), double(s.end.x), double(s.end.y)});
                    }});
   auto robust = std::make_shared<RobustDetector>(robust_params);
   robust_result = std::make_shared<RobustResult>();
-  peers.push_back({"fieldline robust mode", "its defaults (RobustParams{}) unless --robust-config is given, RGB input", true,
-                   [robust, robust_result](const cv::Mat& image, std::vector<DetectedSegment>& out) {
+  peers.push_back({"fieldline robust mode", "its defaults (RobustParams{}) unless --robust-config is given, RGB input",
+                   true, [robust, robust_result](const cv::Mat& image, std::vector<DetectedSegment>& out) {
                      robust->detect(ImageView::from(image.data, image.cols, image.rows,
                                                     image.channels() == 3 ? PixelFormat::rgb8 : PixelFormat::grey8,
                                                     static_cast<std::ptrdiff_t>(image.step)),
                                     *robust_result);
                      out.clear();
-                     for (const RobustSegment& s : robust_result->segments) out.push_back({s.start.x, s.start.y, s.end.x, s.end.y});
+                     for (const RobustSegment& s : robust_result->segments)
+                       out.push_back({s.start.x, s.start.y, s.end.x, s.end.y});
                    }});
   peers.push_back({"OpenCV Canny + HoughLinesP",
                    "Canny(50, 150, aperture 3); HoughLinesP(rho 1 px, theta 1 deg, threshold 40, "
-                   "minLineLength 4 % of the width, maxLineGap 5 px)", false,
-                   [](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+                   "minLineLength 4 % of the width, maxLineGap 5 px)",
+                   false, [](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local cv::Mat edges;
                      thread_local std::vector<cv::Vec4i> lines;
                      cv::Canny(grey, edges, 50, 150, 3);
                      cv::HoughLinesP(edges, lines, 1, CV_PI / 180, 40, 0.04 * grey.cols, 5);
                      out.clear();
-                     for (const auto& l : lines) out.push_back({double(l[0]), double(l[1]), double(l[2]), double(l[3])});
+                     for (const auto& l : lines)
+                       out.push_back({double(l[0]), double(l[1]), double(l[2]), double(l[3])});
                    }});
   auto lsd = std::shared_ptr<cv::LineSegmentDetector>(cv::createLineSegmentDetector(cv::LSD_REFINE_STD));
-  peers.push_back({"OpenCV LSD", "createLineSegmentDetector(LSD_REFINE_STD), OpenCV's defaults (scale 0.8, "
-                                 "sigma 0.6, quant 2, ang_th 22.5, log_eps 0, density 0.7)", false,
-                   [lsd](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+  peers.push_back({"OpenCV LSD",
+                   "createLineSegmentDetector(LSD_REFINE_STD), OpenCV's defaults (scale 0.8, "
+                   "sigma 0.6, quant 2, ang_th 22.5, log_eps 0, density 0.7)",
+                   false, [lsd](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local std::vector<cv::Vec4f> lines;
                      lsd->detect(grey, lines);
                      out.clear();
                      for (const auto& l : lines) out.push_back({l[0], l[1], l[2], l[3]});
                    }});
   auto fld = cv::ximgproc::createFastLineDetector(10, 1.41421356f, 50, 50, 3, false);
-  peers.push_back({"OpenCV ximgproc FLD", "createFastLineDetector(length 10, distance 1.414, canny 50/50, "
-                                          "aperture 3, no merge): OpenCV's defaults", false,
-                   [fld](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+  peers.push_back({"OpenCV ximgproc FLD",
+                   "createFastLineDetector(length 10, distance 1.414, canny 50/50, "
+                   "aperture 3, no merge): OpenCV's defaults",
+                   false, [fld](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local std::vector<cv::Vec4f> lines;
                      fld->detect(grey, lines);
                      out.clear();
                      for (const auto& l : lines) out.push_back({l[0], l[1], l[2], l[3]});
                    }});
   auto ed = cv::ximgproc::createEdgeDrawing();
-  peers.push_back({"OpenCV ximgproc EdgeDrawing", "createEdgeDrawing() with its defaults (Prewitt, gradient "
-                                                  "threshold 20, anchor threshold 0, min path 10, line fit error 1)", false,
-                   [ed](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
+  peers.push_back({"OpenCV ximgproc EdgeDrawing",
+                   "createEdgeDrawing() with its defaults (Prewitt, gradient "
+                   "threshold 20, anchor threshold 0, min path 10, line fit error 1)",
+                   false, [ed](const cv::Mat& grey, std::vector<DetectedSegment>& out) {
                      thread_local std::vector<cv::Vec4f> lines;
                      ed->detectEdges(grey);
                      ed->detectLines(lines);
@@ -162,7 +168,7 @@ int main(int argc, char** argv) {
   }
   const std::size_t p_count = peers.size();
 
-  std::map<std::pair<std::string, std::size_t>, std::vector<double>> times;  // (size, peer)
+  std::map<std::pair<std::string, std::size_t>, std::vector<double>> times;     // (size, peer)
   std::map<std::tuple<std::string, std::string, std::size_t>, Score> scores;    // (size, look, peer)
   std::map<std::string, std::vector<double>> scan_us, select_us, collinear_us;  // fieldline stages per size
   std::map<std::string, std::vector<double>> robust_scan_us, robust_stripes_us, robust_grouping_us;
@@ -298,10 +304,11 @@ int main(int argc, char** argv) {
       report << "| " << peers[p].name << " | " << t.size() << " | " << fixed(percentile(t, 50), 1) << " | "
              << fixed(percentile(t, 99), 1) << " | " << fixed(percentile(t, 50) / reference_median, 1) << "x |\n";
     }
-    report << "\nfieldline's stages (always-on timing, same images): scan median " << fixed(percentile(scan_us[size], 50), 1)
-           << " us (p99 " << fixed(percentile(scan_us[size], 99), 1) << "), select "
-           << fixed(percentile(select_us[size], 50), 1) << " us (p99 " << fixed(percentile(select_us[size], 99), 1)
-           << "), collinear " << fixed(percentile(collinear_us[size], 50), 1) << " us (p99 "
+    report << "\nfieldline's stages (always-on timing, same images): scan median "
+           << fixed(percentile(scan_us[size], 50), 1) << " us (p99 " << fixed(percentile(scan_us[size], 99), 1)
+           << "), select " << fixed(percentile(select_us[size], 50), 1) << " us (p99 "
+           << fixed(percentile(select_us[size], 99), 1) << "), collinear "
+           << fixed(percentile(collinear_us[size], 50), 1) << " us (p99 "
            << fixed(percentile(collinear_us[size], 99), 1) << ").\n";
     if (!robust_scan_us[size].empty()) {
       report << "Robust mode's stages (its own clock, in the run above): scan median "
@@ -330,9 +337,9 @@ int main(int argc, char** argv) {
   report << "\n## Worst case: uniform noise\n\nEvery ray pixel is a transition and every cell the rays reach "
             "keeps a point; `collinearity.max_search_points` (default 256) caps the cubic search, so no frame "
             "can take unbounded time. 200 runs over 8 noise frames per size.\n\n"
-         << worst.str()
-         << "\nCollinearity search on the kept points of the 320x200 noise frames (400 runs): fast "
-         << fixed(percentile(fast_times, 50), 1) << " us median, naive reference " << fixed(percentile(reference_times, 50), 1)
+         << worst.str() << "\nCollinearity search on the kept points of the 320x200 noise frames (400 runs): fast "
+         << fixed(percentile(fast_times, 50), 1) << " us median, naive reference "
+         << fixed(percentile(reference_times, 50), 1)
          << " us: " << fixed(percentile(reference_times, 50) / percentile(fast_times, 50), 1) << "x faster, results "
          << (identical ? "identical" : "DIFFERENT (a bug)") << ".\n";
 

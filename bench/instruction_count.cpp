@@ -1,6 +1,6 @@
 // A fixed workload for `valgrind --tool=callgrind`: the paper mode (or, with --robust, robust mode)
-// on one bundled image, ten frames after a warm-up. Callgrind counts instructions, not seconds, so the figure is stable on a
-// noisy machine; tests/perf/check_instructions.sh compares it with bench/instruction_baseline.txt.
+// on one bundled image, ten frames after a warm-up. Callgrind counts instructions, not seconds, so the figure is stable
+// on a noisy machine; tests/perf/check_instructions.sh compares it with bench/instruction_baseline.txt.
 //
 //   valgrind --tool=callgrind --toggle-collect=fieldline_measured_frames
 //            build/bench/fieldline_instruction_count [--robust] bench/data/noisy_320x200.png
@@ -13,8 +13,8 @@
 #include "fieldline/robust_detector.hpp"
 
 extern "C" __attribute__((noinline)) std::size_t fieldline_measured_frames(fieldline::PaperDetector& detector,
-                                                                          const fieldline::Image& image,
-                                                                          fieldline::PaperResult& result) {
+                                                                           const fieldline::Image& image,
+                                                                           fieldline::PaperResult& result) {
   std::size_t segments = 0;
   for (int frame = 0; frame < 10; ++frame) {
     detector.detect(image.view(), result);
@@ -24,8 +24,8 @@ extern "C" __attribute__((noinline)) std::size_t fieldline_measured_frames(field
 }
 
 extern "C" __attribute__((noinline)) std::size_t fieldline_measured_robust_frames(fieldline::RobustDetector& detector,
-                                                                                 const fieldline::Image& image,
-                                                                                 fieldline::RobustResult& result) {
+                                                                                  const fieldline::Image& image,
+                                                                                  fieldline::RobustResult& result) {
   std::size_t segments = 0;
   for (int frame = 0; frame < 10; ++frame) {
     detector.detect(image.view(), result);

@@ -1,12 +1,12 @@
-// Camera (pinhole in fieldline's, OpenCV's and ROS's formats, omni), mount and field YAML -> their loaders; a loaded pinhole camera also gives the
-// expected stripe widths, as detect --camera does.
+// Camera (pinhole in fieldline's, OpenCV's and ROS's formats, omni), mount and field YAML -> their loaders; a loaded
+// pinhole camera also gives the expected stripe widths, as detect --camera does.
 #include <cstdint>
 #include <string>
 
-#include "fieldline/geometry/camera.hpp"
-#include "fuzz_support.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/scene_files.hpp"
+#include "fieldline/geometry/camera.hpp"
+#include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fieldline;

@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const std::ptrdiff_t stride = static_cast<std::ptrdiff_t>(width) * bpp + padding - (data[6] & 1 ? 1 : 0);
   if (width > 0 && height > 0 &&
-      static_cast<long long>(height - 1) * stride + static_cast<long long>(width) * bpp > static_cast<long long>(bytes)) {
+      static_cast<long long>(height - 1) * stride + static_cast<long long>(width) * bpp >
+          static_cast<long long>(bytes)) {
     return 0;
   }
   // Raw fields, not ImageView::from: its stride 0 means packed, and a zero stride must be refused.

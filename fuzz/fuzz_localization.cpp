@@ -11,9 +11,9 @@
 // results (poses and covariances) whatever the observations hold: observations come from outside
 // (a detector, another robot's files), and one bad point must not poison the track.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -65,7 +65,7 @@ class Source {
       case 7: return std::numeric_limits<double>::denorm_min();
       case 8: return 1e-300;
       case 9: return (byte() & 1 ? -1 : 1) * std::ldexp(1.0, byte() % 128 + 20);  // 2^20..2^147
-      case 10: return -static_cast<double>(u16()) / 1000;  // negative (sigmas, variances)
+      case 10: return -static_cast<double>(u16()) / 1000;                         // negative (sigmas, variances)
       default: {
         std::uint64_t bits = 0;
         for (int k = 0; k < 8; ++k) bits = bits << 8 | byte();
@@ -218,17 +218,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           for (const PoseHypothesis& h : hypotheses) check_finite(in, "search", h.estimate.pose, h.estimate.covariance);
           break;
         case 2:
-        case 3:
-          tracker.add_odometry(time, {in.number(1), in.number(1), in.number(1)});
-          break;
+        case 3: tracker.add_odometry(time, {in.number(1), in.number(1), in.number(1)}); break;
         case 4:
         case 5:
           make_observations(in, observations);
-        {
-          const TrackerUpdate update = tracker.add_observations(time, observations);
-          check_finite(in, "add_observations", update.pose, update.covariance);
-          for (const TrackedHypothesis& h : tracker.hypotheses()) check_finite(in, "tracker bank", h.pose, h.covariance);
-        }
+          {
+            const TrackerUpdate update = tracker.add_observations(time, observations);
+            check_finite(in, "add_observations", update.pose, update.covariance);
+            for (const TrackedHypothesis& h : tracker.hypotheses())
+              check_finite(in, "tracker bank", h.pose, h.covariance);
+          }
           break;
         case 6:
           if (in.byte() & 1) {
@@ -238,8 +237,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             tracker.reset_global(time);
           }
           break;
-        default:
-        {
+        default: {
           const TrackedHypothesis h = tracker.current();
           check_finite(in, "current", h.pose, h.covariance);
         }

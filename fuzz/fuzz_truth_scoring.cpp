@@ -5,12 +5,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fieldline/truth/scoring.hpp"
-#include "fieldline/config/detector_config.hpp"
-#include "fuzz_support.hpp"
 #include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/detector_config.hpp"
 #include "fieldline/config/scene_files.hpp"
 #include "fieldline/config/truth_json.hpp"
+#include "fieldline/truth/scoring.hpp"
+#include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace fieldline;

@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 clang_format=${CLANG_FORMAT:-clang-format-14}
 command -v "$clang_format" >/dev/null || { echo "check_format: $clang_format not found (apt-get install clang-format-14)"; exit 2; }
-mapfile -t files < <(git ls-files --cached --others --exclude-standard -- src include tools tests bench fuzz python |
+mapfile -t files < <(git ls-files --cached --others --exclude-standard -- src include tools tests bench fuzz python examples |
                      grep -E '\.(c|cc|cpp|cxx|h|hh|hpp)$' | sort -u)
 if [ "${1:-}" = "--fix" ]; then
   "$clang_format" -i --style=file "${files[@]}"

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev                        # fieldline::localization: small matrices
   libgtest-dev libbenchmark-dev        # tests and benchmarks
   valgrind                             # the instruction-count regression test (callgrind)
+  clang-format-14                      # the format check (scripts/check_format.sh)
   pybind11-dev python3-dev python3-numpy   # the Python module (python/), for Debian's /usr/bin/python3
   python3-pytest python3-matplotlib        # its tests, and the README's Python example
   libopencv-core-dev                   # the OpenCV adapter's test (include/fieldline/opencv.hpp); core only, small

@@ -194,3 +194,12 @@ if(TARGET fieldline_cli_support)
                              FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_cli_hardening fieldline)
 endif()
+
+# The code follows .clang-format (scripts/check_format.sh; clang-format-14 from scripts/setup.sh).
+find_program(FIELDLINE_CLANG_FORMAT NAMES clang-format-14)
+if(FIELDLINE_CLANG_FORMAT)
+  add_test(NAME format.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_format.sh)
+  set_tests_properties(format.clang_format PROPERTIES ENVIRONMENT "CLANG_FORMAT=${FIELDLINE_CLANG_FORMAT}")
+else()
+  fieldline_skipped_test(format.clang_format "clang-format-14 not found")
+endif()

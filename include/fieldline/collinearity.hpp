@@ -63,11 +63,11 @@ class CollinearityTest {
 
 /// Which rule of the segment update a collinear triple (p_i, p_j, p_k) took.
 enum class MergeCase : std::uint8_t {
-  first_segment,      ///< (a) no segment yet: insert (p_i, p_k) with counter 1
-  extended,           ///< (b) a segment starts at p_i: its end becomes p_k, counter + 1
-  absorbed,           ///< (c) p_i and p_k are collinear with an existing segment's start and end:
-                      ///<     that (first such) segment's counter + 1, nothing inserted
-  inserted,           ///< (d) otherwise: insert (p_i, p_k) with counter 1
+  first_segment,  ///< (a) no segment yet: insert (p_i, p_k) with counter 1
+  extended,       ///< (b) a segment starts at p_i: its end becomes p_k, counter + 1
+  absorbed,       ///< (c) p_i and p_k are collinear with an existing segment's start and end:
+                  ///<     that (first such) segment's counter + 1, nothing inserted
+  inserted,       ///< (d) otherwise: insert (p_i, p_k) with counter 1
 };
 
 /// Applies rules (a)-(d) for the collinear triple with extremes p_i, p_k to `segments`. Rule (b)
@@ -105,7 +105,7 @@ class SegmentAccumulator {
 /// Counters of the last search, for inspection and benchmarks.
 struct CollinearityStats {
   std::int64_t collinear_triples = 0;  ///< triples with three different rays and |d| < tolerance
-  int search_points = 0;             ///< points that entered the search (after the cap)
+  int search_points = 0;               ///< points that entered the search (after the cap)
 };
 
 /// The reference search, exactly as the paper states it: for every i < j < k of the sorted

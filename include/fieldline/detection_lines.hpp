@@ -48,9 +48,9 @@ struct DetectionLines {
   int width = 0;
   int height = 0;
   PixelPoint origin;
-  std::vector<PixelPoint> endpoints;         ///< one per ray
-  std::vector<std::uint32_t> ray_begin;      ///< ray_count + 1 offsets into `pixels`
-  std::vector<PixelPoint> pixels;            ///< all rays' pixels, concatenated
+  std::vector<PixelPoint> endpoints;     ///< one per ray
+  std::vector<std::uint32_t> ray_begin;  ///< ray_count + 1 offsets into `pixels`
+  std::vector<PixelPoint> pixels;        ///< all rays' pixels, concatenated
 
   int ray_count() const { return static_cast<int>(endpoints.size()); }
 };
@@ -69,7 +69,6 @@ void append_bresenham(PixelPoint from, PixelPoint to, std::vector<PixelPoint>& p
 
 /// Builds the rays for a width x height image (both >= 1) into `lines`, reusing its buffers.
 /// Throws std::invalid_argument for invalid params or a pixel origin outside the image.
-void make_detection_lines(int width, int height, const DetectionLineParams& params,
-                          DetectionLines& lines);
+void make_detection_lines(int width, int height, const DetectionLineParams& params, DetectionLines& lines);
 
 }  // namespace fieldline

@@ -67,9 +67,9 @@ struct ImageView {
   /// A view of `format`; `stride` 0 = packed rows (width * bytes per pixel).
   static constexpr ImageView from(const std::uint8_t* data, int width, int height, PixelFormat format,
                                   std::ptrdiff_t stride = 0) {
-    return ImageView{data, width, height,
-                     stride != 0 ? stride : static_cast<std::ptrdiff_t>(width) * detail::bytes_per_pixel_or_zero(format),
-                     format};
+    return ImageView{
+        data, width, height,
+        stride != 0 ? stride : static_cast<std::ptrdiff_t>(width) * detail::bytes_per_pixel_or_zero(format), format};
   }
   static constexpr ImageView grey8(const std::uint8_t* data, int width, int height, std::ptrdiff_t stride = 0) {
     return from(data, width, height, PixelFormat::grey8, stride);

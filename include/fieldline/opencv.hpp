@@ -44,9 +44,7 @@ inline std::string type_name(const cv::Mat& mat) {
   return "CV_" + d + "C" + std::to_string(mat.channels());
 }
 
-[[noreturn]] inline void refuse(const std::string& why) {
-  throw std::invalid_argument("fieldline::view_of: " + why);
-}
+[[noreturn]] inline void refuse(const std::string& why) { throw std::invalid_argument("fieldline::view_of: " + why); }
 
 }  // namespace opencv_detail
 
@@ -70,8 +68,8 @@ inline ImageView view_of(const cv::Mat& mat, PixelFormat format) {
   if (mat.step[1] != static_cast<std::size_t>(bpp) || mat.step[0] < static_cast<std::size_t>(mat.cols) * bpp) {
     refuse("the Mat's pixels within a row are not contiguous");
   }
-  const ImageView view = ImageView::from(mat.ptr<std::uint8_t>(0), mat.cols, mat.rows, format,
-                                         static_cast<std::ptrdiff_t>(mat.step[0]));
+  const ImageView view =
+      ImageView::from(mat.ptr<std::uint8_t>(0), mat.cols, mat.rows, format, static_cast<std::ptrdiff_t>(mat.step[0]));
   try {
     validate_image(view);
   } catch (const std::invalid_argument& error) {
@@ -95,7 +93,8 @@ inline ImageView view_of(const cv::Mat& mat) {
     default: break;
   }
   if (mat.empty()) opencv_detail::refuse("the Mat is empty");
-  opencv_detail::refuse("a " + opencv_detail::type_name(mat) + " Mat has no pixel format (1, 3 or 4 channels of CV_8U)");
+  opencv_detail::refuse("a " + opencv_detail::type_name(mat) +
+                        " Mat has no pixel format (1, 3 or 4 channels of CV_8U)");
 }
 
 }  // namespace fieldline

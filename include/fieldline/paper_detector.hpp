@@ -48,14 +48,14 @@ struct StageTimings {
 struct PaperResult {
   int width = 0;
   int height = 0;
-  PixelPoint origin;                    ///< where the rays start
+  PixelPoint origin;                      ///< where the rays start
   std::vector<PixelPoint> ray_endpoints;  ///< one per detection line, in ray order
-  std::vector<ScanPoint> transitions;   ///< every transition, rays in order, each outwards
-  std::vector<ScanPoint> points;        ///< the kept points, sorted by y then x
-  int grid_columns = 0;                 ///< selection grid size, in cells
+  std::vector<ScanPoint> transitions;     ///< every transition, rays in order, each outwards
+  std::vector<ScanPoint> points;          ///< the kept points, sorted by y then x
+  int grid_columns = 0;                   ///< selection grid size, in cells
   int grid_rows = 0;
-  int search_points = 0;                ///< kept points that entered the triple search (cap)
-  std::vector<Segment> segments;        ///< ranked: highest counter first
+  int search_points = 0;          ///< kept points that entered the triple search (cap)
+  std::vector<Segment> segments;  ///< ranked: highest counter first
   StageTimings timing;
 };
 

@@ -28,9 +28,9 @@ struct ParamInfo {
   const char* key;      ///< key within it, e.g. "noise_factor"
   double min;           ///< range, inclusive (see min_exclusive); enums and flags ignore it
   double max;
-  const char* unit;     ///< "px", "grey levels", "deg", "" for a plain number
-  const char* meaning;  ///< one line
-  bool min_exclusive = false;          ///< the range is (min, max]
+  const char* unit;                      ///< "px", "grey levels", "deg", "" for a plain number
+  const char* meaning;                   ///< one line
+  bool min_exclusive = false;            ///< the range is (min, max]
   const char* const* choices = nullptr;  ///< an enum's names, by value, null-terminated
 };
 
@@ -90,12 +90,14 @@ void for_each_param(P& p, Visit&& visit) {
 
 template <typename P, typename Visit, detail::EnableFor<P, ScanLineParams> = 0>
 void for_each_param(P& p, Visit&& visit) {
-  visit(ParamInfo{"scan", "pattern", 0, 0, "", "scan lines: columns and rows, or the paper's detection lines (the rays below)",
-                  false, kScanPatternNames},
+  visit(ParamInfo{"scan", "pattern", 0, 0, "",
+                  "scan lines: columns and rows, or the paper's detection lines (the rays below)", false,
+                  kScanPatternNames},
         p.pattern);
   visit(ParamInfo{"scan", "column_spacing", 0, 1024, "px", "between vertical scan lines; 0 = max(4, W / 64)"},
         p.column_spacing);
-  visit(ParamInfo{"scan", "row_spacing", 0, 1024, "px", "between horizontal scan lines at the bottom row; 0 = max(4, H / 30)"},
+  visit(ParamInfo{"scan", "row_spacing", 0, 1024, "px",
+                  "between horizontal scan lines at the bottom row; 0 = max(4, H / 30)"},
         p.row_spacing);
   visit(ParamInfo{"scan", "column_step", 1, 4, "rows",
                   "between two samples of a vertical scan line (2 is faster, loses thin blurred lines)"},
@@ -108,10 +110,12 @@ void for_each_param(P& p, Visit&& visit) {
 
 template <typename P, typename Visit, detail::EnableFor<P, StripeParams> = 0>
 void for_each_param(P& p, Visit&& visit) {
-  visit(ParamInfo{"stripes", "signal", 0, 0, "",
-                  "the signal scanned (grey input: its grey level): min(R, G, B) keeps a line's contrast on sun-lit grass",
-                  false, kScanSignalNames},
-        p.signal);
+  visit(
+      ParamInfo{
+          "stripes", "signal", 0, 0, "",
+          "the signal scanned (grey input: its grey level): min(R, G, B) keeps a line's contrast on sun-lit grass",
+          false, kScanSignalNames},
+      p.signal);
   visit(ParamInfo{"stripes", "noise_factor", 0, 100, "",
                   "trigger = this x the carpet's robust gradient noise, clamped to trigger_min..trigger_max"},
         p.noise_factor);
@@ -171,8 +175,7 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"grouping", "width_factor", 0, 10, "", "the stripe-width share of the inlier distance"},
         p.width_factor);
   visit(ParamInfo{"grouping", "angle_deg", 0, 90, "deg", "inliers' direction agreement", true}, p.angle_deg);
-  visit(ParamInfo{"grouping", "min_support", 2, 10000, "candidates", "fewest candidates on a segment"},
-        p.min_support);
+  visit(ParamInfo{"grouping", "min_support", 2, 10000, "candidates", "fewest candidates on a segment"}, p.min_support);
   visit(ParamInfo{"grouping", "max_gap_px", 0, 1e5, "px", "a larger gap between neighbouring inliers splits a segment",
                   true},
         p.max_gap_px);
@@ -183,7 +186,8 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"grouping", "max_hypotheses", 1, 1 << 20, "hypotheses", "cap per frame"}, p.max_hypotheses);
   visit(ParamInfo{"grouping", "merge_angle_deg", 0, 90, "deg", "merging collinear pieces: direction agreement"},
         p.merge_angle_deg);
-  visit(ParamInfo{"grouping", "merge_distance_px", 0, 1e5, "px", "merging: endpoint distance from the other piece's line"},
+  visit(ParamInfo{"grouping", "merge_distance_px", 0, 1e5, "px",
+                  "merging: endpoint distance from the other piece's line"},
         p.merge_distance_px);
   visit(ParamInfo{"grouping", "merge_gap_px", 0, 1e5, "px", "merging: gap along the line (a robot standing on it)"},
         p.merge_gap_px);

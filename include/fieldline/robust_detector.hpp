@@ -40,8 +40,8 @@ struct StripeParams {
   /// Trigger = clamp(noise_factor * sigma, trigger_min, trigger_max), sigma the carpet's robust
   /// gradient noise (gradient = S[i + span] - S[i - span] of the scan signal S along a scan line).
   double noise_factor = 2.5;
-  int trigger_min = 10;   ///< grey levels
-  int trigger_max = 60;   ///< grey levels
+  int trigger_min = 10;  ///< grey levels
+  int trigger_max = 60;  ///< grey levels
   /// Expected line width along a scan line, in pixels, from the top row to the bottom row
   /// (linear in between); a stripe wider than this is not a line.
   double max_width_top = 8.0;
@@ -57,7 +57,7 @@ struct StripeParams {
   /// A candidate's direction comes from the image gradient at its edges, on a scale of a quarter
   /// of its width (1 = the 3x3 Sobel) up to this many pixels.
   int direction_scale_max = 4;
-  int edge_span = 2;  ///< edges from Y[i + span] - Y[i - span] along the scan line (1..4)
+  int edge_span = 2;      ///< edges from Y[i + span] - Y[i - span] along the scan line (1..4)
   bool smoothing = true;  ///< [1 2 1] smoothing of the signal along each scan line before the edges
   /// Before it, a box mean whose radius is this fraction of the widest stripe expected at that row
   /// (0: none), at most box_radius_max pixels: near the camera a line is wide and its worn paint
@@ -76,24 +76,24 @@ struct StripeParams {
 };
 
 struct BoundaryParams {
-  bool enabled = true;        ///< needs colour input; grey input has no boundary
-  double run_fraction = 0.08; ///< non-green run (fraction of the height) that ends the carpet
-  double margin_px = 4;       ///< candidates may lie this far above the boundary
+  bool enabled = true;         ///< needs colour input; grey input has no boundary
+  double run_fraction = 0.08;  ///< non-green run (fraction of the height) that ends the carpet
+  double margin_px = 4;        ///< candidates may lie this far above the boundary
 };
 
 struct GroupingParams {
-  double distance_px = 1.5;           ///< inlier distance from the line: this + width_factor * width
+  double distance_px = 1.5;  ///< inlier distance from the line: this + width_factor * width
   double width_factor = 0.25;
-  double angle_deg = 15;              ///< inlier direction agreement
-  int min_support = 4;                ///< candidates per segment
-  double max_gap_px = 40;             ///< a larger gap between neighbouring inliers splits a segment
+  double angle_deg = 15;   ///< inlier direction agreement
+  int min_support = 4;     ///< candidates per segment
+  double max_gap_px = 40;  ///< a larger gap between neighbouring inliers splits a segment
   double min_length_px = 10;
-  double extend_px = 5;               ///< each end is extended this far beyond the extreme inlier
-  int max_segments = 128;             ///< cap per frame
-  int max_hypotheses = 2048;          ///< cap per frame
-  double merge_angle_deg = 3;         ///< merging collinear pieces: direction agreement,
-  double merge_distance_px = 3;       ///< endpoint distance from the other piece's line,
-  double merge_gap_px = 60;           ///< and gap along it (a robot standing on a line)
+  double extend_px = 5;          ///< each end is extended this far beyond the extreme inlier
+  int max_segments = 128;        ///< cap per frame
+  int max_hypotheses = 2048;     ///< cap per frame
+  double merge_angle_deg = 3;    ///< merging collinear pieces: direction agreement,
+  double merge_distance_px = 3;  ///< endpoint distance from the other piece's line,
+  double merge_gap_px = 60;      ///< and gap along it (a robot standing on a line)
 };
 
 struct RobustParams {

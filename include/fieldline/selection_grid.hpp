@@ -45,8 +45,8 @@ class SelectionGrid {
 
 /// Keeps the first transition that lands in each cell, in the order of `transitions`
 /// (rays in index order, each outwards), into `kept` (cleared first). `grid` is reset here.
-void select_points(const std::vector<ScanPoint>& transitions, int width, int height,
-                   const SelectionGridParams& params, SelectionGrid& grid, std::vector<ScanPoint>& kept);
+void select_points(const std::vector<ScanPoint>& transitions, int width, int height, const SelectionGridParams& params,
+                   SelectionGrid& grid, std::vector<ScanPoint>& kept);
 
 /// Sorts by y, then by x, ascending. Kept points have distinct coordinates (one per cell),
 /// so the order is total.

@@ -14,9 +14,7 @@ struct ScanPoint {
   int x = 0;
   int y = 0;
   int ray = 0;
-  friend bool operator==(const ScanPoint& a, const ScanPoint& b) {
-    return a.x == b.x && a.y == b.y && a.ray == b.ray;
-  }
+  friend bool operator==(const ScanPoint& a, const ScanPoint& b) { return a.x == b.x && a.y == b.y && a.ray == b.ray; }
 };
 
 struct TransitionParams {
@@ -58,8 +56,8 @@ void make_ray_offsets(const DetectionLines& lines, const ImageView& image, RayOf
 
 /// Appends to `points` (cleared first) every transition on every ray of `lines`, rays in index
 /// order, each from the origin outwards. The point is the current pixel B. Colour pixels are read
-/// as their `luma` (yuyv8 and uyvy8: their Y), exactly as `to_grey` would convert them. `offsets` must match the image's
-/// layout (see RayOffsets::matches; else std::invalid_argument).
+/// as their `luma` (yuyv8 and uyvy8: their Y), exactly as `to_grey` would convert them. `offsets` must match the
+/// image's layout (see RayOffsets::matches; else std::invalid_argument).
 void find_transitions(const ImageView& image, const DetectionLines& lines, const RayOffsets& offsets,
                       const TransitionParams& params, std::vector<ScanPoint>& points);
 

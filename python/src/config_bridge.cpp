@@ -46,6 +46,8 @@ PinholeCamera load_camera_file(const std::string& path) {
   }
 }
 
-std::string params_to_json_text(const DetectorParams& params) { return loader::params_to_json(to_config(params)).dump(); }
+std::string params_to_json_text(const DetectorParams& params) {
+  return loader::params_to_json(to_config(params)).dump();
+}
 
 }  // namespace fieldline::python

@@ -80,8 +80,8 @@ py::dict timing_dict(std::initializer_list<std::pair<const char*, double>> items
 
 struct RobustOutput {
   int width = 0, height = 0, trigger = 0;
-  py::array_t<float> segments, widths, confidences, field_boundary, candidates, candidate_widths,
-      candidate_directions, rejected_points;
+  py::array_t<float> segments, widths, confidences, field_boundary, candidates, candidate_widths, candidate_directions,
+      rejected_points;
   py::array_t<std::int32_t> supports, candidate_contrasts;
   py::array_t<std::uint8_t> rejected_reasons;
   py::dict rejected, timing_us;
@@ -189,7 +189,8 @@ class PyRobustDetector {
       // As the command's --camera: the expected stripe width per row, for this image size.
       RobustParams params = params_.robust;
       if (view.width >= 2 && view.height >= 2) {
-        params.stripes.max_width_by_row = expected_stripe_widths(camera_->resized(view.width, view.height), kLineWidthMetres);
+        params.stripes.max_width_by_row =
+            expected_stripe_widths(camera_->resized(view.width, view.height), kLineWidthMetres);
       }
       detector_ = std::make_unique<RobustDetector>(params);
       width_ = view.width;
@@ -310,11 +311,13 @@ void bind_detectors(py::module_& m) {
   robust_result.def_readonly("width", &RobustOutput::width)
       .def_readonly("height", &RobustOutput::height)
       .def_readonly("trigger", &RobustOutput::trigger, "this frame's adaptive trigger (grey levels)")
-      .def_readonly("segments", &RobustOutput::segments, "N x 4 float32: x0, y0, x1, y1 of each centre line, by support")
+      .def_readonly("segments", &RobustOutput::segments,
+                    "N x 4 float32: x0, y0, x1, y1 of each centre line, by support")
       .def_readonly("widths", &RobustOutput::widths, "N float32: median stripe width, pixels")
       .def_readonly("supports", &RobustOutput::supports, "N int32: candidates on each segment")
       .def_readonly("confidences", &RobustOutput::confidences, "N float32 in [0, 1]")
-      .def_readonly("field_boundary", &RobustOutput::field_boundary, "M x 2 float32 polyline, left to right (empty for grey input)")
+      .def_readonly("field_boundary", &RobustOutput::field_boundary,
+                    "M x 2 float32 polyline, left to right (empty for grey input)")
       .def_readonly("candidates", &RobustOutput::candidates, "K x 2 float32: accepted line candidates (stripe centres)")
       .def_readonly("candidate_widths", &RobustOutput::candidate_widths, "K float32, pixels")
       .def_readonly("candidate_directions", &RobustOutput::candidate_directions, "K x 2 float32 unit line directions")
@@ -377,8 +380,7 @@ void bind_detectors(py::module_& m) {
       .def_property_readonly("params", &PyPaperDetector::params);
 
   m.def(
-      "params_mode",
-      [](const py::object& params) { return parse_params(params).paper_mode ? "paper" : "robust"; },
+      "params_mode", [](const py::object& params) { return parse_params(params).paper_mode ? "paper" : "robust"; },
       py::arg("params"), "The `mode` the params select ('robust' unless they say 'paper'); validates them.");
   m.def(
       "_input_view",

@@ -13,8 +13,10 @@ PixelFormat format_from_name(const std::string& name, int channels) {
     if (channels == 3) return PixelFormat::rgb8;
     if (channels == 2) return PixelFormat::yuyv8;
     if (channels == 4) return PixelFormat::rgba8;
-    throw std::invalid_argument("image must be H x W (grey), H x W x 3 (rgb or bgr), H x W x 4 (rgba or bgra) or "
-                                "H x W x 2 (yuyv or uyvy), got " + std::to_string(channels) + " channels");
+    throw std::invalid_argument(
+        "image must be H x W (grey), H x W x 3 (rgb or bgr), H x W x 4 (rgba or bgra) or "
+        "H x W x 2 (yuyv or uyvy), got " +
+        std::to_string(channels) + " channels");
   }
   if (name == "grey" || name == "gray") return PixelFormat::grey8;
   if (name == "rgb") return PixelFormat::rgb8;
@@ -23,25 +25,19 @@ PixelFormat format_from_name(const std::string& name, int channels) {
   if (name == "rgba") return PixelFormat::rgba8;
   if (name == "bgra") return PixelFormat::bgra8;
   if (name == "uyvy") return PixelFormat::uyvy8;
-  throw std::invalid_argument("format must be 'grey', 'rgb', 'bgr', 'rgba', 'bgra', 'yuyv' or 'uyvy', got '" + name + "'");
+  throw std::invalid_argument("format must be 'grey', 'rgb', 'bgr', 'rgba', 'bgra', 'yuyv' or 'uyvy', got '" + name +
+                              "'");
 }
 
 const char* format_name(PixelFormat format) {
   switch (format) {
-    case PixelFormat::grey8:
-      return "grey";
-    case PixelFormat::rgb8:
-      return "rgb";
-    case PixelFormat::bgr8:
-      return "bgr";
-    case PixelFormat::yuyv8:
-      return "yuyv";
-    case PixelFormat::rgba8:
-      return "rgba";
-    case PixelFormat::bgra8:
-      return "bgra";
-    case PixelFormat::uyvy8:
-      return "uyvy";
+    case PixelFormat::grey8: return "grey";
+    case PixelFormat::rgb8: return "rgb";
+    case PixelFormat::bgr8: return "bgr";
+    case PixelFormat::yuyv8: return "yuyv";
+    case PixelFormat::rgba8: return "rgba";
+    case PixelFormat::bgra8: return "bgra";
+    case PixelFormat::uyvy8: return "uyvy";
   }
   return "unknown";
 }
@@ -52,8 +48,7 @@ ImageView view_of(const py::array& array, const std::string& format_text) {
   }
   const py::ssize_t ndim = array.ndim();
   if (ndim != 2 && ndim != 3) {
-    throw std::invalid_argument("image must be H x W, H x W x 2, 3 or 4, got " + std::to_string(ndim) +
-                                " dimensions");
+    throw std::invalid_argument("image must be H x W, H x W x 2, 3 or 4, got " + std::to_string(ndim) + " dimensions");
   }
   const int channels = ndim == 2 ? 1 : static_cast<int>(array.shape(2));
   const PixelFormat format = format_from_name(format_text, channels);
@@ -99,7 +94,8 @@ py::array_t<std::uint8_t> to_array(const Image& image) {
   std::vector<py::ssize_t> shape{image.height(), image.width()};
   if (bpp > 1) shape.push_back(bpp);
   py::array_t<std::uint8_t> out(shape);
-  if (!image.empty()) std::memcpy(out.mutable_data(), image.data(), static_cast<std::size_t>(image.stride()) * image.height());
+  if (!image.empty())
+    std::memcpy(out.mutable_data(), image.data(), static_cast<std::size_t>(image.stride()) * image.height());
   return out;
 }
 

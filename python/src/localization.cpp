@@ -24,7 +24,8 @@ namespace {
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 RobotPose pose_of(const std::vector<double>& pose) {
-  if (pose.size() != 3) throw std::invalid_argument("pose must be (x, y, theta), got " + std::to_string(pose.size()) + " values");
+  if (pose.size() != 3)
+    throw std::invalid_argument("pose must be (x, y, theta), got " + std::to_string(pose.size()) + " values");
   return RobotPose{pose[0], pose[1], pose[2]};
 }
 
@@ -41,7 +42,8 @@ DoubleArray matrix(const PoseCovariance& c) {
 PoseCovariance covariance_of(const py::object& value, const PoseCovariance& fallback) {
   if (value.is_none()) return fallback;
   const DoubleArray a = DoubleArray::ensure(value);
-  if (!a || a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) throw std::invalid_argument("covariance must be 3 x 3");
+  if (!a || a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3)
+    throw std::invalid_argument("covariance must be 3 x 3");
   PoseCovariance c{};
   auto r = a.unchecked<2>();
   for (int i = 0; i < 3; ++i)
@@ -102,7 +104,9 @@ FieldSide side_of(const std::string& side) {
 class Localizer {
  public:
   Localizer(const std::string& field, double resolution, const std::string& side)
-      : map_(field_preset(field), DistanceMapParams{resolution, 1.0}), refiner_(map_), global_(refiner_, global_params(side)) {}
+      : map_(field_preset(field), DistanceMapParams{resolution, 1.0}),
+        refiner_(map_),
+        global_(refiner_, global_params(side)) {}
 
   py::dict refine(const py::array& points, const std::vector<double>& start, const py::object& sigma) const {
     const auto obs = observations_of(points, sigma);
@@ -157,7 +161,9 @@ class Tracker {
     tracker_.reset(pose_of(pose), covariance_of(covariance, diagonal(0.2, 0.1)), time);
   }
   void reset_global(double time) { tracker_.reset_global(time); }
-  void add_odometry(double time, double dx, double dy, double dtheta) { tracker_.add_odometry(time, Odometry{dx, dy, dtheta}); }
+  void add_odometry(double time, double dx, double dy, double dtheta) {
+    tracker_.add_odometry(time, Odometry{dx, dy, dtheta});
+  }
 
   py::dict add_observations(double time, const py::array& points, const py::object& sigma) {
     const auto obs = observations_of(points, sigma);
@@ -218,7 +224,8 @@ void bind_localization(py::module_& m) {
            "Global search -> hypotheses best first, [{pose, covariance, quality, weight, ...}]; without a side "
            "prior every pose comes with its mirror image (-x, -y, theta + pi).")
       .def("quality", &Localizer::quality, py::arg("points"), py::arg("pose"), py::arg("sigma") = 0.05)
-      .def("distance", &Localizer::distance, py::arg("x"), py::arg("y"), "metres from (x, y) to the nearest line centre");
+      .def("distance", &Localizer::distance, py::arg("x"), py::arg("y"),
+           "metres from (x, y) to the nearest line centre");
 
   py::class_<Tracker>(m, "PoseTracker",
                       "Frame-to-frame tracking (a bank of EKFs, odometry, global search when lost). Times in seconds.")
@@ -268,8 +275,8 @@ void bind_localization(py::module_& m) {
       "frame, metres; sigmas M).");
   m.def(
       "visible_line_points",
-      [](const std::vector<double>& pose, const std::string& field, double min_range, double max_range,
-         double half_fov, double spacing, double sigma, std::uint64_t seed) {
+      [](const std::vector<double>& pose, const std::string& field, double min_range, double max_range, double half_fov,
+         double spacing, double sigma, std::uint64_t seed) {
         LineView view{min_range, max_range, half_fov, spacing, sigma};
         const auto pts = visible_line_points(field_preset(field), pose_of(pose), view, seed);
         const auto n = static_cast<py::ssize_t>(pts.size());

@@ -20,7 +20,8 @@ namespace fieldline::python {
 namespace {
 
 RobotPose pose_of(const std::vector<double>& pose) {
-  if (pose.size() != 3) throw std::invalid_argument("pose must be (x, y, theta), got " + std::to_string(pose.size()) + " values");
+  if (pose.size() != 3)
+    throw std::invalid_argument("pose must be (x, y, theta), got " + std::to_string(pose.size()) + " values");
   return RobotPose{pose[0], pose[1], pose[2]};
 }
 
@@ -98,37 +99,40 @@ void bind_truth(py::module_& m) {
              CameraMount mount{mount_height, x_offset, y_offset, pitch, roll, yaw};
              return PinholeCamera(in, mount);
            }),
-           py::kw_only(), py::arg("width") = 640, py::arg("height") = 480, py::arg("fx") = 500.0,
-           py::arg("fy") = 500.0, py::arg("cx") = 319.5, py::arg("cy") = 239.5, py::arg("k1") = 0.0,
-           py::arg("k2") = 0.0, py::arg("p1") = 0.0, py::arg("p2") = 0.0, py::arg("k3") = 0.0,
-           py::arg("mount_height") = 0.7, py::arg("x_offset") = 0.0, py::arg("y_offset") = 0.0,
-           py::arg("pitch") = 0.4, py::arg("roll") = 0.0, py::arg("yaw") = 0.0)
+           py::kw_only(), py::arg("width") = 640, py::arg("height") = 480, py::arg("fx") = 500.0, py::arg("fy") = 500.0,
+           py::arg("cx") = 319.5, py::arg("cy") = 239.5, py::arg("k1") = 0.0, py::arg("k2") = 0.0, py::arg("p1") = 0.0,
+           py::arg("p2") = 0.0, py::arg("k3") = 0.0, py::arg("mount_height") = 0.7, py::arg("x_offset") = 0.0,
+           py::arg("y_offset") = 0.0, py::arg("pitch") = 0.4, py::arg("roll") = 0.0, py::arg("yaw") = 0.0)
       .def_static("load", &load_camera_file, py::arg("path"),
                   "A pinhole camera YAML file (type: pinhole; data/cameras/msl_front.yaml), as the command reads it.")
       .def_property_readonly("width", &PinholeCamera::width)
       .def_property_readonly("height", &PinholeCamera::height)
-      .def("project",
-           [](const PinholeCamera& c, const std::vector<double>& pose, double x, double y) -> py::object {
-             const Projection p = c.project(pose_of(pose), FieldPoint{x, y});
-             if (!p.visible) return py::none();
-             return py::make_tuple(p.pixel.u, p.pixel.v);
-           },
-           py::arg("pose"), py::arg("x"), py::arg("y"), "Pixel (u, v) of a ground point, or None when not visible.")
-      .def("pixel_to_ground",
-           [](const PinholeCamera& c, const std::vector<double>& pose, double u, double v) -> py::object {
-             const auto g = c.pixel_to_ground(pose_of(pose), ImagePoint{u, v});
-             if (!g) return py::none();
-             return py::make_tuple(g->x, g->y);
-           },
-           py::arg("pose"), py::arg("u"), py::arg("v"), "Field point (x, y) a pixel sees, or None above the horizon.");
+      .def(
+          "project",
+          [](const PinholeCamera& c, const std::vector<double>& pose, double x, double y) -> py::object {
+            const Projection p = c.project(pose_of(pose), FieldPoint{x, y});
+            if (!p.visible) return py::none();
+            return py::make_tuple(p.pixel.u, p.pixel.v);
+          },
+          py::arg("pose"), py::arg("x"), py::arg("y"), "Pixel (u, v) of a ground point, or None when not visible.")
+      .def(
+          "pixel_to_ground",
+          [](const PinholeCamera& c, const std::vector<double>& pose, double u, double v) -> py::object {
+            const auto g = c.pixel_to_ground(pose_of(pose), ImagePoint{u, v});
+            if (!g) return py::none();
+            return py::make_tuple(g->x, g->y);
+          },
+          py::arg("pose"), py::arg("u"), py::arg("v"), "Field point (x, y) a pixel sees, or None above the horizon.");
 
   py::class_<GroundTruth>(m, "GroundTruth", "A rendered scene's visible line pieces, in pixels.")
       .def_readonly("width", &GroundTruth::width)
       .def_readonly("height", &GroundTruth::height)
       .def_property_readonly("pose", [](const GroundTruth& t) { return pose_tuple(t.pose); })
-      .def_property_readonly("lines", [](const GroundTruth& t) { return pieces(t.lines); },
-                             "[(name, S x 3 array of u, v, half_width)] per visible piece of a painted line")
-      .def_property_readonly("limits", [](const GroundTruth& t) { return pieces(t.limits); }, "the carpet's edge")
+      .def_property_readonly(
+          "lines", [](const GroundTruth& t) { return pieces(t.lines); },
+          "[(name, S x 3 array of u, v, half_width)] per visible piece of a painted line")
+      .def_property_readonly(
+          "limits", [](const GroundTruth& t) { return pieces(t.limits); }, "the carpet's edge")
       .def("visible_line_length", &GroundTruth::visible_line_length, py::arg("min_width_px") = 2.0);
 
   m.def("field_presets", &field_preset_names, "Names of the field presets (msl, msl18x12, spl, kidsize).");
@@ -176,8 +180,8 @@ void bind_truth(py::module_& m) {
       "endpoint_error, fragmentation, ...lengths and counts}.");
   m.def(
       "score_against_mask",
-      [](const py::array& mask, int line_value, const py::array& segments, double margin_px,
-         double angle_tolerance_deg, double min_width_px) {
+      [](const py::array& mask, int line_value, const py::array& segments, double margin_px, double angle_tolerance_deg,
+         double min_width_px) {
         const MaskTruth truth = mask_truth(view_of(mask, "grey"), line_value);
         ScoreParams params;
         params.margin_px = margin_px;

@@ -16,9 +16,13 @@ namespace {
 CameraMount read_mount(const YAML::Node& node, const std::string& source, const std::string& prefix) {
   CameraMount mount;
   yaml::for_each_key(node, source, prefix, [&](const std::string& m, const YAML::Node& v, const std::string& mp) {
-    double* target = m == "height" ? &mount.height : m == "pitch" ? &mount.pitch : m == "roll" ? &mount.roll
-                   : m == "yaw" ? &mount.yaw : m == "x_offset" ? &mount.x_offset : m == "y_offset" ? &mount.y_offset
-                   : nullptr;
+    double* target = m == "height"     ? &mount.height
+                     : m == "pitch"    ? &mount.pitch
+                     : m == "roll"     ? &mount.roll
+                     : m == "yaw"      ? &mount.yaw
+                     : m == "x_offset" ? &mount.x_offset
+                     : m == "y_offset" ? &mount.y_offset
+                                       : nullptr;
     if (!target) return false;
     *target = yaml::number(v, source, mp);
     return true;
@@ -60,9 +64,10 @@ void set_distortion(const std::vector<double>& d, const std::string& source, con
   }
   for (std::size_t i = 5; i < d.size(); ++i) {
     if (d[i] != 0) {
-      yaml::fail(source, path, "coefficient " + std::to_string(i) +
-                                   " is not zero: fieldline's model has k1, k2, p1, p2 and k3 only (the rational "
-                                   "and thin-prism terms are not supported)");
+      yaml::fail(source, path,
+                 "coefficient " + std::to_string(i) +
+                     " is not zero: fieldline's model has k1, k2, p1, p2 and k3 only (the rational "
+                     "and thin-prism terms are not supported)");
     }
   }
   k.k1 = d[0];
@@ -94,13 +99,13 @@ PinholeIntrinsics read_calibration(const YAML::Node& root, const std::string& so
   if (yaml::member(root, "distortion_model")) {
     const std::string model = yaml::text(yaml::member(root, "distortion_model"), source, "distortion_model");
     if (model != "plumb_bob" && model != "rational_polynomial") {
-      yaml::fail(source, "distortion_model", "'" + yaml::one_line(model) +
-                                                 "' is not supported (plumb_bob or rational_polynomial)");
+      yaml::fail(source, "distortion_model",
+                 "'" + yaml::one_line(model) + "' is not supported (plumb_bob or rational_polynomial)");
     }
   }
   if (yaml::member(root, "distortion_coefficients")) {
-    set_distortion(read_matrix(yaml::member(root, "distortion_coefficients"), source, "distortion_coefficients"), source,
-                   "distortion_coefficients", k);
+    set_distortion(read_matrix(yaml::member(root, "distortion_coefficients"), source, "distortion_coefficients"),
+                   source, "distortion_coefficients", k);
   }
   return k;
 }
@@ -146,11 +151,13 @@ PinholeIntrinsics read_fieldline_intrinsics(const YAML::Node& root, const std::s
     return true;
   });
   if (intrinsics_file.empty()) return k;
-  if (inline_keys) yaml::fail(path, "intrinsics", "give either an intrinsics file or width, height, fx, ... here, not both");
+  if (inline_keys)
+    yaml::fail(path, "intrinsics", "give either an intrinsics file or width, height, fx, ... here, not both");
   // Only a calibration file may be referred to, so that files cannot refer to each other in a loop.
   const YAML::Node calibration = yaml::load_file(intrinsics_file);
   if (!is_calibration_file(calibration)) {
-    yaml::fail(path, "intrinsics", "'" + yaml::one_line(intrinsics_file) + "' is not an OpenCV or ROS calibration file");
+    yaml::fail(path, "intrinsics",
+               "'" + yaml::one_line(intrinsics_file) + "' is not an OpenCV or ROS calibration file");
   }
   return read_calibration(calibration, intrinsics_file);
 }
@@ -179,9 +186,10 @@ PinholeCamera load_pinhole_camera(const std::string& path) {
     // A calibration tool knows nothing of where the camera sits: a default would put every
     // ground point in the wrong place, so the mount must be given.
     if (!mount_node) {
-      yaml::fail(path, "mount", "missing: an OpenCV or ROS calibration has no mount; add a 'mount' section "
-                                "or write a fieldline camera file with 'intrinsics: " +
-                                    yaml::one_line(std::filesystem::path(path).filename().string()) + "' and a mount");
+      yaml::fail(path, "mount",
+                 "missing: an OpenCV or ROS calibration has no mount; add a 'mount' section "
+                 "or write a fieldline camera file with 'intrinsics: " +
+                     yaml::one_line(std::filesystem::path(path).filename().string()) + "' and a mount");
     }
   } else {
     k = read_fieldline_intrinsics(root, path);
@@ -229,15 +237,27 @@ OmniCamera load_omni_camera(const std::string& path) {
 nlohmann::json camera_to_json(const PinholeCamera& camera) {
   const PinholeIntrinsics& k = camera.intrinsics();
   const CameraMount& m = camera.mount();
-  return {{"type", "pinhole"}, {"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy},
-          {"cx", k.cx}, {"cy", k.cy}, {"distortion", {k.k1, k.k2, k.p1, k.p2, k.k3}},
-          {"mount", {{"height", m.height}, {"pitch", m.pitch}, {"roll", m.roll}, {"yaw", m.yaw},
-                     {"x_offset", m.x_offset}, {"y_offset", m.y_offset}}}};
+  return {{"type", "pinhole"},
+          {"width", k.width},
+          {"height", k.height},
+          {"fx", k.fx},
+          {"fy", k.fy},
+          {"cx", k.cx},
+          {"cy", k.cy},
+          {"distortion", {k.k1, k.k2, k.p1, k.p2, k.k3}},
+          {"mount",
+           {{"height", m.height},
+            {"pitch", m.pitch},
+            {"roll", m.roll},
+            {"yaw", m.yaw},
+            {"x_offset", m.x_offset},
+            {"y_offset", m.y_offset}}}};
 }
 
 PinholeCamera camera_from_json(const nlohmann::json& json, const std::string& where) {
   if (!json.is_object()) throw ConfigError(where + ": 'camera' must be an object");
-  if (json.contains("type") && json["type"] != "pinhole") throw ConfigError(where + ": only pinhole cameras are supported");
+  if (json.contains("type") && json["type"] != "pinhole")
+    throw ConfigError(where + ": only pinhole cameras are supported");
   PinholeIntrinsics k;
   const double width = json::finite_member(json, "width", where), height = json::finite_member(json, "height", where);
   if (width != std::floor(width) || height != std::floor(height) || width < 2 || height < 2 || width > 16384 ||
@@ -255,18 +275,22 @@ PinholeCamera camera_from_json(const nlohmann::json& json, const std::string& wh
     if (!d.is_array() || d.size() != 5) throw ConfigError(where + ": 'distortion' must be [k1, k2, p1, p2, k3]");
     double* targets[5] = {&k.k1, &k.k2, &k.p1, &k.p2, &k.k3};
     for (std::size_t i = 0; i < 5; ++i) {
-      if (!d[i].is_number() || !std::isfinite(d[i].get<double>())) throw ConfigError(where + ": 'distortion' must be numbers");
+      if (!d[i].is_number() || !std::isfinite(d[i].get<double>()))
+        throw ConfigError(where + ": 'distortion' must be numbers");
       *targets[i] = d[i].get<double>();
     }
   }
   CameraMount mount;
-  if (!json.contains("mount") || !json["mount"].is_object()) throw ConfigError(where + ": camera needs a 'mount' object");
+  if (!json.contains("mount") || !json["mount"].is_object())
+    throw ConfigError(where + ": camera needs a 'mount' object");
   const nlohmann::json& m = json["mount"];
   const std::string mount_where = where + ": mount";
   mount.height = json::finite_member(m, "height", mount_where);
   mount.pitch = json::finite_member(m, "pitch", mount_where);
-  for (const auto& [key, target] : {std::pair<const char*, double*>{"roll", &mount.roll}, {"yaw", &mount.yaw},
-                                    {"x_offset", &mount.x_offset}, {"y_offset", &mount.y_offset}}) {
+  for (const auto& [key, target] : {std::pair<const char*, double*>{"roll", &mount.roll},
+                                    {"yaw", &mount.yaw},
+                                    {"x_offset", &mount.x_offset},
+                                    {"y_offset", &mount.y_offset}}) {
     if (m.contains(key)) *target = json::finite_member(m, key, mount_where);
   }
   try {

@@ -1,7 +1,7 @@
 #include "fieldline/config/detector_config.hpp"
 
-#include "yaml_reading.hpp"
 #include "fieldline/params_table.hpp"
+#include "yaml_reading.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -129,12 +129,9 @@ void parse_origin(const std::string& text, DetectionLineParams& params) {
 
 std::string origin_text(const DetectionLineParams& params) {
   switch (params.origin) {
-    case RayOrigin::bottom_centre:
-      return "bottom";
-    case RayOrigin::centre:
-      return "centre";
-    case RayOrigin::pixel:
-      break;
+    case RayOrigin::bottom_centre: return "bottom";
+    case RayOrigin::centre: return "centre";
+    case RayOrigin::pixel: break;
   }
   return std::to_string(params.origin_x) + "," + std::to_string(params.origin_y);
 }
@@ -200,19 +197,24 @@ void apply_config_file(const std::string& path, DetectorConfig& config) {
 
 nlohmann::json params_to_json(const PaperParams& params) {
   nlohmann::json json;
-  for_each_param(params, [&](const ParamInfo& info, const auto& field) { json[info.section][info.key] = value_json(info, field); });
+  for_each_param(params, [&](const ParamInfo& info, const auto& field) {
+    json[info.section][info.key] = value_json(info, field);
+  });
   json["detection_lines"]["origin"] = origin_json(params.detection_lines);
   return json;
 }
 
 nlohmann::json params_to_json(const RobustParams& params) {
   nlohmann::json json;
-  for_each_param(params, [&](const ParamInfo& info, const auto& field) { json[info.section][info.key] = value_json(info, field); });
+  for_each_param(params, [&](const ParamInfo& info, const auto& field) {
+    json[info.section][info.key] = value_json(info, field);
+  });
   return json;
 }
 
 nlohmann::json params_to_json(const DetectorConfig& config) {
-  nlohmann::json json = config.mode == DetectorMode::paper ? params_to_json(config.paper) : params_to_json(config.robust);
+  nlohmann::json json =
+      config.mode == DetectorMode::paper ? params_to_json(config.paper) : params_to_json(config.robust);
   json["mode"] = mode_name(config.mode);
   return json;
 }
@@ -259,9 +261,9 @@ void write_sections(const Params& params, std::string& out) {
       if constexpr (std::is_same_v<Params, PaperParams>) {
         if (section == "detection_lines") {
           const DetectionLineParams& rays = params.detection_lines;
-          const std::string origin = rays.origin == RayOrigin::pixel
-                                         ? "[" + std::to_string(rays.origin_x) + ", " + std::to_string(rays.origin_y) + "]"
-                                         : origin_text(rays);
+          const std::string origin = rays.origin == RayOrigin::pixel ? "[" + std::to_string(rays.origin_x) + ", " +
+                                                                           std::to_string(rays.origin_y) + "]"
+                                                                     : origin_text(rays);
           out += "  origin: " + origin +
                  "  # bottom | centre | [x, y]: where the rays start (the paper: the bottom centre)\n";
         }
@@ -287,7 +289,8 @@ std::string params_to_yaml(const DetectorConfig& config) {
 namespace {
 // A Markdown table cell: a '|' would end it.
 std::string table_cell(std::string text) {
-  for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
+  for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2))
+    text.replace(at, 1, "\\|");
   return text;
 }
 

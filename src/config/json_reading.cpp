@@ -24,7 +24,8 @@ double finite_member(const nlohmann::json& object, const char* key, const std::s
 }
 
 RobotPose pose_member(const nlohmann::json& object, const char* angle_key, const std::string& where) {
-  return {finite_member(object, "x", where), finite_member(object, "y", where), finite_member(object, angle_key, where)};
+  return {finite_member(object, "x", where), finite_member(object, "y", where),
+          finite_member(object, angle_key, where)};
 }
 
 }  // namespace fieldline::config::json

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-
 namespace fieldline::config {
 
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const PaperResult& result) {

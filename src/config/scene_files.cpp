@@ -41,10 +41,11 @@ FieldModel load_field(const std::string& preset_or_path) {
         yaml::fail(source, path, "expected outer_line_edge or line_centre, got '" + yaml::one_line(convention) + "'");
       }
     } else if (key == "letters") {
-      yaml::for_each_key(value, source, path, [&](const std::string& letter, const YAML::Node& v, const std::string& p) {
-        letters.letters[letter] = yaml::number(v, source, p);
-        return true;
-      });
+      yaml::for_each_key(value, source, path,
+                         [&](const std::string& letter, const YAML::Node& v, const std::string& p) {
+                           letters.letters[letter] = yaml::number(v, source, p);
+                           return true;
+                         });
     } else {
       return false;
     }
@@ -63,7 +64,8 @@ std::pair<int, int> parse_size(const std::string& text) {
   const std::vector<double> v = yaml::parse_numbers(text, 'x', 2, "size (WxH)");
   if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]) || v[0] < 2 || v[1] < 2 || v[0] > kMaxRenderSide ||
       v[1] > kMaxRenderSide) {
-    throw ConfigError("size '" + yaml::one_line(text) + "' must be two integers in 2.." + std::to_string(kMaxRenderSide));
+    throw ConfigError("size '" + yaml::one_line(text) + "' must be two integers in 2.." +
+                      std::to_string(kMaxRenderSide));
   }
   return {static_cast<int>(v[0]), static_cast<int>(v[1])};
 }

@@ -53,7 +53,8 @@ SequenceFile load_sequence_file(const std::string& path) {
     if (!s.is_object()) throw ConfigError(where + ": must be an object");
     SequenceStep step;
     step.frame = static_cast<int>(i);
-    if (s.contains("frame") && (!s["frame"].is_number_integer() || s["frame"].get<long long>() != static_cast<long long>(i))) {
+    if (s.contains("frame") &&
+        (!s["frame"].is_number_integer() || s["frame"].get<long long>() != static_cast<long long>(i))) {
       throw ConfigError(where + ": 'frame' must be the step's index " + std::to_string(i));
     }
     step.time = s.contains("time") ? json::finite_member(s, "time", where) : double(i) / sequence.frame_rate;
@@ -80,7 +81,8 @@ SequenceFile load_sequence_file(const std::string& path) {
   if (root.contains("kidnap_frames")) {
     if (!root["kidnap_frames"].is_array()) throw ConfigError(path + ": 'kidnap_frames' must be a list of frames");
     for (const nlohmann::json& k : root["kidnap_frames"]) {
-      if (!k.is_number_integer() || k.get<long long>() < 0 || k.get<long long>() >= static_cast<long long>(steps.size())) {
+      if (!k.is_number_integer() || k.get<long long>() < 0 ||
+          k.get<long long>() >= static_cast<long long>(steps.size())) {
         throw ConfigError(path + ": 'kidnap_frames' must be frame indices of the sequence");
       }
       sequence.kidnap_frames.push_back(k.get<int>());
@@ -96,16 +98,19 @@ SequenceFile load_sequence_file(const std::string& path) {
 nlohmann::json sequence_to_json(const SequenceFile& sequence) {
   nlohmann::json steps = nlohmann::json::array();
   for (const SequenceStep& step : sequence.steps) {
-    nlohmann::json json = {{"frame", step.frame},
-                           {"time", step.time},
-                           {"image", step.image},
-                           {"odometry", {{"dx", step.odometry.dx}, {"dy", step.odometry.dy}, {"dtheta", step.odometry.dtheta}}},
-                           {"kidnapped", step.kidnapped}};
+    nlohmann::json json = {
+        {"frame", step.frame},
+        {"time", step.time},
+        {"image", step.image},
+        {"odometry", {{"dx", step.odometry.dx}, {"dy", step.odometry.dy}, {"dtheta", step.odometry.dtheta}}},
+        {"kidnapped", step.kidnapped}};
     json["pose"] = step.pose ? pose_to_json(*step.pose) : nlohmann::json(nullptr);
     steps.push_back(json);
   }
-  nlohmann::json json = {{"field", sequence.field}, {"frame_rate", sequence.frame_rate},
-                         {"kidnap_frames", sequence.kidnap_frames}, {"steps", steps}};
+  nlohmann::json json = {{"field", sequence.field},
+                         {"frame_rate", sequence.frame_rate},
+                         {"kidnap_frames", sequence.kidnap_frames},
+                         {"steps", steps}};
   json["camera"] = sequence.camera ? camera_to_json(*sequence.camera) : nlohmann::json(nullptr);
   if (sequence.odometry_noise) {
     const OdometryNoise& noise = *sequence.odometry_noise;
@@ -136,8 +141,8 @@ MraPoints load_mra_points(const std::string& path) {
   if (landmarks.size() > 100000) throw ConfigError(path + ": more than 100,000 landmarks");
   for (std::size_t i = 0; i < landmarks.size(); ++i) {
     const std::string where = path + ": Input.landmarks[" + std::to_string(i) + "]";
-    points.robot_points.push_back(mra_to_fieldline(FieldPoint{json::finite_member(landmarks[i], "x", where),
-                                                              json::finite_member(landmarks[i], "y", where)}));
+    points.robot_points.push_back(mra_to_fieldline(
+        FieldPoint{json::finite_member(landmarks[i], "x", where), json::finite_member(landmarks[i], "y", where)}));
   }
   if (root["Input"].contains("guess") && !root["Input"]["guess"].is_null()) {
     points.guess = mra_to_fieldline(json::pose_member(root["Input"]["guess"], "rz", path + ": Input.guess"));

@@ -16,8 +16,8 @@ nlohmann::json pieces_to_json(const std::vector<TruthPiece>& pieces) {
     nlohmann::json samples = nlohmann::json::array();
     for (const TruthSample& s : piece.samples) {
       // Rounded to 1/1000 px: enough for scoring, and keeps the files small.
-      samples.push_back({std::round(s.u * 1000) / 1000, std::round(s.v * 1000) / 1000,
-                         std::round(s.half_width * 1000) / 1000});
+      samples.push_back(
+          {std::round(s.u * 1000) / 1000, std::round(s.v * 1000) / 1000, std::round(s.half_width * 1000) / 1000});
     }
     out.push_back({{"line", piece.line}, {"samples", samples}});
   }
@@ -49,8 +49,8 @@ std::vector<TruthPiece> pieces_from_json(const nlohmann::json& json, const std::
         throw ConfigError(source + ": a sample of '" + yaml::one_line(out.line) + "' is not [u, v, half_width]");
       }
       const std::string what = "a sample of '" + yaml::one_line(out.line) + "'";
-      out.samples.push_back({finite_number(s[0], source, what), finite_number(s[1], source, what),
-                             finite_number(s[2], source, what)});
+      out.samples.push_back(
+          {finite_number(s[0], source, what), finite_number(s[1], source, what), finite_number(s[2], source, what)});
     }
     pieces.push_back(std::move(out));
   }
@@ -62,7 +62,9 @@ int image_side(const nlohmann::json& json, const std::string& source, const char
   const nlohmann::json& value = json[key];
   std::int64_t side = 0;
   if (value.is_number_unsigned()) {
-    side = value.get<std::uint64_t>() <= std::uint64_t(kMaxImageSide) ? static_cast<std::int64_t>(value.get<std::uint64_t>()) : -1;
+    side = value.get<std::uint64_t>() <= std::uint64_t(kMaxImageSide)
+               ? static_cast<std::int64_t>(value.get<std::uint64_t>())
+               : -1;
   } else if (value.is_number_integer()) {
     side = value.get<std::int64_t>();
   }
@@ -75,8 +77,11 @@ int image_side(const nlohmann::json& json, const std::string& source, const char
 }  // namespace
 
 nlohmann::json truth_to_json(const GroundTruth& truth) {
-  return {{"width", truth.width}, {"height", truth.height}, {"pose", pose_to_json(truth.pose)},
-          {"lines", pieces_to_json(truth.lines)}, {"limits", pieces_to_json(truth.limits)}};
+  return {{"width", truth.width},
+          {"height", truth.height},
+          {"pose", pose_to_json(truth.pose)},
+          {"lines", pieces_to_json(truth.lines)},
+          {"limits", pieces_to_json(truth.limits)}};
 }
 
 GroundTruth truth_from_json(const nlohmann::json& json, const std::string& source) {
@@ -125,16 +130,22 @@ std::vector<DetectedSegment> segments_from_json(const nlohmann::json& json, cons
 
 nlohmann::json score_to_json(const Score& score) {
   const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"precision", number(score.precision())}, {"recall", number(score.recall())}, {"f1", number(score.f1())},
-          {"endpoint_error_px", number(score.endpoint_error())}, {"fragmentation", number(score.fragmentation())},
-          {"segments", score.segments}, {"detected_length_px", score.detected_length},
-          {"correct_length_px", score.correct_length}, {"truth_length_px", score.truth_length},
+  return {{"precision", number(score.precision())},
+          {"recall", number(score.recall())},
+          {"f1", number(score.f1())},
+          {"endpoint_error_px", number(score.endpoint_error())},
+          {"fragmentation", number(score.fragmentation())},
+          {"segments", score.segments},
+          {"detected_length_px", score.detected_length},
+          {"correct_length_px", score.correct_length},
+          {"truth_length_px", score.truth_length},
           {"covered_length_px", score.covered_length}};
 }
 
 nlohmann::json pose_to_json(const RobotPose& pose) { return {{"x", pose.x}, {"y", pose.y}, {"theta", pose.theta}}; }
 
-nlohmann::json scene_to_json(const Scene& scene, const GroundTruth& truth, const std::string& image, const std::string& field) {
+nlohmann::json scene_to_json(const Scene& scene, const GroundTruth& truth, const std::string& image,
+                             const std::string& field) {
   nlohmann::json json = truth_to_json(truth);
   json["image"] = image;
   json["field"] = field;
@@ -143,13 +154,18 @@ nlohmann::json scene_to_json(const Scene& scene, const GroundTruth& truth, const
   json["camera"] = camera_to_json(scene.camera);
   nlohmann::json robots = nlohmann::json::array();
   for (const BoxObstacle& r : scene.robots) {
-    robots.push_back({{"x", r.centre.x}, {"y", r.centre.y}, {"yaw", r.yaw}, {"half_length", r.half_length},
-                      {"half_width", r.half_width}, {"height", r.height}});
+    robots.push_back({{"x", r.centre.x},
+                      {"y", r.centre.y},
+                      {"yaw", r.yaw},
+                      {"half_length", r.half_length},
+                      {"half_width", r.half_width},
+                      {"height", r.height}});
   }
   json["robots"] = robots;
-  json["ball"] = scene.ball ? nlohmann::json{{"x", scene.ball->centre.x}, {"y", scene.ball->centre.y},
-                                             {"radius", scene.ball->radius}}
-                            : nlohmann::json(nullptr);
+  json["ball"] =
+      scene.ball
+          ? nlohmann::json{{"x", scene.ball->centre.x}, {"y", scene.ball->centre.y}, {"radius", scene.ball->radius}}
+          : nlohmann::json(nullptr);
   return json;
 }
 

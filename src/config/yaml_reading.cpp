@@ -62,8 +62,10 @@ int integer(const YAML::Node& node, const std::string& source, const std::string
 double number(const YAML::Node& node, const std::string& source, const std::string& path) {
   const std::string value_text = text(node, source, path);
   // YAML 1.2 spellings of the special values; validate() rejects them with a clear message.
-  if (value_text == ".nan" || value_text == ".NaN" || value_text == ".NAN") return std::numeric_limits<double>::quiet_NaN();
-  if (value_text == ".inf" || value_text == "+.inf" || value_text == ".Inf") return std::numeric_limits<double>::infinity();
+  if (value_text == ".nan" || value_text == ".NaN" || value_text == ".NAN")
+    return std::numeric_limits<double>::quiet_NaN();
+  if (value_text == ".inf" || value_text == "+.inf" || value_text == ".Inf")
+    return std::numeric_limits<double>::infinity();
   if (value_text == "-.inf" || value_text == "-.Inf") return -std::numeric_limits<double>::infinity();
   char* end = nullptr;
   const double value = std::strtod(value_text.c_str(), &end);
@@ -94,7 +96,8 @@ YAML::Node parse(const std::string& yaml_text, const std::string& source) {
   } catch (const YAML::Exception& error) {
     // error.what() already carries "yaml-cpp: error at line L, column C: ...".
     std::string what = error.what();
-    for (char& c : what) if (c == '\n') c = ' ';
+    for (char& c : what)
+      if (c == '\n') c = ' ';
     throw ConfigError(source + ": malformed YAML: " + what);
   }
 }

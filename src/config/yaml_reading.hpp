@@ -1,6 +1,6 @@
 #pragma once
-// Strict YAML reading shared by every file fieldline::config reads (private to the library): exact types, full key paths
-// in messages, unknown keys rejected.
+// Strict YAML reading shared by every file fieldline::config reads (private to the library): exact types, full key
+// paths in messages, unknown keys rejected.
 
 #include <yaml-cpp/yaml.h>
 
@@ -39,7 +39,8 @@ void for_each_key(const YAML::Node& map, const std::string& source, const std::s
   for (const auto& entry : map) {
     // A key may be any node in YAML (`? [a, b]`); ours are all plain names.
     if (!entry.first.IsScalar()) {
-      fail(source, prefix.empty() ? std::string("(top level)") : prefix, "a key must be a plain name, not a list or mapping");
+      fail(source, prefix.empty() ? std::string("(top level)") : prefix,
+           "a key must be a plain name, not a list or mapping");
     }
     const std::string key = entry.first.Scalar();
     const std::string path = prefix.empty() ? one_line(key) : prefix + "." + one_line(key);

@@ -16,9 +16,7 @@
 
 namespace fieldline {
 
-void validate(const CollinearityParams& params) {
-  detail::check_param_ranges(params);
-}
+void validate(const CollinearityParams& params) { detail::check_param_ranges(params); }
 
 CollinearityTest::CollinearityTest(double tolerance)
     : max_abs_determinant_(static_cast<std::int64_t>(std::ceil(tolerance)) - 1) {}
@@ -72,8 +70,8 @@ std::size_t search_size(const std::vector<ScanPoint>& points, const Collinearity
 struct DistinctMerge {
   const std::int32_t* xs;
   const std::int32_t* ys;
-  std::int32_t* answer;          // per k: rule (c)'s segment for (p_i, p_k), or -1
-  std::uint32_t* answer_stamp;   // per k: i + 1 while answer[k] holds for the current i
+  std::int32_t* answer;                   // per k: rule (c)'s segment for (p_i, p_k), or -1
+  std::uint32_t* answer_stamp;            // per k: i + 1 while answer[k] holds for the current i
   std::vector<std::int32_t>* candidates;  // in order, the segments of [0, scanned) collinear with p_i
   const CollinearityTest* collinear;
   PixelPoint p_i{};
@@ -246,9 +244,9 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
 #if defined(__SSE2__)
       // Four determinants per multiply-add (pmaddwd: dy * vx + dx * (-vy) in 32 bits), then one
       // mask of the lanes outside the tolerance; only the rare small |d| go on to the scalar tests.
-      const __m128i coefficients = _mm_set1_epi32(static_cast<int>(
-          static_cast<std::uint32_t>(static_cast<std::uint16_t>(vx)) |
-          (static_cast<std::uint32_t>(static_cast<std::uint16_t>(-vy)) << 16)));
+      const __m128i coefficients =
+          _mm_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(static_cast<std::uint16_t>(vx)) |
+                                          (static_cast<std::uint32_t>(static_cast<std::uint16_t>(-vy)) << 16)));
       const __m128i upper = _mm_set1_epi32(bound), lower = _mm_set1_epi32(-bound);
       for (; k < n; k += 4) {
         const __m128i pairs = _mm_loadu_si128(reinterpret_cast<const __m128i*>(relative + 2 * k));
@@ -273,7 +271,8 @@ void CollinearitySearch::run(const std::vector<ScanPoint>& sorted_points, std::v
       for (; k < n; k += 8) {
         const int16x8x2_t pairs = vld2q_s16(relative + 2 * k);  // val[0]: dy, val[1]: dx
         const int32x4_t d_low = vmlsl_s16(vmull_s16(vget_low_s16(pairs.val[0]), vx4), vget_low_s16(pairs.val[1]), vy4);
-        const int32x4_t d_high = vmlsl_s16(vmull_s16(vget_high_s16(pairs.val[0]), vx4), vget_high_s16(pairs.val[1]), vy4);
+        const int32x4_t d_high =
+            vmlsl_s16(vmull_s16(vget_high_s16(pairs.val[0]), vx4), vget_high_s16(pairs.val[1]), vy4);
         // |d| < 2^30, so the absolute value cannot overflow.
         const uint32x4_t inside_low = vcleq_s32(vabsq_s32(d_low), limit);
         const uint32x4_t inside_high = vcleq_s32(vabsq_s32(d_high), limit);
@@ -310,8 +309,8 @@ void rank_segments(std::vector<Segment>& segments, std::vector<Segment>& scratch
       const std::size_t middle = std::min(low + width, n);
       const std::size_t high = std::min(low + 2 * width, n);
       // std::merge takes from the first range on ties: stable.
-      std::merge(source->begin() + low, source->begin() + middle, source->begin() + middle,
-                 source->begin() + high, target->begin() + low, higher);
+      std::merge(source->begin() + low, source->begin() + middle, source->begin() + middle, source->begin() + high,
+                 target->begin() + low, higher);
     }
     std::swap(source, target);
   }

@@ -36,21 +36,11 @@ Image to_rgb_canvas(const ImageView& image) {
     std::uint8_t* out = canvas.row(y);
     for (int x = 0; x < image.width; ++x, out += 3) {
       switch (image.format) {
-        case PixelFormat::grey8:
-          out[0] = out[1] = out[2] = in[x];
-          break;
-        case PixelFormat::rgb8:
-          out[0] = in[3 * x], out[1] = in[3 * x + 1], out[2] = in[3 * x + 2];
-          break;
-        case PixelFormat::bgr8:
-          out[0] = in[3 * x + 2], out[1] = in[3 * x + 1], out[2] = in[3 * x];
-          break;
-        case PixelFormat::rgba8:
-          out[0] = in[4 * x], out[1] = in[4 * x + 1], out[2] = in[4 * x + 2];
-          break;
-        case PixelFormat::bgra8:
-          out[0] = in[4 * x + 2], out[1] = in[4 * x + 1], out[2] = in[4 * x];
-          break;
+        case PixelFormat::grey8: out[0] = out[1] = out[2] = in[x]; break;
+        case PixelFormat::rgb8: out[0] = in[3 * x], out[1] = in[3 * x + 1], out[2] = in[3 * x + 2]; break;
+        case PixelFormat::bgr8: out[0] = in[3 * x + 2], out[1] = in[3 * x + 1], out[2] = in[3 * x]; break;
+        case PixelFormat::rgba8: out[0] = in[4 * x], out[1] = in[4 * x + 1], out[2] = in[4 * x + 2]; break;
+        case PixelFormat::bgra8: out[0] = in[4 * x + 2], out[1] = in[4 * x + 1], out[2] = in[4 * x]; break;
         case PixelFormat::yuyv8: {
           const std::uint8_t* pair = in + 4 * (x / 2);  // Y0 U Y1 V
           yuv_to_rgb(in[2 * x], pair[1], pair[3], out[0], out[1], out[2]);
@@ -146,10 +136,12 @@ Image draw_robust_candidates_figure(const ImageView& image, const RobustResult& 
   Image canvas = to_rgb_canvas(image);
   draw_boundary(canvas, result);
   for (const RejectedCandidate& r : result.rejected) {
-    draw_dot(canvas, {static_cast<int>(std::lround(r.at.x)), static_cast<int>(std::lround(r.at.y))}, 1, reject_colour(r.reason));
+    draw_dot(canvas, {static_cast<int>(std::lround(r.at.x)), static_cast<int>(std::lround(r.at.y))}, 1,
+             reject_colour(r.reason));
   }
   for (const LineCandidate& c : result.candidates) {
-    draw_dot(canvas, {static_cast<int>(std::lround(c.at.x)), static_cast<int>(std::lround(c.at.y))}, 1, Rgb{255, 255, 0});
+    draw_dot(canvas, {static_cast<int>(std::lround(c.at.x)), static_cast<int>(std::lround(c.at.y))}, 1,
+             Rgb{255, 255, 0});
   }
   return canvas;
 }

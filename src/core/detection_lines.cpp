@@ -18,24 +18,21 @@ constexpr double kPi = 3.14159265358979323846;
 void validate(const DetectionLineParams& params) {
   detail::check_param_ranges(params);
   if (params.origin == RayOrigin::pixel && (params.origin_x < 0 || params.origin_y < 0)) {
-    throw std::invalid_argument("detection_lines.origin must not be negative, got " +
-                                std::to_string(params.origin_x) + "," + std::to_string(params.origin_y));
+    throw std::invalid_argument("detection_lines.origin must not be negative, got " + std::to_string(params.origin_x) +
+                                "," + std::to_string(params.origin_y));
   }
 }
 
 PixelPoint ray_origin(int width, int height, const DetectionLineParams& params) {
   switch (params.origin) {
-    case RayOrigin::bottom_centre:
-      return {width / 2, height - 1};
-    case RayOrigin::centre:
-      return {width / 2, height / 2};
-    case RayOrigin::pixel:
-      break;
+    case RayOrigin::bottom_centre: return {width / 2, height - 1};
+    case RayOrigin::centre: return {width / 2, height / 2};
+    case RayOrigin::pixel: break;
   }
   if (params.origin_x < 0 || params.origin_x >= width || params.origin_y < 0 || params.origin_y >= height) {
     throw std::invalid_argument("detection_lines.origin " + std::to_string(params.origin_x) + "," +
-                                std::to_string(params.origin_y) + " lies outside the " +
-                                std::to_string(width) + "x" + std::to_string(height) + " image");
+                                std::to_string(params.origin_y) + " lies outside the " + std::to_string(width) + "x" +
+                                std::to_string(height) + " image");
   }
   return {params.origin_x, params.origin_y};
 }
@@ -80,8 +77,7 @@ void append_bresenham(PixelPoint from, PixelPoint to, std::vector<PixelPoint>& p
   }
 }
 
-void make_detection_lines(int width, int height, const DetectionLineParams& params,
-                          DetectionLines& lines) {
+void make_detection_lines(int width, int height, const DetectionLineParams& params, DetectionLines& lines) {
   validate(params);
   if (width < 1 || height < 1) {
     throw std::invalid_argument("detection lines need an image of at least 1x1 pixels");

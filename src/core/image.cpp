@@ -18,14 +18,12 @@ int bytes_per_pixel(PixelFormat format) {
 namespace {
 void check_size(int width, int height) {
   if (width < 0 || height < 0) {
-    throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
-                                " is negative");
+    throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) + " is negative");
   }
-  if (width > kMaxImageSide || height > kMaxImageSide ||
-      std::int64_t{width} * height > kMaxImagePixels) {
+  if (width > kMaxImageSide || height > kMaxImageSide || std::int64_t{width} * height > kMaxImagePixels) {
     throw std::invalid_argument("image size " + std::to_string(width) + "x" + std::to_string(height) +
-                                " exceeds the cap of " + std::to_string(kMaxImageSide) +
-                                " px per side and " + std::to_string(kMaxImagePixels) + " pixels");
+                                " exceeds the cap of " + std::to_string(kMaxImageSide) + " px per side and " +
+                                std::to_string(kMaxImagePixels) + " pixels");
   }
 }
 }  // namespace
@@ -40,8 +38,8 @@ void validate_image(const ImageView& view) {
                                 " image needs an even width, got " + std::to_string(view.width));
   }
   if (view.stride < static_cast<std::ptrdiff_t>(view.width) * bytes_per_pixel(view.format)) {
-    throw std::invalid_argument("image stride " + std::to_string(view.stride) +
-                                " is shorter than a row of " + std::to_string(view.width) + " pixels");
+    throw std::invalid_argument("image stride " + std::to_string(view.stride) + " is shorter than a row of " +
+                                std::to_string(view.width) + " pixels");
   }
 }
 
@@ -67,9 +65,7 @@ void to_grey(const ImageView& source, Image& grey) {
     const std::uint8_t* in = source.row(y);
     std::uint8_t* out = grey.row(y);
     switch (source.format) {
-      case PixelFormat::grey8:
-        std::memcpy(out, in, static_cast<std::size_t>(source.width));
-        break;
+      case PixelFormat::grey8: std::memcpy(out, in, static_cast<std::size_t>(source.width)); break;
       case PixelFormat::rgb8:
         for (int x = 0; x < source.width; ++x, in += 3) out[x] = luma(in[0], in[1], in[2]);
         break;
@@ -97,7 +93,8 @@ void to_yuyv(const ImageView& source, Image& yuyv) {
   if (source.format != PixelFormat::rgb8 && source.format != PixelFormat::bgr8) {
     throw std::invalid_argument("to_yuyv needs an rgb8 or bgr8 image");
   }
-  if (source.width % 2 != 0) throw std::invalid_argument("to_yuyv needs an even width, got " + std::to_string(source.width));
+  if (source.width % 2 != 0)
+    throw std::invalid_argument("to_yuyv needs an even width, got " + std::to_string(source.width));
   const int red = source.format == PixelFormat::rgb8 ? 0 : 2;
   yuyv.resize(source.width, source.height, PixelFormat::yuyv8);
   const auto byte = [](double value) { return static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 255.0))); };

@@ -2,7 +2,6 @@
 
 #include "stage_clock.hpp"
 
-
 namespace fieldline {
 
 void validate(const PaperParams& params) {
@@ -36,7 +35,8 @@ PaperDetector::PaperDetector(const PaperParams& params)
 PaperDetector::~PaperDetector() = default;
 PaperDetector::PaperDetector(const PaperDetector& other)
     : params_(other.params_),
-      state_(other.state_ ? std::make_unique<State>(*other.state_) : std::make_unique<State>(other.params_.collinearity)) {}
+      state_(other.state_ ? std::make_unique<State>(*other.state_)
+                          : std::make_unique<State>(other.params_.collinearity)) {}
 PaperDetector& PaperDetector::operator=(const PaperDetector& other) {
   if (this != &other) *this = PaperDetector(other);
   return *this;
@@ -80,7 +80,9 @@ void PaperDetector::detect(const ImageView& image, PaperResult& result) {
   // Worst cases, so that no later frame of this size grows them: a transition per ray pixel,
   // a kept point per grid cell. (Segments grow with the frames' content and keep their memory.)
   result.transitions.reserve(st.lines.pixels.size());
-  const auto cells = [&](int side) { return (side + params_.selection_grid.cell_size - 1) / params_.selection_grid.cell_size; };
+  const auto cells = [&](int side) {
+    return (side + params_.selection_grid.cell_size - 1) / params_.selection_grid.cell_size;
+  };
   result.points.reserve(static_cast<std::size_t>(cells(image.width)) * cells(image.height));
   find_transitions(image, st.lines, st.offsets, params_.transitions, result.transitions);
   const Clock::time_point scanned = Clock::now();

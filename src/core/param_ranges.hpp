@@ -33,15 +33,16 @@ struct ParamRangeCheck {
       while (info.choices[count] != nullptr) ++count;
       const auto index = static_cast<int>(value);
       if (index < 0 || index >= count) {
-        throw std::invalid_argument(std::string(info.section) + "." + info.key + " has no value " + std::to_string(index));
+        throw std::invalid_argument(std::string(info.section) + "." + info.key + " has no value " +
+                                    std::to_string(index));
       }
     } else if constexpr (!std::is_same_v<T, bool>) {
       const double v = static_cast<double>(value);
       // Written so that NaN fails.
       const bool above_min = info.min_exclusive ? v > info.min : v >= info.min;
       if (!(above_min && v <= info.max)) {
-        throw std::invalid_argument(std::string(info.section) + "." + info.key + " must be in " + param_range_text(info) +
-                                    ", got " + param_number_text(v));
+        throw std::invalid_argument(std::string(info.section) + "." + info.key + " must be in " +
+                                    param_range_text(info) + ", got " + param_number_text(v));
       }
     }
   }

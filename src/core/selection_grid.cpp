@@ -8,9 +8,7 @@
 
 namespace fieldline {
 
-void validate(const SelectionGridParams& params) {
-  detail::check_param_ranges(params);
-}
+void validate(const SelectionGridParams& params) { detail::check_param_ranges(params); }
 
 void SelectionGrid::reset(int width, int height, int cell_size) {
   cell_size_ = cell_size;
@@ -27,8 +25,8 @@ bool SelectionGrid::claim(int x, int y) {
   return true;
 }
 
-void select_points(const std::vector<ScanPoint>& transitions, int width, int height,
-                   const SelectionGridParams& params, SelectionGrid& grid, std::vector<ScanPoint>& kept) {
+void select_points(const std::vector<ScanPoint>& transitions, int width, int height, const SelectionGridParams& params,
+                   SelectionGrid& grid, std::vector<ScanPoint>& kept) {
   kept.clear();
   grid.reset(width, height, params.cell_size);
   for (const ScanPoint& point : transitions) {
@@ -37,9 +35,8 @@ void select_points(const std::vector<ScanPoint>& transitions, int width, int hei
 }
 
 void sort_points(std::vector<ScanPoint>& points) {
-  std::sort(points.begin(), points.end(), [](const ScanPoint& a, const ScanPoint& b) {
-    return a.y != b.y ? a.y < b.y : a.x < b.x;
-  });
+  std::sort(points.begin(), points.end(),
+            [](const ScanPoint& a, const ScanPoint& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
 }
 
 }  // namespace fieldline

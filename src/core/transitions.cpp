@@ -7,9 +7,7 @@
 
 namespace fieldline {
 
-void validate(const TransitionParams& params) {
-  detail::check_param_ranges(params);
-}
+void validate(const TransitionParams& params) { detail::check_param_ranges(params); }
 
 void make_ray_offsets(const DetectionLines& lines, const ImageView& image, RayOffsets& offsets) {
   if (image.width != lines.width || image.height != lines.height) {
@@ -56,25 +54,36 @@ void find_transitions(const ImageView& image, const DetectionLines& lines, const
   const std::ptrdiff_t* o = offsets.offsets.data();
   switch (image.format) {
     case PixelFormat::grey8:
-      scan(image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{p[0]}; }, points);
+      scan(
+          image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{p[0]}; }, points);
       break;
     case PixelFormat::rgb8:
-      scan(image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[0], p[1], p[2])}; }, points);
+      scan(
+          image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[0], p[1], p[2])}; },
+          points);
       break;
     case PixelFormat::bgr8:
-      scan(image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[2], p[1], p[0])}; }, points);
+      scan(
+          image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[2], p[1], p[0])}; },
+          points);
       break;
     case PixelFormat::rgba8:  // alpha ignored
-      scan(image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[0], p[1], p[2])}; }, points);
+      scan(
+          image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[0], p[1], p[2])}; },
+          points);
       break;
     case PixelFormat::bgra8:
-      scan(image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[2], p[1], p[0])}; }, points);
+      scan(
+          image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{luma(p[2], p[1], p[0])}; },
+          points);
       break;
     case PixelFormat::yuyv8:  // every pixel's own Y is at its 2-byte offset
-      scan(image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{p[0]}; }, points);
+      scan(
+          image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{p[0]}; }, points);
       break;
     case PixelFormat::uyvy8:  // and one byte after it (U Y0 V Y1)
-      scan(image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{p[1]}; }, points);
+      scan(
+          image.data, lines, o, params.trigger, [](const std::uint8_t* p) { return int{p[1]}; }, points);
       break;
   }
 }

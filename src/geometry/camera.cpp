@@ -57,10 +57,21 @@ PinholeCamera::PinholeCamera(const PinholeIntrinsics& intrinsics, const CameraMo
     : intrinsics_(intrinsics), mount_(mount) {
   const PinholeIntrinsics& k = intrinsics_;
   if (k.width < 1 || k.height < 1) throw std::invalid_argument("camera: width and height must be positive");
-  for (const auto& [value, name] : {std::pair{k.fx, "fx"}, {k.fy, "fy"}, {k.cx, "cx"}, {k.cy, "cy"}, {k.k1, "k1"},
-                                    {k.k2, "k2"}, {k.p1, "p1"}, {k.p2, "p2"}, {k.k3, "k3"}, {mount.height, "height"},
-                                    {mount.pitch, "pitch"}, {mount.roll, "roll"}, {mount.yaw, "yaw"},
-                                    {mount.x_offset, "x_offset"}, {mount.y_offset, "y_offset"}}) {
+  for (const auto& [value, name] : {std::pair{k.fx, "fx"},
+                                    {k.fy, "fy"},
+                                    {k.cx, "cx"},
+                                    {k.cy, "cy"},
+                                    {k.k1, "k1"},
+                                    {k.k2, "k2"},
+                                    {k.p1, "p1"},
+                                    {k.p2, "p2"},
+                                    {k.k3, "k3"},
+                                    {mount.height, "height"},
+                                    {mount.pitch, "pitch"},
+                                    {mount.roll, "roll"},
+                                    {mount.yaw, "yaw"},
+                                    {mount.x_offset, "x_offset"},
+                                    {mount.y_offset, "y_offset"}}) {
     require_finite(value, name);
   }
   if (!(k.fx > 0 && k.fy > 0)) throw std::invalid_argument("camera: fx and fy must be positive");
@@ -109,7 +120,8 @@ std::array<double, 2> PinholeCamera::distort(double x, double y) const {
   const PinholeIntrinsics& k = intrinsics_;
   const double r2 = x * x + y * y;
   const double radial = 1 + k.k1 * r2 + k.k2 * r2 * r2 + k.k3 * r2 * r2 * r2;
-  return {x * radial + 2 * k.p1 * x * y + k.p2 * (r2 + 2 * x * x), y * radial + k.p1 * (r2 + 2 * y * y) + 2 * k.p2 * x * y};
+  return {x * radial + 2 * k.p1 * x * y + k.p2 * (r2 + 2 * x * x),
+          y * radial + k.p1 * (r2 + 2 * y * y) + 2 * k.p2 * x * y};
 }
 
 std::array<double, 2> PinholeCamera::undistort(double xd, double yd) const {
@@ -142,7 +154,8 @@ Projection PinholeCamera::project(const RobotPose& pose, const Vec3& field_point
 }
 
 Vec3 PinholeCamera::ray_direction(const RobotPose& pose, ImagePoint pixel) const {
-  const auto [x, y] = undistort((pixel.u - intrinsics_.cx) / intrinsics_.fx, (pixel.v - intrinsics_.cy) / intrinsics_.fy);
+  const auto [x, y] =
+      undistort((pixel.u - intrinsics_.cx) / intrinsics_.fx, (pixel.v - intrinsics_.cy) / intrinsics_.fy);
   const double norm = std::sqrt(x * x + y * y + 1);
   return rotate(rotation_to_field(pose), Vec3{x / norm, y / norm, 1 / norm});
 }
@@ -166,7 +179,8 @@ OmniCamera::OmniCamera(const OmniCalibration& calibration) : calibration_(calibr
       throw std::invalid_argument("omni camera: table entries must be finite and non-negative");
     }
     if (i > 0 && (r[i] <= r[i - 1] || d[i] <= d[i - 1])) {
-      throw std::invalid_argument("omni camera: the table must be strictly increasing (entry " + std::to_string(i) + ")");
+      throw std::invalid_argument("omni camera: the table must be strictly increasing (entry " + std::to_string(i) +
+                                  ")");
     }
   }
 }
@@ -197,9 +211,8 @@ Projection OmniCamera::project(const RobotPose& pose, const FieldPoint& ground) 
   if (!radius) return result;
   const double angle = calibration_.rotation + std::atan2(p.y, p.x);
   result.pixel = {calibration_.centre_u + *radius * std::cos(angle), calibration_.centre_v - *radius * std::sin(angle)};
-  result.visible = calibration_.width <= 0 ||
-                   (result.pixel.u >= -0.5 && result.pixel.u < calibration_.width - 0.5 && result.pixel.v >= -0.5 &&
-                    result.pixel.v < calibration_.height - 0.5);
+  result.visible = calibration_.width <= 0 || (result.pixel.u >= -0.5 && result.pixel.u < calibration_.width - 0.5 &&
+                                               result.pixel.v >= -0.5 && result.pixel.v < calibration_.height - 0.5);
   return result;
 }
 
@@ -225,7 +238,8 @@ std::vector<float> expected_stripe_widths(const PinholeCamera& camera, double li
     const double range = std::hypot(ground->x, ground->y);
     const double fx = ground->x / range, fy = ground->y / range;
     const Projection along = camera.project(pose, FieldPoint{ground->x + fx * line_width, ground->y + fy * line_width});
-    const Projection across = camera.project(pose, FieldPoint{ground->x - fy * line_width, ground->y + fx * line_width});
+    const Projection across =
+        camera.project(pose, FieldPoint{ground->x - fy * line_width, ground->y + fx * line_width});
     double width = 0;
     if (along.pixel.v == along.pixel.v) width = std::max(width, std::abs(along.pixel.v - here.pixel.v));
     if (across.pixel.u == across.pixel.u) width = std::max(width, std::abs(across.pixel.u - here.pixel.u));

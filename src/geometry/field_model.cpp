@@ -96,26 +96,71 @@ FieldLetters field_preset_letters(const std::string& preset) {
   // Sources: ../shared/docs/field-dimensions.md (MSL rulebook 2023 v24.1 via MRA-components,
   // SPL rules setup_environment.tex, Bit-Bots' KidSize config). Metres.
   if (preset == "msl") {
-    return {"msl", MeasuredTo::outer_line_edge,
-            {{"A", 22.0}, {"B", 14.0}, {"C", 6.9}, {"D", 3.9}, {"E", 2.25}, {"F", 0.75}, {"G", 0.75},
-             {"H", 4.0}, {"I", 3.6}, {"J", 0.15}, {"K", 0.125}, {"L", 1.0}, {"Q", 3.5}}};
+    return {"msl",
+            MeasuredTo::outer_line_edge,
+            {{"A", 22.0},
+             {"B", 14.0},
+             {"C", 6.9},
+             {"D", 3.9},
+             {"E", 2.25},
+             {"F", 0.75},
+             {"G", 0.75},
+             {"H", 4.0},
+             {"I", 3.6},
+             {"J", 0.15},
+             {"K", 0.125},
+             {"L", 1.0},
+             {"Q", 3.5}}};
   }
   if (preset == "msl18x12") {
-    return {"msl", MeasuredTo::outer_line_edge,
-            {{"A", 18.0}, {"B", 12.0}, {"C", 6.5}, {"D", 3.5}, {"E", 2.25}, {"F", 0.75}, {"G", 0.75},
-             {"H", 4.0}, {"I", 3.0}, {"J", 0.15}, {"K", 0.125}, {"L", 1.0}, {"Q", 3.5}}};
+    return {"msl",
+            MeasuredTo::outer_line_edge,
+            {{"A", 18.0},
+             {"B", 12.0},
+             {"C", 6.5},
+             {"D", 3.5},
+             {"E", 2.25},
+             {"F", 0.75},
+             {"G", 0.75},
+             {"H", 4.0},
+             {"I", 3.0},
+             {"J", 0.15},
+             {"K", 0.125},
+             {"L", 1.0},
+             {"Q", 3.5}}};
   }
   if (preset == "spl") {
-    return {"spl", MeasuredTo::line_centre,
-            {{"A", 9.0}, {"B", 6.0}, {"C", 0.05}, {"D", 0.1}, {"E", 0.6}, {"F", 2.2}, {"G", 1.65},
-             {"H", 4.0}, {"I", 1.3}, {"J", 1.5}, {"K", 0.7}}};
+    return {"spl",
+            MeasuredTo::line_centre,
+            {{"A", 9.0},
+             {"B", 6.0},
+             {"C", 0.05},
+             {"D", 0.1},
+             {"E", 0.6},
+             {"F", 2.2},
+             {"G", 1.65},
+             {"H", 4.0},
+             {"I", 1.3},
+             {"J", 1.5},
+             {"K", 0.7}}};
   }
   if (preset == "kidsize") {
     // Same letters as SPL where the meaning matches; measured to line centres (our assumption: the
     // source is a team's map config, which draws line centres).
-    return {"kidsize", MeasuredTo::line_centre,
-            {{"A", 9.0}, {"B", 6.0}, {"C", 0.05}, {"D", 0.1}, {"E", 1.0}, {"F", 3.0}, {"G", 2.0},
-             {"H", 4.0}, {"I", 1.5}, {"J", 1.5}, {"K", 1.0}, {"goal_width", 1.85}}};
+    return {"kidsize",
+            MeasuredTo::line_centre,
+            {{"A", 9.0},
+             {"B", 6.0},
+             {"C", 0.05},
+             {"D", 0.1},
+             {"E", 1.0},
+             {"F", 3.0},
+             {"G", 2.0},
+             {"H", 4.0},
+             {"I", 1.5},
+             {"J", 1.5},
+             {"K", 1.0},
+             {"goal_width", 1.85}}};
   }
   throw std::invalid_argument("unknown field preset '" + preset + "' (known: msl, msl18x12, spl, kidsize)");
 }

@@ -45,7 +45,8 @@ void validate(const OdometryNoise& n) {
                                                    {"rotation_per_metre", n.rotation_per_metre}};
   for (const auto& [name, value] : fields) {
     if (!(value >= 0 && value <= 1)) {
-      throw std::invalid_argument(std::string("odometry_noise.") + name + " must be in 0..1, got " + std::to_string(value));
+      throw std::invalid_argument(std::string("odometry_noise.") + name + " must be in 0..1, got " +
+                                  std::to_string(value));
     }
   }
 }

@@ -93,7 +93,8 @@ std::vector<double> find_ring_radii(const RadialProfile& profile, const RingSear
   return result;
 }
 
-std::pair<double, double> refine_ring_centre(const ImageView& grey, double cu, double cv, const RingSearchParams& params) {
+std::pair<double, double> refine_ring_centre(const ImageView& grey, double cu, double cv,
+                                             const RingSearchParams& params) {
   for (int round = 0; round < 3; ++round) {
     const RadialProfile profile = radial_profile(grey, cu, cv, params);
     const std::vector<double> rings = find_ring_radii(profile, params);
@@ -142,7 +143,8 @@ std::pair<double, double> refine_ring_centre(const ImageView& grey, double cu, d
       if (used < 10) break;
       for (int col = 0; col < 3; ++col) {  // Gaussian elimination with partial pivoting
         int pivot = col;
-        for (int r = col + 1; r < 3; ++r) if (std::abs(m[r][col]) > std::abs(m[pivot][col])) pivot = r;
+        for (int r = col + 1; r < 3; ++r)
+          if (std::abs(m[r][col]) > std::abs(m[pivot][col])) pivot = r;
         for (int k = 0; k < 4; ++k) std::swap(m[col][k], m[pivot][k]);
         if (std::abs(m[col][col]) < 1e-12) return {cu, cv};
         for (int r = 0; r < 3; ++r) {

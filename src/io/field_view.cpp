@@ -25,14 +25,14 @@ constexpr Rgb kObservationColour{255, 0, 0};
 constexpr Rgb kHypothesisColour{255, 140, 0};
 constexpr Rgb kKidnapColour{255, 0, 0};
 
-constexpr double kRobotRadius = 0.15;        // metres: a robot marker's size at the scale...
-constexpr double kMinMarkerRadius = 4;       // ...but never smaller than this many pixels
-constexpr double kMaxMarkerRadius = 64;      // ...nor larger (a close-up stays readable)
-constexpr int kEllipseSteps = 256;           // polygon corners of the covariance ellipse
-constexpr int kWedgeSteps = 64;              // corners of the heading wedge's arc
+constexpr double kRobotRadius = 0.15;    // metres: a robot marker's size at the scale...
+constexpr double kMinMarkerRadius = 4;   // ...but never smaller than this many pixels
+constexpr double kMaxMarkerRadius = 64;  // ...nor larger (a close-up stays readable)
+constexpr int kEllipseSteps = 256;       // polygon corners of the covariance ellipse
+constexpr int kWedgeSteps = 64;          // corners of the heading wedge's arc
 constexpr int kMinArcSteps = 8;
 constexpr int kMaxArcSteps = 720;
-constexpr double kArcStepPixels = 3;         // arc chords this long look round at any scale
+constexpr double kArcStepPixels = 3;  // arc chords this long look round at any scale
 // Beyond this a pixel coordinate is not worth reporting and might not fit an int.
 constexpr double kMaxReportedPixel = 1e9;
 
@@ -60,7 +60,7 @@ struct View {
   int height = 0;
   double centre_u = 0;  // the field's origin, a pixel centre
   double centre_v = 0;
-  double scale = 0;     // pixels per metre
+  double scale = 0;  // pixels per metre
 
   ViewPoint at(FieldPoint p) const { return {centre_u + p.x * scale, centre_v - p.y * scale}; }
   // A direction in the field (counter-clockwise angle from +x) as a view offset of `length` pixels.
@@ -79,12 +79,12 @@ View make_view(const FieldModel& field, const FieldViewOptions& options) {
                        "FieldViewOptions::pixels_per_metre must be finite and positive, got " + describe(scale));
   require_field_option(std::isfinite(options.margin) && options.margin >= 0,
                        "FieldViewOptions::margin must be finite and >= 0 metres, got " + describe(options.margin));
-  require_field_option(std::isfinite(field.carpet_half_length) && field.carpet_half_length > 0,
-                       "FieldModel::carpet_half_length must be finite and positive, got " +
-                           describe(field.carpet_half_length));
-  require_field_option(std::isfinite(field.carpet_half_width) && field.carpet_half_width > 0,
-                       "FieldModel::carpet_half_width must be finite and positive, got " +
-                           describe(field.carpet_half_width));
+  require_field_option(
+      std::isfinite(field.carpet_half_length) && field.carpet_half_length > 0,
+      "FieldModel::carpet_half_length must be finite and positive, got " + describe(field.carpet_half_length));
+  require_field_option(
+      std::isfinite(field.carpet_half_width) && field.carpet_half_width > 0,
+      "FieldModel::carpet_half_width must be finite and positive, got " + describe(field.carpet_half_width));
   require_field_option(std::isfinite(field.line_width) && field.line_width >= 0,
                        "FieldModel::line_width must be finite and >= 0, got " + describe(field.line_width));
   // Odd sides (2 * half + 1) put the field's centre exactly on the centre pixel.
@@ -93,8 +93,8 @@ View make_view(const FieldModel& field, const FieldViewOptions& options) {
   const double side_u = 2 * half_u + 1, side_v = 2 * half_v + 1;
   require_field_option(side_u <= kMaxFieldViewSide && side_v <= kMaxFieldViewSide,
                        "FieldViewOptions::pixels_per_metre = " + describe(scale) + " makes a " + describe(side_u) +
-                           " x " + describe(side_v) + " px field view, over the " +
-                           std::to_string(kMaxFieldViewSide) + " px cap");
+                           " x " + describe(side_v) + " px field view, over the " + std::to_string(kMaxFieldViewSide) +
+                           " px cap");
   View view;
   view.width = static_cast<int>(side_u);
   view.height = static_cast<int>(side_v);
@@ -214,11 +214,12 @@ Image draw_field(const FieldModel& field, const View& view) {
   }
   for (const FieldArc& arc : field.arcs) {
     if (!is_finite(arc.centre) || !std::isfinite(arc.radius) || arc.radius <= 0) continue;
-    if (!std::isfinite(arc.start_angle) || !std::isfinite(arc.end_angle) || !(arc.end_angle > arc.start_angle)) continue;
+    if (!std::isfinite(arc.start_angle) || !std::isfinite(arc.end_angle) || !(arc.end_angle > arc.start_angle))
+      continue;
     const double span = std::min(arc.end_angle - arc.start_angle, 2 * kPi);
     const double arc_pixels = span * arc.radius * view.scale;
-    const int steps = static_cast<int>(std::clamp(std::ceil(arc_pixels / kArcStepPixels),
-                                                  double{kMinArcSteps}, double{kMaxArcSteps}));
+    const int steps = static_cast<int>(
+        std::clamp(std::ceil(arc_pixels / kArcStepPixels), double{kMinArcSteps}, double{kMaxArcSteps}));
     const ViewPoint centre = view.at(arc.centre);
     const double radius = arc.radius * view.scale;
     ViewPoint previous = view.offset(centre, arc.start_angle, radius);
@@ -277,8 +278,8 @@ void draw_uncertainty(Image& canvas, const View& view, const RobotPose& estimate
     // Every image point is within `reach` of the centre. Capping a semi-axis at 2 * reach moves the
     // curve inside the image by at most 13 % of the other semi-axis (sqrt(1 - 1/4) = 0.87) and keeps
     // the polygon's coordinates and chords moderate however large the covariance.
-    const double reach = std::hypot(std::max(centre.u, canvas.width() - centre.u),
-                                    std::max(centre.v, canvas.height() - centre.v));
+    const double reach =
+        std::hypot(std::max(centre.u, canvas.width() - centre.u), std::max(centre.v, canvas.height() - centre.v));
     const double cap = 2 * reach;
     const double major = std::min(ellipse->major * view.scale, cap);
     const double minor = std::min(ellipse->minor * view.scale, cap);
@@ -327,8 +328,10 @@ void draw_hypotheses(Image& canvas, const View& view, const std::vector<FieldVie
 }
 
 void draw_cross(Image& canvas, ViewPoint centre, double half_size, Rgb colour) {
-  fill_capsule(canvas, {centre.u - half_size, centre.v - half_size}, {centre.u + half_size, centre.v + half_size}, 1.0, colour);
-  fill_capsule(canvas, {centre.u - half_size, centre.v + half_size}, {centre.u + half_size, centre.v - half_size}, 1.0, colour);
+  fill_capsule(canvas, {centre.u - half_size, centre.v - half_size}, {centre.u + half_size, centre.v + half_size}, 1.0,
+               colour);
+  fill_capsule(canvas, {centre.u - half_size, centre.v + half_size}, {centre.u + half_size, centre.v - half_size}, 1.0,
+               colour);
 }
 
 const FieldModel& required_field(const FieldModel* field, const char* owner) {
@@ -376,8 +379,8 @@ Image draw_trajectory_plot(const TrajectoryPlot& plot, const FieldViewOptions& o
   std::vector<bool> kidnapped(plot.truth.size(), false);
   for (const int frame : plot.kidnap_frames) {
     if (frame < 0 || static_cast<std::size_t>(frame) >= plot.truth.size()) {
-      throw std::invalid_argument("TrajectoryPlot::kidnap_frames: frame " + std::to_string(frame) +
-                                  " is outside the " + std::to_string(plot.truth.size()) + " true poses");
+      throw std::invalid_argument("TrajectoryPlot::kidnap_frames: frame " + std::to_string(frame) + " is outside the " +
+                                  std::to_string(plot.truth.size()) + " true poses");
     }
     kidnapped[static_cast<std::size_t>(frame)] = true;
   }

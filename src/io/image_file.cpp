@@ -23,14 +23,10 @@ FileFormat sniff_format(const std::uint8_t* bytes, std::size_t size) {
 Image decode_image(const std::uint8_t* bytes, std::size_t size) {
   if (size == 0) throw ImageFileError("file is empty");
   switch (sniff_format(bytes, size)) {
-    case FileFormat::pnm:
-      return detail::decode_pnm(bytes, size);
-    case FileFormat::png:
-      return detail::decode_png(bytes, size);
-    case FileFormat::jpeg:
-      return detail::decode_jpeg(bytes, size);
-    case FileFormat::unknown:
-      break;
+    case FileFormat::pnm: return detail::decode_pnm(bytes, size);
+    case FileFormat::png: return detail::decode_png(bytes, size);
+    case FileFormat::jpeg: return detail::decode_jpeg(bytes, size);
+    case FileFormat::unknown: break;
   }
   throw ImageFileError("unknown image format (not PGM/PPM, PNG or JPEG by its first bytes)");
 }
@@ -61,13 +57,13 @@ namespace detail {
 
 void check_decoded_size(long long width, long long height) {
   if (width <= 0 || height <= 0) {
-    throw ImageFileError("image has zero width or height (" + std::to_string(width) + "x" +
-                         std::to_string(height) + ")");
+    throw ImageFileError("image has zero width or height (" + std::to_string(width) + "x" + std::to_string(height) +
+                         ")");
   }
   if (width > kMaxImageSide || height > kMaxImageSide || width * height > kMaxImagePixels) {
-    throw ImageFileError("image size " + std::to_string(width) + "x" + std::to_string(height) +
-                         " exceeds the cap of " + std::to_string(kMaxImageSide) + " px per side and " +
-                         std::to_string(kMaxImagePixels) + " pixels");
+    throw ImageFileError("image size " + std::to_string(width) + "x" + std::to_string(height) + " exceeds the cap of " +
+                         std::to_string(kMaxImageSide) + " px per side and " + std::to_string(kMaxImagePixels) +
+                         " pixels");
   }
 }
 
@@ -80,9 +76,7 @@ Image packed_copy(const ImageView& image) {
     std::uint8_t* out = packed.row(y);
     switch (image.format) {
       case PixelFormat::grey8:
-      case PixelFormat::rgb8:
-        std::memcpy(out, in, static_cast<std::size_t>(packed.stride()));
-        break;
+      case PixelFormat::rgb8: std::memcpy(out, in, static_cast<std::size_t>(packed.stride())); break;
       case PixelFormat::bgr8:
       case PixelFormat::rgba8:
       case PixelFormat::bgra8: {

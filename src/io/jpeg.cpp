@@ -70,9 +70,9 @@ std::vector<std::uint8_t> encode_jpeg(const ImageView& image, int quality) {
   const bool grey = packed.format() == PixelFormat::grey8;
   unsigned char* buffer = nullptr;
   unsigned long size = 0;
-  const int status = tjCompress2(handle.get(), packed.data(), packed.width(), static_cast<int>(packed.stride()),
-                                 packed.height(), grey ? TJPF_GRAY : TJPF_RGB, &buffer, &size,
-                                 grey ? TJSAMP_GRAY : TJSAMP_420, quality, 0);
+  const int status =
+      tjCompress2(handle.get(), packed.data(), packed.width(), static_cast<int>(packed.stride()), packed.height(),
+                  grey ? TJPF_GRAY : TJPF_RGB, &buffer, &size, grey ? TJSAMP_GRAY : TJSAMP_420, quality, 0);
   const std::unique_ptr<unsigned char, void (*)(unsigned char*)> owned(buffer, tjFree);
   if (status != 0) throw ImageFileError("JPEG encoding failed: " + tj_message(handle.get()));
   return std::vector<std::uint8_t>(buffer, buffer + size);

@@ -28,7 +28,8 @@ namespace {
 bool has_iend_chunk(const std::uint8_t* bytes, std::size_t size) {
   std::size_t at = 8;  // after the signature
   while (size - at >= 12) {
-    const std::uint32_t length = static_cast<std::uint32_t>(bytes[at]) << 24 | static_cast<std::uint32_t>(bytes[at + 1]) << 16 |
+    const std::uint32_t length = static_cast<std::uint32_t>(bytes[at]) << 24 |
+                                 static_cast<std::uint32_t>(bytes[at + 1]) << 16 |
                                  static_cast<std::uint32_t>(bytes[at + 2]) << 8 | bytes[at + 3];
     if (length > 0x7FFFFFFFu) return false;  // PNG's limit on a chunk length
     if (std::memcmp(bytes + at + 4, "IEND", 4) == 0) return true;
@@ -69,7 +70,8 @@ Image decode_png(const std::uint8_t* bytes, std::size_t size) {
   const bool sixteen_bit = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0;
   png.format = colour ? (sixteen_bit ? PNG_FORMAT_LINEAR_RGB : PNG_FORMAT_RGB)
                       : (sixteen_bit ? PNG_FORMAT_LINEAR_Y : PNG_FORMAT_GRAY);
-  Image image(static_cast<int>(png.width), static_cast<int>(png.height), colour ? PixelFormat::rgb8 : PixelFormat::grey8);
+  Image image(static_cast<int>(png.width), static_cast<int>(png.height),
+              colour ? PixelFormat::rgb8 : PixelFormat::grey8);
   const png_color black{0, 0, 0};  // background for any alpha: composited onto black
   bool ok = false;
   if (sixteen_bit) {

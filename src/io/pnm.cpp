@@ -42,7 +42,9 @@ class PnmReader {
   void skip(std::size_t n) { pos_ += n; }
 
  private:
-  static bool is_space(std::uint8_t c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+  static bool is_space(std::uint8_t c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
+  }
   void skip_space_and_comments() {
     while (pos_ < size_) {
       if (is_space(bytes_[pos_])) {
@@ -96,13 +98,15 @@ Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
     throw ImageFileError("truncated PNM: " + claimed + ", needing " + std::to_string(needed) +
                          " bytes of pixel data, but the file has " + std::to_string(reader.remaining()));
   }
-  Image image(static_cast<int>(width), static_cast<int>(height), channels == 3 ? PixelFormat::rgb8 : PixelFormat::grey8);
+  Image image(static_cast<int>(width), static_cast<int>(height),
+              channels == 3 ? PixelFormat::rgb8 : PixelFormat::grey8);
   std::uint8_t* out = image.data();
 
   if (ascii) {
     for (std::size_t s = 0; s < samples; ++s) {
       const long long value = reader.header_number("pixel sample (file is truncated or malformed)");
-      if (value > maxval) throw ImageFileError("PNM sample " + std::to_string(value) + " exceeds maxval " + std::to_string(maxval));
+      if (value > maxval)
+        throw ImageFileError("PNM sample " + std::to_string(value) + " exceeds maxval " + std::to_string(maxval));
       out[s] = scale_to_8bit(value, maxval);
     }
     return image;
@@ -111,7 +115,8 @@ Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
   const std::uint8_t* in = reader.here();
   for (std::size_t s = 0; s < samples; ++s) {
     const long long value = bytes_per_sample == 2 ? (in[2 * s] << 8 | in[2 * s + 1]) : in[s];
-    if (value > maxval) throw ImageFileError("PNM sample " + std::to_string(value) + " exceeds maxval " + std::to_string(maxval));
+    if (value > maxval)
+      throw ImageFileError("PNM sample " + std::to_string(value) + " exceeds maxval " + std::to_string(maxval));
     out[s] = maxval == 255 ? static_cast<std::uint8_t>(value) : scale_to_8bit(value, maxval);
   }
   return image;

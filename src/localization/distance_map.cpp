@@ -124,7 +124,8 @@ double distance_to_lines(const FieldModel& field, const FieldPoint& point) {
 
 void validate(const DistanceMapParams& params) {
   if (!(params.resolution >= 0.005 && params.resolution <= 0.5)) {
-    throw std::invalid_argument("distance_map.resolution must be in 0.005..0.5 m, got " + std::to_string(params.resolution));
+    throw std::invalid_argument("distance_map.resolution must be in 0.005..0.5 m, got " +
+                                std::to_string(params.resolution));
   }
   if (!(params.margin >= 0 && params.margin <= 10)) {
     throw std::invalid_argument("distance_map.margin must be in 0..10 m, got " + std::to_string(params.margin));

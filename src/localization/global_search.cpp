@@ -37,7 +37,8 @@ bool on_side(const RobotPose& pose, FieldSide side) {
 
 void validate(const GlobalSearchParams& p) {
   require(p.position_step >= 0.05 && p.position_step <= 2, "global.position_step", "in 0.05..2 m", p.position_step);
-  require(p.heading_step_deg >= 1 && p.heading_step_deg <= 90, "global.heading_step_deg", "in 1..90", p.heading_step_deg);
+  require(p.heading_step_deg >= 1 && p.heading_step_deg <= 90, "global.heading_step_deg", "in 1..90",
+          p.heading_step_deg);
   require(p.outside_margin >= 0 && p.outside_margin <= 5, "global.outside_margin", "in 0..5 m", p.outside_margin);
   require(p.coarse_resolution >= 0.02 && p.coarse_resolution <= 0.5, "global.coarse_resolution", "in 0.02..0.5 m",
           p.coarse_resolution);
@@ -89,8 +90,8 @@ GlobalLocalizer::GlobalLocalizer(const PoseRefiner& refiner, const GlobalSearchP
   refined_.reserve(static_cast<std::size_t>(2 * params.refined_candidates));
 }
 
-void GlobalLocalizer::search(const std::vector<GroundObservation>& observations, std::vector<PoseHypothesis>& hypotheses,
-                             GlobalSearchTimings* timings) {
+void GlobalLocalizer::search(const std::vector<GroundObservation>& observations,
+                             std::vector<PoseHypothesis>& hypotheses, GlobalSearchTimings* timings) {
   const auto start = std::chrono::steady_clock::now();
   hypotheses.clear();
   if (static_cast<int>(observations.size()) < refiner_.params().min_observations) {

@@ -62,7 +62,8 @@ double combined_sigma(double projected, double range, const ObservationParams& p
 }  // namespace
 
 void validate(const ObservationParams& p) {
-  require(p.sample_spacing_px >= 1 && p.sample_spacing_px <= 1000, "observations.sample_spacing_px", "in 1..1000", p.sample_spacing_px);
+  require(p.sample_spacing_px >= 1 && p.sample_spacing_px <= 1000, "observations.sample_spacing_px", "in 1..1000",
+          p.sample_spacing_px);
   require(p.pixel_sigma >= 0 && p.pixel_sigma <= 100, "observations.pixel_sigma", "in 0..100", p.pixel_sigma);
   require(p.min_sigma >= 0.001 && p.min_sigma <= 1, "observations.min_sigma", "in 0.001..1", p.min_sigma);
   require(p.range_sigma_fraction >= 0 && p.range_sigma_fraction <= 1, "observations.range_sigma_fraction", "in 0..1",
@@ -82,29 +83,31 @@ void observations_from_segments(const std::vector<ImageSegment>& segments, const
                                 const ObservationParams& params, std::vector<GroundObservation>& out) {
   const CameraMount& mount = camera.mount();
   const double focal = std::min(camera.intrinsics().fx, camera.intrinsics().fy);
-  project_samples(segments, camera, params,
-                  [&](const ImagePoint&, const FieldPoint& ground, double) {
-                    const double range = std::hypot(ground.x - mount.x_offset, ground.y - mount.y_offset);
-                    return pinhole_ground_sigma(range, mount.height, focal, params);
-                  },
-                  out);
+  project_samples(
+      segments, camera, params,
+      [&](const ImagePoint&, const FieldPoint& ground, double) {
+        const double range = std::hypot(ground.x - mount.x_offset, ground.y - mount.y_offset);
+        return pinhole_ground_sigma(range, mount.height, focal, params);
+      },
+      out);
 }
 
 void observations_from_segments(const std::vector<ImageSegment>& segments, const OmniCamera& camera,
                                 const ObservationParams& params, std::vector<GroundObservation>& out) {
   const OmniCalibration& c = camera.calibration();
-  project_samples(segments, camera, params,
-                  [&](const ImagePoint& pixel, const FieldPoint&, double range) {
-                    // The table's slope (metres per pixel of radius) is the radial error; across,
-                    // a pixel moves the point by range / radius.
-                    const double radius = std::hypot(pixel.u - c.centre_u, pixel.v - c.centre_v);
-                    const auto inner = camera.distance_at_radius(std::max(c.pixel_radius.front(), radius - 0.5));
-                    const auto outer = camera.distance_at_radius(std::min(c.pixel_radius.back(), radius + 0.5));
-                    const double radial = inner && outer ? (*outer - *inner) : 0.0;
-                    const double across = radius > 0 ? range / radius : 0.0;
-                    return combined_sigma(params.pixel_sigma * std::max(radial, across), range, params);
-                  },
-                  out);
+  project_samples(
+      segments, camera, params,
+      [&](const ImagePoint& pixel, const FieldPoint&, double range) {
+        // The table's slope (metres per pixel of radius) is the radial error; across,
+        // a pixel moves the point by range / radius.
+        const double radius = std::hypot(pixel.u - c.centre_u, pixel.v - c.centre_v);
+        const auto inner = camera.distance_at_radius(std::max(c.pixel_radius.front(), radius - 0.5));
+        const auto outer = camera.distance_at_radius(std::min(c.pixel_radius.back(), radius + 0.5));
+        const double radial = inner && outer ? (*outer - *inner) : 0.0;
+        const double across = radius > 0 ? range / radius : 0.0;
+        return combined_sigma(params.pixel_sigma * std::max(radial, across), range, params);
+      },
+      out);
 }
 
 void image_segments(const std::vector<RobustSegment>& segments, std::vector<ImageSegment>& out) {
@@ -120,8 +123,10 @@ void image_segments(const std::vector<Segment>& segments, std::vector<ImageSegme
 }
 
 void validate(const GroundPointNoise& n) {
-  require(n.sigma_at_zero >= 0.001 && n.sigma_at_zero <= 10, "ground_points.sigma_at_zero", "in 0.001..10", n.sigma_at_zero);
-  require(n.sigma_per_metre >= 0 && n.sigma_per_metre <= 10, "ground_points.sigma_per_metre", "in 0..10", n.sigma_per_metre);
+  require(n.sigma_at_zero >= 0.001 && n.sigma_at_zero <= 10, "ground_points.sigma_at_zero", "in 0.001..10",
+          n.sigma_at_zero);
+  require(n.sigma_per_metre >= 0 && n.sigma_per_metre <= 10, "ground_points.sigma_per_metre", "in 0..10",
+          n.sigma_per_metre);
   require(n.max_range > 0 && n.max_range <= 100, "ground_points.max_range", "in (0, 100]", n.max_range);
   require(n.max_observations >= 1 && n.max_observations <= 10000, "ground_points.max_observations", "in 1..10000",
           n.max_observations);

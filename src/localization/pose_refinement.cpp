@@ -53,12 +53,13 @@ void validate(const RefinementParams& p) {
   require(p.robust_scale_start >= p.robust_scale && p.robust_scale_start <= 10, "refinement.robust_scale_start",
           "in robust_scale..10 m", p.robust_scale_start);
   require(p.max_iterations >= 1 && p.max_iterations <= 200, "refinement.max_iterations", "in 1..200", p.max_iterations);
-  require(p.step_tolerance > 0 && p.step_tolerance <= 0.1, "refinement.step_tolerance", "in (0, 0.1]", p.step_tolerance);
+  require(p.step_tolerance > 0 && p.step_tolerance <= 0.1, "refinement.step_tolerance", "in (0, 0.1]",
+          p.step_tolerance);
   require(p.quality_scale >= 0.01 && p.quality_scale <= 5, "refinement.quality_scale", "in 0.01..5 m", p.quality_scale);
   require(p.min_observations >= 3 && p.min_observations <= 10000, "refinement.min_observations", "in 3..10000",
           p.min_observations);
-  require(p.weak_prior_position_sigma >= 1 && p.weak_prior_position_sigma <= 1e4, "refinement.weak_prior_position_sigma",
-          "in 1..10000 m", p.weak_prior_position_sigma);
+  require(p.weak_prior_position_sigma >= 1 && p.weak_prior_position_sigma <= 1e4,
+          "refinement.weak_prior_position_sigma", "in 1..10000 m", p.weak_prior_position_sigma);
   require(p.weak_prior_heading_sigma >= 1 && p.weak_prior_heading_sigma <= 1e4, "refinement.weak_prior_heading_sigma",
           "in 1..10000 rad", p.weak_prior_heading_sigma);
 }
@@ -168,7 +169,8 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
       const double information = 1 / (ob.sigma * ob.sigma);
       if (!hessian) {
         // The cost alone needs no Jacobian.
-        const LineOffset o = map_.offset(pose.x + c * ob.point.x - s * ob.point.y, pose.y + s * ob.point.x + c * ob.point.y);
+        const LineOffset o =
+            map_.offset(pose.x + c * ob.point.x - s * ob.point.y, pose.y + s * ob.point.x + c * ob.point.y);
         cost += information * robust_cost(o.x * o.x + o.y * o.y, scale);
         continue;
       }
@@ -217,9 +219,9 @@ PoseEstimate PoseRefiner::refine(const std::vector<GroundObservation>& observati
         lambda = std::min(1e7, lambda * 4);
       }
     }
-    const bool small_step = !accepted || (std::abs(step(0)) < params_.step_tolerance &&
-                                          std::abs(step(1)) < params_.step_tolerance &&
-                                          std::abs(step(2)) < params_.step_tolerance);
+    const bool small_step =
+        !accepted || (std::abs(step(0)) < params_.step_tolerance && std::abs(step(1)) < params_.step_tolerance &&
+                      std::abs(step(2)) < params_.step_tolerance);
     if (scale > params_.robust_scale) {
       scale = std::max(params_.robust_scale, scale * 0.5);
     } else if (small_step) {

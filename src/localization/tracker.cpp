@@ -49,7 +49,8 @@ void validate(const TrackerParams& p) {
   validate(p.odometry);
   require(p.max_hypotheses >= 1 && p.max_hypotheses <= 32, "tracker.max_hypotheses", "in 1..32", p.max_hypotheses);
   require(p.merge_distance >= 0 && p.merge_distance <= 5, "tracker.merge_distance", "in 0..5 m", p.merge_distance);
-  require(p.merge_angle_deg >= 0 && p.merge_angle_deg <= 180, "tracker.merge_angle_deg", "in 0..180", p.merge_angle_deg);
+  require(p.merge_angle_deg >= 0 && p.merge_angle_deg <= 180, "tracker.merge_angle_deg", "in 0..180",
+          p.merge_angle_deg);
   require(p.min_weight >= 0 && p.min_weight < 1, "tracker.min_weight", "in [0, 1)", p.min_weight);
   require(p.weight_memory >= 0 && p.weight_memory <= 1, "tracker.weight_memory", "in 0..1", p.weight_memory);
   require(p.weight_gain >= 0 && p.weight_gain <= 100, "tracker.weight_gain", "in 0..100", p.weight_gain);

@@ -49,7 +49,8 @@ Line fit(const std::vector<LineCandidate>& c, const std::vector<std::uint32_t>& 
 }  // namespace
 
 void group_candidates(const std::vector<LineCandidate>& c, int width, int height, const GroupingParams& params,
-                      std::size_t rejected_cap, GroupingBuffers& b, std::vector<RobustSegment>& segments, std::vector<RejectedCandidate>& rejected) {
+                      std::size_t rejected_cap, GroupingBuffers& b, std::vector<RobustSegment>& segments,
+                      std::vector<RejectedCandidate>& rejected) {
   segments.clear();
   const std::size_t n = c.size();
   if (n == 0) return;
@@ -166,7 +167,8 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
     for (std::size_t k = 1; k <= b.inliers.size(); ++k) {
       if (k < b.inliers.size() && b.projections[k] - b.projections[k - 1] <= params.max_gap_px) continue;
       if (k - start >= min_support && b.projections[k - 1] - b.projections[start] >= params.min_length_px) {
-        b.run.assign(b.inliers.begin() + static_cast<std::ptrdiff_t>(start), b.inliers.begin() + static_cast<std::ptrdiff_t>(k));
+        b.run.assign(b.inliers.begin() + static_cast<std::ptrdiff_t>(start),
+                     b.inliers.begin() + static_cast<std::ptrdiff_t>(k));
         double run_rms = 0;
         const Line run_line = fit(c, b.run, run_rms);
         double lo = 1e18, hi = -1e18;
@@ -196,9 +198,8 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
 
   // Merge collinear pieces across gaps, longest first, until nothing changes (bounded by count).
   const auto length = [](const RobustSegment& s) { return std::hypot(s.end.x - s.start.x, s.end.y - s.start.y); };
-  std::sort(b.pieces.begin(), b.pieces.end(), [&](const RobustSegment& a, const RobustSegment& d) {
-    return length(a) > length(d);
-  });
+  std::sort(b.pieces.begin(), b.pieces.end(),
+            [&](const RobustSegment& a, const RobustSegment& d) { return length(a) > length(d); });
   const double cos_merge = std::cos(params.merge_angle_deg * kPi / 180);
   for (bool merged = true; merged;) {
     merged = false;
@@ -213,7 +214,9 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
         if (lo <= 0) continue;
         const double vx = (o.end.x - o.start.x) / lo, vy = (o.end.y - o.start.y) / lo;
         if (std::abs(ux * vx + uy * vy) < cos_merge) continue;
-        const auto offset = [&](const SubpixelPoint& p) { return std::abs((p.x - a.start.x) * -uy + (p.y - a.start.y) * ux); };
+        const auto offset = [&](const SubpixelPoint& p) {
+          return std::abs((p.x - a.start.x) * -uy + (p.y - a.start.y) * ux);
+        };
         if (offset(o.start) > params.merge_distance_px || offset(o.end) > params.merge_distance_px) continue;
         const auto along = [&](const SubpixelPoint& p) { return (p.x - a.start.x) * ux + (p.y - a.start.y) * uy; };
         const double s0 = std::min(along(o.start), along(o.end)), s1 = std::max(along(o.start), along(o.end));

@@ -56,18 +56,12 @@ inline PixelColour read_colour(const std::uint8_t* data, std::ptrdiff_t offset, 
       c.luma = p[0];
       return c;
     }
-    case PixelFormat::rgb8:
-      return colour_of_rgb(p[0], p[1], p[2]);
-    case PixelFormat::bgr8:
-      return colour_of_rgb(p[2], p[1], p[0]);
-    case PixelFormat::rgba8:
-      return colour_of_rgb(p[0], p[1], p[2]);
-    case PixelFormat::bgra8:
-      return colour_of_rgb(p[2], p[1], p[0]);
-    case PixelFormat::yuyv8:
-      return yuv422_colour(p, x, kYuyvLayout);
-    case PixelFormat::uyvy8:
-      return yuv422_colour(p, x, kUyvyLayout);
+    case PixelFormat::rgb8: return colour_of_rgb(p[0], p[1], p[2]);
+    case PixelFormat::bgr8: return colour_of_rgb(p[2], p[1], p[0]);
+    case PixelFormat::rgba8: return colour_of_rgb(p[0], p[1], p[2]);
+    case PixelFormat::bgra8: return colour_of_rgb(p[2], p[1], p[0]);
+    case PixelFormat::yuyv8: return yuv422_colour(p, x, kYuyvLayout);
+    case PixelFormat::uyvy8: return yuv422_colour(p, x, kUyvyLayout);
   }
   return {};
 }
@@ -83,14 +77,15 @@ inline int yuv_min_offset(int u, int v) {
 inline std::uint8_t clamp_byte(int value) { return static_cast<std::uint8_t>(std::clamp(value, 0, 255)); }
 
 /// The scan signal of the pixel at byte offset `offset` whose x is `x` (grey input: its grey level).
-inline std::uint8_t signal_at(const std::uint8_t* data, std::ptrdiff_t offset, int x, PixelFormat format, ScanSignal signal) {
+inline std::uint8_t signal_at(const std::uint8_t* data, std::ptrdiff_t offset, int x, PixelFormat format,
+                              ScanSignal signal) {
   const std::uint8_t* p = data + offset;
   if (format == PixelFormat::grey8) return p[0];
   if (signal == ScanSignal::luma) {
     if (format == PixelFormat::rgb8 || format == PixelFormat::rgba8) return luma(p[0], p[1], p[2]);
     if (format == PixelFormat::bgr8 || format == PixelFormat::bgra8) return luma(p[2], p[1], p[0]);
     if (format == PixelFormat::uyvy8) return p[1];  // Y
-    return p[0];  // yuyv8: Y
+    return p[0];                                    // yuyv8: Y
   }
   if (format == PixelFormat::yuyv8 || format == PixelFormat::uyvy8) {
     const Yuv422Layout layout = format == PixelFormat::yuyv8 ? kYuyvLayout : kUyvyLayout;
@@ -104,7 +99,8 @@ inline std::uint8_t signal_at(const std::uint8_t* data, std::ptrdiff_t offset, i
 inline int luma_at(const ImageView& image, int x, int y) {
   x = std::clamp(x, 0, image.width - 1);
   y = std::clamp(y, 0, image.height - 1);
-  const std::ptrdiff_t offset = static_cast<std::ptrdiff_t>(y) * image.stride + static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format);
+  const std::ptrdiff_t offset =
+      static_cast<std::ptrdiff_t>(y) * image.stride + static_cast<std::ptrdiff_t>(x) * bytes_per_pixel(image.format);
   return read_colour(image.data, offset, x, image.format).luma;
 }
 

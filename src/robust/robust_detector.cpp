@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "../core/param_ranges.hpp"
 #include "../core/stage_clock.hpp"
 #include "robust_stages.hpp"
-#include "../core/param_ranges.hpp"
 
 namespace fieldline {
 
@@ -85,15 +85,17 @@ void read_columns_3(const ImageView& image, const ScanLines& lines, const std::v
     return colour_of_rgb(p[R], p[1], p[2 - R]);
   };
   if (signal == ScanSignal::min_channel) {
-    read_columns_as(image, lines, first, n, colour_every, colours, out, colour, [at](const std::uint8_t* row, std::size_t k) {
-      const std::uint8_t* p = row + at[k];
-      return min_channel(p[0], p[1], p[2]);
-    });
+    read_columns_as(image, lines, first, n, colour_every, colours, out, colour,
+                    [at](const std::uint8_t* row, std::size_t k) {
+                      const std::uint8_t* p = row + at[k];
+                      return min_channel(p[0], p[1], p[2]);
+                    });
   } else {
-    read_columns_as(image, lines, first, n, colour_every, colours, out, colour, [at](const std::uint8_t* row, std::size_t k) {
-      const std::uint8_t* p = row + at[k];
-      return luma(p[R], p[1], p[2 - R]);
-    });
+    read_columns_as(image, lines, first, n, colour_every, colours, out, colour,
+                    [at](const std::uint8_t* row, std::size_t k) {
+                      const std::uint8_t* p = row + at[k];
+                      return luma(p[R], p[1], p[2 - R]);
+                    });
   }
 }
 
@@ -102,8 +104,8 @@ void read_columns_3(const ImageView& image, const ScanLines& lines, const std::v
 template <int Y, int U, int V>
 void read_columns_422(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
                       const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
-                      std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out, std::vector<std::uint8_t>& scratch,
-                      std::vector<std::int16_t>& offsets) {
+                      std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out,
+                      std::vector<std::uint8_t>& scratch, std::vector<std::int16_t>& offsets) {
   const std::ptrdiff_t* at = bytes.data();
   constexpr Yuv422Layout layout{Y, U, V};
   const auto colour = [at](const std::uint8_t* row, std::size_t k) {
@@ -151,11 +153,11 @@ void read_columns(const ImageView& image, const ScanLines& lines, const std::vec
       break;
     case PixelFormat::yuyv8:
       read_columns_422<kYuyvLayout.y, kYuyvLayout.u, kYuyvLayout.v>(image, lines, first, bytes, n, colour_every, signal,
-                                                                  colours, out, scratch, offsets);
+                                                                    colours, out, scratch, offsets);
       break;
     case PixelFormat::uyvy8:
       read_columns_422<kUyvyLayout.y, kUyvyLayout.u, kUyvyLayout.v>(image, lines, first, bytes, n, colour_every, signal,
-                                                                  colours, out, scratch, offsets);
+                                                                    colours, out, scratch, offsets);
       break;
     case PixelFormat::grey8:  // no colour: there is no boundary to find, and this is not called
       break;
@@ -198,8 +200,8 @@ void validate(const RobustParams& p) {
   detail::check_param_ranges(p.grouping);
   // What a range cannot say.
   const StripeParams& s = p.stripes;
-  require(s.trigger_max >= s.trigger_min, "stripes.trigger_max must be at least trigger_min (" + num(s.trigger_min) +
-                                              "), got " + num(s.trigger_max));
+  require(s.trigger_max >= s.trigger_min,
+          "stripes.trigger_max must be at least trigger_min (" + num(s.trigger_min) + "), got " + num(s.trigger_max));
   for (float w : s.max_width_by_row) {
     require(std::isfinite(w) && w >= 1 && w <= 4096, "stripes.max_width_by_row entries must be in 1..4096 px");
   }
@@ -216,23 +218,23 @@ const RobustParams& validated(const RobustParams& params) {
 // image layout and every per-frame buffer, allocated when the layout changes and reused.
 struct RobustDetector::State {
   ScanLines lines_;
-  std::vector<std::uint8_t> luma_;              // every scan line's scan signal
-  std::vector<std::uint8_t> smoothing_scratch_; // one scan line's signal before smoothing
-  std::vector<std::uint8_t> radius_by_row_;     // box radius per image row
+  std::vector<std::uint8_t> luma_;               // every scan line's scan signal
+  std::vector<std::uint8_t> smoothing_scratch_;  // one scan line's signal before smoothing
+  std::vector<std::uint8_t> radius_by_row_;      // box radius per image row
   struct BoxRun {
     int begin, end, radius;
   };
-  std::vector<BoxRun> column_runs_;             // column samples [begin, end) of one box radius
-  std::vector<std::uint8_t> line_radius_;       // per sample of one row or ray
-  std::vector<PixelColour> colours_;            // the columns' colours (boundary, statistics)
-  std::vector<int> column_index_;               // scan line index of each column
-  std::vector<std::uint32_t> column_first_;     // its first pixel in ScanLines::pixels
-  std::vector<std::ptrdiff_t> column_bytes_;    // its byte offset within a row
-  int column_samples_ = 0;                      // samples per column
-  std::vector<std::uint8_t> chroma_scratch_;    // YUYV, UYVY: one row's U and V at the columns
-  std::vector<std::int16_t> chroma_offsets_;    // and their min(R, G, B) - Y offsets
+  std::vector<BoxRun> column_runs_;           // column samples [begin, end) of one box radius
+  std::vector<std::uint8_t> line_radius_;     // per sample of one row or ray
+  std::vector<PixelColour> colours_;          // the columns' colours (boundary, statistics)
+  std::vector<int> column_index_;             // scan line index of each column
+  std::vector<std::uint32_t> column_first_;   // its first pixel in ScanLines::pixels
+  std::vector<std::ptrdiff_t> column_bytes_;  // its byte offset within a row
+  int column_samples_ = 0;                    // samples per column
+  std::vector<std::uint8_t> chroma_scratch_;  // YUYV, UYVY: one row's U and V at the columns
+  std::vector<std::int16_t> chroma_offsets_;  // and their min(R, G, B) - Y offsets
   std::vector<std::uint32_t> gradient_histogram_;
-  std::vector<int> column_boundary_;            // per vertical scan line: boundary y
+  std::vector<int> column_boundary_;  // per vertical scan line: boundary y
   std::vector<SubpixelPoint> boundary_points_;
   std::vector<float> boundary_by_x_;
   std::vector<std::uint32_t> cell_start_, cell_items_;
@@ -244,7 +246,8 @@ struct RobustDetector::State {
   void prepare_layout(const ImageView& image, const RobustParams& params_);
 };
 
-RobustDetector::RobustDetector(const RobustParams& params) : params_(validated(params)), state_(std::make_unique<State>()) {}
+RobustDetector::RobustDetector(const RobustParams& params)
+    : params_(validated(params)), state_(std::make_unique<State>()) {}
 RobustDetector::~RobustDetector() = default;
 RobustDetector::RobustDetector(const RobustDetector& other)
     : params_(other.params_), state_(std::make_unique<State>(other.state_ ? *other.state_ : State{})) {}
@@ -266,7 +269,8 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   // The box radius per image row follows the widest stripe expected there.
   radius_by_row_.resize(static_cast<std::size_t>(image.height));
   for (int row = 0; row < image.height; ++row) {
-    const double radius = params_.stripes.box_radius_fraction * robust::max_stripe_width(params_.stripes, row, image.height);
+    const double radius =
+        params_.stripes.box_radius_fraction * robust::max_stripe_width(params_.stripes, row, image.height);
     radius_by_row_[static_cast<std::size_t>(row)] =
         static_cast<std::uint8_t>(std::clamp(static_cast<int>(radius), 0, params_.stripes.box_radius_max));
   }
@@ -291,7 +295,8 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
     column_first_[k] = lines_.begin[scan];
     column_bytes_[k] = static_cast<std::ptrdiff_t>(lines_.start[scan].x) * bytes_per_pixel(image.format);
   }
-  column_samples_ = columns ? static_cast<int>(lines_.begin[static_cast<std::size_t>(column_index_[0]) + 1] - column_first_[0]) : 0;
+  column_samples_ =
+      columns ? static_cast<int>(lines_.begin[static_cast<std::size_t>(column_index_[0]) + 1] - column_first_[0]) : 0;
   const int colour_every = std::max(1, kColourStep / lines_.column_step);
   colours_.resize(columns * static_cast<std::size_t>((column_samples_ + colour_every - 1) / colour_every));
 }
@@ -324,19 +329,23 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     if (box) {
       std::memcpy(scratch, y, static_cast<std::size_t>(count));
       for (const State::BoxRun& run : st.column_runs_) {
-        if (run.radius > 0 && run.begin < count) robust::box_mean(scratch, y, run.begin, std::min(run.end, count), count, run.radius);
+        if (run.radius > 0 && run.begin < count)
+          robust::box_mean(scratch, y, run.begin, std::min(run.end, count), count, run.radius);
       }
     }
     if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
   };
   // A row has one radius; a ray one per pixel.
   const auto smooth_row_or_ray = [&](int scan, std::uint8_t* y, int count) {
-    const PixelPoint origin = st.lines_.start[static_cast<std::size_t>(scan)], step = st.lines_.step[static_cast<std::size_t>(scan)];
+    const PixelPoint origin = st.lines_.start[static_cast<std::size_t>(scan)],
+                     step = st.lines_.step[static_cast<std::size_t>(scan)];
     if (box && step.y == 0 && step.x != 0) {
       std::memcpy(scratch, y, static_cast<std::size_t>(count));
       robust::box_mean(scratch, y, 0, count, count, st.radius_by_row_[static_cast<std::size_t>(origin.y)]);
     } else if (box) {
-      for (int i = 0; i < count; ++i) st.line_radius_[static_cast<std::size_t>(i)] = st.radius_by_row_[static_cast<std::size_t>(st.lines_.pixel_of(scan, i).y)];
+      for (int i = 0; i < count; ++i)
+        st.line_radius_[static_cast<std::size_t>(i)] =
+            st.radius_by_row_[static_cast<std::size_t>(st.lines_.pixel_of(scan, i).y)];
       robust::smooth_box(y, count, st.line_radius_.data(), scratch);
     }
     if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
@@ -356,8 +365,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
     const int n = st.column_samples_;
     const int colour_every = std::max(1, kColourStep / st.lines_.column_step);
     const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
-    read_columns(image, st.lines_, st.column_first_, st.column_bytes_, n, colour_every, params_.stripes.signal, st.colours_, st.luma_,
-                 st.chroma_scratch_, st.chroma_offsets_);
+    read_columns(image, st.lines_, st.column_first_, st.column_bytes_, n, colour_every, params_.stripes.signal,
+                 st.colours_, st.luma_, st.chroma_scratch_, st.chroma_offsets_);
     const int run_samples = std::max(2, run_limit / (colour_every * st.lines_.column_step));
     for (std::size_t k = 0; k < columns; ++k) {
       const std::uint32_t first = st.column_first_[k];
@@ -369,10 +378,12 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       const PixelPoint column = st.lines_.start[static_cast<std::size_t>(st.column_index_[k])];
       // A column without any green (a vignetted corner, a robot filling it) says nothing about
       // where the carpet ends; the hull interpolates across it.
-      if (top >= 0) st.boundary_points_.push_back({double(column.x), double(st.lines_.pixel_of(st.column_index_[k], top).y)});
+      if (top >= 0)
+        st.boundary_points_.push_back({double(column.x), double(st.lines_.pixel_of(st.column_index_[k], top).y)});
       // Statistics from every fourth carpet pixel: plenty for a median.
       const int span = params_.stripes.edge_span;
-      for (int i = span; i + span <= top; i += 4) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
+      for (int i = span; i + span <= top; i += 4)
+        ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
       for (int i = 1; i <= top_sample; ++i) {
         if (c[i].greenness > 8) {
           ++chromas[c[i].chroma];
@@ -388,7 +399,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
       robust::read_signal(image, st.lines_, s, params_.stripes.signal, y);
       smooth_row_or_ray(s, y, count);
       const int span = params_.stripes.edge_span;
-      for (int i = span; i + span < count; ++i) ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
+      for (int i = span; i + span < count; ++i)
+        ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
   }
   if (use_boundary && !st.boundary_points_.empty()) {
@@ -409,7 +421,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   // Two-sided candidates on every scan line; rows entirely above the boundary are not read.
   float highest_field = 0;
   if (!st.boundary_by_x_.empty()) highest_field = *std::min_element(st.boundary_by_x_.begin(), st.boundary_by_x_.end());
-  const robust::StripeContext context{&image, &st.lines_, &params_.stripes, &carpet, &st.boundary_by_x_, params_.boundary.margin_px};
+  const robust::StripeContext context{&image,  &st.lines_,         &params_.stripes,
+                                      &carpet, &st.boundary_by_x_, params_.boundary.margin_px};
   for (int s = 0; s < st.lines_.count(); ++s) {
     const std::uint32_t first = st.lines_.begin[static_cast<std::size_t>(s)];
     const int count = static_cast<int>(st.lines_.begin[static_cast<std::size_t>(s) + 1] - first);
@@ -422,7 +435,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   }
   const Clock::time_point found = Clock::now();
 
-  robust::GroupingBuffers buffers{st.cell_start_, st.cell_items_, st.order_, st.inliers_, st.run_, st.used_, st.projections_, st.pieces_};
+  robust::GroupingBuffers buffers{st.cell_start_, st.cell_items_, st.order_,       st.inliers_,
+                                  st.run_,        st.used_,       st.projections_, st.pieces_};
   robust::group_candidates(result.candidates, image.width, image.height, params_.grouping,
                            static_cast<std::size_t>(params_.stripes.max_candidates), buffers, result.segments,
                            result.rejected);

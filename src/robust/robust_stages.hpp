@@ -42,7 +42,8 @@ void yuyv_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __re
 /// The same for UYVY pixels.
 void uyvy_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count);
 /// m[k] = yuv_min_offset(u[k], v[k]) for k < count.
-void yuv_min_offsets(const std::uint8_t* __restrict u, const std::uint8_t* __restrict v, std::int16_t* __restrict m, int count);
+void yuv_min_offsets(const std::uint8_t* __restrict u, const std::uint8_t* __restrict v, std::int16_t* __restrict m,
+                     int count);
 
 /// In-place [1 2 1] / 4 smoothing of `count` values (ends unchanged); `scratch` holds `count` bytes.
 void smooth_121(std::uint8_t* __restrict y, int count, std::uint8_t* __restrict scratch);
@@ -60,7 +61,8 @@ void box_mean(const std::uint8_t* __restrict in, std::uint8_t* __restrict out, i
 /// The widest stripe accepted at image row `row`, in pixels (StripeParams' linear rule, or
 /// max_width_by_row when it has one entry per row).
 inline double max_stripe_width(const StripeParams& params, int row, int height) {
-  if (params.max_width_by_row.size() == static_cast<std::size_t>(height)) return params.max_width_by_row[static_cast<std::size_t>(row)];
+  if (params.max_width_by_row.size() == static_cast<std::size_t>(height))
+    return params.max_width_by_row[static_cast<std::size_t>(row)];
   const double bottom = params.max_width_bottom_fraction * height;
   return params.max_width_top + (bottom - params.max_width_top) * row / std::max(1, height - 1);
 }
@@ -68,8 +70,8 @@ inline double max_stripe_width(const StripeParams& params, int row, int height) 
 /// Carpet statistics of one frame, from the vertical scan lines below the boundary.
 struct CarpetStats {
   int trigger = 0;
-  int chroma = 0;      ///< median chroma of green pixels
-  int greenness = 0;   ///< median greenness of green pixels
+  int chroma = 0;     ///< median chroma of green pixels
+  int greenness = 0;  ///< median greenness of green pixels
   bool colour = false;
 };
 

@@ -18,14 +18,14 @@ struct ScanLines {
   std::ptrdiff_t stride = 0;
   PixelFormat format = PixelFormat::grey8;
   std::vector<PixelPoint> pixels;
-  std::vector<std::ptrdiff_t> offsets;   ///< byte offset of each pixel in the layout
-  std::vector<std::uint32_t> begin;      ///< count() + 1 offsets into `pixels`
-  std::vector<std::uint8_t> vertical;    ///< per scan line: 1 for a bottom-to-top column
+  std::vector<std::ptrdiff_t> offsets;  ///< byte offset of each pixel in the layout
+  std::vector<std::uint32_t> begin;     ///< count() + 1 offsets into `pixels`
+  std::vector<std::uint8_t> vertical;   ///< per scan line: 1 for a bottom-to-top column
   /// Per scan line: its first pixel and, for a grid line, the step to the next pixel ({0, 0} for
   /// the radial pattern's rays). Per-frame code computes a grid line's pixels from these rather
   /// than reading `pixels` and `offsets`, which are large and, in a frame's cold cache, slow.
   std::vector<PixelPoint> start, step;
-  int column_step = 1;                   ///< pixels between two samples of a column
+  int column_step = 1;  ///< pixels between two samples of a column
   int count() const { return static_cast<int>(vertical.size()); }
   /// Pixel i of scan line `scan`, and its byte offset in the layout.
   PixelPoint pixel_of(int scan, int i) const {

@@ -20,8 +20,8 @@ namespace {
 // compiler vectorises in 16-bit lanes. Inlined into box_mean, so that it is compiled for each of
 // box_mean's target clones.
 template <int R>
-[[gnu::always_inline]] inline void box_run(const std::uint8_t* __restrict in, std::uint8_t* __restrict out, int a, int b,
-                                           int count) {
+[[gnu::always_inline]] inline void box_run(const std::uint8_t* __restrict in, std::uint8_t* __restrict out, int a,
+                                           int b, int count) {
   constexpr int kWidth = 2 * R + 1;
   constexpr std::uint32_t kReciprocal = (65536u + kWidth / 2) / kWidth;
   const auto edge = [&](int i) {

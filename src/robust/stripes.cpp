@@ -99,7 +99,8 @@ void gradient_at(const ImageView& image, int x, int y, int r, double& gx, double
         gx, gy);
     return;
   }
-  weighted_gradient(r, [&](int dx, int dy) { return luma_at(image, x + dx, y + dy); }, gx, gy);
+  weighted_gradient(
+      r, [&](int dx, int dy) { return luma_at(image, x + dx, y + dy); }, gx, gy);
 }
 
 }  // namespace
@@ -112,11 +113,13 @@ FIELDLINE_VECTOR_CLONES void bgr_row_luma(const std::uint8_t* __restrict row, st
   for (int i = 0; i < count; ++i) out[i] = luma(row[3 * i + 2], row[3 * i + 1], row[3 * i]);
 }
 
-FIELDLINE_VECTOR_CLONES void row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+FIELDLINE_VECTOR_CLONES void row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out,
+                                             int count) {
   for (int i = 0; i < count; ++i) out[i] = min_channel(row[3 * i], row[3 * i + 1], row[3 * i + 2]);
 }
 
-FIELDLINE_VECTOR_CLONES void yuyv_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+FIELDLINE_VECTOR_CLONES void yuyv_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out,
+                                                  int count) {
   for (int pair = 0; pair < count / 2; ++pair) {
     const std::uint8_t* p = row + 4 * pair;  // Y0 U Y1 V
     const int m = yuv_min_offset(p[1], p[3]);
@@ -125,19 +128,23 @@ FIELDLINE_VECTOR_CLONES void yuyv_row_min_channel(const std::uint8_t* __restrict
   }
 }
 
-FIELDLINE_VECTOR_CLONES void rgba_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+FIELDLINE_VECTOR_CLONES void rgba_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out,
+                                           int count) {
   for (int i = 0; i < count; ++i) out[i] = luma(row[4 * i], row[4 * i + 1], row[4 * i + 2]);
 }
 
-FIELDLINE_VECTOR_CLONES void bgra_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+FIELDLINE_VECTOR_CLONES void bgra_row_luma(const std::uint8_t* __restrict row, std::uint8_t* __restrict out,
+                                           int count) {
   for (int i = 0; i < count; ++i) out[i] = luma(row[4 * i + 2], row[4 * i + 1], row[4 * i]);
 }
 
-FIELDLINE_VECTOR_CLONES void row4_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+FIELDLINE_VECTOR_CLONES void row4_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out,
+                                              int count) {
   for (int i = 0; i < count; ++i) out[i] = min_channel(row[4 * i], row[4 * i + 1], row[4 * i + 2]);
 }
 
-FIELDLINE_VECTOR_CLONES void uyvy_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out, int count) {
+FIELDLINE_VECTOR_CLONES void uyvy_row_min_channel(const std::uint8_t* __restrict row, std::uint8_t* __restrict out,
+                                                  int count) {
   for (int pair = 0; pair < count / 2; ++pair) {
     const std::uint8_t* p = row + 4 * pair;  // U Y0 V Y1
     const int m = yuv_min_offset(p[0], p[2]);
@@ -211,7 +218,8 @@ void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanS
     }
   }
   const std::ptrdiff_t* offsets = lines.offsets.data() + first;
-  for (std::uint32_t i = 0; i < count; ++i) out[i] = signal_at(data, offsets[i], lines.pixels[first + i].x, format, signal);
+  for (std::uint32_t i = 0; i < count; ++i)
+    out[i] = signal_at(data, offsets[i], lines.pixels[first + i].x, format, signal);
 }
 
 void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y, int count,

@@ -31,12 +31,14 @@ std::vector<LinePoint> visible_line_points(const FieldModel& field, const RobotP
     const int n = std::max(1, static_cast<int>(std::min(1e6, length / spacing)));
     for (int i = 0; i <= n; ++i) {
       const double t = double(i) / n;
-      add_if_visible(pose, {line.start.x + t * (line.end.x - line.start.x), line.start.y + t * (line.end.y - line.start.y)},
+      add_if_visible(pose,
+                     {line.start.x + t * (line.end.x - line.start.x), line.start.y + t * (line.end.y - line.start.y)},
                      view, noise, out);
     }
   }
   for (const FieldArc& arc : field.arcs) {
-    const int n = std::max(1, static_cast<int>(std::min(1e6, arc.radius * (arc.end_angle - arc.start_angle) / spacing)));
+    const int n =
+        std::max(1, static_cast<int>(std::min(1e6, arc.radius * (arc.end_angle - arc.start_angle) / spacing)));
     for (int i = 0; i <= n; ++i) {
       const double a = arc.start_angle + (arc.end_angle - arc.start_angle) * i / n;
       add_if_visible(pose, {arc.centre.x + arc.radius * std::cos(a), arc.centre.y + arc.radius * std::sin(a)}, view,

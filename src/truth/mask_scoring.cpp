@@ -66,7 +66,8 @@ std::vector<float> distance_transform(const std::vector<std::uint8_t>& feature, 
     for (int y = 0; y < height; ++y) grid[static_cast<std::size_t>(y) * width + x] = f[y];
   }
   for (int y = 0; y < height; ++y) {
-    f.assign(grid.begin() + static_cast<std::ptrdiff_t>(y) * width, grid.begin() + static_cast<std::ptrdiff_t>(y + 1) * width);
+    f.assign(grid.begin() + static_cast<std::ptrdiff_t>(y) * width,
+             grid.begin() + static_cast<std::ptrdiff_t>(y + 1) * width);
     d.resize(width);
     distance_1d(f, d, v, z);
     for (int x = 0; x < width; ++x) out[static_cast<std::size_t>(y) * width + x] = static_cast<float>(std::sqrt(f[x]));
@@ -155,7 +156,8 @@ MaskTruth mask_truth(const ImageView& mask, int line_value) {
       for (int dy = -kRadius; dy <= kRadius; ++dy) {
         for (int dx = -kRadius; dx <= kRadius; ++dx) {
           const int nx = x + dx, ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= width || ny >= height || !skeleton[static_cast<std::size_t>(ny) * width + nx]) continue;
+          if (nx < 0 || ny < 0 || nx >= width || ny >= height || !skeleton[static_cast<std::size_t>(ny) * width + nx])
+            continue;
           sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
         }
       }
@@ -168,7 +170,8 @@ MaskTruth mask_truth(const ImageView& mask, int line_value) {
   return truth;
 }
 
-Score score_against_mask(const MaskTruth& truth, const std::vector<DetectedSegment>& segments, const ScoreParams& params) {
+Score score_against_mask(const MaskTruth& truth, const std::vector<DetectedSegment>& segments,
+                         const ScoreParams& params) {
   Score score;
   score.segments = static_cast<int>(segments.size());
   const auto lookup = [&](const std::vector<float>& field, double u, double v) {
@@ -189,7 +192,8 @@ Score score_against_mask(const MaskTruth& truth, const std::vector<DetectedSegme
     for (int i = 0; i < n; ++i) {
       const double t = (i + 0.5) / n;
       const double u = c.x0 + t * (c.x1 - c.x0), v = c.y0 + t * (c.y1 - c.y0);
-      if (lookup(truth.line_distance, u, v) <= params.margin_px || lookup(truth.limit_distance, u, v) <= params.margin_px) {
+      if (lookup(truth.line_distance, u, v) <= params.margin_px ||
+          lookup(truth.limit_distance, u, v) <= params.margin_px) {
         score.correct_length += length / n;
       }
     }
@@ -205,7 +209,8 @@ Score score_against_mask(const MaskTruth& truth, const std::vector<DetectedSegme
       const double du = c.u - s.x0, dv = c.v - s.y0;
       const double t = std::clamp((du * eu + dv * ev) / (norm * norm), 0.0, 1.0);
       const double distance = std::hypot(c.u - (s.x0 + t * eu), c.v - (s.y0 + t * ev));
-      if (distance <= c.half_width + params.margin_px && std::abs(eu_n * c.direction_u + ev_n * c.direction_v) >= tolerance) {
+      if (distance <= c.half_width + params.margin_px &&
+          std::abs(eu_n * c.direction_u + ev_n * c.direction_v) >= tolerance) {
         score.covered_length += 1;
         break;
       }

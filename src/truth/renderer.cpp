@@ -49,7 +49,8 @@ double hit_robot(const Vec3& o, const Vec3& d, const BoxObstacle& box) {
   const double px = o.x - box.centre.x, py = o.y - box.centre.y;
   const Vec3 local_o{c * px + s * py, -s * px + c * py, o.z};
   const Vec3 local_d{c * d.x + s * d.y, -s * d.x + c * d.y, d.z};
-  return hit_box(local_o, local_d, {-box.half_length, -box.half_width, 0}, {box.half_length, box.half_width, box.height});
+  return hit_box(local_o, local_d, {-box.half_length, -box.half_width, 0},
+                 {box.half_length, box.half_width, box.height});
 }
 
 double hit_ball(const Vec3& o, const Vec3& d, const Ball& ball) {
@@ -259,10 +260,12 @@ Image render_scene(const Scene& scene, const RenderOptions& options) {
     };
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x)
-        tmp[static_cast<std::size_t>(y) * width + x] = (at(pixels, x - 1, y) + at(pixels, x, y) * 2 + at(pixels, x + 1, y)) * 0.25;
+        tmp[static_cast<std::size_t>(y) * width + x] =
+            (at(pixels, x - 1, y) + at(pixels, x, y) * 2 + at(pixels, x + 1, y)) * 0.25;
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x)
-        pixels[static_cast<std::size_t>(y) * width + x] = (at(tmp, x, y - 1) + at(tmp, x, y) * 2 + at(tmp, x, y + 1)) * 0.25;
+        pixels[static_cast<std::size_t>(y) * width + x] =
+            (at(tmp, x, y - 1) + at(tmp, x, y) * 2 + at(tmp, x, y + 1)) * 0.25;
   }
 
   SplitMix64 engine(scene.seed ^ 0xA5A5A5A5DEADBEEFULL);
@@ -374,10 +377,13 @@ GroundTruth ground_truth(const Scene& scene, double ground_step, double image_st
     const FieldPoint t{(b.x - a.x) / length, (b.y - a.y) / length};
     trace_curve(
         scene, geometry, origin, name, length, half_width,
-        [&](double s) { return FieldPoint{a.x + t.x * s, a.y + t.y * s}; }, [&](double) { return t; }, ground_step,
-        image_step, out);
+        [&](double s) {
+          return FieldPoint{a.x + t.x * s, a.y + t.y * s};
+        },
+        [&](double) { return t; }, ground_step, image_step, out);
   };
-  for (const FieldLine& line : field.lines) add_line(line.name, line.start, line.end, field.line_width / 2, truth.lines);
+  for (const FieldLine& line : field.lines)
+    add_line(line.name, line.start, line.end, field.line_width / 2, truth.lines);
   for (const FieldArc& arc : field.arcs) {
     const double length = arc.radius * (arc.end_angle - arc.start_angle);
     trace_curve(

@@ -119,7 +119,8 @@ void add_edges(const std::vector<TruthPiece>& pieces, int line_base, bool limits
 
 }  // namespace
 
-Score score_segments(const GroundTruth& truth, const std::vector<DetectedSegment>& segments, const ScoreParams& params) {
+Score score_segments(const GroundTruth& truth, const std::vector<DetectedSegment>& segments,
+                     const ScoreParams& params) {
   Score score;
   score.segments = static_cast<int>(segments.size());
   // Pieces of the same field line share one identity for fragmentation and endpoint error.
@@ -138,8 +139,8 @@ Score score_segments(const GroundTruth& truth, const std::vector<DetectedSegment
   // (rendered truth lies inside the image): length beyond it counts as detected, never as correct.
   double widest = 0;
   for (const Edge& e : edges) widest = std::max({widest, e.half_a, e.half_b});
-  const double pad = std::min(std::max(0.0, params.margin_px) + std::min(widest, double(kMaxImageSide)) + 1,
-                              4.0 * kMaxImageSide);
+  const double pad =
+      std::min(std::max(0.0, params.margin_px) + std::min(widest, double(kMaxImageSide)) + 1, 4.0 * kMaxImageSide);
 
   // Precision, and each segment's line: the true line most of its correct samples lie on.
   std::vector<int> segments_per_line(line_ids.size(), 0);

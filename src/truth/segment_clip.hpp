@@ -21,7 +21,8 @@ struct ClippedSegment {
 inline ClippedSegment clip_segment(const DetectedSegment& s, int width, int height, double pad) {
   using L = long double;
   const L x0 = s.x0, y0 = s.y0, dx = L(s.x1) - x0, dy = L(s.y1) - y0;
-  const L bounds[4][2] = {{-dx, x0 - L(-pad)}, {dx, L(width) + pad - x0}, {-dy, y0 - L(-pad)}, {dy, L(height) + pad - y0}};
+  const L bounds[4][2] = {
+      {-dx, x0 - L(-pad)}, {dx, L(width) + pad - x0}, {-dy, y0 - L(-pad)}, {dy, L(height) + pad - y0}};
   L t0 = 0, t1 = 1;
   for (const auto& [p, q] : bounds) {
     if (p == 0) {

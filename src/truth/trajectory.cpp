@@ -20,7 +20,6 @@ constexpr double kBrakingShare = 0.5;
 // Draws for a kidnap position far enough away before falling back to the farthest corner.
 constexpr int kKidnapDraws = 64;
 
-
 std::string text(double value) {
   std::ostringstream out;
   out << value;
@@ -103,8 +102,8 @@ class Driver {
       target = std::atan2(to.y, to.x);
     }
     const double error = wrap_angle(target - heading_);
-    const double wanted_rate = std::copysign(
-        std::min(p_.max_turn_rate, braking_speed(std::abs(error), p_.max_angular_acceleration)), error);
+    const double wanted_rate =
+        std::copysign(std::min(p_.max_turn_rate, braking_speed(std::abs(error), p_.max_angular_acceleration)), error);
     const double max_rate_change = p_.max_angular_acceleration * dt;
     turn_rate_ += std::clamp(wanted_rate - turn_rate_, -max_rate_change, max_rate_change);
     turn_rate_ = std::clamp(turn_rate_, -p_.max_turn_rate, p_.max_turn_rate);

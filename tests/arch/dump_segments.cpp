@@ -1,5 +1,5 @@
-// Paper-mode and robust-mode segments of fixed inputs, and localization on fixed ground points, as text, one line per segment, so that two
-// builds (x86-64 and arm64, scripts/compare_arch.sh) can be compared line by line.
+// Paper-mode and robust-mode segments of fixed inputs, and localization on fixed ground points, as text, one line per
+// segment, so that two builds (x86-64 and arm64, scripts/compare_arch.sh) can be compared line by line.
 //
 //   fieldline_dump_segments [IMAGE...]
 //
@@ -89,11 +89,12 @@ void dump_localization() {
       for (int frame = 1; frame <= 30; ++frame) {
         truth = fieldline::apply_odometry(truth, step);
         tracker.add_odometry(frame / 30.0, step);
-        tracker.add_observations(frame / 30.0, to_observations(fieldline::visible_line_points(field, truth, view, 100 + frame)));
+        tracker.add_observations(frame / 30.0,
+                                 to_observations(fieldline::visible_line_points(field, truth, view, 100 + frame)));
       }
       const fieldline::TrackedHypothesis h = tracker.current();
-      std::printf("localization track_%s_%d %.17g %.17g %.17g %.17g %.17g\n", preset, i, h.pose.x, h.pose.y, h.pose.theta,
-                  h.covariance[0][0], h.covariance[1][1]);
+      std::printf("localization track_%s_%d %.17g %.17g %.17g %.17g %.17g\n", preset, i, h.pose.x, h.pose.y,
+                  h.pose.theta, h.covariance[0][0], h.covariance[1][1]);
     }
   }
 }

@@ -45,9 +45,8 @@ class CliTest : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     // The process id too: several checkouts may run their suites at once on one machine.
-    dir_ = std::filesystem::temp_directory_path() /
-           (std::string("fieldline_cli_") + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" +
-            info->name());
+    dir_ = std::filesystem::temp_directory_path() / (std::string("fieldline_cli_") + std::to_string(::getpid()) + "_" +
+                                                     info->test_suite_name() + "_" + info->name());
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

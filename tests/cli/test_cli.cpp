@@ -12,9 +12,9 @@
 #include <sstream>
 #include <string>
 
+#include "cli_test_support.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "render_command.hpp"
-#include "cli_test_support.hpp"
 #include "support/synthetic.hpp"
 
 namespace fieldline {
@@ -113,7 +113,8 @@ TEST_F(Cli, FormatsAgreeAndSeveralImagesGiveOneLineEach) {
 
 TEST_F(Cli, GoodImagesStillProduceResultsBesideBadOnes) {
   write_text("broken.png", "\x89PNG\r\n\x1a\n cut short");
-  const CliRun r = run("detect --mode paper " + path("missing.png") + " " + path("good.png") + " " + path("broken.png"));
+  const CliRun r =
+      run("detect --mode paper " + path("missing.png") + " " + path("good.png") + " " + path("broken.png"));
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(count_lines(r.out), 1);
   EXPECT_EQ(nlohmann::json::parse(r.out)["image"], path("good.png"));
@@ -220,8 +221,9 @@ TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
   EXPECT_NE(robust.out.find("mode: robust"), std::string::npos) << robust.out;
   EXPECT_NE(robust.out.find("min_support: 4"), std::string::npos) << robust.out;
   // Each value with its range, unit and meaning from the parameter table, in the table's order.
-  EXPECT_NE(robust.out.find("  run_fraction: 0.08  # (0, 1] of the height: a non-green run this long ends the carpet\n"),
-            std::string::npos)
+  EXPECT_NE(
+      robust.out.find("  run_fraction: 0.08  # (0, 1] of the height: a non-green run this long ends the carpet\n"),
+      std::string::npos)
       << robust.out;
   EXPECT_LT(robust.out.find("scan:"), robust.out.find("stripes:"));
   EXPECT_LT(robust.out.find("stripes:"), robust.out.find("boundary:"));
@@ -255,8 +257,8 @@ TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
 }
 
 TEST_F(Cli, JsonFileAndDebugFigures) {
-  const CliRun r = run("detect --mode paper " + path("good.png") + " " + path("good.pgm") + " --json " + path("out.json") +
-                    " --debug-dir " + path("figures"));
+  const CliRun r = run("detect --mode paper " + path("good.png") + " " + path("good.pgm") + " --json " +
+                       path("out.json") + " --debug-dir " + path("figures"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.out.empty());
   EXPECT_EQ(count_lines(slurp(dir_ / "out.json")), 2);
@@ -270,7 +272,8 @@ TEST_F(Cli, JsonFileAndDebugFigures) {
       EXPECT_EQ(image.format(), PixelFormat::rgb8);
     }
   }
-  const CliRun robust = run("detect " + path("good.png") + " --json " + path("robust.json") + " --debug-dir " + path("robust"));
+  const CliRun robust =
+      run("detect " + path("good.png") + " --json " + path("robust.json") + " --debug-dir " + path("robust"));
   ASSERT_EQ(robust.exit_code, 0) << robust.err;
   for (const char* figure : {"robust_candidates", "robust_segments"}) {
     EXPECT_TRUE(fs::exists(dir_ / "robust" / (std::string("good.") + figure + ".png"))) << figure;
@@ -303,10 +306,10 @@ TEST_F(Cli, BundledSampleRuns) {
   EXPECT_FALSE(json["segments"].empty());
 }
 
-
 TEST_F(Cli, RenderWritesImagesWithTruthThatEvalReads) {
-  const CliRun render = run("render --camera " + camera_file() + " --pose -3,0.5,0.2 --size 320x200 --look noisy --seed 4 --count 2 --out " +
-                            path("scenes"));
+  const CliRun render =
+      run("render --camera " + camera_file() +
+          " --pose -3,0.5,0.2 --size 320x200 --look noisy --seed 4 --count 2 --out " + path("scenes"));
   ASSERT_EQ(render.exit_code, 0) << render.err;
   EXPECT_EQ(count_lines(render.out), 2);
   const auto truth = nlohmann::json::parse(slurp(dir_ / "scenes" / "render_0000.truth.json"));
@@ -322,15 +325,18 @@ TEST_F(Cli, RenderWritesImagesWithTruthThatEvalReads) {
 
   const CliRun detect = run("detect " + path("scenes/render_0000.png") + " --json " + path("det.json"));
   ASSERT_EQ(detect.exit_code, 0) << detect.err;
-  const CliRun eval = run("eval --truth " + path("scenes/render_0000.truth.json") + " --detections " + path("det.json"));
+  const CliRun eval =
+      run("eval --truth " + path("scenes/render_0000.truth.json") + " --detections " + path("det.json"));
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   const auto score = nlohmann::json::parse(eval.out);
-  for (const char* key : {"precision", "recall", "f1", "endpoint_error_px", "fragmentation"}) EXPECT_TRUE(score.contains(key));
+  for (const char* key : {"precision", "recall", "f1", "endpoint_error_px", "fragmentation"})
+    EXPECT_TRUE(score.contains(key));
   EXPECT_GT(score["truth_length_px"].get<double>(), 0);
 }
 
 TEST_F(Cli, RobustModeTakesACameraForTheExpectedWidths) {
-  const CliRun r = run("render --camera " + camera_file() + " --pose -3,0.5,0.2 --size 320x200 --look clean --colour --out " + path("s"));
+  const CliRun r = run("render --camera " + camera_file() +
+                       " --pose -3,0.5,0.2 --size 320x200 --look clean --colour --out " + path("s"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CliRun with = run("detect --camera " + camera_file() + " " + path("s/render_0000.png"));
   ASSERT_EQ(with.exit_code, 0) << with.err;
@@ -340,8 +346,9 @@ TEST_F(Cli, RobustModeTakesACameraForTheExpectedWidths) {
 }
 
 TEST_F(Cli, RenderSequenceIsARobotTrajectoryWithOdometryAndKidnaps) {
-  const CliRun r = run("render --camera " + camera_file() +
-                       " --size 80x60 --sequence 12 --fps 10 --max-speed 1.0 --kidnap-at 6 --seed 3 --out " + path("seq"));
+  const CliRun r =
+      run("render --camera " + camera_file() +
+          " --size 80x60 --sequence 12 --fps 10 --max-speed 1.0 --kidnap-at 6 --seed 3 --out " + path("seq"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(count_lines(r.out), 12);
   const auto sequence = nlohmann::json::parse(slurp(dir_ / "seq" / "sequence.json"));
@@ -352,8 +359,8 @@ TEST_F(Cli, RenderSequenceIsARobotTrajectoryWithOdometryAndKidnaps) {
   EXPECT_EQ(sequence["kidnap_frames"], nlohmann::json::array({6}));
   const auto& noise = sequence["odometry_noise"];
   EXPECT_TRUE(noise["model"].is_string());
-  for (const char* key : {"translation_per_metre", "translation_floor", "rotation_per_radian", "rotation_floor",
-                          "rotation_per_metre"}) {
+  for (const char* key :
+       {"translation_per_metre", "translation_floor", "rotation_per_radian", "rotation_floor", "rotation_per_metre"}) {
     EXPECT_TRUE(noise[key].is_number()) << key;
   }
   const auto& steps = sequence["steps"];
@@ -371,7 +378,8 @@ TEST_F(Cli, RenderSequenceIsARobotTrajectoryWithOdometryAndKidnaps) {
     EXPECT_EQ(step["kidnapped"], i == 6);
     if (i == 0) continue;
     const auto &a = steps[i - 1]["pose"], &b = step["pose"];
-    const double jump = std::hypot(b["x"].get<double>() - a["x"].get<double>(), b["y"].get<double>() - a["y"].get<double>());
+    const double jump =
+        std::hypot(b["x"].get<double>() - a["x"].get<double>(), b["y"].get<double>() - a["y"].get<double>());
     const auto& odometry = step["odometry"];
     const double measured = std::hypot(odometry["dx"].get<double>(), odometry["dy"].get<double>());
     // At most 1 m/s over 0.1 s, except the kidnap, which the odometry does not show.
@@ -386,8 +394,12 @@ TEST_F(Cli, RenderSequenceIsARobotTrajectoryWithOdometryAndKidnaps) {
   const auto truth = nlohmann::json::parse(slurp(dir_ / "seq" / "step_0006.truth.json"));
   EXPECT_EQ(truth["pose"], steps[6]["pose"]);
   // The same seed renders the same trajectory.
-  ASSERT_EQ(run("render --camera " + camera_file() + " --size 80x60 --sequence 12 --fps 10 --max-speed 1.0 --kidnap-at 6 "
-                "--seed 3 --out " + path("again")).exit_code, 0);
+  ASSERT_EQ(run("render --camera " + camera_file() +
+                " --size 80x60 --sequence 12 --fps 10 --max-speed 1.0 --kidnap-at 6 "
+                "--seed 3 --out " +
+                path("again"))
+                .exit_code,
+            0);
   EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "again" / "sequence.json"))["steps"], steps);
 }
 
@@ -405,7 +417,8 @@ TEST_F(Cli, RenderSequenceFlagErrors) {
   expect_one_line_error(render + " --kidnap-at 3", 2, "--kidnap-at");
   expect_one_line_error(render + " --sequence 10 --fps 0", 2, "--fps: frame_rate must be positive");
   expect_one_line_error(render + " --sequence 10 --max-speed -1", 2, "--max-speed: max_speed must be positive");
-  expect_one_line_error(render + " --sequence 10 --kidnap-at 10", 2, "--kidnap-at: kidnap_frames: frame 10 is beyond the last frame 9");
+  expect_one_line_error(render + " --sequence 10 --kidnap-at 10", 2,
+                        "--kidnap-at: kidnap_frames: frame 10 is beyond the last frame 9");
   expect_one_line_error(render + " --sequence 10 --kidnap-at 0", 2, "--kidnap-at");
   expect_one_line_error(render + " --sequence 10 --kidnap-at 3,3", 2, "strictly increasing");
   expect_one_line_error(render + " --sequence 10 --kidnap-at 3,x", 2, "--kidnap-at");
@@ -424,12 +437,16 @@ class EvalLocalization : public Cli {
     nlohmann::json steps = nlohmann::json::array();
     for (int i = 0; i < 13; ++i) {
       const std::string name = "step_" + std::to_string(10000 + i).substr(1);
-      steps.push_back({{"frame", i}, {"time", i / 30.0}, {"image", name + ".png"}, {"truth", name + ".truth.json"},
+      steps.push_back({{"frame", i},
+                       {"time", i / 30.0},
+                       {"image", name + ".png"},
+                       {"truth", name + ".truth.json"},
                        {"pose", {{"x", 0.0}, {"y", 0.0}, {"theta", 0.0}}},
-                       {"odometry", {{"dx", 0.0}, {"dy", 0.0}, {"dtheta", 0.0}}}, {"kidnapped", i == 1}});
+                       {"odometry", {{"dx", 0.0}, {"dy", 0.0}, {"dtheta", 0.0}}},
+                       {"kidnapped", i == 1}});
     }
-    write_text("sequence.json", nlohmann::json{{"field", "msl"}, {"frame_rate", 30}, {"kidnap_frames", {1}},
-                                               {"steps", steps}}.dump());
+    write_text("sequence.json",
+               nlohmann::json{{"field", "msl"}, {"frame_rate", 30}, {"kidnap_frames", {1}}, {"steps", steps}}.dump());
     std::string lines = "{\"frame\": 0, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}, \"quality\": 1}\n";
     lines += "{\"frame\": 1, \"pose\": {\"x\": 0, \"y\": 1, \"theta\": 1.5707963267948966}}\n";
     lines += "{\"frame\": 2, \"image\": \"step_0002.png\", \"error\": \"no lines in view\"}\n\n";
@@ -440,7 +457,9 @@ class EvalLocalization : public Cli {
     }
     write_text("result.ndjson", lines);
   }
-  std::string args() const { return "eval --localization " + path("result.ndjson") + " --sequence " + path("sequence.json"); }
+  std::string args() const {
+    return "eval --localization " + path("result.ndjson") + " --sequence " + path("sequence.json");
+  }
 };
 
 TEST_F(EvalLocalization, TableWithHandComputedStatistics) {
@@ -497,7 +516,9 @@ TEST_F(EvalLocalization, NotRecoveredAndNoEstimates) {
 }
 
 TEST_F(EvalLocalization, ARenderedSequenceScoredAgainstItsOwnTruthIsPerfect) {
-  ASSERT_EQ(run("render --camera " + camera_file() + " --size 80x60 --sequence 15 --kidnap-at 4 --out " + path("seq")).exit_code, 0);
+  ASSERT_EQ(run("render --camera " + camera_file() + " --size 80x60 --sequence 15 --kidnap-at 4 --out " + path("seq"))
+                .exit_code,
+            0);
   const auto sequence = nlohmann::json::parse(slurp(dir_ / "seq" / "sequence.json"));
   std::string lines;
   for (const auto& step : sequence["steps"]) {
@@ -524,7 +545,8 @@ TEST_F(EvalLocalization, BadInputsAreOneLineUsageErrors) {
   expect_one_line_error(args() + " --format yaml", 2, "--format");
   const auto bad_sequence = [&](const std::string& text, const std::string& what) {
     write_text("bad_sequence.json", text);
-    expect_one_line_error("eval" + result + " --sequence " + path("bad_sequence.json"), 2, "bad_sequence.json: " + what);
+    expect_one_line_error("eval" + result + " --sequence " + path("bad_sequence.json"), 2,
+                          "bad_sequence.json: " + what);
   };
   // The command reads sequences with the library's loader (fieldline::config::load_sequence_file).
   const std::string pose = "\"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}";
@@ -547,13 +569,17 @@ TEST_F(EvalLocalization, BadInputsAreOneLineUsageErrors) {
   const std::string good = "{\"frame\": 0, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n";
   bad_result(good + "{\"frame\": 1, \"pose\": \n", "2: not JSON");
   bad_result(good + "\n[1, 2]\n", "3: expected a JSON object");
-  bad_result(good + "{\"frame\": \"1\", \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "2: 'frame' must be an integer");
-  bad_result(good + "{\"frame\": 1.5, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "2: 'frame' must be an integer");
-  bad_result("{\"frame\": 13, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: frame 13 is outside the sequence's frames 0 to 12");
+  bad_result(good + "{\"frame\": \"1\", \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n",
+             "2: 'frame' must be an integer");
+  bad_result(good + "{\"frame\": 1.5, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n",
+             "2: 'frame' must be an integer");
+  bad_result("{\"frame\": 13, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n",
+             "1: frame 13 is outside the sequence's frames 0 to 12");
   bad_result("{\"frame\": -1, \"error\": \"x\"}\n", "1: frame -1 is outside");
   bad_result(good + good, "2: frame 0 again (first on line 1)");
   bad_result(good + "{\"image\": \"step_0000.png\", \"error\": \"late\"}\n", "2: frame 0 again");
-  bad_result("{\"image\": \"other.png\", \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: image 'other.png' is not in the sequence");
+  bad_result("{\"image\": \"other.png\", \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n",
+             "1: image 'other.png' is not in the sequence");
   bad_result("{\"image\": 7, \"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: 'image' must be a string");
   bad_result("{\"pose\": {\"x\": 0, \"y\": 0, \"theta\": 0}}\n", "1: needs a 'frame' or an 'image'");
   bad_result("{\"frame\": 0}\n", "1: needs a 'pose' (or an 'error')");
@@ -584,7 +610,8 @@ TEST_F(Cli, RenderAndEvalBadInputs) {
   write_text("det.json", "{\"segments\": []}");
   write_text("bad.json", "{\"width\": 10");
   expect_one_line_error("eval --truth " + path("bad.json") + " --detections " + path("det.json"), 3, "malformed JSON");
-  expect_one_line_error("eval --truth " + path("det.json") + " --detections " + path("det.json"), 3, "not a ground-truth file");
+  expect_one_line_error("eval --truth " + path("det.json") + " --detections " + path("det.json"), 3,
+                        "not a ground-truth file");
   expect_one_line_error("eval --detections " + path("det.json"), 2, "exactly one of");
   expect_one_line_error("eval --mask " + path("missing.png") + " --detections " + path("det.json"), 3, "no such file");
 }
@@ -623,13 +650,13 @@ TEST_F(Cli, SuiteRunsBuiltInAndExternalDetectorsAlike) {
   // Robust mode is the default and finds nearly every line of the clean scenes; paper mode
   // finds none in the dim ones.
   EXPECT_GT(a["rows"][0]["f1"].get<double>(), 0.9);
-  const auto paper = nlohmann::json::parse(run("eval --suite " + path("suite.yaml") + " --format json --mode paper").out);
+  const auto paper =
+      nlohmann::json::parse(run("eval --suite " + path("suite.yaml") + " --format json --mode paper").out);
   EXPECT_EQ(paper["rows"][1]["f1"].get<double>(), 0.0);
   // Absolute paths in a suite file are kept; a missing camera is a usage error.
   write_text("broken.yaml", "camera: nowhere.yaml\nsizes: [160x100]\n");
   expect_one_line_error("eval --suite " + path("broken.yaml"), 2, "nowhere.yaml");
 }
-
 
 // ---- fieldline localize ---------------------------------------------------------------------
 
@@ -691,14 +718,15 @@ TEST_F(Cli, LocalizeMraRealPointsFromTheBadGuess) {
 }
 
 TEST_F(Cli, LocalizeARenderedSequenceTracksAndScores) {
-  ASSERT_EQ(run("render --camera " + camera_file() + " --size 320x240 --colour --sequence 24 --seed 5 --out " +
-                path("seq"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run("render --camera " + camera_file() + " --size 320x240 --colour --sequence 24 --seed 5 --out " + path("seq"))
+          .exit_code,
+      0);
   const auto sequence = nlohmann::json::parse(slurp(dir_ / "seq" / "sequence.json"));
   const auto& first = sequence["steps"][0]["pose"];
-  const std::string initial = std::to_string(first["x"].get<double>()) + "," + std::to_string(first["y"].get<double>()) +
-                              "," + std::to_string(first["theta"].get<double>());
+  const std::string initial = std::to_string(first["x"].get<double>()) + "," +
+                              std::to_string(first["y"].get<double>()) + "," +
+                              std::to_string(first["theta"].get<double>());
   CliRun r = run("localize --sequence " + path("seq/sequence.json") + " --initial " + initial + " --json " +
                  path("track.ndjson"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -719,10 +747,13 @@ TEST_F(Cli, LocalizeARenderedSequenceTracksAndScores) {
     const auto& truth = sequence["steps"][i]["pose"];
     const auto& pose = lines[i]["pose"];
     const auto& c = lines[i]["covariance"];
-    EXPECT_LT(std::abs(pose["x"].get<double>() - truth["x"].get<double>()), 3 * std::sqrt(c[0][0].get<double>()) + 0.01) << i;
-    EXPECT_LT(std::abs(pose["y"].get<double>() - truth["y"].get<double>()), 3 * std::sqrt(c[1][1].get<double>()) + 0.01) << i;
+    EXPECT_LT(std::abs(pose["x"].get<double>() - truth["x"].get<double>()), 3 * std::sqrt(c[0][0].get<double>()) + 0.01)
+        << i;
+    EXPECT_LT(std::abs(pose["y"].get<double>() - truth["y"].get<double>()), 3 * std::sqrt(c[1][1].get<double>()) + 0.01)
+        << i;
   }
-  r = run("eval --localization " + path("track.ndjson") + " --sequence " + path("seq/sequence.json") + " --format json");
+  r = run("eval --localization " + path("track.ndjson") + " --sequence " + path("seq/sequence.json") +
+          " --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto score = nlohmann::json::parse(r.out);
   EXPECT_LT(score["position_error_m"]["median"].get<double>(), 0.1);
@@ -731,9 +762,10 @@ TEST_F(Cli, LocalizeARenderedSequenceTracksAndScores) {
 }
 
 TEST_F(Cli, LocalizeAFailedImageGetsAnErrorLineAndTheOthersStillRun) {
-  ASSERT_EQ(run("render --camera " + camera_file() + " --size 320x240 --colour --sequence 6 --seed 6 --out " + path("seq"))
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run("render --camera " + camera_file() + " --size 320x240 --colour --sequence 6 --seed 6 --out " + path("seq"))
+          .exit_code,
+      0);
   fs::remove(dir_ / "seq" / "step_0003.png");
   const CliRun r = run("localize --sequence " + path("seq/sequence.json"));
   EXPECT_EQ(r.exit_code, 3);
@@ -749,7 +781,8 @@ TEST_F(Cli, LocalizeAFailedImageGetsAnErrorLineAndTheOthersStillRun) {
 TEST_F(Cli, LocalizeBadInputsAreOneLineErrors) {
   write_text("not_json.json", "{\"steps\": [");
   write_text("no_steps.json", "{\"field\": \"msl\"}");
-  write_text("bad_step.json", "{\"steps\": [{\"image\": \"a.png\", \"time\": 0}, {\"image\": \"b.png\", \"time\": 0}]}");
+  write_text("bad_step.json",
+             "{\"steps\": [{\"image\": \"a.png\", \"time\": 0}, {\"image\": \"b.png\", \"time\": 0}]}");
   write_text("no_camera.json", "{\"steps\": [{\"image\": \"a.png\"}]}");
   write_text("bad_points.json", "{\"Input\": {\"landmarks\": [{\"x\": 1}]}}");
   expect_one_line_error("localize", 2, "exactly one of --sequence");
@@ -769,13 +802,13 @@ TEST_F(Cli, LocalizeBadInputsAreOneLineErrors) {
                         "--initial");
   expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --initial 50,0,0", 2,
                         "off the field");
-  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --initial 0,0,0 --global", 2,
-                        "exclude each other");
+  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --initial 0,0,0 --global",
+                        2, "exclude each other");
   expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --field nowhere", 2,
                         "nowhere");
-  expect_one_line_error("localize --points " + localize::mra_file("test2_shift_xy.json") + " --json " +
-                            path("missing/folder/out.ndjson"),
-                        5, "cannot write");
+  expect_one_line_error(
+      "localize --points " + localize::mra_file("test2_shift_xy.json") + " --json " + path("missing/folder/out.ndjson"),
+      5, "cannot write");
 }
 
 }  // namespace

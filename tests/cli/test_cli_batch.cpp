@@ -98,7 +98,8 @@ TEST_F(Batch, CtrlCStopsAfterTheCurrentFramesWithWholeLinesAndExitCode130) {
   std::filesystem::create_directories(dir_ / "many");
   const Image big = test::rectangle_image(640, 480, 60, 80, 579, 399, 40, 200);
   write_bytes("big.png", io::encode_png(big.view()));
-  for (int i = 0; i < 4000; ++i) std::filesystem::create_hard_link(dir_ / "big.png", dir_ / "many" / (numbered(i) + ".png"));
+  for (int i = 0; i < 4000; ++i)
+    std::filesystem::create_hard_link(dir_ / "big.png", dir_ / "many" / (numbered(i) + ".png"));
   for (const int jobs : {1, 2}) {
     const std::string out = path("out.ndjson"), err = path("err.txt");
     // The signal comes once the first results are written (so the run is under way), as a user's would.
@@ -108,9 +109,9 @@ TEST_F(Batch, CtrlCStopsAfterTheCurrentFramesWithWholeLinesAndExitCode130) {
     std::filesystem::remove_all(dir_ / "figures");
     const std::string command = "( " + std::string(FIELDLINE_EXE) + " detect -j " + std::to_string(jobs) + " " +
                                 path("many") + " --debug-dir " + path("figures") + " --json " + out + " 2> " + err +
-                                " & pid=$!; " +
-                                "for i in $(seq 600); do [ -s " + out + " ] && break; sleep 0.05; done; " +
-                                "kill -INT $pid; wait $pid; echo $? > " + status_file + " )";
+                                " & pid=$!; " + "for i in $(seq 600); do [ -s " + out +
+                                " ] && break; sleep 0.05; done; " + "kill -INT $pid; wait $pid; echo $? > " +
+                                status_file + " )";
     ASSERT_EQ(std::system(command.c_str()), 0);
     EXPECT_EQ(test::slurp(status_file), "130\n") << test::slurp(err);
     const std::string written = test::slurp(out);
@@ -120,14 +121,15 @@ TEST_F(Batch, CtrlCStopsAfterTheCurrentFramesWithWholeLinesAndExitCode130) {
     EXPECT_EQ(written.back(), '\n');
     std::istringstream each(written);
     for (std::string line; std::getline(each, line);) EXPECT_TRUE(nlohmann::json::accept(line)) << line;
-    EXPECT_EQ(test::slurp(err), "fieldline: interrupted after " + std::to_string(lines) +
-                                    " of 4000 images; the output holds those\n");
+    EXPECT_EQ(test::slurp(err),
+              "fieldline: interrupted after " + std::to_string(lines) + " of 4000 images; the output holds those\n");
   }
 }
 
 TEST_F(Batch, ASuiteOnTwoJobsGivesTheTableOfOne) {
-  write_text("suite.yaml", "name: tiny\nfield: msl\ncamera: " + test::camera_file() +
-                               "\nseed: 5\nscenes_per_look: 3\nlooks: [clean, noisy, hard]\nsizes: [160x100, 320x200]\n");
+  write_text("suite.yaml",
+             "name: tiny\nfield: msl\ncamera: " + test::camera_file() +
+                 "\nseed: 5\nscenes_per_look: 3\nlooks: [clean, noisy, hard]\nsizes: [160x100, 320x200]\n");
   const CliRun one = run("eval --suite " + path("suite.yaml") + " --format json -j 1");
   const CliRun two = run("eval --suite " + path("suite.yaml") + " --format json -j 2");
   ASSERT_EQ(one.exit_code, 0) << one.err;

@@ -13,8 +13,8 @@
 #include <sstream>
 #include <string>
 
-#include "fieldline/io/image_file.hpp"
 #include "cli_test_support.hpp"
+#include "fieldline/io/image_file.hpp"
 #include "support/synthetic.hpp"
 
 namespace fieldline {
@@ -66,8 +66,9 @@ TEST_F(Hardening, NonScalarYamlKeyIsAUsageErrorInEveryReader) {
   expect_one_line_error("render --camera " + camera_file() + " --field " + path("field.yaml") + " --out " + path("out"),
                         2, "field.yaml");
   write_text("field2.yaml", "league: msl\nletters: {[1]: 2}\n");
-  expect_one_line_error("render --camera " + camera_file() + " --field " + path("field2.yaml") + " --out " + path("out"),
-                        2, "field2.yaml");
+  expect_one_line_error(
+      "render --camera " + camera_file() + " --field " + path("field2.yaml") + " --out " + path("out"), 2,
+      "field2.yaml");
   write_text("suite.yaml", "camera: " + camera_file() + "\nsizes: [160x100]\n? [a, b]\n: 1\n");
   expect_one_line_error("eval --suite " + path("suite.yaml"), 2, "suite.yaml");
 }
@@ -77,7 +78,8 @@ TEST_F(Hardening, TruthWithWrongTypedFieldsIsAnInputError) {
   write_text("det.json", "{\"segments\": []}");
   const std::string detections = " --detections " + path("det.json");
   const std::string samples = "\"samples\": [[1, 1, 1], [5, 5, 1]]";
-  write_text("line.json", "{\"width\": 10, \"height\": 10, \"lines\": [{\"line\": 5, " + samples + "}], \"limits\": []}");
+  write_text("line.json",
+             "{\"width\": 10, \"height\": 10, \"lines\": [{\"line\": 5, " + samples + "}], \"limits\": []}");
   expect_one_line_error("eval --truth " + path("line.json") + detections, 3, "line.json");
   write_text("pose.json", "{\"width\": 10, \"height\": 10, \"pose\": {\"x\": \"a\"}, \"lines\": [], \"limits\": []}");
   expect_one_line_error("eval --truth " + path("pose.json") + detections, 3, "pose.json");
@@ -101,8 +103,9 @@ TEST_F(Hardening, HugeSegmentsAreClippedBeforeSampling) {
   ASSERT_EQ(masked.exit_code, 0) << masked.err;
   EXPECT_LT(masked.seconds, 5.0);
   EXPECT_GT(nlohmann::json::parse(masked.out)["recall"].get<double>(), 0.9);
-  write_text("truth.json", "{\"width\": 60, \"height\": 40, \"lines\": [{\"line\": \"a\", \"samples\": [[0, 20, 1.5], "
-                           "[59, 20, 1.5]]}], \"limits\": []}");
+  write_text("truth.json",
+             "{\"width\": 60, \"height\": 40, \"lines\": [{\"line\": \"a\", \"samples\": [[0, 20, 1.5], "
+             "[59, 20, 1.5]]}], \"limits\": []}");
   const CliRun truth = run("eval --truth " + path("truth.json") + " --detections " + path("det.json"), 20);
   ASSERT_EQ(truth.exit_code, 0) << truth.err;
   EXPECT_LT(truth.seconds, 5.0);
@@ -128,8 +131,8 @@ TEST_F(Hardening, MessagesEchoingYamlValuesStayOnOneLine) {
   write_text("camera.yaml", "type: |\n  pin\n  hole\n");
   expect_one_line_error("detect --camera " + path("camera.yaml") + image, 2, "camera.yaml");
   write_text("field.yaml", "league: msl\nmeasured_to: |\n  a\n  b\n");
-  expect_one_line_error("render --camera " + camera_file() + " --field " + path("field.yaml") + " --out " + path("o"), 2,
-                        "field.yaml");
+  expect_one_line_error("render --camera " + camera_file() + " --field " + path("field.yaml") + " --out " + path("o"),
+                        2, "field.yaml");
   write_text("suite.yaml", "camera: " + camera_file() + "\nsizes: [\"16\\n0x100\"]\nlooks: [\"a\\nb\"]\n");
   expect_one_line_error("eval --suite " + path("suite.yaml"), 2, "suite.yaml");
   write_text("suite2.yaml", "camera: " + camera_file() + "\nsizes: [\"16\\n0x100\"]\n");
@@ -157,7 +160,8 @@ TEST_F(Hardening, PaperParametersAtTheirCapsGiveBoundedTime) {
   Image noise(640, 480, PixelFormat::grey8);
   std::uint32_t state = 12345;
   for (int y = 0; y < 480; ++y)
-    for (int x = 0; x < 640; ++x) noise.row(y)[x] = static_cast<std::uint8_t>((state = state * 1664525u + 1013904223u) >> 24);
+    for (int x = 0; x < 640; ++x)
+      noise.row(y)[x] = static_cast<std::uint8_t>((state = state * 1664525u + 1013904223u) >> 24);
   write_bytes("noise.pgm", io::encode_pnm(noise.view()));
   write_bytes("small.pgm", io::encode_pnm(test::rectangle_image(80, 50, 10, 10, 60, 40, 40, 200).view()));
   const CliRun r = run("detect --mode paper --trigger 0 --cell 2 --rays 1024 --tolerance 1e9 --max-search-points 256 " +
@@ -183,8 +187,8 @@ TEST_F(Hardening, RenderSizeIsCapped) {
 // Defect 11.
 TEST_F(Hardening, FieldYamlWithScalarTopLevelIsAUsageError) {
   write_text("field.yaml", "just a scalar\n");
-  expect_one_line_error("render --camera " + camera_file() + " --field " + path("field.yaml") + " --out " + path("o"), 2,
-                        "field.yaml");
+  expect_one_line_error("render --camera " + camera_file() + " --field " + path("field.yaml") + " --out " + path("o"),
+                        2, "field.yaml");
   write_text("field2.yaml", "[1, 2]\n");
   expect_one_line_error("render --camera " + camera_file() + " --field " + path("field2.yaml") + " --out " + path("o"),
                         2, "field2.yaml");

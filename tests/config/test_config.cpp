@@ -101,8 +101,9 @@ TEST_F(ConfigFiles, DistortionTermsFieldlineCannotModelAreRefused) {
     return write("changed.yaml", changed);
   };
   EXPECT_EQ(error_of([&] { config::load_pinhole_camera(with("plumb_bob", "plumb_bob")); }), "");
-  EXPECT_NE(error_of([&] { config::load_pinhole_camera(with("plumb_bob", "equidistant")); })
-                .find("distortion_model: 'equidistant' is not supported"),
+  EXPECT_NE(error_of([&] {
+              config::load_pinhole_camera(with("plumb_bob", "equidistant"));
+            }).find("distortion_model: 'equidistant' is not supported"),
             std::string::npos);
   const std::string rational = with("cols: 5\n  data: [-0.326515, 0.104372, 0.000716, -0.000296, 0]",
                                     "cols: 8\n  data: [-0.326515, 0.104372, 0.000716, -0.000296, 0, 0.5, 0, 0]");
@@ -113,8 +114,9 @@ TEST_F(ConfigFiles, DistortionTermsFieldlineCannotModelAreRefused) {
   EXPECT_EQ(error_of([&] { config::load_pinhole_camera(zeros); }), "");
   EXPECT_NE(error_of([&] { config::load_pinhole_camera(with("0, 0, 1]", "0, 0, 2]")); }).find("camera_matrix"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { config::load_pinhole_camera(with("data: [414.868663, 0, 325.941939, 0,", "data: [414.868663, 0,")); })
-                .find("camera_matrix.data: expected rows x cols numbers"),
+  EXPECT_NE(error_of([&] {
+              config::load_pinhole_camera(with("data: [414.868663, 0, 325.941939, 0,", "data: [414.868663, 0,"));
+            }).find("camera_matrix.data: expected rows x cols numbers"),
             std::string::npos);
 }
 

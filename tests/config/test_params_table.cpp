@@ -115,7 +115,8 @@ struct PaperWithStripes : PaperParams {
 void validate(const PaperWithStripes& params) { fieldline::validate(static_cast<const PaperParams&>(params)); }
 template <typename P, typename Visit, detail::EnableFor<P, PaperWithStripes> = 0>
 void for_each_param(P& p, Visit&& visit) {
-  fieldline::for_each_param(static_cast<std::conditional_t<std::is_const_v<P>, const PaperParams, PaperParams>&>(p), visit);
+  fieldline::for_each_param(static_cast<std::conditional_t<std::is_const_v<P>, const PaperParams, PaperParams>&>(p),
+                            visit);
 }
 
 TEST(ParamsTable, ValidateChecksEveryRobustRowAgainstItsRange) { expect_every_range_checked<RobustParams>(); }
@@ -144,7 +145,10 @@ void expect_every_row_read_and_echoed(config::DetectorMode mode) {
     loaded.mode = mode;
     config::apply_yaml_config(yaml, "row.yaml", loaded);
     const Params& read = [&]() -> const Params& {
-      if constexpr (std::is_same_v<Params, PaperParams>) return loaded.paper; else return loaded.robust;
+      if constexpr (std::is_same_v<Params, PaperParams>)
+        return loaded.paper;
+      else
+        return loaded.robust;
     }();
     EXPECT_EQ(config::params_to_json(read), config::params_to_json(changed)) << yaml;
     const Params defaults{};
@@ -172,8 +176,9 @@ TEST(ParamsTable, TheReadmeShowsTheTablesAsTheLibraryWritesThem) {
   for (const auto mode : {config::DetectorMode::robust, config::DetectorMode::paper}) {
     const std::string table = config::params_markdown(mode);
     EXPECT_NE(readme.find(table), std::string::npos)
-        << "README.md lacks `fieldline config --markdown" << (mode == config::DetectorMode::paper ? " --mode paper" : "")
-        << "` as it prints now:\n" << table;
+        << "README.md lacks `fieldline config --markdown"
+        << (mode == config::DetectorMode::paper ? " --mode paper" : "") << "` as it prints now:\n"
+        << table;
   }
   config::DetectorConfig paper;
   paper.mode = config::DetectorMode::paper;
@@ -181,8 +186,8 @@ TEST(ParamsTable, TheReadmeShowsTheTablesAsTheLibraryWritesThem) {
   std::string indented;
   std::istringstream lines(config::params_to_yaml(paper));
   for (std::string line; std::getline(lines, line);) indented += "  " + line + "\n";
-  EXPECT_NE(readme.find(indented), std::string::npos)
-      << "README.md's example lacks `fieldline config --mode paper`:\n" << indented;
+  EXPECT_NE(readme.find(indented), std::string::npos) << "README.md's example lacks `fieldline config --mode paper`:\n"
+                                                      << indented;
 }
 
 }  // namespace

@@ -56,7 +56,8 @@ TEST(SegmentAccumulator, EachMergeCase) {
   EXPECT_EQ(segments.add({1, 1}, {2, 2}), MergeCase::first_segment);
 }
 
-std::vector<Segment> reference(const std::vector<ScanPoint>& points, double tolerance = 5.0, int cap = kMaxSearchPoints) {
+std::vector<Segment> reference(const std::vector<ScanPoint>& points, double tolerance = 5.0,
+                               int cap = kMaxSearchPoints) {
   std::vector<Segment> segments;
   CollinearityParams params;
   params.tolerance = tolerance;
@@ -93,11 +94,11 @@ TEST(FindSegments, CapLimitsTheSearchToTheFirstSortedPoints) {
 }
 
 TEST(RankSegments, HighestCounterFirstTiesInInsertionOrder) {
-  std::vector<Segment> segments = {{{0, 0}, {1, 0}, 2}, {{0, 1}, {1, 1}, 5}, {{0, 2}, {1, 2}, 2},
-                                   {{0, 3}, {1, 3}, 5}, {{0, 4}, {1, 4}, 1}};
+  std::vector<Segment> segments = {
+      {{0, 0}, {1, 0}, 2}, {{0, 1}, {1, 1}, 5}, {{0, 2}, {1, 2}, 2}, {{0, 3}, {1, 3}, 5}, {{0, 4}, {1, 4}, 1}};
   rank_segments(segments);
-  const std::vector<int> rows = {segments[0].start.y, segments[1].start.y, segments[2].start.y,
-                                 segments[3].start.y, segments[4].start.y};
+  const std::vector<int> rows = {segments[0].start.y, segments[1].start.y, segments[2].start.y, segments[3].start.y,
+                                 segments[4].start.y};
   EXPECT_EQ(rows, (std::vector<int>{1, 3, 0, 2, 4}));
 }
 
@@ -216,15 +217,16 @@ TEST(CollinearitySearchOracle, UniformNoiseAtTheCapsRuleCHeavy) {
     // collinear ones), each of which the naive update scans the stored segments (about 28) for.
     EXPECT_GT(cases[static_cast<std::size_t>(MergeCase::absorbed)], 1000000) << "seed " << seed;
     EXPECT_GT(cases[static_cast<std::size_t>(MergeCase::inserted)], 20) << "seed " << seed;
-    RecordProperty("absorbed_seed_" + std::to_string(seed), std::to_string(cases[static_cast<std::size_t>(MergeCase::absorbed)]));
+    RecordProperty("absorbed_seed_" + std::to_string(seed),
+                   std::to_string(cases[static_cast<std::size_t>(MergeCase::absorbed)]));
     for (const int cap : {kMaxSearchPoints, 192, 160, 128}) {
       for (const double tolerance : {5.0, 2.0, 12.5}) {
         CollinearityParams search_params = params.collinearity;
         search_params.max_search_points = cap;
         search_params.tolerance = tolerance;
         expect_same_as_reference(result.points, search_params,
-                                 "seed " + std::to_string(seed) + ", cap " + std::to_string(cap) +
-                                     ", tolerance " + std::to_string(tolerance));
+                                 "seed " + std::to_string(seed) + ", cap " + std::to_string(cap) + ", tolerance " +
+                                     std::to_string(tolerance));
       }
     }
     // And through the detector: its ranked segments equal the ranked reference.

@@ -90,7 +90,6 @@ TEST(Image, ResizeKeepsCapacityAndChecksCaps) {
   EXPECT_THROW(Image(kMaxImageSide + 1, 1, PixelFormat::grey8), std::invalid_argument);
 }
 
-
 // Hardening (issue 13), defect 6: 0x0 images are valid and empty, with no memset on a null
 // pointer (caught by -fsanitize=undefined's nonnull-attribute check).
 TEST(Image, ZeroByZeroImagesAreEmptyWithoutUndefinedBehaviour) {
@@ -124,10 +123,11 @@ TEST(ImageView, NamedConstructorsSetFormatAndPackedOrGivenStride) {
     ImageView view;
     PixelFormat format;
     int bpp;
-  } cases[] = {{ImageView::grey8(pixels, 6, 2), PixelFormat::grey8, 1}, {ImageView::rgb8(pixels, 6, 2), PixelFormat::rgb8, 3},
-               {ImageView::bgr8(pixels, 6, 2), PixelFormat::bgr8, 3},   {ImageView::rgba8(pixels, 6, 2), PixelFormat::rgba8, 4},
-               {ImageView::bgra8(pixels, 6, 2), PixelFormat::bgra8, 4}, {ImageView::yuyv8(pixels, 6, 2), PixelFormat::yuyv8, 2},
-               {ImageView::uyvy8(pixels, 6, 2), PixelFormat::uyvy8, 2}};
+  } cases[] = {
+      {ImageView::grey8(pixels, 6, 2), PixelFormat::grey8, 1}, {ImageView::rgb8(pixels, 6, 2), PixelFormat::rgb8, 3},
+      {ImageView::bgr8(pixels, 6, 2), PixelFormat::bgr8, 3},   {ImageView::rgba8(pixels, 6, 2), PixelFormat::rgba8, 4},
+      {ImageView::bgra8(pixels, 6, 2), PixelFormat::bgra8, 4}, {ImageView::yuyv8(pixels, 6, 2), PixelFormat::yuyv8, 2},
+      {ImageView::uyvy8(pixels, 6, 2), PixelFormat::uyvy8, 2}};
   for (const auto& c : cases) {
     EXPECT_EQ(c.view.data, pixels);
     EXPECT_EQ(c.view.width, 6);

@@ -34,8 +34,9 @@ TEST(PaperDetector, BrightRectangleEdgesAreTheTopSegments) {
     EXPECT_TRUE(on_outline) << p.x << "," << p.y;
   }
   // The kept points are sorted and one per cell.
-  EXPECT_TRUE(std::is_sorted(result.points.begin(), result.points.end(),
-                             [](const ScanPoint& a, const ScanPoint& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; }));
+  EXPECT_TRUE(std::is_sorted(result.points.begin(), result.points.end(), [](const ScanPoint& a, const ScanPoint& b) {
+    return a.y != b.y ? a.y < b.y : a.x < b.x;
+  }));
   // Ranked: counters never increase along the list.
   for (std::size_t s = 1; s < result.segments.size(); ++s) {
     EXPECT_GE(result.segments[s - 1].count, result.segments[s].count);
@@ -69,8 +70,9 @@ TEST(PaperDetector, DegenerateImagesGiveEmptyResults) {
   PaperDetector detector;
   PaperResult result;
   const std::uint8_t pixel[8] = {0, 255, 0, 255, 0, 255, 0, 255};
-  for (const ImageView view : {ImageView{nullptr, 0, 0, 0, PixelFormat::grey8}, ImageView{pixel, 1, 1, 1, PixelFormat::grey8},
-                               ImageView{pixel, 8, 1, 8, PixelFormat::grey8}, ImageView{pixel, 1, 8, 1, PixelFormat::grey8}}) {
+  for (const ImageView view :
+       {ImageView{nullptr, 0, 0, 0, PixelFormat::grey8}, ImageView{pixel, 1, 1, 1, PixelFormat::grey8},
+        ImageView{pixel, 8, 1, 8, PixelFormat::grey8}, ImageView{pixel, 1, 8, 1, PixelFormat::grey8}}) {
     detector.detect(view, result);
     EXPECT_TRUE(result.ray_endpoints.empty());
     EXPECT_TRUE(result.transitions.empty());

@@ -138,7 +138,8 @@ TEST(PixelFormats, RobustModeGivesTheSameResultInEveryFormat) {
         RobustResult result, expected;
         reference.detect(expected_image.view(), expected);
         detector.detect(image.view(), result);
-        const std::string what = variant + ", scene " + std::to_string(f) + ", " + name(pair.format) + " vs " + name(pair.same_as);
+        const std::string what =
+            variant + ", scene " + std::to_string(f) + ", " + name(pair.format) + " vs " + name(pair.same_as);
         expect_same(result, expected, what);
         const Padded p = padded(image, 5);
         detector.detect(p.view, result);

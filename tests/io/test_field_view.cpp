@@ -36,7 +36,6 @@ constexpr Rgb kTruthGreen{0, 255, 0};
 constexpr Rgb kRed{255, 0, 0};
 constexpr Rgb kOrange{255, 140, 0};
 
-
 Rgb colour_at(const Image& image, int x, int y) {
   EXPECT_TRUE(x >= 0 && y >= 0 && x < image.width() && y < image.height()) << x << ", " << y;
   if (x < 0 || y < 0 || x >= image.width() || y >= image.height()) return {};
@@ -90,9 +89,9 @@ TEST_F(FieldViewTest, ImageSizeForSplPresetAtScale) {
 }
 
 TEST_F(FieldViewTest, FieldCentreIsImageCentreXRightYUp) {
-  EXPECT_EQ(pixel(0, 0), (PixelPoint{228, 168}));  // (457 - 1) / 2, (337 - 1) / 2
-  EXPECT_EQ(pixel(1, 0), (PixelPoint{268, 168}));  // +x to the right, 40 px per metre
-  EXPECT_EQ(pixel(0, 1), (PixelPoint{228, 128}));  // +y up
+  EXPECT_EQ(pixel(0, 0), (PixelPoint{228, 168}));      // (457 - 1) / 2, (337 - 1) / 2
+  EXPECT_EQ(pixel(1, 0), (PixelPoint{268, 168}));      // +x to the right, 40 px per metre
+  EXPECT_EQ(pixel(0, 1), (PixelPoint{228, 128}));      // +y up
   EXPECT_EQ(pixel(-5.7, -4.2), (PixelPoint{0, 336}));  // the bottom-left corner of the view
 }
 
@@ -106,10 +105,10 @@ TEST_F(FieldViewTest, CarpetIsGreenAndTheMarginIsNot) {
 
 TEST_F(FieldViewTest, LinesAreWhiteAtTheirCentresWithTheFieldsWidth) {
   const Image view = draw_field_view(frame());
-  EXPECT_EQ(colour_at(view, pixel(0, 2.0)), kWhite);        // the halfway line, x = 0
-  EXPECT_EQ(colour_at(view, pixel(-2.0, 3.0)), kWhite);     // the left touch line, y = 3
-  EXPECT_EQ(colour_at(view, pixel(4.5, -1.0)), kWhite);     // the opponent goal line, x = 4.5
-  EXPECT_EQ(colour_at(view, pixel(0.1, 2.0)), kCarpet);     // 4 px off the halfway line
+  EXPECT_EQ(colour_at(view, pixel(0, 2.0)), kWhite);     // the halfway line, x = 0
+  EXPECT_EQ(colour_at(view, pixel(-2.0, 3.0)), kWhite);  // the left touch line, y = 3
+  EXPECT_EQ(colour_at(view, pixel(4.5, -1.0)), kWhite);  // the opponent goal line, x = 4.5
+  EXPECT_EQ(colour_at(view, pixel(0.1, 2.0)), kCarpet);  // 4 px off the halfway line
   EXPECT_EQ(colour_at(view, pixel(-2.0, 2.9)), kCarpet);
   // At 200 px/m a 0.05 m line is 10 px wide: 4 px off its centre is still line, 7 px is carpet.
   const FieldViewOptions close_up{200, 0.5};
@@ -177,7 +176,7 @@ int farthest(const Image& image, PixelPoint from, int dx, int dy, int steps, Rgb
 
 TEST_F(FieldViewTest, CovarianceEllipseReachesTwoSigmaAlongItsAxes) {
   FieldViewFrame f = frame();
-  f.estimate = RobotPose{1.5, 1.0, kPi / 4};  // heading off both axes, out of the way
+  f.estimate = RobotPose{1.5, 1.0, kPi / 4};                        // heading off both axes, out of the way
   f.covariance = Matrix3{{{0.25, 0, 0}, {0, 0.01, 0}, {0, 0, 0}}};  // sigma 0.5 m along x, 0.1 m along y
   const Image view = draw_field_view(f);
   const PixelPoint at = pixel(1.5, 1.0);
@@ -223,7 +222,7 @@ TEST_F(FieldViewTest, HeadingWedgeSpansTwoSigma) {
 TEST_F(FieldViewTest, ObservationIsPlacedWithTheEstimate) {
   FieldViewFrame f = frame();
   f.estimate = RobotPose{1.0, -1.0, kPi / 2};  // facing +y
-  f.observations = {{2.0, 0.5}};              // 2 m ahead, 0.5 m left: field (0.5, 1.0)
+  f.observations = {{2.0, 0.5}};               // 2 m ahead, 0.5 m left: field (0.5, 1.0)
   const Image view = draw_field_view(f);
   EXPECT_EQ(colour_at(view, pixel(0.5, 1.0)), kRed);
   EXPECT_NE(colour_at(view, pixel(3.0, -0.5)), kRed);  // where it would be without the rotation
@@ -324,7 +323,9 @@ TEST_F(FieldViewTest, RejectsBadInputsNamingTheField) {
   EXPECT_NE(error_of([&] { draw_field_view(f); }).find("FieldModel::carpet_half_width"), std::string::npos);
   EXPECT_NE(error_of([&] { field_to_view_pixel(spl, options, {kNaN, 0}); }).find("not finite"), std::string::npos);
   EXPECT_NE(error_of([&] { field_to_view_pixel(spl, options, {1e300, 0}); }).find("too far"), std::string::npos);
-  EXPECT_NE(error_of([&] { field_to_view_pixel(spl, FieldViewOptions{kNaN, 0.5}, {0, 0}); }).find("pixels_per_metre"),
+  EXPECT_NE(error_of([&] {
+              field_to_view_pixel(spl, FieldViewOptions{kNaN, 0.5}, {0, 0});
+            }).find("pixels_per_metre"),
             std::string::npos);
 }
 

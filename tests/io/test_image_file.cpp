@@ -5,9 +5,9 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <new>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <string>
 
 #include "fieldline/io/image_file.hpp"
@@ -51,7 +51,8 @@ std::string decode_error(const std::vector<std::uint8_t>& bytes) {
 Image gradient(int width, int height, PixelFormat format) {
   Image image(width, height, format);
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width * bytes_per_pixel(format); ++x) image.row(y)[x] = static_cast<std::uint8_t>(x * 7 + y * 13);
+    for (int x = 0; x < width * bytes_per_pixel(format); ++x)
+      image.row(y)[x] = static_cast<std::uint8_t>(x * 7 + y * 13);
   return image;
 }
 
@@ -189,11 +190,10 @@ TEST(ReadImage, FileProblemsHaveClearMessages) {
   EXPECT_NE(message((dir / "text.png").string()).find("unknown image format"), std::string::npos);
   // A PNG named .jpg is read as PNG.
   const auto png = encode_png(gradient(4, 4, PixelFormat::grey8).view());
-  std::ofstream(dir / "really_png.jpg", std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
-                                                                static_cast<std::streamsize>(png.size()));
+  std::ofstream(dir / "really_png.jpg", std::ios::binary)
+      .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   EXPECT_EQ(read_image((dir / "really_png.jpg").string()).width(), 4);
 }
-
 
 // ---- Hardening (issue 13) ---------------------------------------------------------------
 
@@ -254,8 +254,8 @@ TEST(Hardening, ReadersCheckTheDataCanHoldTheHeaderBeforeAllocating) {
   bool patched = false;
   for (std::size_t i = 2; i + 9 < jpeg.size() && !patched; ++i) {
     if (jpeg[i] == 0xFF && (jpeg[i + 1] == 0xC0 || jpeg[i + 1] == 0xC2)) {
-      jpeg[i + 5] = 4096 >> 8, jpeg[i + 6] = 0;       // height
-      jpeg[i + 7] = 16384 >> 8, jpeg[i + 8] = 0;      // width
+      jpeg[i + 5] = 4096 >> 8, jpeg[i + 6] = 0;   // height
+      jpeg[i + 7] = 16384 >> 8, jpeg[i + 8] = 0;  // width
       patched = true;
     }
   }

@@ -32,7 +32,8 @@ using ViewParams = LineView;
 inline std::vector<GroundObservation> visible_points(const FieldModel& field, const RobotPose& pose,
                                                      const ViewParams& view = {}, std::uint64_t seed = 1) {
   std::vector<GroundObservation> out;
-  for (const LinePoint& p : visible_line_points(field, pose, view, seed)) out.push_back({p.point, std::max(0.01, p.sigma)});
+  for (const LinePoint& p : visible_line_points(field, pose, view, seed))
+    out.push_back({p.point, std::max(0.01, p.sigma)});
   return out;
 }
 

@@ -101,8 +101,9 @@ TEST(GlobalSearch, RightOrAmbiguousOnAtLeast95PercentOfFramesWithTwoNonParallelL
       }
     }
     // The figures the README quotes: this test prints them.
-    std::printf("global search, %s: right %d %%, right or ambiguous %d %%, truth among the hypotheses %d %% of %d frames\n",
-                preset, right, right_or_ambiguous, listed, frames);
+    std::printf(
+        "global search, %s: right %d %%, right or ambiguous %d %%, truth among the hypotheses %d %% of %d frames\n",
+        preset, right, right_or_ambiguous, listed, frames);
     EXPECT_GE(right_or_ambiguous, 95) << preset;
     EXPECT_GE(listed, 90) << preset;
     EXPECT_GE(right, 80) << preset;

@@ -76,7 +76,8 @@ TEST(Observations, CapSpreadsSamplesOverAllSegments) {
   observations_from_segments(segments, camera, params, out);
   EXPECT_LE(out.size(), 20u);
   int near_row = 0, far_row = 0;
-  for (const GroundObservation& o : out) (o.point.x < 1.0 ? near_row : far_row) += 1;  // rows 400 and 300: 0.81 m and 1.22 m
+  for (const GroundObservation& o : out)
+    (o.point.x < 1.0 ? near_row : far_row) += 1;  // rows 400 and 300: 0.81 m and 1.22 m
   EXPECT_GE(near_row, 8);
   EXPECT_GE(far_row, 8);
 }

@@ -87,8 +87,8 @@ int converged_percent(const FieldModel& field, const PoseRefiner& refiner, doubl
     const auto observations = visible_points(field, truth, view, 100 + trials);
     const double direction = rng.uniform(0, 6.283);
     const double turn = (trials % 2 ? 1 : -1) * angle_deg * 3.14159265358979323846 / 180;
-    const PoseEstimate e = refiner.refine(
-        observations, {truth.x + offset * std::cos(direction), truth.y + offset * std::sin(direction), truth.theta + turn});
+    const PoseEstimate e = refiner.refine(observations, {truth.x + offset * std::cos(direction),
+                                                         truth.y + offset * std::sin(direction), truth.theta + turn});
     ++trials;
     if (position_error(e.pose, truth) < 0.02 && heading_error_deg(e.pose, truth) < 0.5) ++converged;
   }
@@ -129,9 +129,9 @@ TEST_F(PoseRefinement, OneStraightLineLeavesThePositionAlongItOpen) {
   const RobotPose truth{5.0, touch_y - 2.0, 1.2};
   for (double x = 2.5; x <= 7.5; x += 0.1) observations.push_back({field_to_robot(truth, {x, touch_y}), 0.02});
   const PoseEstimate e = refiner.refine(observations, {truth.x + 0.3, truth.y + 0.1, truth.theta + 0.05});
-  EXPECT_NEAR(e.pose.y, truth.y, 0.01);                 // across the line: found
+  EXPECT_NEAR(e.pose.y, truth.y, 0.01);  // across the line: found
   EXPECT_NEAR(e.pose.theta, truth.theta, 0.005);
-  EXPECT_GT(std::sqrt(e.covariance[0][0]), 50.0);       // along it: open (the weak prior's 100 m)
+  EXPECT_GT(std::sqrt(e.covariance[0][0]), 50.0);  // along it: open (the weak prior's 100 m)
   EXPECT_LT(std::sqrt(e.covariance[1][1]), 0.05);
   EXPECT_LT(std::sqrt(e.covariance[2][2]), 0.01);
 }
@@ -185,8 +185,8 @@ TEST_F(PoseRefinement, NonFiniteObservationsAndSigmasAreLeftOutOfTheFit) {
   const auto clean = visible_points(field, truth);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   auto dirty = clean;
-  const std::vector<GroundObservation> bad = {{{nan, 1.0}, 0.05}, {{1.0, inf}, 0.05}, {{-inf, nan}, 0.05},
-                                              {{1.0, 2.0}, 0.0},   {{1.0, 2.0}, nan},  {{1.0, 2.0}, inf},
+  const std::vector<GroundObservation> bad = {{{nan, 1.0}, 0.05},   {{1.0, inf}, 0.05}, {{-inf, nan}, 0.05},
+                                              {{1.0, 2.0}, 0.0},    {{1.0, 2.0}, nan},  {{1.0, 2.0}, inf},
                                               {{1.0, 2.0}, 1e-200}, {{1.0, 2.0}, -0.0}};
   for (std::size_t k = 0; k < bad.size(); ++k) dirty.insert(dirty.begin() + static_cast<std::ptrdiff_t>(7 * k), bad[k]);
   const PoseEstimate a = refiner.refine(clean, start), b = refiner.refine(dirty, start);

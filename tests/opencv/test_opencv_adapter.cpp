@@ -31,7 +31,8 @@ Image scene() {
 // A deep copy of `image`'s pixels in a Mat of `type`.
 cv::Mat mat_of(const Image& image, int type) {
   cv::Mat mat(image.height(), image.width(), type);
-  for (int y = 0; y < image.height(); ++y) std::memcpy(mat.ptr(y), image.row(y), static_cast<std::size_t>(image.stride()));
+  for (int y = 0; y < image.height(); ++y)
+    std::memcpy(mat.ptr(y), image.row(y), static_cast<std::size_t>(image.stride()));
   return mat;
 }
 

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "fieldline/robust_detector.hpp"
-#include "robust_stages.hpp"  // src/robust: the stages' free functions
 #include "fieldline/truth/scoring.hpp"
 #include "fieldline/truth/suite.hpp"
+#include "robust_stages.hpp"  // src/robust: the stages' free functions
 
 namespace fieldline {
 namespace {
@@ -207,7 +207,8 @@ TEST(Stripes, ScanSignalOfEachFormatByHand) {
   EXPECT_EQ(read_colour(red_bgra, 0, 0, PixelFormat::bgra8).greenness, c.greenness);
   const std::uint8_t yuyv_red[4] = {80, 90, 82, 240}, uyvy_red[4] = {90, 80, 240, 82};
   for (int x = 0; x < 2; ++x) {
-    const PixelColour a = read_colour(yuyv_red, 2 * x, x, PixelFormat::yuyv8), b = read_colour(uyvy_red, 2 * x, x, PixelFormat::uyvy8);
+    const PixelColour a = read_colour(yuyv_red, 2 * x, x, PixelFormat::yuyv8),
+                      b = read_colour(uyvy_red, 2 * x, x, PixelFormat::uyvy8);
     EXPECT_EQ(a.luma, b.luma);
     EXPECT_EQ(a.chroma, b.chroma);
     EXPECT_EQ(a.greenness, b.greenness);
@@ -246,17 +247,22 @@ TEST(Stripes, YuyvMinChannelIsExactlyTheMinimumOfTheConvertedChannels) {
   // The same bytes read as UYVY, by the row helper and per pixel.
   robust::uyvy_row_min_channel(row.data(), out.data(), 64);
   for (int x = 0; x < 64; ++x) {
-    EXPECT_EQ(out[static_cast<std::size_t>(x)], signal_at(row.data(), 2 * x, x, PixelFormat::uyvy8, ScanSignal::min_channel)) << x;
+    EXPECT_EQ(out[static_cast<std::size_t>(x)],
+              signal_at(row.data(), 2 * x, x, PixelFormat::uyvy8, ScanSignal::min_channel))
+        << x;
   }
   // And the four-byte helpers against the per-pixel function.
   std::vector<std::uint8_t> row4(4 * 48), out4(48);
   for (std::uint8_t& byte : row4) byte = static_cast<std::uint8_t>(random() % 256);
   robust::row4_min_channel(row4.data(), out4.data(), 48);
-  for (int x = 0; x < 48; ++x) EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::rgba8, ScanSignal::min_channel));
+  for (int x = 0; x < 48; ++x)
+    EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::rgba8, ScanSignal::min_channel));
   robust::rgba_row_luma(row4.data(), out4.data(), 48);
-  for (int x = 0; x < 48; ++x) EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::rgba8, ScanSignal::luma));
+  for (int x = 0; x < 48; ++x)
+    EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::rgba8, ScanSignal::luma));
   robust::bgra_row_luma(row4.data(), out4.data(), 48);
-  for (int x = 0; x < 48; ++x) EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::bgra8, ScanSignal::luma));
+  for (int x = 0; x < 48; ++x)
+    EXPECT_EQ(out4[x], signal_at(row4.data(), 4 * x, x, PixelFormat::bgra8, ScanSignal::luma));
 }
 
 TEST(Stripes, ALineOnSunlitTexturedGrassIsFoundInMinChannel) {
@@ -358,7 +364,8 @@ TEST(Grouping, TJunction) {
   const RobustResult result = detect(image);
   bool horizontal = false, vertical = false;
   for (const RobustSegment& s : result.segments) {
-    if (std::abs(s.start.y - 40) < 1.5 && std::abs(s.end.y - 40) < 1.5 && std::abs(s.end.x - s.start.x) > 150) horizontal = true;
+    if (std::abs(s.start.y - 40) < 1.5 && std::abs(s.end.y - 40) < 1.5 && std::abs(s.end.x - s.start.x) > 150)
+      horizontal = true;
     if (std::abs(s.start.x - 100) < 1.5 && std::abs(s.end.x - 100) < 1.5 && std::abs(s.end.y - s.start.y) > 70) {
       vertical = true;
       EXPECT_GT(std::min(s.start.y, s.end.y), 30);  // it does not run on past the junction
@@ -388,9 +395,8 @@ TEST(Grouping, LineInterruptedByARobotIsMergedAcrossTheGap) {
 TEST(Grouping, ACircleGivesShortChordsOnIt) {
   // A circle of radius 60 px, 5 px wide: every segment is a short chord; its middle lies on the
   // circle (no long false chords), its ends within the end extension (grouping.extend_px) of it.
-  const Image image = field_image(200, 160, [](int x, int y) {
-    return std::abs(std::hypot(x - 100.0, y - 80.0) - 60.0) <= 2.5 ? 1.0 : 0.0;
-  });
+  const Image image = field_image(
+      200, 160, [](int x, int y) { return std::abs(std::hypot(x - 100.0, y - 80.0) - 60.0) <= 2.5 ? 1.0 : 0.0; });
   const RobustResult result = detect(image);
   ASSERT_GE(result.segments.size(), 4u);
   double total = 0;
@@ -451,7 +457,8 @@ TEST(RobustDetector, RenderedScenesMeetPrecisionAndRecallFloors) {
   for (Look look : all_looks()) {
     Score score;
     for (int i = 0; i < 3; ++i) {
-      const SuiteScene scene = random_scene(field, camera, look, suite_scene_seed(2026, static_cast<int>(look), i), 100);
+      const SuiteScene scene =
+          random_scene(field, camera, look, suite_scene_seed(2026, static_cast<int>(look), i), 100);
       detector.detect(render_scene(scene.scene).view(), result);
       std::vector<DetectedSegment> segments;
       for (const RobustSegment& s : result.segments) segments.push_back({s.start.x, s.start.y, s.end.x, s.end.y});

@@ -20,14 +20,9 @@ Image in_format(const Image& rgb, PixelFormat format) {
   if (rgb.format() != PixelFormat::rgb8) throw std::invalid_argument("in_format needs an rgb8 image");
   Image out;
   switch (format) {
-    case PixelFormat::grey8:
-      to_grey(rgb.view(), out);
-      return out;
-    case PixelFormat::rgb8:
-      return rgb;
-    case PixelFormat::yuyv8:
-      to_yuyv(rgb.view(), out);
-      return out;
+    case PixelFormat::grey8: to_grey(rgb.view(), out); return out;
+    case PixelFormat::rgb8: return rgb;
+    case PixelFormat::yuyv8: to_yuyv(rgb.view(), out); return out;
     case PixelFormat::uyvy8: {
       Image yuyv;
       to_yuyv(rgb.view(), yuyv);
@@ -74,8 +69,7 @@ Image noise_image(int width, int height, std::uint32_t seed) {
   return image;
 }
 
-std::vector<ScanPoint> random_points(std::mt19937& engine, int count, int width, int height, int rays,
-                                     bool distinct) {
+std::vector<ScanPoint> random_points(std::mt19937& engine, int count, int width, int height, int rays, bool distinct) {
   std::vector<ScanPoint> points;
   std::set<std::pair<int, int>> used;
   for (int attempts = 0; static_cast<int>(points.size()) < count && attempts < 100 * count; ++attempts) {

@@ -28,7 +28,6 @@ int uniform(std::mt19937& engine, int low, int high);
 
 /// `count` random points with coordinates in [0, width) x [0, height) and rays in [0, rays),
 /// sorted by y then x. With `distinct`, no two points share coordinates.
-std::vector<ScanPoint> random_points(std::mt19937& engine, int count, int width, int height, int rays,
-                                     bool distinct);
+std::vector<ScanPoint> random_points(std::mt19937& engine, int count, int width, int height, int rays, bool distinct);
 
 }  // namespace fieldline::test

@@ -24,14 +24,13 @@ TEST(LocalizationScoring, PercentileInterpolatesBetweenOrderStatistics) {
 // +-180 degrees, one negative): median 0.3 m and 3 degrees; p95 at rank 0.95 * 4 = 3.8, so
 // 0.4 + 0.8 * 0.1 = 0.48 m and 4 + 0.8 * 1 = 4.8 degrees.
 TEST(LocalizationScoring, FiveFramesWithKnownErrors) {
-  const std::vector<RobotPose> truth = {
-      {0, 0, 0}, {1, 1, kPi - 1 * kDegree}, {0, 0, 0.5}, {-1, 0, -1}, {0, 3, 0}};
+  const std::vector<RobotPose> truth = {{0, 0, 0}, {1, 1, kPi - 1 * kDegree}, {0, 0, 0.5}, {-1, 0, -1}, {0, 3, 0}};
   const std::vector<std::optional<RobotPose>> estimates = {
-      RobotPose{0.1, 0, 3 * kDegree},                  // 0.1 m, 3 degrees
-      RobotPose{1, 1.2, -kPi + 1 * kDegree},           // 0.2 m, 2 degrees across the wrap
-      RobotPose{0.3, 0, 0.5 - 5 * kDegree},            // exactly 0.3 m, 5 degrees
-      RobotPose{-1.4, 0, -1 + 1 * kDegree},            // 0.4 m, 1 degree
-      RobotPose{0.3, 3.4, 4 * kDegree}};               // 0.5 m (0.3, 0.4), 4 degrees
+      RobotPose{0.1, 0, 3 * kDegree},         // 0.1 m, 3 degrees
+      RobotPose{1, 1.2, -kPi + 1 * kDegree},  // 0.2 m, 2 degrees across the wrap
+      RobotPose{0.3, 0, 0.5 - 5 * kDegree},   // exactly 0.3 m, 5 degrees
+      RobotPose{-1.4, 0, -1 + 1 * kDegree},   // 0.4 m, 1 degree
+      RobotPose{0.3, 3.4, 4 * kDegree}};      // 0.5 m (0.3, 0.4), 4 degrees
   const LocalizationScore score = score_localization(truth, estimates, {});
   EXPECT_EQ(score.frames, 5);
   EXPECT_EQ(score.estimated, 5);

@@ -57,8 +57,8 @@ TEST(Scoring, OneSegmentPerLineIsUnfragmented) {
   const Score half = score_segments(truth, {{50, 100, 150, 100}, {300, 150, 300, 450}});
   EXPECT_NEAR(half.recall(), 0.816, 1e-9);
   // Three pieces of the vertical line: fragmentation (1 + 3) / 2.
-  const Score pieces = score_segments(truth, {{50, 100, 250, 100}, {300, 150, 300, 240}, {300, 250, 300, 340},
-                                              {300, 350, 300, 450}});
+  const Score pieces =
+      score_segments(truth, {{50, 100, 250, 100}, {300, 150, 300, 240}, {300, 250, 300, 340}, {300, 350, 300, 450}});
   EXPECT_DOUBLE_EQ(pieces.fragmentation(), 2.0);
 }
 
@@ -145,13 +145,12 @@ TEST(MaskScoring, SyntheticMaskWithAKnownAnswer) {
   EXPECT_THROW(mask_truth(mask.view(), 99), std::invalid_argument);
 }
 
-
 // Hardening (issue 13), defect 4: coordinates near the double range are scored without a
 // float-to-int overflow (caught by -fsanitize=float-cast-overflow) and without hanging.
 TEST(Scoring, HugeFiniteCoordinatesDoNotOverflow) {
   const GroundTruth truth = two_lines();
-  const std::vector<DetectedSegment> segments = {{1e308, 1e308, -1e308, 5}, {-1e308, -1e308, 1e308, 1e308},
-                                                 {1e308, 100, 1e308, 100}, {50, 100, 250, 100}};
+  const std::vector<DetectedSegment> segments = {
+      {1e308, 1e308, -1e308, 5}, {-1e308, -1e308, 1e308, 1e308}, {1e308, 100, 1e308, 100}, {50, 100, 250, 100}};
   const Score score = score_segments(truth, segments);
   EXPECT_GT(score.correct_length, 190.0);
   GroundTruth wild = truth;

@@ -159,10 +159,12 @@ TEST(Trajectory, KidnapsJumpFarAndTheOdometryDoesNotShowIt) {
       EXPECT_EQ(steps[i].kidnapped, kidnap) << i;
       const Odometry& odometry = steps[i].odometry;
       // Ordinary motion at every frame, kidnap or not (with room for the noise).
-      EXPECT_LE(std::hypot(odometry.dx, odometry.dy), params.max_speed * dt + 0.02) << "seed " << seed << " frame " << i;
+      EXPECT_LE(std::hypot(odometry.dx, odometry.dy), params.max_speed * dt + 0.02)
+          << "seed " << seed << " frame " << i;
       EXPECT_LE(std::abs(odometry.dtheta), params.max_turn_rate * dt + 0.02) << "seed " << seed << " frame " << i;
       if (kidnap) {
-        EXPECT_GE(distance(steps[i - 1].pose, steps[i].pose), params.kidnap_min_distance) << "seed " << seed << " frame " << i;
+        EXPECT_GE(distance(steps[i - 1].pose, steps[i].pose), params.kidnap_min_distance)
+            << "seed " << seed << " frame " << i;
         // The true pose is not where the odometry says.
         EXPECT_GT(distance(apply_odometry(steps[i - 1].pose, steps[i].true_motion), steps[i].pose), 1.9);
       } else {
@@ -228,7 +230,10 @@ TEST(Trajectory, InvalidParamsAreRejectedByName) {
   expect_invalid(with([](TrajectoryParams& p) { p.kidnap_frames = {0}; }), "kidnap_frames");
   expect_invalid(with([](TrajectoryParams& p) { p.kidnap_frames = {5, 5}; }), "strictly increasing");
   expect_invalid(with([](TrajectoryParams& p) { p.kidnap_frames = {100}; }), "beyond the last frame 99");
-  expect_invalid(with([](TrajectoryParams& p) { p.kidnap_frames = {10}; p.kidnap_min_distance = 100; }),
+  expect_invalid(with([](TrajectoryParams& p) {
+                   p.kidnap_frames = {10};
+                   p.kidnap_min_distance = 100;
+                 }),
                  "kidnap_min_distance");
   expect_invalid(with([](TrajectoryParams& p) { p.odometry_noise.rotation_floor = -1; }),
                  "odometry_noise.rotation_floor");

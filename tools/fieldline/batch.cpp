@@ -84,7 +84,8 @@ ExpandedInputs expand_inputs(const std::vector<std::string>& arguments) {
       }
       if (skipped > 0) {
         inputs.notes.push_back(argument + ": " + std::to_string(skipped) +
-                               (skipped == 1 ? " file that is not an image" : " files that are not images") + " skipped");
+                               (skipped == 1 ? " file that is not an image" : " files that are not images") +
+                               " skipped");
       }
       continue;
     }
@@ -122,7 +123,10 @@ int worker_count(int requested) {
 }
 
 Progress::Progress(std::string label, std::size_t total, bool quiet)
-    : label_(std::move(label)), total_(total), enabled_(!quiet && ::isatty(STDERR_FILENO) == 1), start_(seconds_now()) {}
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(!quiet && ::isatty(STDERR_FILENO) == 1),
+      start_(seconds_now()) {}
 
 Progress::~Progress() {
   if (enabled_ && last_draw_ >= 0) std::fprintf(stderr, "\r\033[K");

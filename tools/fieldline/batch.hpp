@@ -86,7 +86,8 @@ std::size_t run_in_order(std::size_t count, int threads, MakeState make_state, W
         std::size_t i;
         {
           std::unique_lock<std::mutex> lock(mutex);
-          changed.wait(lock, [&] { return stop || interrupted() || next_input >= count || next_input < next_emit + window; });
+          changed.wait(lock,
+                       [&] { return stop || interrupted() || next_input >= count || next_input < next_emit + window; });
           if (stop || interrupted() || next_input >= count) break;
           i = next_input++;
         }

@@ -7,15 +7,15 @@
 #include <map>
 #include <optional>
 
-#include "fieldline/config/detector_config.hpp"
 #include "batch.hpp"
 #include "exit_codes.hpp"
-#include "fieldline/debug_figures.hpp"
-#include "fieldline/io/image_file.hpp"
-#include "fieldline/config/result_json.hpp"
 #include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/detector_config.hpp"
+#include "fieldline/config/result_json.hpp"
 #include "fieldline/config/scene_files.hpp"
 #include "fieldline/config/truth_json.hpp"
+#include "fieldline/debug_figures.hpp"
+#include "fieldline/io/image_file.hpp"
 
 namespace fieldline::cli {
 
@@ -51,14 +51,16 @@ void write_file(const std::filesystem::path& path, const std::vector<std::uint8_
 void write_robust_figures(const std::filesystem::path& dir, const std::string& stem, const Image& image,
                           const RobustResult& result) {
   const ImageView view = image.view();
-  write_file(dir / (stem + ".robust_candidates.png"), io::encode_png(draw_robust_candidates_figure(view, result).view()));
+  write_file(dir / (stem + ".robust_candidates.png"),
+             io::encode_png(draw_robust_candidates_figure(view, result).view()));
   write_file(dir / (stem + ".robust_segments.png"), io::encode_png(draw_robust_segments_figure(view, result).view()));
 }
 
 void write_figures(const std::filesystem::path& dir, const std::string& stem, const Image& image,
                    const PaperResult& result, const PaperParams& params) {
   const ImageView view = image.view();
-  write_file(dir / (stem + ".fig3_detection_lines.png"), io::encode_png(draw_detection_lines_figure(view, result).view()));
+  write_file(dir / (stem + ".fig3_detection_lines.png"),
+             io::encode_png(draw_detection_lines_figure(view, result).view()));
   write_file(dir / (stem + ".fig4_transitions.png"), io::encode_png(draw_transitions_figure(view, result).view()));
   write_file(dir / (stem + ".fig5_selection_grid.png"),
              io::encode_png(draw_selection_grid_figure(view, result, params.selection_grid.cell_size).view()));
@@ -72,14 +74,17 @@ void add_param_flags(CLI::App& command, ParamFlags& flags) {
       ->check(CLI::ExistingFile);
   command.add_option("--mode", flags.mode, "robust (default) or paper (the paper's method, exactly)")
       ->check(CLI::IsMember({"robust", "paper"}));
-  flags.ray_count_option = command.add_option("--rays", flags.ray_count, "paper mode: number of detection lines N (2..1024; 64)");
+  flags.ray_count_option =
+      command.add_option("--rays", flags.ray_count, "paper mode: number of detection lines N (2..1024; 64)");
   command.add_option("--origin", flags.origin, "paper mode: ray origin: bottom, centre (full circle) or X,Y (bottom)");
-  flags.trigger_option = command.add_option("--trigger", flags.trigger, "paper mode: transition when |A-B| > T (0..255; 50)");
-  flags.cell_size_option = command.add_option("--cell", flags.cell_size, "paper mode: selection grid cell size in px (2..4096; 20)");
+  flags.trigger_option =
+      command.add_option("--trigger", flags.trigger, "paper mode: transition when |A-B| > T (0..255; 50)");
+  flags.cell_size_option =
+      command.add_option("--cell", flags.cell_size, "paper mode: selection grid cell size in px (2..4096; 20)");
   flags.tolerance_option =
       command.add_option("--tolerance", flags.tolerance, "paper mode: collinear when |determinant| < D (0..1e9; 5)");
-  flags.max_search_points_option = command.add_option(
-      "--max-search-points", flags.max_search_points, "paper mode: cap on points in the triple search (1..256; 256)");
+  flags.max_search_points_option = command.add_option("--max-search-points", flags.max_search_points,
+                                                      "paper mode: cap on points in the triple search (1..256; 256)");
 }
 
 RobustDetector& RobustDetectors::for_size(int width, int height) {
@@ -99,14 +104,17 @@ DetectorConfig effective_params(const ParamFlags& flags) {
   if (!flags.config_file.empty()) apply_config_file(flags.config_file, config);
   if (!flags.mode.empty()) config.mode = mode_from_name(flags.mode);
   PaperParams& params = config.paper;
-  const std::pair<CLI::Option*, const char*> paper_only[] = {
-      {flags.ray_count_option, "--rays"}, {flags.trigger_option, "--trigger"}, {flags.cell_size_option, "--cell"},
-      {flags.tolerance_option, "--tolerance"}, {flags.max_search_points_option, "--max-search-points"}};
+  const std::pair<CLI::Option*, const char*> paper_only[] = {{flags.ray_count_option, "--rays"},
+                                                             {flags.trigger_option, "--trigger"},
+                                                             {flags.cell_size_option, "--cell"},
+                                                             {flags.tolerance_option, "--tolerance"},
+                                                             {flags.max_search_points_option, "--max-search-points"}};
   if (config.mode == DetectorMode::robust) {
     for (const auto& [option, name] : paper_only) {
       if (option && option->count()) {
-        throw ConfigError(std::string(name) + " applies to --mode paper; robust mode is set in its config sections "
-                                              "(its trigger is adaptive: stripes.trigger_min/max)");
+        throw ConfigError(std::string(name) +
+                          " applies to --mode paper; robust mode is set in its config sections "
+                          "(its trigger is adaptive: stripes.trigger_min/max)");
       }
     }
     if (!flags.origin.empty()) throw ConfigError("--origin applies to --mode paper");
@@ -226,9 +234,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     std::string messages;  // one-line diagnostics
     int code = kExitOk;
   };
-  const auto make_worker = [&] {
-    return std::make_unique<Worker>(params, config.robust, camera ? &*camera : nullptr);
-  };
+  const auto make_worker = [&] { return std::make_unique<Worker>(params, config.robust, camera ? &*camera : nullptr); };
   const auto detect_one = [&](std::unique_ptr<Worker>& worker, std::size_t index) {
     Outcome outcome;
     const std::string& path = images[index];
@@ -239,7 +245,8 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
         try {
           ray_origin(image.width(), image.height(), params.detection_lines);
         } catch (const std::invalid_argument& error) {
-          outcome.messages = "fieldline: " + path + ": --origin/detection_lines.origin does not fit: " + error.what() + "\n";
+          outcome.messages =
+              "fieldline: " + path + ": --origin/detection_lines.origin does not fit: " + error.what() + "\n";
           outcome.code = kExitUsage;
           return outcome;
         }

@@ -13,18 +13,18 @@
 
 #include <unistd.h>
 
-#include "fieldline/config/detector_config.hpp"
 #include "batch.hpp"
 #include "exit_codes.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/detector_config.hpp"
+#include "fieldline/config/result_json.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/sequence_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/truth/localization_scoring.hpp"
 #include "fieldline/truth/suite.hpp"
-#include "fieldline/config/result_json.hpp"
-#include "fieldline/config/camera_files.hpp"
-#include "fieldline/config/scene_files.hpp"
-#include "fieldline/config/sequence_files.hpp"
-#include "fieldline/config/truth_json.hpp"
 
 namespace fieldline::cli {
 
@@ -176,8 +176,8 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
                                    "_" + std::to_string(1000 + i).substr(1) + ".png";
           const std::filesystem::path path = image_dir / name;
           const auto png = io::encode_png(image.view());
-          std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
-                                                      static_cast<std::streamsize>(png.size()));
+          std::ofstream(path, std::ios::binary)
+              .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
           segments = segments_from_json(run_detector_command(options.command, path.string()), name);
         } else if (config.mode == DetectorMode::paper) {
           worker->detector.detect(image.view(), worker->result);
@@ -252,9 +252,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     }
   }
   if (options.format == "json") {
-    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name},
-                          {"rows", json_rows}})
-        << "\n";
+    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name}, {"rows", json_rows}}) << "\n";
   } else {
     out << table.str();
   }
@@ -285,7 +283,8 @@ SequenceTruth load_sequence_truth(const std::string& path) {
 // The estimates of a `fieldline localize` NDJSON file, by frame: a line with "error" (or a frame
 // without a line) has none. Lines are matched to frames by "frame", or else by "image" (as written
 // in the sequence, or its file name).
-std::vector<std::optional<RobotPose>> load_localization_results(const std::string& path, const SequenceTruth& sequence) {
+std::vector<std::optional<RobotPose>> load_localization_results(const std::string& path,
+                                                                const SequenceTruth& sequence) {
   std::ifstream file(path);
   if (!file) throw ConfigError(path + ": cannot open");
   std::map<std::string, int> by_image;
@@ -345,7 +344,9 @@ std::vector<std::optional<RobotPose>> load_localization_results(const std::strin
   return estimates;
 }
 
-nlohmann::json finite_or_null(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
+nlohmann::json finite_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
 
 int run_localization(const EvalOptions& options, std::ostream& out, std::ostream& err) {
   if (options.localization.empty() || options.sequence.empty()) {
@@ -367,7 +368,8 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
     for (const KidnapRecovery& k : score.kidnaps) {
       kidnaps.push_back({{"frame", k.frame},
                          {"recovered", k.frames_to_recover.has_value()},
-                         {"frames_to_recover", k.frames_to_recover ? nlohmann::json(*k.frames_to_recover) : nlohmann::json(nullptr)}});
+                         {"frames_to_recover",
+                          k.frames_to_recover ? nlohmann::json(*k.frames_to_recover) : nlohmann::json(nullptr)}});
     }
     const nlohmann::json worst = score.worst ? nlohmann::json{{"frame", score.worst->frame},
                                                               {"position_error_m", score.worst->position_error},
@@ -378,21 +380,26 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
                           {"frames", score.frames},
                           {"estimated", score.estimated},
                           {"without_estimate", score.without_estimate},
-                          {"position_error_m", {{"median", finite_or_null(score.median_position_error)},
-                                                {"p95", finite_or_null(score.p95_position_error)}}},
-                          {"heading_error_deg", {{"median", finite_or_null(score.median_heading_error)},
-                                                 {"p95", finite_or_null(score.p95_heading_error)}}},
+                          {"position_error_m",
+                           {{"median", finite_or_null(score.median_position_error)},
+                            {"p95", finite_or_null(score.p95_position_error)}}},
+                          {"heading_error_deg",
+                           {{"median", finite_or_null(score.median_heading_error)},
+                            {"p95", finite_or_null(score.p95_heading_error)}}},
                           {"worst", worst},
                           {"off_threshold_m", params.off_threshold},
                           {"off_frames", score.off_frames},
                           {"off_share", score.off_share},
                           {"recovery_hold_frames", params.recovery_hold},
                           {"kidnaps", kidnaps},
-                          {"tracking", {{"frames", score.tracked_frames},
-                                        {"position_error_m", {{"median", finite_or_null(score.tracked_median_position_error)},
-                                                              {"p95", finite_or_null(score.tracked_p95_position_error)}}},
-                                        {"heading_error_deg", {{"median", finite_or_null(score.tracked_median_heading_error)},
-                                                               {"p95", finite_or_null(score.tracked_p95_heading_error)}}}}}}
+                          {"tracking",
+                           {{"frames", score.tracked_frames},
+                            {"position_error_m",
+                             {{"median", finite_or_null(score.tracked_median_position_error)},
+                              {"p95", finite_or_null(score.tracked_p95_position_error)}}},
+                            {"heading_error_deg",
+                             {{"median", finite_or_null(score.tracked_median_heading_error)},
+                              {"p95", finite_or_null(score.tracked_p95_heading_error)}}}}}}
                .dump()
         << "\n";
     return kExitOk;
@@ -447,10 +454,14 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
                      "position and heading error, the worst frame, the share of frames more than 0.3 m off (frames "
                      "without an estimate count as off), and per kidnap the frames from the kidnap until the "
                      "estimate is within 0.3 m and stays there for 10 consecutive frames");
-  command.add_option("--sequence", o.sequence, "sequence.json written by fieldline render --sequence (with --localization)");
-  command.add_option("--format", o.format, "suite and localization output: table (markdown) or json")->check(CLI::IsMember({"table", "json"}));
+  command.add_option("--sequence", o.sequence,
+                     "sequence.json written by fieldline render --sequence (with --localization)");
+  command.add_option("--format", o.format, "suite and localization output: table (markdown) or json")
+      ->check(CLI::IsMember({"table", "json"}));
   command.add_option("--keep-dir", o.keep_dir, "keep the suite's rendered images here (with --cmd)");
-  command.add_option("-j,--jobs", o.jobs, "--suite: worker threads, one detector each (0 = every core, the default); the same table for any")
+  command
+      .add_option("-j,--jobs", o.jobs,
+                  "--suite: worker threads, one detector each (0 = every core, the default); the same table for any")
       ->check(CLI::Range(0, 256));
   command.add_flag("--quiet", o.quiet, "--suite: no progress line on stderr (none when stderr is not a terminal)");
   command.add_flag("--camera-widths", o.camera_widths,

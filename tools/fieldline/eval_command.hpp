@@ -23,8 +23,8 @@ struct EvalOptions {
   bool camera_widths = false;  ///< robust mode: expected line widths from the suite's camera
   int jobs = 0;                ///< --suite: worker threads (0 = every core); the table is the same for any
   bool quiet = false;          ///< no progress line
-  std::string localization;  ///< NDJSON written by fieldline localize
-  std::string sequence;      ///< the sequence.json the localization ran on
+  std::string localization;    ///< NDJSON written by fieldline localize
+  std::string sequence;        ///< the sequence.json the localization ran on
 };
 
 void add_eval_options(CLI::App& command, EvalOptions& options, ParamFlags& flags);

@@ -1,24 +1,24 @@
 #include "localize_command.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 
-#include "fieldline/config/detector_config.hpp"
 #include "exit_codes.hpp"
+#include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/detector_config.hpp"
+#include "fieldline/config/result_json.hpp"
+#include "fieldline/config/scene_files.hpp"
+#include "fieldline/config/sequence_files.hpp"
+#include "fieldline/config/truth_json.hpp"
 #include "fieldline/io/field_view.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/localization/observations.hpp"
 #include "fieldline/localization/tracker.hpp"
-#include "fieldline/config/result_json.hpp"
-#include "fieldline/config/sequence_files.hpp"
-#include "fieldline/config/camera_files.hpp"
-#include "fieldline/config/scene_files.hpp"
-#include "fieldline/config/truth_json.hpp"
 
 namespace fieldline::cli {
 
@@ -60,7 +60,8 @@ nlohmann::json covariance_json(const PoseCovariance& c) {
 nlohmann::json hypotheses_json(const std::vector<TrackedHypothesis>& hypotheses) {
   nlohmann::json list = nlohmann::json::array();
   for (const TrackedHypothesis& h : hypotheses) {
-    list.push_back({{"pose", pose_json(h.pose)}, {"weight", rounded(h.weight, 1e-4)}, {"quality", rounded(h.quality, 1e-4)}});
+    list.push_back(
+        {{"pose", pose_json(h.pose)}, {"weight", rounded(h.weight, 1e-4)}, {"quality", rounded(h.quality, 1e-4)}});
   }
   return list;
 }
@@ -114,7 +115,7 @@ int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& in
   FieldModel field;
   try {
     points = load_mra_points(o.points);
-    field = !o.field.empty()    ? load_field(o.field)
+    field = !o.field.empty() ? load_field(o.field)
             : points.letters ? make_field(*points.letters, "mra model")
                              : field_preset("msl");
   } catch (const ConfigError& error) {
@@ -162,7 +163,8 @@ int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& in
     line["inliers"] = best.inliers;
     nlohmann::json list = nlohmann::json::array();
     for (const PoseHypothesis& h : hypotheses) {
-      list.push_back({{"pose", pose_json(h.estimate.pose)}, {"weight", rounded(h.weight, 1e-4)},
+      list.push_back({{"pose", pose_json(h.estimate.pose)},
+                      {"weight", rounded(h.weight, 1e-4)},
                       {"quality", rounded(h.estimate.quality, 1e-4)}});
     }
     line["hypotheses"] = list;
@@ -385,8 +387,9 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
     }
     if (debug) {
       const std::string stem = std::filesystem::path(step.image).stem().string();
-      if (!write_figure(std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
-                        io::draw_field_view(field_view_frame(field, update, tracker.hypotheses(), observations, step.pose)))) {
+      if (!write_figure(
+              std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
+              io::draw_field_view(field_view_frame(field, update, tracker.hypotheses(), observations, step.pose)))) {
         return kExitOutput;
       }
       if (step.pose) {

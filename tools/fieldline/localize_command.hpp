@@ -12,11 +12,11 @@
 namespace fieldline::cli {
 
 struct LocalizeOptions {
-  std::string sequence;    ///< DIR/sequence.json
-  std::string points;      ///< an MRA points file
-  std::string camera;      ///< pinhole camera YAML; default: the sequence's own "camera"
-  std::string field;       ///< preset or YAML; default: the sequence's (or the points file's model, else msl)
-  std::string initial;     ///< "X,Y,THETA"; empty: global localization
+  std::string sequence;  ///< DIR/sequence.json
+  std::string points;    ///< an MRA points file
+  std::string camera;    ///< pinhole camera YAML; default: the sequence's own "camera"
+  std::string field;     ///< preset or YAML; default: the sequence's (or the points file's model, else msl)
+  std::string initial;   ///< "X,Y,THETA"; empty: global localization
   bool global = false;
   std::string side = "any";  ///< any | own | opponent: the prior that decides the mirror image
   std::string json_path = "-";

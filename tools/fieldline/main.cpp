@@ -7,34 +7,46 @@
 
 #include "detect_command.hpp"
 #include "eval_command.hpp"
-#include "localize_command.hpp"
-#include "render_command.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/version.hpp"
+#include "localize_command.hpp"
+#include "render_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace fieldline::cli;
-  CLI::App app{"fieldline: finds the lines of a soccer field in camera images (Ribeiro & Lopes' method) and\n"
-               "the robot's pose on the field from them.\n"
-               "Exit codes: 0 ok, 2 usage or config error, 3 an input image failed, 4 internal error,\n"
-               "5 an output could not be written, 130 interrupted (Ctrl-C, SIGTERM).",
-               "fieldline"};
+  CLI::App app{
+      "fieldline: finds the lines of a soccer field in camera images (Ribeiro & Lopes' method) and\n"
+      "the robot's pose on the field from them.\n"
+      "Exit codes: 0 ok, 2 usage or config error, 3 an input image failed, 4 internal error,\n"
+      "5 an output could not be written, 130 interrupted (Ctrl-C, SIGTERM).",
+      "fieldline"};
   app.set_version_flag("--version", std::string("fieldline ") + fieldline::kVersion);
   app.require_subcommand(1);
 
   ParamFlags detect_flags;
   DetectOptions detect_options;
-  CLI::App* detect = app.add_subcommand("detect", "detect field-line segments in images (robust mode; --mode paper for the paper's method)");
-  detect->add_option("images", detect_options.images, "image files (PGM/PPM, PNG, JPEG), folders (their images in name order) or numbered patterns (frames/%05d.png)")->required();
+  CLI::App* detect = app.add_subcommand(
+      "detect", "detect field-line segments in images (robust mode; --mode paper for the paper's method)");
+  detect
+      ->add_option("images", detect_options.images,
+                   "image files (PGM/PPM, PNG, JPEG), folders (their images in name order) or numbered patterns "
+                   "(frames/%05d.png)")
+      ->required();
   add_param_flags(*detect, detect_flags);
   detect->add_option("--json", detect_options.json_path, "write JSON here, one object per line; - = stdout (default)");
-  detect->add_option("--camera", detect_options.camera,
-                     "robust mode: pinhole camera YAML; sets the expected line width per image row")
+  detect
+      ->add_option("--camera", detect_options.camera,
+                   "robust mode: pinhole camera YAML; sets the expected line width per image row")
       ->check(CLI::ExistingFile);
-  detect->add_option("-j,--jobs", detect_options.jobs, "worker threads, one detector each; output in input order (0 = every core, the default)")
+  detect
+      ->add_option("-j,--jobs", detect_options.jobs,
+                   "worker threads, one detector each; output in input order (0 = every core, the default)")
       ->check(CLI::Range(0, 256));
-  detect->add_flag("--quiet", detect_options.quiet, "no progress line on stderr (there is none when stderr is not a terminal)");
-  detect->add_option("--debug-dir", detect_options.debug_dir, "write figures as PNG here (paper mode: the paper's Fig. 3, 4, 5, 8; robust mode: candidates with rejection reasons, segments)");
+  detect->add_flag("--quiet", detect_options.quiet,
+                   "no progress line on stderr (there is none when stderr is not a terminal)");
+  detect->add_option("--debug-dir", detect_options.debug_dir,
+                     "write figures as PNG here (paper mode: the paper's Fig. 3, 4, 5, 8; robust mode: candidates with "
+                     "rejection reasons, segments)");
 
   ParamFlags config_flags;
   bool config_markdown = false;
@@ -55,7 +67,8 @@ int main(int argc, char** argv) {
 
   ParamFlags localize_flags;
   LocalizeOptions localize_options;
-  CLI::App* localize = app.add_subcommand("localize", "the robot's pose on the field, frame after frame, from a sequence's images or ground points");
+  CLI::App* localize = app.add_subcommand(
+      "localize", "the robot's pose on the field, frame after frame, from a sequence's images or ground points");
   add_localize_options(*localize, localize_options, localize_flags);
 
   try {

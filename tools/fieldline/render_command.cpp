@@ -5,16 +5,16 @@
 #include <filesystem>
 #include <fstream>
 
-#include "fieldline/config/detector_config.hpp"
 #include "exit_codes.hpp"
-#include "fieldline/io/image_file.hpp"
-#include "fieldline/truth/suite.hpp"
-#include "fieldline/truth/trajectory.hpp"
-#include "fieldline/config/result_json.hpp"
 #include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/detector_config.hpp"
+#include "fieldline/config/result_json.hpp"
 #include "fieldline/config/scene_files.hpp"
 #include "fieldline/config/sequence_files.hpp"
 #include "fieldline/config/truth_json.hpp"
+#include "fieldline/io/image_file.hpp"
+#include "fieldline/truth/suite.hpp"
+#include "fieldline/truth/trajectory.hpp"
 
 namespace fieldline::cli {
 
@@ -43,7 +43,8 @@ std::string write_scene(const std::filesystem::path& dir, const std::string& nam
   const std::vector<std::uint8_t> png = io::encode_png(image.view());
   const std::filesystem::path image_path = dir / (name + ".png");
   write_bytes(image_path, std::string(png.begin(), png.end()));
-  write_bytes(dir / (name + ".truth.json"), json_text(scene_to_json(scene, truth, image_path.filename().string(), field)) + "\n");
+  write_bytes(dir / (name + ".truth.json"),
+              json_text(scene_to_json(scene, truth, image_path.filename().string(), field)) + "\n");
   return image_path.string();
 }
 
@@ -121,7 +122,9 @@ void add_render_options(CLI::App& command, RenderCommandOptions& o) {
   command.add_option("--out", o.out_dir, "output folder")->required();
   command.add_option("--count", o.count, "number of images (1); each uses seed + index")->check(CLI::Range(1, 100000));
   command.add_flag("--random-poses", o.random_poses, "draw a pose per image with enough line in view");
-  command.add_option("--supersampling", o.supersampling, "rays per pixel along each axis, 1..4 (2): 1 is 4x faster, edges not anti-aliased")
+  command
+      .add_option("--supersampling", o.supersampling,
+                  "rays per pixel along each axis, 1..4 (2): 1 is 4x faster, edges not anti-aliased")
       ->check(CLI::Range(1, 4));
   command.add_flag("--colour,--color", o.colour, "write RGB images (default: grey)");
   CLI::Option* sequence =
@@ -133,13 +136,15 @@ void add_render_options(CLI::App& command, RenderCommandOptions& o) {
           ->check(CLI::Range(2, 100000));
   command.add_option("--fps", o.fps, "--sequence: frames per second (30)")->needs(sequence);
   command.add_option("--max-speed", o.max_speed, "--sequence: the robot's top speed in m/s (1.5)")->needs(sequence);
-  command.add_option("--kidnap-at", o.kidnap_at,
-                     "--sequence: frames F1,F2,... at which the robot is picked up and put down at least 2 m away "
-                     "(its odometry does not show the jump)")
+  command
+      .add_option("--kidnap-at", o.kidnap_at,
+                  "--sequence: frames F1,F2,... at which the robot is picked up and put down at least 2 m away "
+                  "(its odometry does not show the jump)")
       ->delimiter(',')
       ->needs(sequence);
-  command.add_flag("--kidnap-own-half", o.kidnap_own_half,
-                   "--sequence: kidnaps put the robot down in its own half (x <= 0), as after a penalty")
+  command
+      .add_flag("--kidnap-own-half", o.kidnap_own_half,
+                "--sequence: kidnaps put the robot down in its own half (x <= 0), as after a penalty")
       ->needs(sequence);
 }
 

@@ -19,12 +19,12 @@ struct RenderCommandOptions {
   int count = 1;
   bool random_poses = false;
   bool colour = false;
-  int supersampling = 2;          ///< rays per pixel along each axis (1..4)
-  int sequence = 0;  ///< > 0: a trajectory of this many steps instead
-  double fps = 30;                ///< --sequence: frames per second
-  double max_speed = 1.5;         ///< --sequence: m/s
-  std::vector<int> kidnap_at;     ///< --sequence: frames at which the robot is teleported
-  bool kidnap_own_half = false;   ///< --sequence: kidnaps land in the own half (a penalty)
+  int supersampling = 2;         ///< rays per pixel along each axis (1..4)
+  int sequence = 0;              ///< > 0: a trajectory of this many steps instead
+  double fps = 30;               ///< --sequence: frames per second
+  double max_speed = 1.5;        ///< --sequence: m/s
+  std::vector<int> kidnap_at;    ///< --sequence: frames at which the robot is teleported
+  bool kidnap_own_half = false;  ///< --sequence: kidnaps land in the own half (a penalty)
 };
 
 void add_render_options(CLI::App& command, RenderCommandOptions& options);

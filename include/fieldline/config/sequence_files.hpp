@@ -27,7 +27,7 @@ struct SequenceStep {
 struct SequenceFile {
   std::string field = "msl";
   double frame_rate = 30;
-  std::optional<PinholeCamera> camera;       ///< "camera", when present
+  std::optional<PinholeCamera> camera;  ///< "camera", when present
   std::optional<OdometryNoise> odometry_noise;
   std::vector<int> kidnap_frames;  ///< "kidnap_frames", or else the steps flagged "kidnapped"
   std::vector<SequenceStep> steps;

@@ -44,20 +44,20 @@ using Matrix3 = std::array<std::array<double, 3>, 3>;
 /// Pinhole camera with OpenCV's distortion model (k1, k2, p1, p2, k3, in OpenCV's order and
 /// meaning, so a cv::calibrateCamera result can be used as is), mounted on a robot.
 struct PinholeIntrinsics {
-  int width = 640;      ///< image size the intrinsics are for
+  int width = 640;  ///< image size the intrinsics are for
   int height = 480;
-  double fx = 500, fy = 500;  ///< focal lengths, pixels
+  double fx = 500, fy = 500;      ///< focal lengths, pixels
   double cx = 319.5, cy = 239.5;  ///< principal point, pixels
   double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
 };
 
 struct CameraMount {
-  double height = 0.7;    ///< metres above the ground
-  double x_offset = 0;    ///< metres forward of the robot's centre
-  double y_offset = 0;    ///< metres to the left
-  double pitch = 0.4;     ///< radians, positive looks down
-  double roll = 0;        ///< radians, about the optical axis, positive turns the image clockwise
-  double yaw = 0;         ///< radians, positive looks left
+  double height = 0.7;  ///< metres above the ground
+  double x_offset = 0;  ///< metres forward of the robot's centre
+  double y_offset = 0;  ///< metres to the left
+  double pitch = 0.4;   ///< radians, positive looks down
+  double roll = 0;      ///< radians, about the optical axis, positive turns the image clockwise
+  double yaw = 0;       ///< radians, positive looks left
 };
 
 class PinholeCamera {
@@ -82,7 +82,9 @@ class PinholeCamera {
   /// A 3D field point (z up) to a pixel.
   Projection project(const RobotPose& pose, const Vec3& field_point) const;
   /// A ground point (z = 0).
-  Projection project(const RobotPose& pose, const FieldPoint& ground) const { return project(pose, Vec3{ground.x, ground.y, 0}); }
+  Projection project(const RobotPose& pose, const FieldPoint& ground) const {
+    return project(pose, Vec3{ground.x, ground.y, 0});
+  }
 
   /// The viewing ray through a pixel, as a unit direction in the field frame.
   Vec3 ray_direction(const RobotPose& pose, ImagePoint pixel) const;
@@ -104,11 +106,11 @@ class PinholeCamera {
 /// An omnidirectional camera looking into a mirror: the ground distance of a point depends only
 /// on its pixel radius from the image centre, through a monotonic table.
 struct OmniCalibration {
-  double centre_u = 0, centre_v = 0;      ///< image position of the robot's centre axis
-  std::vector<double> pixel_radius;       ///< strictly increasing, pixels
-  std::vector<double> ground_distance;    ///< strictly increasing, metres, same length (>= 2)
-  double rotation = 0;  ///< image angle of the robot's forward direction, radians, counter-clockwise
-                        ///< from the +u axis as seen in the image (v up)
+  double centre_u = 0, centre_v = 0;    ///< image position of the robot's centre axis
+  std::vector<double> pixel_radius;     ///< strictly increasing, pixels
+  std::vector<double> ground_distance;  ///< strictly increasing, metres, same length (>= 2)
+  double rotation = 0;                  ///< image angle of the robot's forward direction, radians, counter-clockwise
+                                        ///< from the +u axis as seen in the image (v up)
   int width = 0, height = 0;
 };
 

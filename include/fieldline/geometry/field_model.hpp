@@ -49,7 +49,7 @@ struct FieldModel {
   double width = 0;               ///< between the touch lines' centres
   double carpet_half_length = 0;  ///< the carpet's edge (the field limits), from the centre
   double carpet_half_width = 0;
-  double goal_width = 0;          ///< between the posts' centres
+  double goal_width = 0;  ///< between the posts' centres
   double goal_depth = 0;
   double goal_height = 0;
   double goal_post_diameter = 0;

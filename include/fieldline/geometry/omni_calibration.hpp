@@ -14,11 +14,11 @@
 namespace fieldline {
 
 struct RingSearchParams {
-  double min_radius = 60;      ///< px: ignore the robot's body inside this radius
-  double max_radius = 0;       ///< px: 0 = up to the nearest image border
-  double radial_step = 0.25;   ///< px between profile samples
-  int angle_steps = 720;       ///< directions sampled over the full circle
-  double min_prominence = 3;   ///< grey levels a peak must rise above the lower of its two flanking valleys
+  double min_radius = 60;     ///< px: ignore the robot's body inside this radius
+  double max_radius = 0;      ///< px: 0 = up to the nearest image border
+  double radial_step = 0.25;  ///< px between profile samples
+  int angle_steps = 720;      ///< directions sampled over the full circle
+  double min_prominence = 3;  ///< grey levels a peak must rise above the lower of its two flanking valleys
 };
 
 /// A radial grey profile around a centre: median over the directions in `sectors` (pairs of
@@ -43,7 +43,7 @@ std::pair<double, double> refine_ring_centre(const ImageView& grey, double centr
 /// The table: (0 px, 0 m) at the centre, then each ring radius with its distance. Throws
 /// std::invalid_argument if the counts differ.
 OmniCalibration omni_calibration_from_rings(const std::vector<double>& ring_radii,
-                                            const std::vector<double>& ring_distances, double centre_u,
-                                            double centre_v, int width, int height);
+                                            const std::vector<double>& ring_distances, double centre_u, double centre_v,
+                                            int width, int height);
 
 }  // namespace fieldline

@@ -50,10 +50,10 @@ struct FieldViewFrame {
 Image draw_field_view(const FieldViewFrame& frame, const FieldViewOptions& options = {});
 
 struct TrajectoryPlot {
-  const FieldModel* field = nullptr;  ///< required
-  std::vector<RobotPose> truth;       ///< one per frame
+  const FieldModel* field = nullptr;               ///< required
+  std::vector<RobotPose> truth;                    ///< one per frame
   std::vector<std::optional<RobotPose>> estimate;  ///< one per frame; nullopt where the localizer had none
-  std::vector<int> kidnap_frames;  ///< indices into `truth`: the robot was carried to truth[frame]
+  std::vector<int> kidnap_frames;                  ///< indices into `truth`: the robot was carried to truth[frame]
 };
 
 /// The whole sequence: true path green (not joined across a kidnap, where the robot was carried),

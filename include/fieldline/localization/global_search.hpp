@@ -22,16 +22,16 @@ enum class FieldSide {
 };
 
 struct GlobalSearchParams {
-  double position_step = 0.4;     ///< metres between grid poses (0.05..2)
-  double heading_step_deg = 10;   ///< degrees between grid headings (1..90)
-  double outside_margin = 0.5;    ///< poses up to this far outside the field lines (0..5 m)
-  double coarse_resolution = 0.1; ///< metres per cell of the coarse score map (0.02..0.5)
-  double score_scale = 0.3;       ///< the coarse score's robust scale, metres (0.05..5)
+  double position_step = 0.4;        ///< metres between grid poses (0.05..2)
+  double heading_step_deg = 10;      ///< degrees between grid headings (1..90)
+  double outside_margin = 0.5;       ///< poses up to this far outside the field lines (0..5 m)
+  double coarse_resolution = 0.1;    ///< metres per cell of the coarse score map (0.02..0.5)
+  double score_scale = 0.3;          ///< the coarse score's robust scale, metres (0.05..5)
   int max_search_observations = 40;  ///< subsample for the coarse score (8..400)
-  int refined_candidates = 8;     ///< distinct coarse maxima refined on the fine map (1..64)
-  int max_hypotheses = 8;         ///< answers kept, mirrors included (1..64)
-  double distinct_distance = 1.0; ///< coarse maxima closer than this (metres) ...
-  double distinct_angle_deg = 30; ///< ... and this are the same candidate
+  int refined_candidates = 8;        ///< distinct coarse maxima refined on the fine map (1..64)
+  int max_hypotheses = 8;            ///< answers kept, mirrors included (1..64)
+  double distinct_distance = 1.0;    ///< coarse maxima closer than this (metres) ...
+  double distinct_angle_deg = 30;    ///< ... and this are the same candidate
   FieldSide side = FieldSide::any;
 };
 

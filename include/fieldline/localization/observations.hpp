@@ -19,17 +19,17 @@ struct GroundObservation {
 
 /// How image segments become ground points.
 struct ObservationParams {
-  double sample_spacing_px = 8;   ///< distance between samples along a segment (1..1000 px)
+  double sample_spacing_px = 8;  ///< distance between samples along a segment (1..1000 px)
   /// The detector's centre-line noise, pixels: propagated through the projection, it makes far
   /// points less certain (their ground distance changes fast per pixel).
   double pixel_sigma = 1.0;
-  double min_sigma = 0.03;        ///< metres, added in quadrature (map resolution, calibration)
+  double min_sigma = 0.03;  ///< metres, added in quadrature (map resolution, calibration)
   /// Calibration error that grows with range (a mount pitch off by a fraction of a degree moves far
   /// points most): sigma += range * this, in quadrature.
   double range_sigma_fraction = 0.01;
-  double max_range = 9.0;         ///< metres from the robot; farther points (near the horizon) are dropped
-  double max_sigma = 0.5;         ///< metres; points less certain than this are dropped
-  int max_observations = 400;     ///< cap per frame: samples are spread evenly over all segments
+  double max_range = 9.0;      ///< metres from the robot; farther points (near the horizon) are dropped
+  double max_sigma = 0.5;      ///< metres; points less certain than this are dropped
+  int max_observations = 400;  ///< cap per frame: samples are spread evenly over all segments
 };
 
 /// Throws std::invalid_argument naming the field.

@@ -24,12 +24,12 @@ struct RefinementParams {
   /// down to robust_scale (a wide basin first, then outliers shut out).
   double robust_scale = 0.15;
   double robust_scale_start = 1.0;
-  int max_iterations = 30;          ///< cap per refinement (1..200)
-  double step_tolerance = 1e-4;     ///< stop when the step is below this (metres and radians)
+  int max_iterations = 30;       ///< cap per refinement (1..200)
+  double step_tolerance = 1e-4;  ///< stop when the step is below this (metres and radians)
   /// An observation counts towards quality as c^2 / (c^2 + e^2) with c = max(quality_scale,
   /// 2 sigma): quality is 1 when every point lies on a line, near 0 when none does.
   double quality_scale = 0.1;
-  int min_observations = 6;         ///< fewer: no update, the estimate is the prior
+  int min_observations = 6;  ///< fewer: no update, the estimate is the prior
   /// Used when no prior is given, so that a direction the observations leave open gets this
   /// standard deviation instead of a singular matrix.
   double weak_prior_position_sigma = 100;  ///< metres
@@ -50,11 +50,11 @@ struct PosePrior {
 struct PoseEstimate {
   RobotPose pose;
   PoseCovariance covariance{};
-  double quality = 0;     ///< in [0, 1], see RefinementParams::quality_scale
-  int observations = 0;   ///< used in the fit
-  int inliers = 0;        ///< within 2 sigma (and at least quality_scale) of a line at the end
+  double quality = 0;    ///< in [0, 1], see RefinementParams::quality_scale
+  int observations = 0;  ///< used in the fit
+  int inliers = 0;       ///< within 2 sigma (and at least quality_scale) of a line at the end
   int iterations = 0;
-  bool updated = false;   ///< false when there were too few observations (pose = prior or start)
+  bool updated = false;  ///< false when there were too few observations (pose = prior or start)
 };
 
 /// One observation's residual (its offset from the nearest line, field frame) at a pose, and the
@@ -63,7 +63,8 @@ struct ObservationResidual {
   double x = 0, y = 0;
   double jacobian[6] = {};
 };
-ObservationResidual observation_residual(const FieldDistanceMap& map, const RobotPose& pose, const FieldPoint& robot_point);
+ObservationResidual observation_residual(const FieldDistanceMap& map, const RobotPose& pose,
+                                         const FieldPoint& robot_point);
 
 /// The field's point symmetry: the same lines seen from (-x, -y, theta + pi).
 RobotPose mirrored(const RobotPose& pose);

@@ -25,10 +25,10 @@ struct TrackerParams {
   RefinementParams refinement{0.15, 0.3};
   GlobalSearchParams global;
   OdometryNoise odometry{0.05, 0.002, 0.05, 0.002, 0.02};  ///< what the tracker assumes (a little above the renderer's)
-  int max_hypotheses = 12;          ///< hypotheses tracked at once (1..32)
-  double merge_distance = 0.25;     ///< hypotheses closer than this (m) ...
-  double merge_angle_deg = 10;      ///< ... and this merge into the heavier one
-  double min_weight = 1e-4;         ///< lighter hypotheses are pruned (never the last one)
+  int max_hypotheses = 12;                                 ///< hypotheses tracked at once (1..32)
+  double merge_distance = 0.25;                            ///< hypotheses closer than this (m) ...
+  double merge_angle_deg = 10;                             ///< ... and this merge into the heavier one
+  double min_weight = 1e-4;                                ///< lighter hypotheses are pruned (never the last one)
   /// Each frame, log weight = weight_memory * log weight + (predicted quality - best predicted
   /// quality) * observations * weight_gain: past frames count less and less, so a hypothesis can
   /// win back. The predicted quality is the quality at the pose odometry predicts, before the fit.
@@ -37,8 +37,8 @@ struct TrackerParams {
   /// Each hypothesis's quality is smoothed over frames (this weight for the newest), because a
   /// single frame's quality swings with what the detector saw.
   double quality_smoothing = 0.3;
-  double lost_quality = 0.45;       ///< a best smoothed quality below this ...
-  int lost_frames = 6;              ///< ... for this many frames starts a global search
+  double lost_quality = 0.45;  ///< a best smoothed quality below this ...
+  int lost_frames = 6;         ///< ... for this many frames starts a global search
   /// Below this smoothed quality the best hypothesis is not trusted either: a global search runs
   /// every research_frames frames and its finds join the bank (a wrong track that fits half the
   /// time is found out this way, not only a lost one).
@@ -48,13 +48,13 @@ struct TrackerParams {
   /// several frames before it takes over a track that odometry has carried. A lost track's
   /// searches add theirs with a handicap of 1.
   double doubt_handicap = 5;
-  int min_observations = 8;         ///< fewer: prediction only
+  int min_observations = 8;  ///< fewer: prediction only
   /// Undecided: the heaviest hypothesis and its mirror image together hold less than this share
   /// of the weight (several places fit what was seen so far). Then a global search runs every
   /// research_frames frames and adds what it finds, until one place wins.
   double decided_weight = 0.8;
   int research_frames = 10;
-  int odometry_buffer = 256;        ///< increments kept for replay (oldest applied when full)
+  int odometry_buffer = 256;  ///< increments kept for replay (oldest applied when full)
 };
 
 /// Throws std::invalid_argument naming the field.
@@ -63,14 +63,14 @@ void validate(const TrackerParams& params);
 struct TrackedHypothesis {
   RobotPose pose;
   PoseCovariance covariance{};
-  double weight = 0;      ///< normalised over the bank
-  double quality = 0;     ///< of its last update
+  double weight = 0;             ///< normalised over the bank
+  double quality = 0;            ///< of its last update
   double predicted_quality = 0;  ///< of its prediction, before the last update moved it (drives the weight)
   double smoothed_quality = -1;  ///< over its updates (see quality_smoothing); -1 before the first
-  int poor_frames = 0;    ///< updates since the smoothed quality fell below lost_quality
-  int age = 0;            ///< updates since it was created
-  double log_weight = 0;  ///< internal, unnormalised
-  int id = 0;             ///< stable over the hypothesis's life
+  int poor_frames = 0;           ///< updates since the smoothed quality fell below lost_quality
+  int age = 0;                   ///< updates since it was created
+  double log_weight = 0;         ///< internal, unnormalised
+  int id = 0;                    ///< stable over the hypothesis's life
 };
 
 struct TrackerTimings {
@@ -78,18 +78,18 @@ struct TrackerTimings {
 };
 
 enum class TrackerStatus {
-  tracking,          ///< the best hypothesis fits
-  predicting,        ///< too few observations: odometry only
-  searching,         ///< a global search ran this frame (start, or a kidnap suspected)
-  stale,             ///< the frame was older than the last applied one and was refused
-  uninitialised,     ///< no pose yet and too few observations to search
+  tracking,       ///< the best hypothesis fits
+  predicting,     ///< too few observations: odometry only
+  searching,      ///< a global search ran this frame (start, or a kidnap suspected)
+  stale,          ///< the frame was older than the last applied one and was refused
+  uninitialised,  ///< no pose yet and too few observations to search
 };
 const char* tracker_status_name(TrackerStatus status);
 
 struct TrackerUpdate {
   double time = 0;
   TrackerStatus status = TrackerStatus::uninitialised;
-  RobotPose pose;                 ///< the best hypothesis at the frame's time
+  RobotPose pose;  ///< the best hypothesis at the frame's time
   PoseCovariance covariance{};
   double quality = 0;
   int observations = 0;
@@ -133,7 +133,8 @@ class PoseTracker {
   void predict(TrackedHypothesis& h, const Odometry& motion) const;
   void advance_to(double time);
   void normalise_and_prune();
-  void add_global_hypotheses(const std::vector<GroundObservation>& observations, double log_weight, TrackerTimings& timing);
+  void add_global_hypotheses(const std::vector<GroundObservation>& observations, double log_weight,
+                             TrackerTimings& timing);
 
   const PoseRefiner& refiner_;
   TrackerParams params_;

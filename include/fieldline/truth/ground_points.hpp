@@ -13,9 +13,9 @@ namespace fieldline {
 
 struct LineView {
   double min_range = 0.3, max_range = 6.0;  ///< metres from the robot
-  double half_fov = 1.0;   ///< radians each side of the heading (pi: all around)
-  double spacing = 0.1;    ///< metres between samples along the lines
-  double sigma = 0.0;      ///< Gaussian noise on each coordinate, metres
+  double half_fov = 1.0;                    ///< radians each side of the heading (pi: all around)
+  double spacing = 0.1;                     ///< metres between samples along the lines
+  double sigma = 0.0;                       ///< Gaussian noise on each coordinate, metres
 };
 
 struct LinePoint {

@@ -37,7 +37,7 @@ struct FrameLocalizationError {
 };
 
 struct KidnapRecovery {
-  int frame = 0;                      ///< the kidnap frame K
+  int frame = 0;                         ///< the kidnap frame K
   std::optional<int> frames_to_recover;  ///< empty: not recovered
 };
 
@@ -47,18 +47,18 @@ struct LocalizationScore {
   int without_estimate = 0;
   double median_position_error = 0;  ///< metres; NaN without estimates
   double p95_position_error = 0;
-  double median_heading_error = 0;   ///< degrees; NaN without estimates
+  double median_heading_error = 0;  ///< degrees; NaN without estimates
   double p95_heading_error = 0;
   std::optional<FrameLocalizationError> worst;
-  int off_frames = 0;   ///< including the frames without an estimate
-  double off_share = 0; ///< off_frames / frames (0 without frames)
+  int off_frames = 0;    ///< including the frames without an estimate
+  double off_share = 0;  ///< off_frames / frames (0 without frames)
   std::vector<KidnapRecovery> kidnaps;
   /// Tracking accuracy: the statistics above over the estimated frames outside every recovery
   /// (a kidnap frame up to its recovery, or to the end when it never recovers).
   int tracked_frames = 0;
   double tracked_median_position_error = 0;  ///< metres; NaN without such frames
   double tracked_p95_position_error = 0;
-  double tracked_median_heading_error = 0;   ///< degrees
+  double tracked_median_heading_error = 0;  ///< degrees
   double tracked_p95_heading_error = 0;
   std::vector<FrameLocalizationError> per_frame;  ///< one per frame, in frame order
 };
@@ -72,7 +72,6 @@ double percentile(std::vector<double> values, double p);
 /// invalid params.
 LocalizationScore score_localization(const std::vector<RobotPose>& truth,
                                      const std::vector<std::optional<RobotPose>>& estimates,
-                                     const std::vector<int>& kidnap_frames,
-                                     const LocalizationScoreParams& params = {});
+                                     const std::vector<int>& kidnap_frames, const LocalizationScoreParams& params = {});
 
 }  // namespace fieldline

@@ -12,8 +12,8 @@
 namespace fieldline {
 
 struct RenderOptions {
-  bool colour = true;      ///< rgb8, else grey8 (luma of the colour render)
-  int supersampling = 2;   ///< rays per pixel along each axis (1..4), for anti-aliased edges
+  bool colour = true;     ///< rgb8, else grey8 (luma of the colour render)
+  int supersampling = 2;  ///< rays per pixel along each axis (1..4), for anti-aliased edges
 };
 
 /// Throws std::invalid_argument for supersampling outside 1..4.

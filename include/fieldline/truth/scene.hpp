@@ -32,9 +32,9 @@ class SplitMix64 {
  public:
   explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
   std::uint64_t next();
-  double uniform();                          ///< [0, 1)
-  double uniform(double low, double high);   ///< [low, high)
-  double normal();                           ///< mean 0, sd 1 (Irwin-Hall sum of 12 uniforms)
+  double uniform();                         ///< [0, 1)
+  double uniform(double low, double high);  ///< [low, high)
+  double normal();                          ///< mean 0, sd 1 (Irwin-Hall sum of 12 uniforms)
 
  private:
   std::uint64_t state_;

@@ -24,10 +24,10 @@ struct DetectedSegment {
 };
 
 struct ScoreParams {
-  double margin_px = 3.0;            ///< added to the local half-width
+  double margin_px = 3.0;  ///< added to the local half-width
   double angle_tolerance_deg = 15.0;
-  double min_width_px = 2.0;         ///< true line pieces thinner than this are not required
-  double sample_step_px = 1.0;       ///< detected segments are checked every this many pixels
+  double min_width_px = 2.0;    ///< true line pieces thinner than this are not required
+  double sample_step_px = 1.0;  ///< detected segments are checked every this many pixels
 };
 
 struct Score {
@@ -38,14 +38,14 @@ struct Score {
   double endpoint_error_sum = 0;
   int endpoints = 0;
   int segments = 0;
-  int matched_lines = 0;       ///< true lines with at least one detection assigned
-  int matched_segments = 0;    ///< detections assigned to a true line (not to limits, not false)
+  int matched_lines = 0;     ///< true lines with at least one detection assigned
+  int matched_segments = 0;  ///< detections assigned to a true line (not to limits, not false)
 
-  double precision() const;    ///< NaN without detections
-  double recall() const;       ///< NaN without required truth
-  double f1() const;           ///< 0 when precision or recall is 0 or undefined
-  double endpoint_error() const;   ///< NaN without matched segments
-  double fragmentation() const;    ///< NaN without matched lines
+  double precision() const;       ///< NaN without detections
+  double recall() const;          ///< NaN without required truth
+  double f1() const;              ///< 0 when precision or recall is 0 or undefined
+  double endpoint_error() const;  ///< NaN without matched segments
+  double fragmentation() const;   ///< NaN without matched lines
   /// Adds another image's totals (for suites).
   Score& operator+=(const Score& other);
 };

@@ -36,11 +36,11 @@
 namespace fieldline {
 
 struct TrajectoryParams {
-  double frame_rate = 30;                ///< Hz, frames per second; > 0
-  double max_speed = 1.5;                ///< m/s, an MSL robot's typical top speed; > 0
-  double max_acceleration = 2.0;         ///< m/s^2; > 0
-  double max_turn_rate = 2.0;            ///< rad/s; > 0
-  double max_angular_acceleration = 4.0; ///< rad/s^2; > 0
+  double frame_rate = 30;                 ///< Hz, frames per second; > 0
+  double max_speed = 1.5;                 ///< m/s, an MSL robot's typical top speed; > 0
+  double max_acceleration = 2.0;          ///< m/s^2; > 0
+  double max_turn_rate = 2.0;             ///< rad/s; > 0
+  double max_angular_acceleration = 4.0;  ///< rad/s^2; > 0
   /// Metres the robot may go outside the field lines (touch and goal lines); the allowed area is
   /// also cut at the carpet's edge. >= 0.
   double field_margin = 0.5;
@@ -62,8 +62,8 @@ struct TrajectoryParams {
 
 struct TrajectoryStep {
   int frame = 0;
-  double time = 0;    ///< seconds, frame / frame_rate
-  RobotPose pose;     ///< true pose, theta in [-pi, pi]
+  double time = 0;  ///< seconds, frame / frame_rate
+  RobotPose pose;   ///< true pose, theta in [-pi, pi]
   /// Measured motion since the previous frame, in the previous pose's robot frame, with the noise
   /// model applied; zeros at frame 0. On a kidnap frame it is the ordinary motion the wheels made,
   /// not the teleport: the jump is what a localizer must notice on its own.

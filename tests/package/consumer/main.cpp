@@ -99,7 +99,8 @@ int main() {
   fieldline::config::apply_config_file(data + "/configs/robust_tuned_example.yaml", tuned);
   check(tuned.robust.grouping.min_support == 5 && tuned.robust.stripes.noise_factor == 3.0,
         "config: the tuned YAML's values are read");
-  const fieldline::PinholeCamera camera = fieldline::config::load_pinhole_camera(data + "/cameras/msl_front_opencv.yaml");
+  const fieldline::PinholeCamera camera =
+      fieldline::config::load_pinhole_camera(data + "/cameras/msl_front_opencv.yaml");
   check(camera.intrinsics().fx == 320.0 && camera.intrinsics().k1 == -0.05 && camera.mount().height == 0.75,
         "config: the OpenCV calibration file's intrinsics and mount are read");
   fieldline::RobustParams tuned_params = tuned.robust;
@@ -118,7 +119,8 @@ int main() {
   fieldline::RobustResult tuned_found;
   tuned_robust.detect(wide.view(), tuned_found);
   bool long_line = false;
-  for (const fieldline::RobustSegment& s : tuned_found.segments) long_line = long_line || std::hypot(s.end.x - s.start.x, s.end.y - s.start.y) > 400;
+  for (const fieldline::RobustSegment& s : tuned_found.segments)
+    long_line = long_line || std::hypot(s.end.x - s.start.x, s.end.y - s.start.y) > 400;
   check(long_line, "config: robust mode with the tuned YAML and the camera's widths finds the line");
 #endif
   return failures == 0 ? 0 : 1;
