@@ -220,22 +220,15 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
       if (const int seen = stems_used[stems[i]]++; seen > 0) stems[i] += "-" + std::to_string(seen + 1);
     }
   }
-  // One detector of each mode per thread, with its reused buffers.
-  struct Worker {
-    Worker(const PaperParams& paper_params, const RobustParams& robust_params, const PinholeCamera* camera_model)
-        : paper(paper_params), robust(robust_params, camera_model) {}
-    PaperDetector paper;
-    PaperResult paper_result;
-    RobustDetectors robust;
-    RobustResult robust_result;
-  };
   struct Outcome {
     std::string line;      // the JSON object, whole, or empty
     std::string messages;  // one-line diagnostics
     int code = kExitOk;
   };
-  const auto make_worker = [&] { return std::make_unique<Worker>(params, config.robust, camera ? &*camera : nullptr); };
-  const auto detect_one = [&](std::unique_ptr<Worker>& worker, std::size_t index) {
+  const auto make_worker = [&] {
+    return std::make_unique<DetectorSet>(params, config.robust, camera ? &*camera : nullptr);
+  };
+  const auto detect_one = [&](std::unique_ptr<DetectorSet>& worker, std::size_t index) {
     Outcome outcome;
     const std::string& path = images[index];
     try {

@@ -66,6 +66,17 @@ class RobustDetectors {
   std::map<std::pair<int, int>, std::unique_ptr<RobustDetector>> detectors_;
 };
 
+/// One thread's detectors of both modes, with the results they reuse frame after frame (the
+/// commands that run on several threads give each thread one).
+struct DetectorSet {
+  DetectorSet(const PaperParams& paper_params, const RobustParams& robust_params, const PinholeCamera* camera)
+      : paper(paper_params), robust(robust_params, camera) {}
+  PaperDetector paper;
+  PaperResult paper_result;
+  RobustDetectors robust;
+  RobustResult robust_result;
+};
+
 /// Prints the effective configuration as YAML; returns the exit code.
 /// `fieldline config`: the effective configuration as commented YAML, or with `markdown` the mode's
 /// parameter table (defaults, ranges, meanings) as the README shows it.

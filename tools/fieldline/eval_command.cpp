@@ -135,24 +135,16 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   };
   std::map<std::pair<int, int>, Row> rows;  // (size index, look index)
   int failures = 0;
-  // One scene (a look and an index) at every size per task; one detector of each mode per thread.
-  struct Worker {
-    Worker(const PaperParams& paper_params, const RobustParams& robust_params, const PinholeCamera* camera)
-        : detector(paper_params), robust(robust_params, camera) {}
-    PaperDetector detector;
-    PaperResult result;
-    RobustDetectors robust;
-    RobustResult robust_result;
-  };
+  // One scene (a look and an index) at every size per task; one DetectorSet per thread.
   struct SceneScores {
     std::vector<std::optional<Score>> by_size;  // none: the detector failed on it
     std::string messages;
   };
   const std::size_t scenes = suite.looks.size() * static_cast<std::size_t>(suite.scenes_per_look);
   const auto make_worker = [&] {
-    return std::make_unique<Worker>(config.paper, config.robust, options.camera_widths ? &base : nullptr);
+    return std::make_unique<DetectorSet>(config.paper, config.robust, options.camera_widths ? &base : nullptr);
   };
-  const auto score_scene = [&](std::unique_ptr<Worker>& worker, std::size_t task) {
+  const auto score_scene = [&](std::unique_ptr<DetectorSet>& worker, std::size_t task) {
     SceneScores scores;
     const std::size_t l = task / static_cast<std::size_t>(suite.scenes_per_look);
     const int i = static_cast<int>(task % static_cast<std::size_t>(suite.scenes_per_look));
@@ -180,8 +172,8 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
               .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
           segments = segments_from_json(run_detector_command(options.command, path.string()), name);
         } else if (config.mode == DetectorMode::paper) {
-          worker->detector.detect(image.view(), worker->result);
-          for (const Segment& seg : worker->result.segments) {
+          worker->paper.detect(image.view(), worker->paper_result);
+          for (const Segment& seg : worker->paper_result.segments) {
             segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
           }
         } else {
