@@ -107,9 +107,8 @@ void read_columns_422(const ImageView& image, const ScanLines& lines, const std:
                       std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out,
                       std::vector<std::uint8_t>& scratch, std::vector<std::int16_t>& offsets) {
   const std::ptrdiff_t* at = bytes.data();
-  constexpr Yuv422Layout layout{Y, U, V};
   const auto colour = [at](const std::uint8_t* row, std::size_t k) {
-    return yuv422_colour(row + at[k], static_cast<int>(at[k] / 2), layout);
+    return yuv422_colour(row + at[k], static_cast<int>(at[k] / 2), Yuv422Layout{Y, U, V});
   };
   if (signal == ScanSignal::luma) {
     read_columns_as(image, lines, first, n, colour_every, colours, out, colour,
@@ -243,7 +242,7 @@ struct RobustDetector::State {
   std::vector<double> projections_;
   std::vector<RobustSegment> pieces_;
 
-  void prepare_layout(const ImageView& image, const RobustParams& params_);
+  void prepare_layout(const ImageView& image, const RobustParams& params);
 };
 
 RobustDetector::RobustDetector(const RobustParams& params)
@@ -260,7 +259,7 @@ RobustDetector::RobustDetector(RobustDetector&& other) noexcept = default;
 RobustDetector& RobustDetector::operator=(RobustDetector&& other) noexcept = default;
 
 // Everything that follows from the scan lines and the params alone, once per image layout.
-void RobustDetector::State::prepare_layout(const ImageView& image, const RobustParams& params_) {
+void RobustDetector::State::prepare_layout(const ImageView& image, const RobustParams& params) {
   luma_.resize(lines_.pixels.size());
   // Scratch for one scan line (a Bresenham line has at most max(W, H) pixels).
   const std::size_t longest = static_cast<std::size_t>(std::max(image.width, image.height));
@@ -270,9 +269,9 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   radius_by_row_.resize(static_cast<std::size_t>(image.height));
   for (int row = 0; row < image.height; ++row) {
     const double radius =
-        params_.stripes.box_radius_fraction * robust::max_stripe_width(params_.stripes, row, image.height);
+        params.stripes.box_radius_fraction * robust::max_stripe_width(params.stripes, row, image.height);
     radius_by_row_[static_cast<std::size_t>(row)] =
-        static_cast<std::uint8_t>(std::clamp(static_cast<int>(radius), 0, params_.stripes.box_radius_max));
+        static_cast<std::uint8_t>(std::clamp(static_cast<int>(radius), 0, params.stripes.box_radius_max));
   }
   // Every column has the same rows: one radius per column sample, as runs of one radius.
   column_runs_.clear();
