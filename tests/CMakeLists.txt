@@ -188,6 +188,11 @@ if(TARGET fieldline_cli_support)
   target_compile_definitions(test_cli_batch PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
                              FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_cli_batch fieldline)
+  fieldline_test(test_cli_streams cli/test_cli_streams.cpp)
+  target_link_libraries(test_cli_streams PRIVATE fieldline_cli_support)
+  target_compile_definitions(test_cli_streams PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
+                             FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+  add_dependencies(test_cli_streams fieldline)
   fieldline_test(test_cli_hardening cli/test_cli_hardening.cpp)
   target_link_libraries(test_cli_hardening PRIVATE fieldline_cli_support)
   target_compile_definitions(test_cli_hardening PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"

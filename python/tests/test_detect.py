@@ -12,15 +12,15 @@ def test_robust_segments_match_the_command(sample):
     expected = cli_json(SAMPLE)
     assert result.width == expected["width"] and result.height == expected["height"]
     assert result.trigger == expected["trigger"]
-    # The command rounds to 1e-3.
+    # The command rounds coordinates and widths to 0.01 px and confidences to 1e-4.
     segments = np.array([s["start"] + s["end"] for s in expected["segments"]], dtype=np.float64).reshape(-1, 4)
     assert len(segments) >= 5
     assert result.segments.dtype == np.float32 and result.segments.shape == segments.shape
-    np.testing.assert_allclose(result.segments, segments, atol=6e-4)
-    np.testing.assert_allclose(result.widths, [s["width"] for s in expected["segments"]], atol=6e-4)
+    np.testing.assert_allclose(result.segments, segments, atol=5.1e-3)
+    np.testing.assert_allclose(result.widths, [s["width"] for s in expected["segments"]], atol=5.1e-3)
     np.testing.assert_array_equal(result.supports, [s["support"] for s in expected["segments"]])
-    np.testing.assert_allclose(result.confidences, [s["confidence"] for s in expected["segments"]], atol=6e-4)
-    np.testing.assert_allclose(result.field_boundary, np.array(expected["field_boundary"]).reshape(-1, 2), atol=6e-4)
+    np.testing.assert_allclose(result.confidences, [s["confidence"] for s in expected["segments"]], atol=6e-5)
+    np.testing.assert_allclose(result.field_boundary, np.array(expected["field_boundary"]).reshape(-1, 2), atol=5.1e-3)
     assert len(result.candidates) == expected["candidates"]
     assert result.rejected == expected["rejected"]
     assert sum(result.rejected.values()) == len(result.rejected_points) == len(result.rejected_reasons)
@@ -126,7 +126,7 @@ def test_camera_gives_the_commands_line_widths(sample):
     expected = cli_json(SAMPLE, "--camera", camera_file)
     result = fieldline.RobustDetector(camera=str(camera_file)).detect(sample)
     segments = np.array([s["start"] + s["end"] for s in expected["segments"]], dtype=np.float64).reshape(-1, 4)
-    np.testing.assert_allclose(result.segments, segments, atol=6e-4)
+    np.testing.assert_allclose(result.segments, segments, atol=5.1e-3)
     camera = fieldline.Camera.load(str(camera_file))
     assert (camera.width, camera.height) == (640, 480)
     np.testing.assert_array_equal(fieldline.RobustDetector(camera=camera).detect(sample).segments, result.segments)

@@ -4,6 +4,14 @@
 
 namespace fieldline::config {
 
+namespace {
+// Pixel coordinates and widths to 0.01 px (the detectors' subpixel fits are good to about 0.1 px),
+// confidences to 4 digits, times to 0.1 us.
+constexpr double kPixelUnit = 0.01, kScoreUnit = 1e-4, kTimeUnit = 0.1;
+double px(double value) { return round_to(value, kPixelUnit); }
+double us(double value) { return round_to(value, kTimeUnit); }
+}  // namespace
+
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const PaperResult& result) {
   nlohmann::json points = nlohmann::json::array();
   for (const ScanPoint& p : result.points) points.push_back({{"x", p.x}, {"y", p.y}, {"ray", p.ray}});
@@ -21,27 +29,23 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
       {"segments", segments},
       {"transitions", result.transitions.size()},
       {"timing_us",
-       {{"scan", result.timing.scan_us},
-        {"select", result.timing.select_us},
-        {"collinear", result.timing.collinear_us},
-        {"total", result.timing.total_us}}},
+       {{"scan", us(result.timing.scan_us)},
+        {"select", us(result.timing.select_us)},
+        {"collinear", us(result.timing.collinear_us)},
+        {"total", us(result.timing.total_us)}}},
   };
 }
 
-namespace {
-double rounded(double value) { return std::round(value * 1000) / 1000; }
-}  // namespace
-
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const RobustResult& result) {
   nlohmann::json boundary = nlohmann::json::array();
-  for (const SubpixelPoint& p : result.field_boundary) boundary.push_back({rounded(p.x), rounded(p.y)});
+  for (const SubpixelPoint& p : result.field_boundary) boundary.push_back({px(p.x), px(p.y)});
   nlohmann::json segments = nlohmann::json::array();
   for (const RobustSegment& s : result.segments) {
-    segments.push_back({{"start", {rounded(s.start.x), rounded(s.start.y)}},
-                        {"end", {rounded(s.end.x), rounded(s.end.y)}},
-                        {"width", rounded(s.width)},
+    segments.push_back({{"start", {px(s.start.x), px(s.start.y)}},
+                        {"end", {px(s.end.x), px(s.end.y)}},
+                        {"width", px(s.width)},
                         {"support", s.support},
-                        {"confidence", rounded(s.confidence)}});
+                        {"confidence", round_to(s.confidence, kScoreUnit)}});
   }
   nlohmann::json rejected = nlohmann::json::object();
   for (const RejectedCandidate& r : result.rejected) {
@@ -60,10 +64,10 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
       {"candidates", result.candidates.size()},
       {"rejected", rejected},
       {"timing_us",
-       {{"scan", result.timing.scan_us},
-        {"candidates", result.timing.candidates_us},
-        {"grouping", result.timing.grouping_us},
-        {"total", result.timing.total_us}}},
+       {{"scan", us(result.timing.scan_us)},
+        {"candidates", us(result.timing.candidates_us)},
+        {"grouping", us(result.timing.grouping_us)},
+        {"total", us(result.timing.total_us)}}},
   };
 }
 

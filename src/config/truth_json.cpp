@@ -1,5 +1,7 @@
 #include "fieldline/config/truth_json.hpp"
 
+#include "fieldline/config/result_json.hpp"
+
 #include "fieldline/config/camera_files.hpp"
 
 #include <cmath>
@@ -129,17 +131,20 @@ std::vector<DetectedSegment> segments_from_json(const nlohmann::json& json, cons
 }
 
 nlohmann::json score_to_json(const Score& score) {
-  const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"precision", number(score.precision())},
-          {"recall", number(score.recall())},
-          {"f1", number(score.f1())},
-          {"endpoint_error_px", number(score.endpoint_error())},
-          {"fragmentation", number(score.fragmentation())},
+  // Ratios to 4 digits, lengths and errors to 0.01 px: the digits the numbers mean.
+  const auto number = [](double v, double unit) {
+    return std::isfinite(v) ? nlohmann::json(round_to(v, unit)) : nlohmann::json(nullptr);
+  };
+  return {{"precision", number(score.precision(), 1e-4)},
+          {"recall", number(score.recall(), 1e-4)},
+          {"f1", number(score.f1(), 1e-4)},
+          {"endpoint_error_px", number(score.endpoint_error(), 0.01)},
+          {"fragmentation", number(score.fragmentation(), 1e-4)},
           {"segments", score.segments},
-          {"detected_length_px", score.detected_length},
-          {"correct_length_px", score.correct_length},
-          {"truth_length_px", score.truth_length},
-          {"covered_length_px", score.covered_length}};
+          {"detected_length_px", number(score.detected_length, 0.01)},
+          {"correct_length_px", number(score.correct_length, 0.01)},
+          {"truth_length_px", number(score.truth_length, 0.01)},
+          {"covered_length_px", number(score.covered_length, 0.01)}};
 }
 
 nlohmann::json pose_to_json(const RobotPose& pose) { return {{"x", pose.x}, {"y", pose.y}, {"theta", pose.theta}}; }

@@ -488,7 +488,7 @@ TEST_F(EvalLocalization, JsonWithHandComputedStatistics) {
   EXPECT_EQ(json["worst"]["frame"], 1);
   EXPECT_NEAR(json["worst"]["heading_error_deg"].get<double>(), 90, 1e-9);
   EXPECT_EQ(json["off_frames"], 2);
-  EXPECT_NEAR(json["off_share"].get<double>(), 2.0 / 13, 1e-12);
+  EXPECT_EQ(json["off_share"].get<double>(), 0.1538);  // 2 / 13, to the 4 digits it means
   EXPECT_EQ(json["off_threshold_m"], 0.3);
   EXPECT_EQ(json["recovery_hold_frames"], 10);
   ASSERT_EQ(json["kidnaps"].size(), 1u);

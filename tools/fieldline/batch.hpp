@@ -58,7 +58,8 @@ class Progress {
 /// order, so the output is the same for any thread count. At most 4 results per thread wait to be
 /// emitted (memory stays flat over any number of inputs). `emit` returns false to stop, and an
 /// interruption stops the workers before their next input: the results before the first
-/// missing one are still emitted. Returns how many were emitted. `work` must not throw.
+/// missing one are still emitted. Returns how many were emitted. `work` must not throw; an
+/// exception from `emit` stops the workers and is rethrown once they are joined.
 template <typename MakeState, typename Work, typename Emit>
 std::size_t run_in_order(std::size_t count, int threads, MakeState make_state, Work work, Emit emit) {
   using State = decltype(make_state());
@@ -102,6 +103,7 @@ std::size_t run_in_order(std::size_t count, int threads, MakeState make_state, W
     });
   }
   std::size_t emitted = 0;
+  std::exception_ptr emit_error;
   for (;;) {
     std::unique_lock<std::mutex> lock(mutex);
     changed.wait(lock, [&] { return ready.count(next_emit) > 0 || running == 0; });
@@ -113,7 +115,15 @@ std::size_t run_in_order(std::size_t count, int threads, MakeState make_state, W
     changed.notify_all();
     lock.unlock();
     ++emitted;
-    if (!emit(next_emit - 1, std::move(result))) {
+    bool go_on = false;
+    try {
+      go_on = emit(next_emit - 1, std::move(result));
+    } catch (...) {
+      // The workers are stopped and joined first: a thread still running at unwinding would end
+      // the process.
+      emit_error = std::current_exception();
+    }
+    if (!go_on) {
       std::lock_guard<std::mutex> stop_lock(mutex);
       stop = true;
       changed.notify_all();
@@ -121,6 +131,7 @@ std::size_t run_in_order(std::size_t count, int threads, MakeState make_state, W
     }
   }
   for (std::thread& worker : workers) worker.join();
+  if (emit_error) std::rethrow_exception(emit_error);
   return emitted;
 }
 

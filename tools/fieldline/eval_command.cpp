@@ -25,6 +25,7 @@
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/truth/localization_scoring.hpp"
 #include "fieldline/truth/suite.hpp"
+#include "table.hpp"
 
 namespace fieldline::cli {
 
@@ -88,13 +89,6 @@ nlohmann::json run_detector_command(const std::string& command_template, const s
   } catch (const nlohmann::json::exception&) {
     throw std::runtime_error("the detector command printed no JSON for " + image);
   }
-}
-
-std::string fixed(double value, int digits) {
-  if (!std::isfinite(value)) return "-";
-  std::ostringstream text;
-  text << std::fixed << std::setprecision(digits) << value;
-  return text.str();
 }
 
 int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
@@ -222,22 +216,26 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   if (temporary) std::filesystem::remove_all(image_dir);
 
   nlohmann::json json_rows = nlohmann::json::array();
-  std::ostringstream table;
   // No times here: each frame runs cold, right after its scene was rendered. Speed is measured by
   // the benchmarks (bench/), in interleaved runs.
-  table << "| look | size | scenes | precision | recall | F1 | endpoint error (px) | fragmentation |\n";
-  table << "|---|---|---|---|---|---|---|---|\n";
+  Table table{{"look", "size", "scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"}, {}};
+  Table csv{{"suite", "detector", "look", "size", "scenes", "precision", "recall", "f1", "endpoint_error_px",
+             "fragmentation"},
+            {}};
   for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
       const Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
       const std::string size = std::to_string(suite.sizes[s].first) + "x" + std::to_string(suite.sizes[s].second);
-      table << "| " << look_name(suite.looks[l]) << " | " << size << " | " << row.scenes << " | "
-            << fixed(row.score.precision(), 3) << " | " << fixed(row.score.recall(), 3) << " | "
-            << fixed(row.score.f1(), 3) << " | " << fixed(row.score.endpoint_error(), 1) << " | "
-            << fixed(row.score.fragmentation(), 2) << " |";
-      table << "\n";
+      const std::string look = look_name(suite.looks[l]);
+      table.rows.push_back({look, size, std::to_string(row.scenes), fixed(row.score.precision(), 3),
+                            fixed(row.score.recall(), 3), fixed(row.score.f1(), 3),
+                            fixed(row.score.endpoint_error(), 1), fixed(row.score.fragmentation(), 2)});
+      csv.rows.push_back({suite.name, detector_name, look, size, std::to_string(row.scenes),
+                          csv_number(row.score.precision(), 1e-4), csv_number(row.score.recall(), 1e-4),
+                          csv_number(row.score.f1(), 1e-4), csv_number(row.score.endpoint_error(), 0.01),
+                          csv_number(row.score.fragmentation(), 1e-4)});
       nlohmann::json entry = score_to_json(row.score);
-      entry["look"] = look_name(suite.looks[l]);
+      entry["look"] = look;
       entry["size"] = size;
       entry["scenes"] = row.scenes;
       json_rows.push_back(entry);
@@ -245,8 +243,11 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   }
   if (options.format == "json") {
     out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name}, {"rows", json_rows}}) << "\n";
+  } else if (options.format == "csv") {
+    write_csv(csv, out);
   } else {
-    out << table.str();
+    out << "suite " << suite.name << ", detector: " << detector_name << "\n\n";
+    write_markdown(table, out);
   }
   return failures > 0 ? kExitInput : kExitOk;
 }
@@ -336,8 +337,9 @@ std::vector<std::optional<RobotPose>> load_localization_results(const std::strin
   return estimates;
 }
 
+// Errors to 0.1 mm and 0.001 degree, shares to 4 digits.
 nlohmann::json finite_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+  return std::isfinite(value) ? nlohmann::json(round_to(value, 1e-4)) : nlohmann::json(nullptr);
 }
 
 int run_localization(const EvalOptions& options, std::ostream& out, std::ostream& err) {
@@ -363,10 +365,11 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
                          {"frames_to_recover",
                           k.frames_to_recover ? nlohmann::json(*k.frames_to_recover) : nlohmann::json(nullptr)}});
     }
-    const nlohmann::json worst = score.worst ? nlohmann::json{{"frame", score.worst->frame},
-                                                              {"position_error_m", score.worst->position_error},
-                                                              {"heading_error_deg", score.worst->heading_error}}
-                                             : nlohmann::json(nullptr);
+    const nlohmann::json worst = score.worst
+                                     ? nlohmann::json{{"frame", score.worst->frame},
+                                                      {"position_error_m", finite_or_null(score.worst->position_error)},
+                                                      {"heading_error_deg", finite_or_null(score.worst->heading_error)}}
+                                     : nlohmann::json(nullptr);
     out << nlohmann::json{{"result", options.localization},
                           {"sequence", options.sequence},
                           {"frames", score.frames},
@@ -381,7 +384,7 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
                           {"worst", worst},
                           {"off_threshold_m", params.off_threshold},
                           {"off_frames", score.off_frames},
-                          {"off_share", score.off_share},
+                          {"off_share", finite_or_null(score.off_share)},
                           {"recovery_hold_frames", params.recovery_hold},
                           {"kidnaps", kidnaps},
                           {"tracking",
@@ -394,6 +397,23 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
                               {"p95", finite_or_null(score.tracked_p95_heading_error)}}}}}}
                .dump()
         << "\n";
+    return kExitOk;
+  }
+  if (options.format == "csv") {
+    // One row: the summary. The kidnaps' own rows are in the table and JSON forms.
+    int recovered = 0;
+    for (const KidnapRecovery& k : score.kidnaps) recovered += k.frames_to_recover.has_value();
+    Table table{
+        {"result", "sequence", "frames", "estimated", "without_estimate", "median_position_error_m",
+         "p95_position_error_m", "median_heading_error_deg", "p95_heading_error_deg", "off_share", "kidnaps",
+         "kidnaps_recovered", "tracked_median_position_error_m", "tracked_p95_position_error_m"},
+        {{options.localization, options.sequence, std::to_string(score.frames), std::to_string(score.estimated),
+          std::to_string(score.without_estimate), csv_number(score.median_position_error, 1e-4),
+          csv_number(score.p95_position_error, 1e-4), csv_number(score.median_heading_error, 1e-4),
+          csv_number(score.p95_heading_error, 1e-4), csv_number(score.off_share, 1e-4),
+          std::to_string(score.kidnaps.size()), std::to_string(recovered),
+          csv_number(score.tracked_median_position_error, 1e-4), csv_number(score.tracked_p95_position_error, 1e-4)}}};
+    write_csv(table, out);
     return kExitOk;
   }
   const std::string threshold = fixed(params.off_threshold, 1);
@@ -448,8 +468,12 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
                      "estimate is within 0.3 m and stays there for 10 consecutive frames");
   command.add_option("--sequence", o.sequence,
                      "sequence.json written by fieldline render --sequence (with --localization)");
-  command.add_option("--format", o.format, "suite and localization output: table (markdown) or json")
-      ->check(CLI::IsMember({"table", "json"}));
+  command
+      .add_option("--format", o.format,
+                  "output: table (markdown, the detector named above it), csv (a header row, one row per look "
+                  "and size; for --localization the summary row) or json (--truth/--mask always print JSON, or "
+                  "csv when asked)")
+      ->check(CLI::IsMember({"table", "json", "csv"}));
   command.add_option("--keep-dir", o.keep_dir, "keep the suite's rendered images here (with --cmd)");
   command
       .add_option("-j,--jobs", o.jobs,
@@ -501,7 +525,15 @@ int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, s
         return kExitInput;
       }
     }
-    out << score_to_json(score).dump() << "\n";
+    if (o.format == "csv") {
+      write_csv({{"detections", "precision", "recall", "f1", "endpoint_error_px", "fragmentation", "segments"},
+                 {{o.detections, csv_number(score.precision(), 1e-4), csv_number(score.recall(), 1e-4),
+                   csv_number(score.f1(), 1e-4), csv_number(score.endpoint_error(), 0.01),
+                   csv_number(score.fragmentation(), 1e-4), std::to_string(score.segments)}}},
+                out);
+    } else {
+      out << json_text(score_to_json(score)) << "\n";
+    }
     return kExitOk;
   } catch (const ConfigError& error) {
     err << "fieldline: " << error.what() << "\n";

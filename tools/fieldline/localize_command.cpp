@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 
+#include "batch.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
@@ -33,8 +34,6 @@ double microseconds(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::micro>(to - from).count();
 }
 
-double rounded(double value, double unit) { return std::round(value / unit) * unit + 0.0; }  // + 0.0: no "-0"
-
 // Four significant digits: variances span 1e-8 (a fix) to 1e4 (an open direction).
 double significant(double value) {
   if (value == 0 || !std::isfinite(value)) return value;
@@ -44,7 +43,7 @@ double significant(double value) {
 }
 
 nlohmann::json pose_json(const RobotPose& p) {
-  return {{"x", rounded(p.x, 1e-4)}, {"y", rounded(p.y, 1e-4)}, {"theta", rounded(p.theta, 1e-5)}};
+  return {{"x", round_to(p.x, 1e-4)}, {"y", round_to(p.y, 1e-4)}, {"theta", round_to(p.theta, 1e-5)}};
 }
 
 nlohmann::json covariance_json(const PoseCovariance& c) {
@@ -61,7 +60,7 @@ nlohmann::json hypotheses_json(const std::vector<TrackedHypothesis>& hypotheses)
   nlohmann::json list = nlohmann::json::array();
   for (const TrackedHypothesis& h : hypotheses) {
     list.push_back(
-        {{"pose", pose_json(h.pose)}, {"weight", rounded(h.weight, 1e-4)}, {"quality", rounded(h.quality, 1e-4)}});
+        {{"pose", pose_json(h.pose)}, {"weight", round_to(h.weight, 1e-4)}, {"quality", round_to(h.quality, 1e-4)}});
   }
   return list;
 }
@@ -155,24 +154,24 @@ int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& in
   } else {
     const PoseEstimate& best = hypotheses.front().estimate;
     line["pose"] = pose_json(best.pose);
-    line["mra_pose"] = {{"x", rounded(fieldline_to_mra(best.pose).x, 1e-4)},
-                        {"y", rounded(fieldline_to_mra(best.pose).y, 1e-4)},
-                        {"rz", rounded(fieldline_to_mra(best.pose).theta, 1e-5)}};
+    line["mra_pose"] = {{"x", round_to(fieldline_to_mra(best.pose).x, 1e-4)},
+                        {"y", round_to(fieldline_to_mra(best.pose).y, 1e-4)},
+                        {"rz", round_to(fieldline_to_mra(best.pose).theta, 1e-5)}};
     line["covariance"] = covariance_json(best.covariance);
-    line["quality"] = rounded(best.quality, 1e-4);
+    line["quality"] = round_to(best.quality, 1e-4);
     line["inliers"] = best.inliers;
     nlohmann::json list = nlohmann::json::array();
     for (const PoseHypothesis& h : hypotheses) {
       list.push_back({{"pose", pose_json(h.estimate.pose)},
-                      {"weight", rounded(h.weight, 1e-4)},
-                      {"quality", rounded(h.estimate.quality, 1e-4)}});
+                      {"weight", round_to(h.weight, 1e-4)},
+                      {"quality", round_to(h.estimate.quality, 1e-4)}});
     }
     line["hypotheses"] = list;
     line["start"] = from ? "initial" : "global";
   }
-  line["timing_us"] = {{"distance_map", rounded(microseconds(start, map_built), 1)},
-                       {"global", rounded(global_timing.total_us, 1)},
-                       {"total", rounded(microseconds(frame_start, done), 1)}};
+  line["timing_us"] = {{"distance_map", round_to(microseconds(start, map_built), 1)},
+                       {"global", round_to(global_timing.total_us, 1)},
+                       {"total", round_to(microseconds(frame_start, done), 1)}};
   try {
     NdjsonOutput output(o.json_path, out);
     output.write(line);
@@ -226,6 +225,11 @@ void add_localize_options(CLI::App& command, LocalizeOptions& o, ParamFlags& fla
       ->check(CLI::IsMember({"any", "own", "opponent"}));
   command.add_option("--json", o.json_path, "NDJSON output, one object per frame; - = stdout (default)");
   command.add_option("--debug-dir", o.debug_dir, "write a field view per frame and a trajectory plot here");
+  command
+      .add_option("-j,--jobs", o.jobs,
+                  "--sequence: threads that read and detect frames ahead of the tracker, one detector each (0 = "
+                  "every core, the default); the same output for any")
+      ->check(CLI::Range(0, 256));
   add_param_flags(command, flags);
 }
 
@@ -295,13 +299,6 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
   } else {
     tracker.reset_global(start_time);
   }
-  RobustDetectors robust(config.robust, &*camera);
-  PaperDetector paper(config.paper);
-  RobustResult robust_result;
-  PaperResult paper_result;
-  std::vector<ImageSegment> segments;
-  std::vector<GroundObservation> observations;
-  std::optional<PinholeCamera> sized_camera;
   int failures = 0;
   const bool debug = !o.debug_dir.empty();
   io::TrajectoryPlot plot;
@@ -324,79 +321,127 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
       return false;
     }
   };
-  for (std::size_t i = 0; i < sequence.steps.size(); ++i) {
-    const SequenceStep& step = sequence.steps[i];
-    if (i > 0) tracker.add_odometry(step.time, step.odometry);
-    nlohmann::json line = {{"frame", step.frame}, {"image", step.image}, {"time", rounded(step.time, 1e-6)}};
-    const auto frame_start = Clock::now();
-    double detect_us = 0, observe_us = 0;
-    observations.clear();
+  // Reading, detection and the ground points of each frame depend on that frame alone, so they
+  // run ahead on worker threads (one detector each); the tracker, which is sequential by nature,
+  // takes the frames in order on this thread. The output is the same for any -j.
+  struct FrameReader {
+    RobustDetectors robust;
+    PaperDetector paper;
+    RobustResult robust_result;
+    PaperResult paper_result;
+    std::vector<ImageSegment> segments;
+    std::optional<PinholeCamera> sized_camera;
+  };
+  struct ReadFrame {
+    std::vector<GroundObservation> observations;
+    std::string error;  // the image could not be read
+    double detect_us = 0, observe_us = 0, read_us = 0;
+  };
+  const auto make_reader = [&] {
+    return std::unique_ptr<FrameReader>(new FrameReader{
+        RobustDetectors(config.robust, &*camera), PaperDetector(config.paper), {}, {}, {}, std::nullopt});
+  };
+  const auto read_frame = [&](std::unique_ptr<FrameReader>& reader, std::size_t i) {
+    ReadFrame frame;
+    const auto start = Clock::now();
     try {
-      const Image image = io::read_image(step.image);
+      const Image image = io::read_image(sequence.steps[i].image);
       const auto decoded = Clock::now();
       if (config.mode == DetectorMode::robust) {
-        robust.for_size(image.width(), image.height()).detect(image.view(), robust_result);
-        image_segments(robust_result.segments, segments);
+        reader->robust.for_size(image.width(), image.height()).detect(image.view(), reader->robust_result);
+        image_segments(reader->robust_result.segments, reader->segments);
       } else {
-        paper.detect(image.view(), paper_result);
-        image_segments(paper_result.segments, segments);
+        reader->paper.detect(image.view(), reader->paper_result);
+        image_segments(reader->paper_result.segments, reader->segments);
       }
       const auto detected = Clock::now();
-      detect_us = microseconds(decoded, detected);
-      if (!sized_camera || sized_camera->width() != image.width() || sized_camera->height() != image.height()) {
-        sized_camera = camera->resized(image.width(), image.height());
+      frame.detect_us = microseconds(decoded, detected);
+      std::optional<PinholeCamera>& sized = reader->sized_camera;
+      if (!sized || sized->width() != image.width() || sized->height() != image.height()) {
+        sized = camera->resized(image.width(), image.height());
       }
-      observations_from_segments(segments, *sized_camera, ObservationParams{}, observations);
-      observe_us = microseconds(detected, Clock::now());
+      observations_from_segments(reader->segments, *sized, ObservationParams{}, frame.observations);
+      frame.observe_us = microseconds(detected, Clock::now());
     } catch (const io::ImageFileError& error) {
-      ++failures;
-      err << "fieldline: " << step.image << ": " << error.what() << "\n";
-      line["error"] = error.what();
-      tracker.add_observations(step.time, {});  // the motion still happened
-      output->write(line);
-      if (debug && step.pose) {
-        plot.truth.push_back(*step.pose);
-        plot.estimate.push_back(std::nullopt);
-      }
-      continue;
+      frame.error = error.what();
     }
-    const TrackerUpdate update = tracker.add_observations(step.time, observations);
-    line["status"] = tracker_status_name(update.status);
-    if (update.status == TrackerStatus::uninitialised || update.status == TrackerStatus::stale) {
-      line["pose"] = nullptr;
-    } else {
-      line["pose"] = pose_json(update.pose);
-      line["covariance"] = covariance_json(update.covariance);
-      line["quality"] = rounded(update.quality, 1e-4);
-    }
-    line["hypotheses"] = hypotheses_json(tracker.hypotheses());
-    line["observations"] = update.observations;
-    line["global_search"] = update.global_search;
-    line["timing_us"] = {{"detect", rounded(detect_us, 0.1)},
-                         {"observations", rounded(observe_us, 0.1)},
-                         {"predict", rounded(update.timing.predict_us, 0.1)},
-                         {"update", rounded(update.timing.update_us, 0.1)},
-                         {"global", rounded(update.timing.global_us, 0.1)},
-                         {"localization", rounded(update.timing.total_us, 0.1)},
-                         {"total", rounded(microseconds(frame_start, Clock::now()), 0.1)}};
-    try {
-      output->write(line);
-    } catch (const std::exception& error) {
-      err << "fieldline: " << error.what() << "\n";
-      return kExitOutput;
-    }
-    if (debug) {
-      const std::string stem = std::filesystem::path(step.image).stem().string();
-      if (!write_figure(
-              std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
-              io::draw_field_view(field_view_frame(field, update, tracker.hypotheses(), observations, step.pose)))) {
-        return kExitOutput;
-      }
-      if (step.pose) {
-        plot.truth.push_back(*step.pose);
-        plot.estimate.push_back(line["pose"].is_null() ? std::nullopt : std::optional<RobotPose>(update.pose));
-      }
-    }
+    frame.read_us = microseconds(start, Clock::now());
+    return frame;
+  };
+  install_interrupt_handlers();
+  int stop_code = kExitOk;
+  const std::size_t emitted = run_in_order(
+      sequence.steps.size(), worker_count(o.jobs), make_reader, read_frame, [&](std::size_t i, ReadFrame frame) {
+        const SequenceStep& step = sequence.steps[i];
+        const auto frame_start = Clock::now();
+        if (i > 0) tracker.add_odometry(step.time, step.odometry);
+        nlohmann::json line = {{"frame", step.frame}, {"image", step.image}, {"time", round_to(step.time, 1e-6)}};
+        if (!frame.error.empty()) {
+          ++failures;
+          err << "fieldline: " << step.image << ": " << frame.error << "\n";
+          line["error"] = frame.error;
+          tracker.add_observations(step.time, {});  // the motion still happened
+          try {
+            output->write(line);
+          } catch (const std::exception& error) {
+            err << "fieldline: " << error.what() << "\n";
+            stop_code = kExitOutput;
+            return false;
+          }
+          if (debug && step.pose) {
+            plot.truth.push_back(*step.pose);
+            plot.estimate.push_back(std::nullopt);
+          }
+          return true;
+        }
+        const TrackerUpdate update = tracker.add_observations(step.time, frame.observations);
+        line["status"] = tracker_status_name(update.status);
+        if (update.status == TrackerStatus::uninitialised || update.status == TrackerStatus::stale) {
+          line["pose"] = nullptr;
+        } else {
+          line["pose"] = pose_json(update.pose);
+          line["covariance"] = covariance_json(update.covariance);
+          line["quality"] = round_to(update.quality, 1e-4);
+        }
+        line["hypotheses"] = hypotheses_json(tracker.hypotheses());
+        line["observations"] = update.observations;
+        line["global_search"] = update.global_search;
+        // "total" is this frame's own work (reading, detection, ground points, the tracker), not
+        // the wall time between frames, which read-ahead shortens.
+        line["timing_us"] = {{"detect", round_to(frame.detect_us, 0.1)},
+                             {"observations", round_to(frame.observe_us, 0.1)},
+                             {"predict", round_to(update.timing.predict_us, 0.1)},
+                             {"update", round_to(update.timing.update_us, 0.1)},
+                             {"global", round_to(update.timing.global_us, 0.1)},
+                             {"localization", round_to(update.timing.total_us, 0.1)},
+                             {"total", round_to(frame.read_us + microseconds(frame_start, Clock::now()), 0.1)}};
+        try {
+          output->write(line);
+        } catch (const std::exception& error) {
+          err << "fieldline: " << error.what() << "\n";
+          stop_code = kExitOutput;
+          return false;
+        }
+        if (debug) {
+          const std::string stem = std::filesystem::path(step.image).stem().string();
+          if (!write_figure(std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
+                            io::draw_field_view(field_view_frame(field, update, tracker.hypotheses(),
+                                                                 frame.observations, step.pose)))) {
+            stop_code = kExitOutput;
+            return false;
+          }
+          if (step.pose) {
+            plot.truth.push_back(*step.pose);
+            plot.estimate.push_back(line["pose"].is_null() ? std::nullopt : std::optional<RobotPose>(update.pose));
+          }
+        }
+        return true;
+      });
+  if (stop_code != kExitOk) return stop_code;
+  if (emitted < sequence.steps.size() && interrupted()) {
+    err << "fieldline: interrupted after " << emitted << " of " << sequence.steps.size()
+        << " frames; the output holds those (no trajectory plot)\n";
+    return kExitInterrupted;
   }
   if (debug && plot.truth.size() == sequence.steps.size()) {
     for (int k : sequence.kidnap_frames) plot.kidnap_frames.push_back(k);

@@ -21,6 +21,7 @@ struct LocalizeOptions {
   std::string side = "any";  ///< any | own | opponent: the prior that decides the mirror image
   std::string json_path = "-";
   std::string debug_dir;
+  int jobs = 0;  ///< --sequence: read-ahead threads (0 = every core); the output is the same for any
 };
 
 void add_localize_options(CLI::App& command, LocalizeOptions& options, ParamFlags& flags);

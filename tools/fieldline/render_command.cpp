@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "batch.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
@@ -33,18 +34,27 @@ void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
   std::filesystem::rename(temporary, path);
 }
 
-// Writes NAME.png and NAME.truth.json; returns the image path.
-std::string write_scene(const std::filesystem::path& dir, const std::string& name, const Scene& scene,
-                        const GroundTruth& truth, bool colour, int supersampling, const std::string& field) {
+// A scene rendered and encoded on a worker thread, written by the calling thread in order.
+struct RenderedScene {
+  std::string name;
+  std::vector<std::uint8_t> png;
+  std::string truth_json;
+};
+
+RenderedScene render_to_files(const std::string& name, const Scene& scene, const GroundTruth& truth, bool colour,
+                              int supersampling, const std::string& field) {
   fieldline::RenderOptions render;
   render.colour = colour;
   render.supersampling = supersampling;
   const Image image = render_scene(scene, render);
-  const std::vector<std::uint8_t> png = io::encode_png(image.view());
-  const std::filesystem::path image_path = dir / (name + ".png");
-  write_bytes(image_path, std::string(png.begin(), png.end()));
-  write_bytes(dir / (name + ".truth.json"),
-              json_text(scene_to_json(scene, truth, image_path.filename().string(), field)) + "\n");
+  return {name, io::encode_png(image.view()), json_text(scene_to_json(scene, truth, name + ".png", field)) + "\n"};
+}
+
+// Writes NAME.png and NAME.truth.json; returns the image path.
+std::string write_scene(const std::filesystem::path& dir, const RenderedScene& rendered) {
+  const std::filesystem::path image_path = dir / (rendered.name + ".png");
+  write_bytes(image_path, std::string(rendered.png.begin(), rendered.png.end()));
+  write_bytes(dir / (rendered.name + ".truth.json"), rendered.truth_json);
   return image_path.string();
 }
 
@@ -68,10 +78,12 @@ std::string trajectory_flag(const std::string& message) {
 }
 
 // A rendered trajectory: an image and a truth file per frame, and sequence.json with the true
-// poses, the noisy odometry and the noise model.
-void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& dir, const FieldModel& field,
-                    const PinholeCamera& camera, Look look, const std::vector<TrajectoryStep>& trajectory,
-                    std::ostream& out) {
+// poses, the noisy odometry and the noise model. Frames are rendered on `threads` threads and
+// written in order; an interruption leaves the frames written so far and no sequence.json (a
+// sequence without its last frames is not the sequence that was asked for). Returns the frames written.
+std::size_t write_sequence(const RenderCommandOptions& o, const std::filesystem::path& dir, const FieldModel& field,
+                           const PinholeCamera& camera, Look look, const std::vector<TrajectoryStep>& trajectory,
+                           std::ostream& out) {
   const TrajectoryParams params = trajectory_params(o);
   SequenceFile sequence;
   sequence.field = o.field;
@@ -80,15 +92,27 @@ void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& 
   sequence.odometry_noise = params.odometry_noise;
   std::vector<std::string> truth_files;
   const int frames = static_cast<int>(trajectory.size());
-  for (const TrajectoryStep& step : trajectory) {
-    const Scene scene = make_scene(field, camera, step.pose, look, o.seed + static_cast<std::uint64_t>(step.frame));
-    const std::string name = sequence_step_name(step.frame, frames);
-    const std::string image = write_scene(dir, name, scene, ground_truth(scene), o.colour, o.supersampling, o.field);
-    sequence.steps.push_back({step.frame, step.time, name + ".png", step.pose, step.odometry, step.kidnapped});
-    if (step.kidnapped) sequence.kidnap_frames.push_back(step.frame);
-    truth_files.push_back(name + ".truth.json");
-    out << json_text(nlohmann::json{{"image", image}}) << "\n";
-  }
+  Progress progress("render", trajectory.size(), o.quiet);
+  const std::size_t written = run_in_order(
+      trajectory.size(), worker_count(o.jobs), [] { return 0; },
+      [&](int&, std::size_t i) {
+        const TrajectoryStep& step = trajectory[i];
+        const Scene scene = make_scene(field, camera, step.pose, look, o.seed + static_cast<std::uint64_t>(step.frame));
+        return render_to_files(sequence_step_name(step.frame, frames), scene, ground_truth(scene), o.colour,
+                               o.supersampling, o.field);
+      },
+      [&](std::size_t i, RenderedScene rendered) {
+        const TrajectoryStep& step = trajectory[i];
+        const std::string image = write_scene(dir, rendered);
+        sequence.steps.push_back(
+            {step.frame, step.time, rendered.name + ".png", step.pose, step.odometry, step.kidnapped});
+        if (step.kidnapped) sequence.kidnap_frames.push_back(step.frame);
+        truth_files.push_back(rendered.name + ".truth.json");
+        out << json_text(nlohmann::json{{"image", image}}) << "\n";
+        progress.advance();
+        return true;
+      });
+  if (written < trajectory.size()) return written;
   nlohmann::json json = sequence_to_json(sequence);
   // What made the sequence, for the record: the seed, the look and the motion limits.
   json["seed"] = o.seed;
@@ -102,6 +126,7 @@ void write_sequence(const RenderCommandOptions& o, const std::filesystem::path& 
                     {"kidnap_to_own_half", params.kidnap_to_own_half}};
   for (std::size_t i = 0; i < truth_files.size(); ++i) json["steps"][i]["truth"] = truth_files[i];
   write_bytes(dir / "sequence.json", json_text(json, 1) + "\n");
+  return written;
 }
 
 }  // namespace
@@ -127,6 +152,11 @@ void add_render_options(CLI::App& command, RenderCommandOptions& o) {
                   "rays per pixel along each axis, 1..4 (2): 1 is 4x faster, edges not anti-aliased")
       ->check(CLI::Range(1, 4));
   command.add_flag("--colour,--color", o.colour, "write RGB images (default: grey)");
+  command
+      .add_option("-j,--jobs", o.jobs,
+                  "worker threads (0 = every core, the default); the same files and output for any")
+      ->check(CLI::Range(0, 256));
+  command.add_flag("--quiet", o.quiet, "no progress line on stderr (none when stderr is not a terminal)");
   CLI::Option* sequence =
       command
           .add_option("--sequence", o.sequence,
@@ -186,25 +216,44 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
     err << "fieldline: " << o.out_dir << ": cannot create the output folder\n";
     return kExitOutput;
   }
+  install_interrupt_handlers();
+  const std::size_t wanted = o.sequence > 0 ? static_cast<std::size_t>(o.sequence) : static_cast<std::size_t>(o.count);
+  std::size_t written = 0;
   try {
     if (o.sequence > 0) {
-      write_sequence(o, dir, field, camera, look, trajectory, out);
-      return kExitOk;
-    }
-    for (int i = 0; i < o.count; ++i) {
-      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
-      SuiteScene scene = o.random_poses ? random_scene(field, camera, look, seed, 100.0)
-                                        : SuiteScene{make_scene(field, camera, pose, look, seed), {}};
-      if (!o.random_poses) scene.truth = ground_truth(scene.scene);
-      const std::string name = "render_" + std::to_string(10000 + i).substr(1);
-      const std::string image = write_scene(dir, name, scene.scene, scene.truth, o.colour, o.supersampling, o.field);
-      out << json_text(nlohmann::json{{"image", image}, {"truth", (dir / (name + ".truth.json")).string()}}) << "\n";
+      written = write_sequence(o, dir, field, camera, look, trajectory, out);
+    } else {
+      // Scenes depend only on seed + index, so any thread count writes the same files.
+      Progress progress("render", wanted, o.quiet);
+      written = run_in_order(
+          wanted, worker_count(o.jobs), [] { return 0; },
+          [&](int&, std::size_t i) {
+            const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
+            SuiteScene scene = o.random_poses ? random_scene(field, camera, look, seed, 100.0)
+                                              : SuiteScene{make_scene(field, camera, pose, look, seed), {}};
+            if (!o.random_poses) scene.truth = ground_truth(scene.scene);
+            const std::string name = "render_" + std::to_string(10000 + i).substr(1);
+            return render_to_files(name, scene.scene, scene.truth, o.colour, o.supersampling, o.field);
+          },
+          [&](std::size_t, RenderedScene rendered) {
+            const std::string image = write_scene(dir, rendered);
+            out << json_text(
+                       nlohmann::json{{"image", image}, {"truth", (dir / (rendered.name + ".truth.json")).string()}})
+                << "\n";
+            progress.advance();
+            return true;
+          });
     }
   } catch (const std::exception& e) {
     // write_bytes' messages already name the file inside the folder: the folder is not repeated.
     const std::string what = e.what();
     err << "fieldline: " << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what) << "\n";
     return kExitOutput;
+  }
+  if (written < wanted) {
+    err << "fieldline: interrupted after " << written << " of " << wanted << " images; those are complete"
+        << (o.sequence > 0 ? ", and no sequence.json was written" : "") << "\n";
+    return kExitInterrupted;
   }
   return kExitOk;
 }

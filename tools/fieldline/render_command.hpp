@@ -25,6 +25,8 @@ struct RenderCommandOptions {
   double max_speed = 1.5;        ///< --sequence: m/s
   std::vector<int> kidnap_at;    ///< --sequence: frames at which the robot is teleported
   bool kidnap_own_half = false;  ///< --sequence: kidnaps land in the own half (a penalty)
+  int jobs = 0;                  ///< worker threads (0 = every core); the files are the same for any
+  bool quiet = false;            ///< no progress line
 };
 
 void add_render_options(CLI::App& command, RenderCommandOptions& options);

@@ -1,6 +1,7 @@
 #pragma once
 // The detectors' results as JSON, the objects `fieldline detect` writes (one per image).
 
+#include <cmath>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,21 @@ namespace fieldline::config {
 /// get U+FFFD for each bad byte instead of making dump() throw.
 inline std::string json_text(const nlohmann::json& json, int indent = -1) {
   return json.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+/// `value` to a multiple of `unit` (0.01 for pixel coordinates, 1e-4 for scores and
+/// confidences): output numbers carry the digits they mean, not the last bits of a double.
+/// Non-finite values stay as they are, and -0 becomes 0.
+inline double round_to(double value, double unit) {
+  if (!std::isfinite(value)) return value;
+  // Units of 1/N (0.01, 1e-4) divide by N, so that 3333 * 1e-4 prints as 0.3333, not 0.33330000000000004.
+  const double per_unit = std::round(1 / unit);
+  const bool decimal = per_unit >= 1 && std::abs(per_unit * unit - 1) < 1e-12;
+  const double scaled = decimal ? std::round(value * per_unit) : std::round(value / unit);
+  const double result = decimal ? scaled / per_unit : scaled * unit;
+  // A value too large for the unit to mean anything is left as it is.
+  if (!std::isfinite(scaled) || !std::isfinite(result)) return value;
+  return result + 0.0;  // + 0.0: no "-0"
 }
 
 /// Paper mode: {"image", "width", "height", "mode", "params", "points", "segments", "transitions",
