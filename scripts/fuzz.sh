@@ -5,7 +5,9 @@
 # the script fail.
 #   usage: scripts/fuzz.sh [SECONDS per target (default 60; 0 = no time limit)] [target ...]
 # FUZZ_RUNS=N stops each target after N executions instead (the nightly run:
-# FUZZ_RUNS=10000000 bash scripts/fuzz.sh 0).
+# FUZZ_RUNS=10000000 bash scripts/fuzz.sh 0). FUZZ_TIMEOUT=S (default 10) is libFuzzer's -timeout,
+# which counts wall time: on a machine shared with other work at low priority, raise it (a
+# starved process can go 10 s without the CPU; rerun any timeout-* file alone to tell).
 # Needs: clang-14 libclang-rt-14-dev (apt-get install -y clang-14 libclang-rt-14-dev).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,10 +33,10 @@ for target in "${targets[@]}"; do
   mkdir -p "$corpus" "$findings"
   cp -n fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
   echo "== $target: ${seconds}s${FUZZ_RUNS:+ or $FUZZ_RUNS runs}"
-  # -timeout: one input may take at most 10 s; -rss_limit_mb: 2 GB in all; -max_len: 64 KiB.
+  # -timeout: one input may take at most FUZZ_TIMEOUT (10) s; -rss_limit_mb: 2 GB in all; -max_len: 64 KiB.
   extra=()
   if [ -n "${FUZZ_RUNS:-}" ]; then extra+=(-runs="$FUZZ_RUNS"); fi
-  if ! "$build"/fuzz/"$target" "$corpus" "${extra[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  if ! "$build"/fuzz/"$target" "$corpus" "${extra[@]}" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
        -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 2> "$build/$target.log"; then
     status=1
     echo "   FINDING: see $build/$target.log and $findings/"

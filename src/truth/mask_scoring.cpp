@@ -109,6 +109,32 @@ void thin(std::vector<std::uint8_t>& img, int width, int height) {
   }
 }
 
+// The disc whose line pixels give a centre sample's direction: twice the half-width plus 3 px,
+// at most kMaxDirectionRadius (a blob of paint has no direction worth a larger window, and the
+// cap bounds the work per sample).
+constexpr int kMaxDirectionRadius = 48;
+int direction_radius(double half_width) {
+  return static_cast<int>(std::min<double>(kMaxDirectionRadius, std::ceil(2 * half_width + 3)));
+}
+
+// Angle of the principal axis (about their centroid) of the `line` pixels within `radius` of (x, y).
+double line_direction(const std::vector<std::uint8_t>& line, int width, int height, int x, int y, int radius) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  const int r2 = radius * radius;
+  for (int dy = -radius; dy <= radius; ++dy) {
+    const int ny = y + dy;
+    if (ny < 0 || ny >= height) continue;
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const int nx = x + dx;
+      if (nx < 0 || nx >= width || dx * dx + dy * dy > r2 || !line[static_cast<std::size_t>(ny) * width + nx]) continue;
+      n += 1, sx += dx, sy += dy, sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
+    }
+  }
+  const double mx = sx / n, my = sy / n;  // n >= 1: (x, y) itself is a line pixel
+  const double cxx = sxx / n - mx * mx, cyy = syy / n - my * my, cxy = sxy / n - mx * my;
+  return 0.5 * std::atan2(2 * cxy, cxx - cyy);
+}
+
 }  // namespace
 
 MaskTruth mask_truth(const ImageView& mask, int line_value) {
@@ -147,23 +173,17 @@ MaskTruth mask_truth(const ImageView& mask, int line_value) {
   const std::vector<float> inside = distance_transform(not_line, width, height);
   std::vector<std::uint8_t> skeleton = line;
   thin(skeleton, width, height);
-  // Local direction: principal axis of the skeleton pixels within a radius of 4.
-  constexpr int kRadius = 4;
+  // Recall is counted at the skeleton's pixels, but their direction comes from the line's own
+  // pixels: the principal axis of the line-mask pixels within a disc of twice the local
+  // half-width plus 3 px. On ragged real masks (grass through the paint) the skeleton zigzags
+  // and its local step is often more than 15 degrees off the painted line; the mask's pixels
+  // over a width-sized disc are not.
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       if (!skeleton[static_cast<std::size_t>(y) * width + x]) continue;
-      double sxx = 0, syy = 0, sxy = 0;
-      for (int dy = -kRadius; dy <= kRadius; ++dy) {
-        for (int dx = -kRadius; dx <= kRadius; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          if (nx < 0 || ny < 0 || nx >= width || ny >= height || !skeleton[static_cast<std::size_t>(ny) * width + nx])
-            continue;
-          sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
-        }
-      }
-      const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
       // Distance from a centre pixel to the nearest non-line pixel is the half-width plus half a pixel.
       const double half_width = std::max(0.0, inside[static_cast<std::size_t>(y) * width + x] - 0.5);
+      const double angle = line_direction(line, width, height, x, y, direction_radius(half_width));
       truth.centre.push_back({double(x), double(y), half_width, std::cos(angle), std::sin(angle)});
     }
   }

@@ -1,10 +1,11 @@
 // Ground truth for real images: the two TORSO-21 pictures (data/samples, MIT) with their per-pixel
 // line masks, scored as `fieldline eval --mask` does. The floors are what robust mode reaches
-// today, so that it cannot silently get worse. Image 1 meets the project's target (F1 0.85);
-// image 2 cannot with this scorer: straight segments placed by hand along its painted lines
-// (data/samples/torso21_2_hand_segments.json) score F1 0.65, because the skeleton of its ragged,
-// grass-covered mask zigzags and its local direction often misses the line's by more than the
-// scorer's 15 degrees.
+// today, so that it cannot silently get worse. Image 1 meets the target (F1 0.90); image 2 cannot
+// with this scorer: straight segments placed by hand along its painted lines
+// (data/samples/torso21_2_hand_segments.json) score F1 0.80. Directions come from the mask's line
+// pixels (before: the skeleton's zigzag, F1 0.65), but the skeleton's samples themselves leave the
+// line's centre on loops around the grass holes, and the penalty mark is a cross that no straight
+// segment covers.
 
 #include <gtest/gtest.h>
 
@@ -38,20 +39,20 @@ Score score_sample(int index) {
 }
 
 TEST(Torso21, IndoorImageWithCentreCircle) {
-  // F1 0.88 today (precision 0.96, recall 0.82).
+  // F1 0.905 today (precision 0.959, recall 0.858).
   const Score score = score_sample(1);
   EXPECT_GE(score.precision(), 0.93);
-  EXPECT_GE(score.recall(), 0.78);
-  EXPECT_GE(score.f1(), 0.85);
+  EXPECT_GE(score.recall(), 0.83);
+  EXPECT_GE(score.f1(), 0.89);
 }
 
 TEST(Torso21, SunPatchesAreNotLinesAndTheShadedLinesAreFound) {
-  // F1 0.63 today (precision 0.90, recall 0.49): the main line from the goal area to the bottom
+  // F1 0.780 today (precision 0.900, recall 0.688): the main line from the goal area to the bottom
   // edge, through shade and sun, and the goal area's lines; the sun patches' edges are not lines.
   const Score score = score_sample(2);
   EXPECT_GE(score.precision(), 0.85);
-  EXPECT_GE(score.recall(), 0.45);
-  EXPECT_GE(score.f1(), 0.60);
+  EXPECT_GE(score.recall(), 0.65);
+  EXPECT_GE(score.f1(), 0.75);
 }
 
 TEST(Torso21, StraightSegmentsByHandBoundWhatImage2CanScore) {
@@ -64,8 +65,8 @@ TEST(Torso21, StraightSegmentsByHandBoundWhatImage2CanScore) {
   }
   ASSERT_EQ(segments.size(), 6u);
   const Score score = score_against_mask(truth_of(2), segments);
-  EXPECT_NEAR(score.f1(), 0.652, 0.005);
-  EXPECT_NEAR(score.recall(), 0.501, 0.005);
+  EXPECT_NEAR(score.f1(), 0.804, 0.005);
+  EXPECT_NEAR(score.recall(), 0.706, 0.005);
   // Robust mode reaches most of that bound.
   EXPECT_GE(score_sample(2).f1(), 0.9 * score.f1());
 }

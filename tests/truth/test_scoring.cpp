@@ -145,6 +145,42 @@ TEST(MaskScoring, SyntheticMaskWithAKnownAnswer) {
   EXPECT_THROW(mask_truth(mask.view(), 99), std::invalid_argument);
 }
 
+// A ragged real-looking mask: a 9 px wide line at 30 degrees with ragged edges and grass through
+// its paint (fixed seed), as on TORSO-21 image 2. The skeleton of such a mask
+// zigzags; the direction of each centre sample comes from the line pixels of a width-sized disc,
+// so a segment along the painted line covers it (a skeleton-step direction leaves much of it
+// uncovered at the 15-degree tolerance).
+TEST(MaskScoring, DirectionsComeFromTheLinePixelsNotTheSkeletonsZigzag) {
+  const double angle = 30 * 3.14159265358979 / 180, du = std::cos(angle), dv = std::sin(angle);
+  Image mask(240, 160, PixelFormat::grey8, 255);
+  std::uint64_t state = 12345;
+  const auto next_unit = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int y = 0; y < 160; ++y) {
+    for (int x = 0; x < 240; ++x) {
+      const double along = (x - 20) * du + (y - 20) * dv, across = -(x - 20) * dv + (y - 20) * du;
+      // Ragged edges (the band's edge moves by up to 3 px from pixel to pixel) and holes (8 %).
+      const double edge = 4.5 + 6 * (next_unit() - 0.5);
+      if (along >= 0 && along <= 200 && std::abs(across) <= edge && next_unit() >= 0.08) mask.row(y)[x] = 127;
+    }
+  }
+  const MaskTruth truth = mask_truth(mask.view(), 127);
+  ASSERT_GT(truth.centre.size(), 50u);
+  // Directions: most centre samples within 15 degrees of the line's 30 (65 % here, against 36 %
+  // from the skeleton's step; the rest sit on the skeleton's loops around holes and its spurs,
+  // which only count where they are wide enough).
+  int within = 0;
+  for (const auto& c : truth.centre) within += std::abs(c.direction_u * du + c.direction_v * dv) >= std::cos(0.2618);
+  EXPECT_GE(within, static_cast<int>(0.6 * static_cast<double>(truth.centre.size())))
+      << within << " of " << truth.centre.size();
+  // The segment along the painted line's centre covers it (recall 0.45 with skeleton-step directions).
+  const Score along = score_against_mask(truth, {{20, 20, 20 + 200 * du, 20 + 200 * dv}});
+  EXPECT_GE(along.recall(), 0.9) << along.recall();
+  EXPECT_GE(along.precision(), 0.99);
+}
+
 // Hardening (issue 13), defect 4: coordinates near the double range are scored without a
 // float-to-int overflow (caught by -fsanitize=float-cast-overflow) and without hanging.
 TEST(Scoring, HugeFiniteCoordinatesDoNotOverflow) {

@@ -56,13 +56,16 @@ Score score_segments(const GroundTruth& truth, const std::vector<DetectedSegment
 
 /// Ground truth from a per-pixel label mask (the TORSO-21 format): `line_value` marks line pixels,
 /// 0 outside the field, anything else field. Line centres come from a thinning of the line pixels,
-/// half-widths from their distance transform; the limits are the boundary of the non-zero region.
+/// half-widths from their distance transform, and each centre's direction from the principal axis
+/// of the line pixels within a disc of radius 2 x half-width + 3 px (at most 48 px), not from the
+/// skeleton, which zigzags on ragged masks; the limits are the boundary of the non-zero region.
 struct MaskTruth {
   int width = 0, height = 0;
   std::vector<float> line_distance;   ///< per pixel: Euclidean distance to the nearest line pixel
   std::vector<float> limit_distance;  ///< per pixel: distance to the nearest field-boundary pixel (inf if none)
   struct CentreSample {
-    double u, v, half_width, direction_u, direction_v;  ///< a thinned line pixel and its local direction
+    double u, v, half_width, direction_u,
+        direction_v;  ///< a thinned line pixel, its half-width and the line pixels' direction there
   };
   std::vector<CentreSample> centre;
 };
