@@ -67,6 +67,7 @@ add_library(fieldline_core
   src/robust/smoothing.cpp
   src/robust/stripes.cpp
   src/robust/line_grouping.cpp
+  src/robust/field_features.cpp
   src/robust/robust_detector.cpp)
 add_library(fieldline::core ALIAS fieldline_core)
 set_target_properties(fieldline_core PROPERTIES EXPORT_NAME core OUTPUT_NAME fieldline_core
@@ -94,8 +95,10 @@ fieldline_warnings(fieldline_geometry)
 add_library(fieldline_truth
   src/truth/scene.cpp
   src/truth/renderer.cpp
+  src/truth/feature_truth.cpp
   src/truth/suite.cpp
   src/truth/scoring.cpp
+  src/truth/feature_scoring.cpp
   src/truth/mask_scoring.cpp
   src/truth/trajectory.cpp
   src/truth/ground_points.cpp

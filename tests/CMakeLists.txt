@@ -134,6 +134,8 @@ fieldline_test(test_renderer truth/test_renderer.cpp)
 target_link_libraries(test_renderer PRIVATE fieldline_truth)
 fieldline_test(test_scoring truth/test_scoring.cpp)
 target_link_libraries(test_scoring PRIVATE fieldline_truth)
+fieldline_test(test_feature_truth truth/test_feature_truth.cpp)  # the renderer's features and their scoring
+target_link_libraries(test_feature_truth PRIVATE fieldline_truth)
 fieldline_test(test_trajectory truth/test_trajectory.cpp)
 target_link_libraries(test_trajectory PRIVATE fieldline_truth)
 fieldline_test(test_localization_scoring truth/test_localization_scoring.cpp)
@@ -160,6 +162,9 @@ endif()
 fieldline_test(test_robust robust/test_robust.cpp)
 target_link_libraries(test_robust PRIVATE fieldline_truth)
 target_include_directories(test_robust PRIVATE ${PROJECT_SOURCE_DIR}/src/robust)  # the stages' oracle tests
+fieldline_test(test_field_features robust/test_field_features.cpp)  # stage 8: ellipses and intersections
+target_link_libraries(test_field_features PRIVATE fieldline_truth)
+target_include_directories(test_field_features PRIVATE ${PROJECT_SOURCE_DIR}/src/robust)
 if(TARGET fieldline_io)
 find_package(nlohmann_json 3 REQUIRED)  # header-only; also found by the command's block when it is built
 fieldline_test(test_torso21 robust/test_torso21.cpp)

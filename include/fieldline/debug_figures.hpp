@@ -37,6 +37,10 @@ Image draw_segments_figure(const ImageView& image, const PaperResult& result);
 Image draw_robust_candidates_figure(const ImageView& image, const RobustResult& result);
 /// Robust mode's segments, coloured by confidence (heat_colour), over the field boundary.
 Image draw_robust_segments_figure(const ImageView& image, const RobustResult& result);
+/// Robust mode's field features: straight segments in grey, chords of an ellipse in magenta, each
+/// ellipse in cyan (bright where its candidates cover the arc, dark elsewhere), intersections as
+/// squares: L red, T yellow, X blue.
+Image draw_robust_features_figure(const ImageView& image, const RobustResult& result);
 /// The colour each rejection reason is drawn in (grey for "not on a line").
 Rgb reject_colour(RejectReason reason);
 

@@ -193,12 +193,58 @@ void for_each_param(P& p, Visit&& visit) {
         p.merge_gap_px);
 }
 
+template <typename P, typename Visit, detail::EnableFor<P, FeatureParams> = 0>
+void for_each_param(P& p, Visit&& visit) {
+  visit(
+      ParamInfo{"features", "enabled", 0, 0, "", "find ellipses (centre circle, corner arcs) and L/T/X intersections"},
+      p.enabled);
+  visit(ParamInfo{"features", "max_segments", 0, 4096, "segments", "only the first this many segments (by support)"},
+        p.max_segments);
+  visit(ParamInfo{"features", "max_ellipses", 0, kMaxEllipses, "ellipses", "cap per frame"}, p.max_ellipses);
+  visit(ParamInfo{"features", "max_chains", 0, 1024, "chains", "chains of turning segments tried as ellipses (cap)"},
+        p.max_chains);
+  visit(ParamInfo{"features", "chain_gap_px", 0, 1000, "px", "consecutive chords' ends at most this far apart"},
+        p.chain_gap_px);
+  visit(ParamInfo{"features", "chain_turn_min_deg", 0, 90, "deg", "consecutive chords turn at least this much"},
+        p.chain_turn_min_deg);
+  visit(ParamInfo{"features", "chain_turn_max_deg", 0, 90, "deg",
+                  "and at most this much (a field corner turns 90; at least chain_turn_min_deg)"},
+        p.chain_turn_max_deg);
+  visit(ParamInfo{"features", "chain_spread_min_deg", 0, 360, "deg", "a chain's turns add up to at least this"},
+        p.chain_spread_min_deg);
+  visit(ParamInfo{"features", "chain_min_segments", 2, 1000, "segments", "fewest chords in a chain"},
+        p.chain_min_segments);
+  visit(ParamInfo{"features", "min_points", 6, 1 << 20, "candidates", "fewest candidates on an ellipse"}, p.min_points);
+  visit(ParamInfo{"features", "max_points", 6, 1 << 20, "candidates", "candidates gathered per ellipse (cap)"},
+        p.max_points);
+  visit(ParamInfo{"features", "inlier_px", 0, 100, "px", "candidates this close (Sampson distance) are on the ellipse",
+                  true},
+        p.inlier_px);
+  visit(ParamInfo{"features", "max_rms_px", 0, 100, "px", "an ellipse's residual RMS at most this", true},
+        p.max_rms_px);
+  visit(ParamInfo{"features", "min_coverage", 0, 1, "", "share of the ellipse's arc its candidates cover, at least"},
+        p.min_coverage);
+  visit(ParamInfo{"features", "max_axis_ratio", 1, 1000, "", "semi-major / semi-minor at most this"}, p.max_axis_ratio);
+  visit(ParamInfo{"features", "max_axis_fraction", 0, 100, "of the diagonal", "semi-major at most this", true},
+        p.max_axis_fraction);
+  visit(ParamInfo{"features", "chord_px", 0, 100, "px",
+                  "a segment whose ends and middle are this close to an ellipse is its chord, not a line"},
+        p.chord_px);
+  visit(ParamInfo{"features", "max_intersections", 0, 4096, "intersections", "cap per frame"}, p.max_intersections);
+  visit(ParamInfo{"features", "intersection_gap_px", 0, 1000, "px",
+                  "segments' extensions meet at most this far beyond their ends; ends are this close"},
+        p.intersection_gap_px);
+  visit(ParamInfo{"features", "intersection_min_angle_deg", 0, 90, "deg", "nearer to parallel: no intersection"},
+        p.intersection_min_angle_deg);
+}
+
 template <typename P, typename Visit, detail::EnableFor<P, RobustParams> = 0>
 void for_each_param(P& p, Visit&& visit) {
   for_each_param(p.scan, visit);
   for_each_param(p.stripes, visit);
   for_each_param(p.boundary, visit);
   for_each_param(p.grouping, visit);
+  for_each_param(p.features, visit);
 }
 
 }  // namespace fieldline

@@ -20,6 +20,8 @@
 //                      grid of cells along the line; least-squares fit; split at gaps; endpoints
 //                      from the extreme inliers; bounded by caps
 //   7. merging         collinear pieces across small gaps (a robot's foot on a line)
+//   8. features        the centre circle and corner arcs as ellipses (their chords marked), and
+//                      L, T, X intersections of the straight segments (fieldline/field_features.hpp)
 //
 // Degenerate input: images smaller than 8x8 give an empty result. Output coordinates are pixel
 // centres of the painted line's centre line.
@@ -28,6 +30,7 @@
 #include <memory>
 #include <vector>
 
+#include "fieldline/field_features.hpp"
 #include "fieldline/image.hpp"
 #include "fieldline/robust/scan_lines.hpp"
 
@@ -101,14 +104,11 @@ struct RobustParams {
   StripeParams stripes;
   BoundaryParams boundary;
   GroupingParams grouping;
+  FeatureParams features;
 };
 
 /// Throws std::invalid_argument naming the first offending field.
 void validate(const RobustParams& params);
-
-struct SubpixelPoint {
-  double x = 0, y = 0;
-};
 
 struct LineCandidate {
   SubpixelPoint at;       ///< centre of the stripe
@@ -139,12 +139,14 @@ struct RobustSegment {
   double width = 0;       ///< median inlier stripe width, pixels
   int support = 0;        ///< candidates on it
   double confidence = 0;  ///< in [0, 1]: from support and fit residual
+  int circle = -1;        ///< index into RobustResult::features.ellipses when this is a chord of one, else -1
 };
 
 struct RobustTimings {
   double scan_us = 0;        ///< reading scan lines, boundary, trigger
   double candidates_us = 0;  ///< stripes and their tests
   double grouping_us = 0;    ///< hypotheses, fits, merging
+  double features_us = 0;    ///< ellipses and intersections
   double total_us = 0;
 };
 
@@ -155,6 +157,7 @@ struct RobustResult {
   std::vector<LineCandidate> candidates;      ///< accepted candidates
   std::vector<RejectedCandidate> rejected;    ///< with reasons (debug data), capped like candidates
   std::vector<RobustSegment> segments;        ///< by support, highest first
+  FieldFeatures features;                     ///< ellipses and intersections (chords marked in segments)
   RobustTimings timing;
 };
 

@@ -1,6 +1,11 @@
 #include "fieldline/config/result_json.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <tuple>
+
+#include "fieldline/config/config_error.hpp"
 
 namespace fieldline::config {
 
@@ -20,6 +25,7 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
       {"points", points},
       {"segments", segments},
       {"transitions", result.transitions.size()},
+      {"features", features_to_json(FieldFeatures{})},  // the paper's method finds no features
       {"timing_us",
        {{"scan", result.timing.scan_us},
         {"select", result.timing.select_us},
@@ -30,7 +36,95 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
 
 namespace {
 double rounded(double value) { return std::round(value * 1000) / 1000; }
+constexpr double kPi = 3.14159265358979323846;
 }  // namespace
+
+nlohmann::json features_to_json(const FieldFeatures& features) {
+  nlohmann::json ellipses = nlohmann::json::array();
+  for (const FieldEllipse& e : features.ellipses) {
+    ellipses.push_back({{"centre", {rounded(e.centre.x), rounded(e.centre.y)}},
+                        {"axes", {rounded(e.semi_major), rounded(e.semi_minor)}},
+                        {"angle_deg", rounded(e.angle * 180 / kPi)},
+                        {"rms_px", rounded(e.rms_px)},
+                        {"points", e.points},
+                        {"chords", e.chords},
+                        {"coverage", rounded(e.coverage())},
+                        {"arc_bins", e.arc_bins}});
+  }
+  nlohmann::json intersections = nlohmann::json::array();
+  for (const FieldIntersection& x : features.intersections) {
+    intersections.push_back({{"at", {rounded(x.at.x), rounded(x.at.y)}},
+                             {"type", intersection_type_name(x.type)},
+                             {"segments", {x.first, x.second}},
+                             {"angle_deg", rounded(x.angle_deg)}});
+  }
+  return {{"ellipses", ellipses}, {"intersections", intersections}};
+}
+
+FieldFeatures features_from_json(const nlohmann::json& json, const std::string& source) {
+  FieldFeatures features;
+  if (!json.is_object() || !json.contains("features")) return features;
+  const nlohmann::json& f = json["features"];
+  const auto fail = [&](const std::string& what) { throw ConfigError(source + ": features: " + what); };
+  if (!f.is_object()) fail("not an object");
+  const auto pair = [&](const nlohmann::json& item, const char* key) -> std::pair<double, double> {
+    if (!item.is_object() || !item.contains(key) || !item[key].is_array() || item[key].size() != 2 ||
+        !item[key][0].is_number() || !item[key][1].is_number()) {
+      fail(std::string("'") + key + "' is not a pair of numbers");
+    }
+    const double a = item[key][0].get<double>(), b = item[key][1].get<double>();
+    if (!std::isfinite(a) || !std::isfinite(b)) fail(std::string("'") + key + "' is not finite");
+    return {a, b};
+  };
+  const auto number = [&](const nlohmann::json& item, const char* key) {
+    if (!item.contains(key) || !item[key].is_number() || !std::isfinite(item[key].get<double>()))
+      fail(std::string("'") + key + "' is not a finite number");
+    return item[key].get<double>();
+  };
+  if (f.contains("ellipses")) {
+    if (!f["ellipses"].is_array()) fail("'ellipses' is not a list");
+    for (const nlohmann::json& item : f["ellipses"]) {
+      FieldEllipse e;
+      std::tie(e.centre.x, e.centre.y) = pair(item, "centre");
+      std::tie(e.semi_major, e.semi_minor) = pair(item, "axes");
+      if (!(e.semi_major >= e.semi_minor && e.semi_minor > 0)) fail("an ellipse's axes are not major >= minor > 0");
+      e.angle = number(item, "angle_deg") * kPi / 180;
+      if (item.contains("rms_px")) e.rms_px = number(item, "rms_px");
+      if (item.contains("points")) e.points = static_cast<int>(number(item, "points"));
+      if (item.contains("chords")) e.chords = static_cast<int>(number(item, "chords"));
+      if (item.contains("arc_bins")) {
+        if (!item["arc_bins"].is_number_unsigned()) fail("'arc_bins' is not an unsigned number");
+        e.arc_bins = item["arc_bins"].get<std::uint64_t>();
+      }
+      features.ellipses.push_back(e);
+    }
+  }
+  if (f.contains("intersections")) {
+    if (!f["intersections"].is_array()) fail("'intersections' is not a list");
+    for (const nlohmann::json& item : f["intersections"]) {
+      FieldIntersection x;
+      std::tie(x.at.x, x.at.y) = pair(item, "at");
+      const std::string type = item.contains("type") && item["type"].is_string() ? item["type"].get<std::string>() : "";
+      if (type == "L") {
+        x.type = IntersectionType::l_corner;
+      } else if (type == "T") {
+        x.type = IntersectionType::t_junction;
+      } else if (type == "X") {
+        x.type = IntersectionType::x_crossing;
+      } else {
+        fail("an intersection's 'type' is not L, T or X");
+      }
+      if (item.contains("segments")) {
+        const auto [first, second] = pair(item, "segments");
+        x.first = static_cast<int>(first);
+        x.second = static_cast<int>(second);
+      }
+      if (item.contains("angle_deg")) x.angle_deg = number(item, "angle_deg");
+      features.intersections.push_back(x);
+    }
+  }
+  return features;
+}
 
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const RobustResult& result) {
   nlohmann::json boundary = nlohmann::json::array();
@@ -42,6 +136,7 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
                         {"width", rounded(s.width)},
                         {"support", s.support},
                         {"confidence", rounded(s.confidence)}});
+    if (s.circle >= 0) segments.back()["circle"] = s.circle;  // a chord of features.ellipses[circle]
   }
   nlohmann::json rejected = nlohmann::json::object();
   for (const RejectedCandidate& r : result.rejected) {
@@ -59,10 +154,12 @@ nlohmann::json result_to_json(const std::string& image_path, const DetectorConfi
       {"segments", segments},
       {"candidates", result.candidates.size()},
       {"rejected", rejected},
+      {"features", features_to_json(result.features)},
       {"timing_us",
        {{"scan", result.timing.scan_us},
         {"candidates", result.timing.candidates_us},
         {"grouping", result.timing.grouping_us},
+        {"features", result.timing.features_us},
         {"total", result.timing.total_us}}},
   };
 }

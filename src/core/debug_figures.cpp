@@ -165,4 +165,34 @@ Image draw_robust_segments_figure(const ImageView& image, const RobustResult& re
   return canvas;
 }
 
+Image draw_robust_features_figure(const ImageView& image, const RobustResult& result) {
+  Image canvas = to_rgb_canvas(image);
+  draw_boundary(canvas, result);
+  const auto pixel = [](const SubpixelPoint& p) {
+    return PixelPoint{static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y))};
+  };
+  for (const RobustSegment& s : result.segments) {
+    draw_line(canvas, pixel(s.start), pixel(s.end), s.circle >= 0 ? Rgb{255, 0, 255} : Rgb{150, 150, 150});
+  }
+  constexpr int kSteps = 360;  // per ellipse, as a polyline; long enough for a whole-image ellipse
+  constexpr double kTwoPi = 6.28318530717958647692;
+  for (const FieldEllipse& e : result.features.ellipses) {
+    for (int k = 0; k < kSteps; ++k) {
+      const double t0 = kTwoPi * k / kSteps, t1 = kTwoPi * (k + 1) / kSteps;
+      const int bin = k * FieldEllipse::kArcBins / kSteps;
+      const bool covered = (e.arc_bins >> bin) & 1u;
+      draw_line(canvas, pixel(e.point_at(t0)), pixel(e.point_at(t1)), covered ? Rgb{0, 255, 255} : Rgb{0, 110, 110});
+    }
+    draw_dot(canvas, pixel(e.centre), 2, Rgb{0, 255, 255});
+  }
+  for (const FieldIntersection& x : result.features.intersections) {
+    const Rgb colour = x.type == IntersectionType::l_corner     ? Rgb{255, 40, 40}
+                       : x.type == IntersectionType::t_junction ? Rgb{255, 230, 0}
+                                                                : Rgb{40, 90, 255};
+    draw_dot(canvas, pixel(x.at), 4, Rgb{0, 0, 0});
+    draw_dot(canvas, pixel(x.at), 3, colour);
+  }
+  return canvas;
+}
+
 }  // namespace fieldline

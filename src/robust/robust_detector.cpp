@@ -9,6 +9,7 @@
 
 #include "../core/param_ranges.hpp"
 #include "../core/stage_clock.hpp"
+#include "field_features.hpp"
 #include "robust_stages.hpp"
 
 namespace fieldline {
@@ -197,8 +198,12 @@ void validate(const RobustParams& p) {
   detail::check_param_ranges(p.stripes);
   detail::check_param_ranges(p.boundary);
   detail::check_param_ranges(p.grouping);
+  detail::check_param_ranges(p.features);
   // What a range cannot say.
   const StripeParams& s = p.stripes;
+  require(p.features.chain_turn_max_deg >= p.features.chain_turn_min_deg,
+          "features.chain_turn_max_deg must be at least chain_turn_min_deg (" + num(p.features.chain_turn_min_deg) +
+              "), got " + num(p.features.chain_turn_max_deg));
   require(s.trigger_max >= s.trigger_min,
           "stripes.trigger_max must be at least trigger_min (" + num(s.trigger_min) + "), got " + num(s.trigger_max));
   for (float w : s.max_width_by_row) {
@@ -241,6 +246,7 @@ struct RobustDetector::State {
   std::vector<std::uint8_t> used_;
   std::vector<double> projections_;
   std::vector<RobustSegment> pieces_;
+  robust::FieldFeatureStage features_;  // stage 8's buffers
 
   void prepare_layout(const ImageView& image, const RobustParams& params);
 };
@@ -310,6 +316,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   result.candidates.clear();
   result.rejected.clear();
   result.segments.clear();
+  result.features.clear();
   result.timing = {};
   if (image.width < 8 || image.height < 8) {
     result.timing.total_us = microseconds(start, Clock::now());
@@ -444,6 +451,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   result.timing.candidates_us = microseconds(scanned, found);
   result.timing.grouping_us = microseconds(found, grouped);
   result.timing.total_us = microseconds(start, grouped);
+  st.features_.run(params_.features, result);  // stage 8: times itself into timing.features_us and total_us
 }
 
 }  // namespace fieldline

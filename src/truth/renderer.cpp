@@ -403,6 +403,7 @@ GroundTruth ground_truth(const Scene& scene, double ground_step, double image_st
   add_line("carpet edge opponent", {hx, -hy}, {hx, hy}, 0, truth.limits);
   add_line("carpet edge left", {hx, hy}, {-hx, hy}, 0, truth.limits);
   add_line("carpet edge own", {-hx, hy}, {-hx, -hy}, 0, truth.limits);
+  truth.features = feature_truth(scene, [&](const FieldPoint& p) { return geometry.occluded(origin, p); });
   return truth;
 }
 

@@ -54,6 +54,7 @@ void write_robust_figures(const std::filesystem::path& dir, const std::string& s
   write_file(dir / (stem + ".robust_candidates.png"),
              io::encode_png(draw_robust_candidates_figure(view, result).view()));
   write_file(dir / (stem + ".robust_segments.png"), io::encode_png(draw_robust_segments_figure(view, result).view()));
+  write_file(dir / (stem + ".robust_features.png"), io::encode_png(draw_robust_features_figure(view, result).view()));
 }
 
 void write_figures(const std::filesystem::path& dir, const std::string& stem, const Image& image,

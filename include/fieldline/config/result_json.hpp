@@ -18,12 +18,24 @@ inline std::string json_text(const nlohmann::json& json, int indent = -1) {
 }
 
 /// Paper mode: {"image", "width", "height", "mode", "params", "points", "segments", "transitions",
-/// "timing_us"}.
+/// "features" (always empty: the paper's method finds none), "timing_us"}.
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const PaperResult& result);
 
 /// Robust mode: {"image", "width", "height", "mode", "params", "trigger", "field_boundary",
-/// "segments": [{"start", "end", "width", "support", "confidence"}], "candidates", "rejected":
-/// {reason: count}, "timing_us"}.
+/// "segments": [{"start", "end", "width", "support", "confidence", "circle" (only on a chord of
+/// features.ellipses[circle])}], "candidates", "rejected": {reason: count}, "features",
+/// "timing_us"}.
 nlohmann::json result_to_json(const std::string& image_path, const DetectorConfig& config, const RobustResult& result);
+
+/// {"ellipses": [{"centre": [x, y], "axes": [semi-major, semi-minor], "angle_deg", "rms_px",
+/// "points", "chords", "coverage", "arc_bins"}], "intersections": [{"at": [x, y], "type": "L" | "T" |
+/// "X", "segments": [first, second], "angle_deg"}]}: pixels, the major axis's angle from +x towards
+/// +y (down). Numbers are rounded to 0.001.
+nlohmann::json features_to_json(const FieldFeatures& features);
+
+/// The "features" of a detection result (as features_to_json writes it; only centre, axes,
+/// angle_deg and at, type are required); empty when it has none. Throws ConfigError naming
+/// `source` and the bad field.
+FieldFeatures features_from_json(const nlohmann::json& result, const std::string& source);
 
 }  // namespace fieldline::config

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fieldline/image.hpp"
+#include "fieldline/truth/feature_truth.hpp"
 #include "fieldline/truth/scene.hpp"
 
 namespace fieldline {
@@ -37,6 +38,7 @@ struct GroundTruth {
   RobotPose pose;
   std::vector<TruthPiece> lines;   ///< painted lines and arcs
   std::vector<TruthPiece> limits;  ///< the carpet's edge
+  FeatureTruth features;           ///< visible intersections and the arcs' ellipses (feature_truth.hpp)
   /// Sum of the pieces' polyline lengths where the projected width is at least `min_width_px`.
   double visible_line_length(double min_width_px = 2.0) const;
 };

@@ -1,0 +1,51 @@
+#pragma once
+// Robust mode's stage 8: field features (fieldline/field_features.hpp) from the grouped segments
+// and the line candidates (private to the library; the tests use the free functions directly).
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "fieldline/field_features.hpp"
+#include "fieldline/robust_detector.hpp"
+
+namespace fieldline::robust {
+
+/// Sets rms_px, points and arc_bins from the points.
+void measure_ellipse(const SubpixelPoint* points, std::size_t count, FieldEllipse& ellipse);
+
+/// The intersections of the first params.max_segments segments that are not chords (circle < 0),
+/// appended to `out` (cleared first), at most params.max_intersections.
+void find_intersections(const std::vector<RobustSegment>& segments, const FeatureParams& params,
+                        std::vector<FieldIntersection>& out);
+
+/// The whole stage over one frame's result, with its buffers kept between frames.
+class FieldFeatureStage {
+ public:
+  /// Reads result.candidates, marks chords in result.segments, overwrites result.features and
+  /// result.timing.features_us (and adds it to total_us).
+  void run(const FeatureParams& params, RobustResult& result);
+
+ private:
+  void find_ellipses(const FeatureParams& params, RobustResult& result);
+  // Gathers the free candidates near `ellipse` into points_ (indices in members_).
+  void gather_on_ellipse(const FeatureParams& params, const std::vector<LineCandidate>& candidates,
+                         const FieldEllipse& ellipse);
+
+  struct End {
+    int segment = -1, end = 0;  // end 0: start, 1: end
+  };
+  std::vector<End> neighbour_;                // per segment end (2 s + e): its mutual best chain neighbour
+  std::vector<std::uint8_t> visited_;         // per segment: already in a chain
+  std::vector<int> chain_;                    // one chain's segments in order
+  std::vector<std::uint8_t> chain_end_;       // the end of each through which the chain leaves it
+  std::vector<SubpixelPoint> chain_points_;   // every chain's candidates, chain after chain
+  std::vector<std::uint32_t> chain_members_;  // and their indices
+  std::vector<std::size_t> chain_begin_;      // chain c's are [chain_begin_[c], chain_begin_[c + 1])
+  std::vector<std::uint8_t> chain_used_;      // per chain: in a hypothesis already
+  std::vector<SubpixelPoint> points_;         // the points of the ellipse being fitted
+  std::vector<std::uint32_t> members_;        // their candidates
+  std::vector<std::uint8_t> taken_;           // per candidate: on an accepted ellipse
+};
+
+}  // namespace fieldline::robust

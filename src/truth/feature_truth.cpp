@@ -1,0 +1,130 @@
+// The features of a rendered scene (fieldline/truth/feature_truth.hpp), from the field model's
+// line layout through the scene's camera. Kept apart from the renderer's drawing: ground_truth()
+// calls it with the renderer's occlusion test.
+
+#include "fieldline/truth/feature_truth.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace fieldline {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kOnLine = 1e-6;  // metres: the field model's lines meet exactly, up to rounding
+}  // namespace
+
+FeatureTruth feature_truth(const Scene& scene, const std::function<bool(const FieldPoint&)>& occluded) {
+  FeatureTruth out;
+  const PinholeCamera& camera = scene.camera;
+  const FieldModel& field = scene.field;
+  const auto seen = [&](const FieldPoint& p, Projection& projection) {
+    projection = camera.project(scene.pose, p);
+    return projection.visible && !occluded(p);
+  };
+
+  // Intersections: every pair of straight lines that meet, by where each one meets the other.
+  for (std::size_t i = 0; i < field.lines.size(); ++i) {
+    const FieldLine& a = field.lines[i];
+    const double la = std::hypot(a.end.x - a.start.x, a.end.y - a.start.y);
+    if (la < kTruthMinLineLength) continue;
+    for (std::size_t j = i + 1; j < field.lines.size(); ++j) {
+      const FieldLine& b = field.lines[j];
+      const double lb = std::hypot(b.end.x - b.start.x, b.end.y - b.start.y);
+      if (lb < kTruthMinLineLength) continue;
+      const double ux = (a.end.x - a.start.x) / la, uy = (a.end.y - a.start.y) / la;
+      const double vx = (b.end.x - b.start.x) / lb, vy = (b.end.y - b.start.y) / lb;
+      const double sine = ux * vy - uy * vx;
+      if (std::abs(sine) < 1e-9) continue;  // parallel lines do not meet
+      const double ox = b.start.x - a.start.x, oy = b.start.y - a.start.y;
+      const double ta = (ox * vy - oy * vx) / sine, tb = (ox * uy - oy * ux) / sine;
+      if (ta < -kOnLine || ta > la + kOnLine || tb < -kOnLine || tb > lb + kOnLine) continue;
+      const bool a_ends = ta < kOnLine || ta > la - kOnLine, b_ends = tb < kOnLine || tb > lb - kOnLine;
+      TruthIntersection x;
+      x.first = a.name;
+      x.second = b.name;
+      if (a_ends && b_ends) {
+        x.type = IntersectionType::l_corner;
+      } else if (a_ends || b_ends) {
+        x.type = IntersectionType::t_junction;
+        if (b_ends) std::swap(x.first, x.second);
+      } else {
+        x.type = IntersectionType::x_crossing;
+      }
+      const FieldPoint at{a.start.x + ta * ux, a.start.y + ta * uy};
+      Projection junction;
+      if (!seen(at, junction)) continue;
+      x.u = junction.pixel.u;
+      x.v = junction.pixel.v;
+      // The arms: along each line away from the junction, one way where the line ends there, both
+      // ways where it passes through.
+      struct Arm {
+        double dx, dy, length;
+      };
+      std::array<Arm, 4> arms{};
+      std::size_t count = 0;
+      const auto add_arms = [&](double dx, double dy, double t, double length, bool ends) {
+        if (!ends || t < kOnLine) arms[count++] = {dx, dy, std::min(kTruthArmLength, length - t)};
+        if (!ends || t > length - kOnLine) arms[count++] = {-dx, -dy, std::min(kTruthArmLength, t)};
+      };
+      add_arms(ux, uy, ta, la, a_ends);
+      add_arms(vx, vy, tb, lb, b_ends);
+      x.complete = true;
+      for (std::size_t k = 0; k < count && x.complete; ++k) {
+        for (double share : {0.5, 1.0}) {
+          const FieldPoint p{at.x + arms[k].dx * arms[k].length * share, at.y + arms[k].dy * arms[k].length * share};
+          Projection arm;
+          if (!seen(p, arm)) {
+            x.complete = false;
+            break;
+          }
+          if (share == 1.0 && std::hypot(arm.pixel.u - x.u, arm.pixel.v - x.v) < kTruthArmPixels) x.complete = false;
+        }
+      }
+      out.intersections.push_back(x);
+    }
+  }
+
+  // Ellipses: the whole circle of each arc must lie in front of the camera (else its image is not
+  // an ellipse), and some of the arc itself must be seen.
+  const Vec3 origin = camera.position_in_field(scene.pose);
+  const Matrix3 rotation =
+      camera.rotation_to_field(scene.pose);  // camera to field: its third column is the optical axis
+  constexpr int kCirclePoints = 360;
+  std::vector<SubpixelPoint> projected;
+  for (const FieldArc& arc : field.arcs) {
+    projected.clear();
+    bool in_front = true;
+    for (int k = 0; k < kCirclePoints && in_front; ++k) {
+      const double t = 2 * kPi * k / kCirclePoints;
+      const FieldPoint p{arc.centre.x + arc.radius * std::cos(t), arc.centre.y + arc.radius * std::sin(t)};
+      const double depth =
+          rotation[0][2] * (p.x - origin.x) + rotation[1][2] * (p.y - origin.y) + rotation[2][2] * (0 - origin.z);
+      if (depth <= 1e-3) {
+        in_front = false;
+        break;
+      }
+      const Projection projection = camera.project(scene.pose, p);
+      projected.push_back({projection.pixel.u, projection.pixel.v});
+    }
+    if (!in_front) continue;
+    TruthEllipse truth;
+    truth.arc = arc.name;
+    if (!fit_ellipse(projected.data(), projected.size(), truth.ellipse)) continue;
+    // The arc's own visible share, one sample per degree.
+    const int samples = std::max(2, static_cast<int>(std::ceil((arc.end_angle - arc.start_angle) * 180 / kPi)));
+    int visible = 0;
+    for (int k = 0; k < samples; ++k) {
+      const double t = arc.start_angle + (arc.end_angle - arc.start_angle) * (k + 0.5) / samples;
+      Projection projection;
+      if (seen({arc.centre.x + arc.radius * std::cos(t), arc.centre.y + arc.radius * std::sin(t)}, projection))
+        ++visible;
+    }
+    truth.visible_fraction = static_cast<double>(visible) / samples;
+    if (visible > 0) out.ellipses.push_back(truth);
+  }
+  return out;
+}
+
+}  // namespace fieldline

@@ -1,0 +1,242 @@
+// Robust mode's stage 8 (src/robust/field_features.cpp): intersections of hand-placed segments,
+// the ellipse fit on exact and noisy points, and the centre circle of a rendered scene.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "field_features.hpp"  // src/robust: the stage's free functions
+#include "fieldline/field_features.hpp"
+#include "fieldline/robust_detector.hpp"
+#include "fieldline/truth/renderer.hpp"
+#include "fieldline/truth/scene.hpp"
+
+namespace fieldline {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+RobustSegment segment(double x0, double y0, double x1, double y1) {
+  RobustSegment s;
+  s.start = {x0, y0};
+  s.end = {x1, y1};
+  s.support = 10;
+  return s;
+}
+
+std::vector<FieldIntersection> intersections_of(const std::vector<RobustSegment>& segments,
+                                                const FeatureParams& params = {}) {
+  std::vector<FieldIntersection> out;
+  robust::find_intersections(segments, params, out);
+  return out;
+}
+
+TEST(FieldIntersections, LCornerWhereBothEnd) {
+  // (100, 100)-(200, 100) and (200, 100)-(200, 250): both end at (200, 100), at 90 degrees.
+  const auto found = intersections_of({segment(100, 100, 198, 100), segment(200, 103, 200, 250)});
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].type, IntersectionType::l_corner);
+  EXPECT_NEAR(found[0].at.x, 200, 1e-9);
+  EXPECT_NEAR(found[0].at.y, 100, 1e-9);
+  EXPECT_NEAR(found[0].angle_deg, 90, 1e-9);
+  EXPECT_EQ(found[0].first, 0);
+  EXPECT_EQ(found[0].second, 1);
+}
+
+TEST(FieldIntersections, TJunctionNamesTheStemFirst) {
+  // A stem from (150, 200) up to (150, 105) ends on the interior of (50, 100)-(300, 100).
+  const auto found = intersections_of({segment(50, 100, 300, 100), segment(150, 200, 150, 105)});
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].type, IntersectionType::t_junction);
+  EXPECT_NEAR(found[0].at.x, 150, 1e-9);
+  EXPECT_NEAR(found[0].at.y, 100, 1e-9);
+  EXPECT_EQ(found[0].first, 1);  // the stem
+  EXPECT_EQ(found[0].second, 0);
+}
+
+TEST(FieldIntersections, XCrossingAtItsAngle) {
+  // y = x through (100, 100)-(300, 300) crosses y = 200 (x 50..350) at (200, 200), 45 degrees.
+  const auto found = intersections_of({segment(100, 100, 300, 300), segment(50, 200, 350, 200)});
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_EQ(found[0].type, IntersectionType::x_crossing);
+  EXPECT_NEAR(found[0].at.x, 200, 1e-9);
+  EXPECT_NEAR(found[0].at.y, 200, 1e-9);
+  EXPECT_NEAR(found[0].angle_deg, 45, 1e-9);
+}
+
+TEST(FieldIntersections, NearParallelRejected) {
+  // 20 degrees apart, below intersection_min_angle_deg (25): no intersection though they touch.
+  const double angle = 20 * kPi / 180;
+  const auto found = intersections_of(
+      {segment(100, 100, 300, 100), segment(300, 100, 300 + 100 * std::cos(angle), 100 + 100 * std::sin(angle))});
+  EXPECT_TRUE(found.empty());
+  FeatureParams lower;
+  lower.intersection_min_angle_deg = 15;
+  EXPECT_EQ(intersections_of({segment(100, 100, 300, 100),
+                              segment(300, 100, 300 + 100 * std::cos(angle), 100 + 100 * std::sin(angle))},
+                             lower)
+                .size(),
+            1u);
+}
+
+TEST(FieldIntersections, GapThreshold) {
+  // The vertical segment stops 11 px short of the horizontal one: inside a 12 px gap, outside 10.
+  const std::vector<RobustSegment> segments{segment(50, 100, 300, 100), segment(150, 200, 150, 111)};
+  FeatureParams params;
+  params.intersection_gap_px = 12;
+  const auto within = intersections_of(segments, params);
+  ASSERT_EQ(within.size(), 1u);
+  EXPECT_EQ(within[0].type, IntersectionType::t_junction);
+  params.intersection_gap_px = 10;
+  EXPECT_TRUE(intersections_of(segments, params).empty());
+}
+
+TEST(FieldIntersections, ChordsOfAnEllipseAreSkipped) {
+  std::vector<RobustSegment> segments{segment(100, 100, 198, 100), segment(200, 103, 200, 250)};
+  segments[1].circle = 0;
+  EXPECT_TRUE(intersections_of(segments).empty());
+}
+
+// Points of centre (320.5, 240.25), semi-axes 150 and 60, major axis at 30 degrees.
+FieldEllipse known_ellipse() {
+  FieldEllipse e;
+  e.centre = {320.5, 240.25};
+  e.semi_major = 150;
+  e.semi_minor = 60;
+  e.angle = 30 * kPi / 180;
+  return e;
+}
+
+TEST(EllipseFit, ExactPointsGiveTheEllipseBack) {
+  const FieldEllipse truth = known_ellipse();
+  std::vector<SubpixelPoint> points;
+  for (int k = 0; k < 40; ++k) points.push_back(truth.point_at(0.3 + 2 * kPi * k / 40));
+  FieldEllipse fitted;
+  ASSERT_TRUE(fit_ellipse(points.data(), points.size(), fitted));
+  EXPECT_NEAR(fitted.centre.x, truth.centre.x, 1e-6);
+  EXPECT_NEAR(fitted.centre.y, truth.centre.y, 1e-6);
+  EXPECT_NEAR(fitted.semi_major, truth.semi_major, 1e-6);
+  EXPECT_NEAR(fitted.semi_minor, truth.semi_minor, 1e-6);
+  EXPECT_NEAR(fitted.angle, truth.angle, 1e-6);
+  for (const SubpixelPoint& p : points) EXPECT_NEAR(ellipse_distance(fitted, p.x, p.y), 0, 1e-6);
+}
+
+TEST(EllipseFit, ExactPointsOfAQuarterArc) {
+  // A third of the arc only (as a partly visible circle gives): still exact.
+  const FieldEllipse truth = known_ellipse();
+  std::vector<SubpixelPoint> points;
+  for (int k = 0; k < 30; ++k) points.push_back(truth.point_at(1.0 + 2.1 * k / 29));
+  FieldEllipse fitted;
+  ASSERT_TRUE(fit_ellipse(points.data(), points.size(), fitted));
+  EXPECT_NEAR(fitted.centre.x, truth.centre.x, 1e-6);
+  EXPECT_NEAR(fitted.centre.y, truth.centre.y, 1e-6);
+  EXPECT_NEAR(fitted.semi_major, truth.semi_major, 1e-6);
+  EXPECT_NEAR(fitted.semi_minor, truth.semi_minor, 1e-6);
+  EXPECT_NEAR(fitted.angle, truth.angle, 1e-6);
+}
+
+TEST(EllipseFit, NoisyPointsWithinTheirNoise) {
+  // 200 points with 0.5 px Gaussian-like noise (a sum of uniforms from the raw engine, seed 7).
+  const FieldEllipse truth = known_ellipse();
+  std::mt19937 engine(7);
+  const auto noise = [&] {
+    double sum = 0;
+    for (int k = 0; k < 12; ++k) sum += static_cast<double>(engine()) / 4294967296.0;
+    return 0.5 * (sum - 6);
+  };
+  std::vector<SubpixelPoint> points;
+  for (int k = 0; k < 200; ++k) {
+    const SubpixelPoint p = truth.point_at(2 * kPi * k / 200);
+    points.push_back({p.x + noise(), p.y + noise()});
+  }
+  FieldEllipse fitted;
+  ASSERT_TRUE(fit_ellipse(points.data(), points.size(), fitted));
+  EXPECT_NEAR(fitted.centre.x, truth.centre.x, 0.3);
+  EXPECT_NEAR(fitted.centre.y, truth.centre.y, 0.3);
+  EXPECT_NEAR(fitted.semi_major, truth.semi_major, 0.5);
+  EXPECT_NEAR(fitted.semi_minor, truth.semi_minor, 0.5);
+  EXPECT_NEAR(fitted.angle, truth.angle, 0.01);
+  robust::measure_ellipse(points.data(), points.size(), fitted);
+  EXPECT_NEAR(fitted.rms_px, 0.5, 0.1);  // the noise's own spread
+  EXPECT_DOUBLE_EQ(fitted.coverage(), 1.0);
+}
+
+TEST(EllipseFit, CollinearPointsAreNoEllipse) {
+  std::vector<SubpixelPoint> points;
+  for (int k = 0; k < 20; ++k) points.push_back({10.0 + 5 * k, 20.0 + 2 * k});
+  FieldEllipse fitted;
+  EXPECT_FALSE(fit_ellipse(points.data(), points.size(), fitted));
+}
+
+// The MSL field from 4 m behind the centre circle, looking at it (the default camera: 640x480,
+// 0.7 m up, pitched 0.4 rad down): the whole circle is in view.
+Scene centre_circle_scene() {
+  const FieldModel field = field_preset("msl");
+  const PinholeCamera camera{PinholeIntrinsics{}, CameraMount{}};
+  Scene scene = make_scene(field, camera, RobotPose{-4.0, 0.3, 0.0}, Look::clean, 3);
+  scene.goals = false;
+  return scene;
+}
+
+TEST(FieldFeatures, RenderedCentreCircleIsAnEllipseNotChords) {
+  const Scene scene = centre_circle_scene();
+  const Image image = render_scene(scene);
+  const GroundTruth truth = ground_truth(scene);
+  const TruthEllipse* circle = nullptr;
+  for (const TruthEllipse& e : truth.features.ellipses)
+    if (e.arc == "centre circle") circle = &e;
+  ASSERT_NE(circle, nullptr);
+  ASSERT_GT(circle->visible_fraction, 0.9);
+
+  RobustDetector detector;
+  RobustResult result;
+  detector.detect(image.view(), result);
+  ASSERT_FALSE(result.features.ellipses.empty());
+  const FieldEllipse& found = result.features.ellipses.front();
+  const FieldEllipse& expected = circle->ellipse;
+  EXPECT_NEAR(found.centre.x, expected.centre.x, 2.0);
+  EXPECT_NEAR(found.centre.y, expected.centre.y, 2.0);
+  EXPECT_NEAR(found.semi_major, expected.semi_major, 0.02 * expected.semi_major);
+  EXPECT_NEAR(found.semi_minor, expected.semi_minor, 0.03 * expected.semi_minor);
+  EXPECT_GT(found.coverage(), 0.8);
+  EXPECT_LT(found.rms_px, 1.0);
+  // The chords are marked and belong to it; no straight segment lies along the circle.
+  int chords = 0;
+  for (const RobustSegment& s : result.segments) {
+    const double mx = (s.start.x + s.end.x) / 2, my = (s.start.y + s.end.y) / 2;
+    const bool on_circle = ellipse_distance(expected, s.start.x, s.start.y) < 4 &&
+                           ellipse_distance(expected, s.end.x, s.end.y) < 4 && ellipse_distance(expected, mx, my) < 4;
+    if (s.circle >= 0) {
+      EXPECT_EQ(s.circle, 0);
+      EXPECT_TRUE(on_circle) << s.start.x << "," << s.start.y << " - " << s.end.x << "," << s.end.y;
+      ++chords;
+    } else {
+      EXPECT_FALSE(on_circle) << "unmarked chord " << s.start.x << "," << s.start.y << " - " << s.end.x << ","
+                              << s.end.y;
+    }
+  }
+  EXPECT_GE(chords, 3);
+  EXPECT_EQ(found.chords, chords);
+  // No intersection among the chords (they would be false L corners).
+  for (const FieldIntersection& x : result.features.intersections) {
+    EXPECT_LT(result.segments[static_cast<std::size_t>(x.first)].circle, 0);
+    EXPECT_LT(result.segments[static_cast<std::size_t>(x.second)].circle, 0);
+  }
+  EXPECT_GT(result.timing.features_us, 0);
+}
+
+TEST(FieldFeatures, DisabledFindsNothingAndMarksNothing) {
+  const Image image = render_scene(centre_circle_scene());
+  RobustParams params;
+  params.features.enabled = false;
+  RobustDetector detector(params);
+  RobustResult result;
+  detector.detect(image.view(), result);
+  EXPECT_TRUE(result.features.ellipses.empty());
+  EXPECT_TRUE(result.features.intersections.empty());
+  for (const RobustSegment& s : result.segments) EXPECT_EQ(s.circle, -1);
+}
+
+}  // namespace
+}  // namespace fieldline
