@@ -3,6 +3,9 @@
 #include "fieldline/config/camera_files.hpp"
 
 #include <cmath>
+#include <string>
+#include <tuple>
+#include <utility>
 
 #include "json_reading.hpp"
 #include "yaml_reading.hpp"
@@ -74,6 +77,85 @@ int image_side(const nlohmann::json& json, const std::string& source, const char
   }
   return static_cast<int>(side);
 }
+double rounded(double value) { return std::round(value * 1000) / 1000; }
+constexpr double kPi = 3.14159265358979323846;
+
+nlohmann::json features_truth_to_json(const FeatureTruth& features) {
+  nlohmann::json intersections = nlohmann::json::array();
+  for (const TruthIntersection& x : features.intersections) {
+    intersections.push_back({{"at", {rounded(x.u), rounded(x.v)}},
+                             {"type", intersection_type_name(x.type)},
+                             {"lines", {x.first, x.second}},
+                             {"complete", x.complete}});
+  }
+  nlohmann::json ellipses = nlohmann::json::array();
+  for (const TruthEllipse& e : features.ellipses) {
+    ellipses.push_back({{"arc", e.arc},
+                        {"centre", {rounded(e.ellipse.centre.x), rounded(e.ellipse.centre.y)}},
+                        {"axes", {rounded(e.ellipse.semi_major), rounded(e.ellipse.semi_minor)}},
+                        {"angle_deg", rounded(e.ellipse.angle * 180 / kPi)},
+                        {"visible_fraction", rounded(e.visible_fraction)}});
+  }
+  return {{"intersections", intersections}, {"ellipses", ellipses}};
+}
+
+FeatureTruth features_truth_from_json(const nlohmann::json& json, const std::string& source) {
+  FeatureTruth features;
+  if (!json.is_object()) throw ConfigError(source + ": 'features' must be an object");
+  const auto pair = [&](const nlohmann::json& item, const char* key, const std::string& what) {
+    if (!item.is_object() || !item.contains(key) || !item[key].is_array() || item[key].size() != 2) {
+      throw ConfigError(source + ": " + what + "'s '" + key + "' must be a pair");
+    }
+    return std::pair<double, double>{finite_number(item[key][0], source, what + "'s " + key),
+                                     finite_number(item[key][1], source, what + "'s " + key)};
+  };
+  if (json.contains("intersections")) {
+    if (!json["intersections"].is_array()) throw ConfigError(source + ": 'features.intersections' must be a list");
+    for (const auto& item : json["intersections"]) {
+      TruthIntersection x;
+      std::tie(x.u, x.v) = pair(item, "at", "a true intersection");
+      const std::string type = item.contains("type") && item["type"].is_string() ? item["type"].get<std::string>() : "";
+      if (type == "L") {
+        x.type = IntersectionType::l_corner;
+      } else if (type == "T") {
+        x.type = IntersectionType::t_junction;
+      } else if (type == "X") {
+        x.type = IntersectionType::x_crossing;
+      } else {
+        throw ConfigError(source + ": a true intersection's 'type' must be L, T or X");
+      }
+      if (item.contains("lines") && item["lines"].is_array() && item["lines"].size() == 2 &&
+          item["lines"][0].is_string() && item["lines"][1].is_string()) {
+        x.first = item["lines"][0].get<std::string>();
+        x.second = item["lines"][1].get<std::string>();
+      }
+      if (!item.contains("complete") || !item["complete"].is_boolean()) {
+        throw ConfigError(source + ": a true intersection's 'complete' must be true or false");
+      }
+      x.complete = item["complete"].get<bool>();
+      features.intersections.push_back(x);
+    }
+  }
+  if (json.contains("ellipses")) {
+    if (!json["ellipses"].is_array()) throw ConfigError(source + ": 'features.ellipses' must be a list");
+    for (const auto& item : json["ellipses"]) {
+      TruthEllipse e;
+      if (item.is_object() && item.contains("arc") && item["arc"].is_string()) e.arc = item["arc"].get<std::string>();
+      std::tie(e.ellipse.centre.x, e.ellipse.centre.y) = pair(item, "centre", "a true ellipse");
+      std::tie(e.ellipse.semi_major, e.ellipse.semi_minor) = pair(item, "axes", "a true ellipse");
+      if (!(e.ellipse.semi_major >= e.ellipse.semi_minor && e.ellipse.semi_minor > 0)) {
+        throw ConfigError(source + ": a true ellipse's axes must be major >= minor > 0");
+      }
+      e.ellipse.angle = finite_number(item.contains("angle_deg") ? item["angle_deg"] : nlohmann::json(), source,
+                                      "a true ellipse's angle_deg") *
+                        kPi / 180;
+      e.visible_fraction = finite_number(item.contains("visible_fraction") ? item["visible_fraction"] : nlohmann::json(),
+                                         source, "a true ellipse's visible_fraction");
+      features.ellipses.push_back(e);
+    }
+  }
+  return features;
+}
 }  // namespace
 
 nlohmann::json truth_to_json(const GroundTruth& truth) {
@@ -81,7 +163,8 @@ nlohmann::json truth_to_json(const GroundTruth& truth) {
           {"height", truth.height},
           {"pose", pose_to_json(truth.pose)},
           {"lines", pieces_to_json(truth.lines)},
-          {"limits", pieces_to_json(truth.limits)}};
+          {"limits", pieces_to_json(truth.limits)},
+          {"features", features_truth_to_json(truth.features)}};
 }
 
 GroundTruth truth_from_json(const nlohmann::json& json, const std::string& source) {
@@ -102,6 +185,8 @@ GroundTruth truth_from_json(const nlohmann::json& json, const std::string& sourc
   }
   truth.lines = pieces_from_json(json, source, "lines");
   truth.limits = pieces_from_json(json, source, "limits");
+  // Files written before the features were part of the truth have none.
+  if (json.contains("features")) truth.features = features_truth_from_json(json["features"], source);
   return truth;
 }
 

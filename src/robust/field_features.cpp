@@ -313,13 +313,13 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
       const RobustSegment& a = segments[i];
       const SubpixelPoint& at = end_point(a, ei);
       const SubpixelPoint& from = end_point(a, 1 - ei);
-      double best = params.chain_gap_px;
+      double best = params.chain_gap_px * params.chain_gap_px;  // squared distances
       for (std::size_t j = 0; j < n; ++j) {
         if (j == i) continue;
         for (int ej = 0; ej < 2; ++ej) {
           const RobustSegment& b = segments[j];
           const SubpixelPoint& to = end_point(b, ej);
-          const double distance = std::hypot(to.x - at.x, to.y - at.y);
+          const double distance = (to.x - at.x) * (to.x - at.x) + (to.y - at.y) * (to.y - at.y);
           if (distance > best) continue;
           const SubpixelPoint& away = end_point(b, 1 - ej);
           const double ax = at.x - from.x, ay = at.y - from.y, bx = away.x - to.x, by = away.y - to.y;

@@ -76,7 +76,11 @@ FeatureScore score_features(const GroundTruth& truth, const FieldFeatures& detec
   }
 
   const std::vector<TruthEllipse>& true_e = truth.features.ellipses;
-  for (const TruthEllipse& t : true_e) score.true_ellipses += t.visible_fraction >= params.min_visible_fraction ? 1 : 0;
+  const auto required = [&](const TruthEllipse& t) {
+    return t.visible_fraction >= params.min_visible_fraction &&
+           t.ellipse.semi_minor >= params.min_minor_fraction * truth.width;
+  };
+  for (const TruthEllipse& t : true_e) score.true_ellipses += required(t) ? 1 : 0;
   score.detected_ellipses = static_cast<int>(detected.ellipses.size());
   std::vector<char> ellipse_done(true_e.size(), 0);
   for (const FieldEllipse& d : detected.ellipses) {
@@ -95,7 +99,7 @@ FeatureScore score_features(const GroundTruth& truth, const FieldFeatures& detec
     if (best == true_e.size()) continue;
     ellipse_done[best] = 1;
     const FieldEllipse& e = true_e[best].ellipse;
-    if (true_e[best].visible_fraction < params.min_visible_fraction) {
+    if (!required(true_e[best])) {
       ++score.ignored_ellipses;
       continue;
     }

@@ -9,6 +9,7 @@
 
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
+#include "fieldline/config/result_json.hpp"
 #include "fieldline/config/scene_files.hpp"
 #include "fieldline/config/sequence_files.hpp"
 #include "fieldline/config/truth_json.hpp"
@@ -191,6 +192,89 @@ TEST_F(ConfigFiles, SceneTruthRoundTrips) {
   EXPECT_EQ(back.lines[0].line, truth.lines[0].line);
   EXPECT_NEAR(back.lines[0].samples[0].u, truth.lines[0].samples[0].u, 1e-3);  // written to 1/1000 px
   EXPECT_DOUBLE_EQ(config::camera_from_json(json["camera"], "a").intrinsics().fx, camera.intrinsics().fx);
+}
+
+TEST_F(ConfigFiles, SceneTruthFeaturesRoundTrip) {
+  // 4 m behind the centre circle: its ellipse and intersections are in the truth, and read back.
+  const Scene scene = make_scene(config::load_field("msl"), PinholeCamera(PinholeIntrinsics{}, CameraMount{}),
+                                 RobotPose{-4, 0.3, 0}, Look::clean, 3);
+  const GroundTruth truth = ground_truth(scene);
+  ASSERT_FALSE(truth.features.ellipses.empty());
+  ASSERT_FALSE(truth.features.intersections.empty());
+  const GroundTruth back = config::truth_from_json(config::scene_to_json(scene, truth, "a.png", "msl"), "a");
+  ASSERT_EQ(back.features.intersections.size(), truth.features.intersections.size());
+  for (std::size_t i = 0; i < truth.features.intersections.size(); ++i) {
+    const TruthIntersection &a = truth.features.intersections[i], &b = back.features.intersections[i];
+    EXPECT_NEAR(b.u, a.u, 1e-3);
+    EXPECT_NEAR(b.v, a.v, 1e-3);
+    EXPECT_EQ(b.type, a.type);
+    EXPECT_EQ(b.first, a.first);
+    EXPECT_EQ(b.second, a.second);
+    EXPECT_EQ(b.complete, a.complete);
+  }
+  ASSERT_EQ(back.features.ellipses.size(), truth.features.ellipses.size());
+  const TruthEllipse &a = truth.features.ellipses[0], &b = back.features.ellipses[0];
+  EXPECT_EQ(b.arc, a.arc);
+  EXPECT_NEAR(b.ellipse.centre.x, a.ellipse.centre.x, 1e-3);
+  EXPECT_NEAR(b.ellipse.semi_minor, a.ellipse.semi_minor, 1e-3);
+  EXPECT_NEAR(b.ellipse.angle, a.ellipse.angle, 1e-4);
+  EXPECT_NEAR(b.visible_fraction, a.visible_fraction, 1e-3);
+}
+
+TEST_F(ConfigFiles, DetectedFeaturesRoundTripThroughTheResultJson) {
+  RobustResult result;
+  result.width = 640;
+  result.height = 480;
+  RobustSegment chord;
+  chord.circle = 0;
+  result.segments = {RobustSegment{}, chord};
+  FieldEllipse e;
+  e.centre = {320.25, 140.5};
+  e.semi_major = 200.125;
+  e.semi_minor = 40.5;
+  e.angle = 0.25;
+  e.rms_px = 0.4;
+  e.points = 90;
+  e.chords = 1;
+  e.arc_bins = (std::uint64_t{1} << 36) - 1 - 6;  // every bin but 1 and 2
+  result.features.ellipses.push_back(e);
+  FieldIntersection x;
+  x.at = {100.5, 200.25};
+  x.type = IntersectionType::t_junction;
+  x.first = 3;
+  x.second = 1;
+  x.angle_deg = 72.5;
+  result.features.intersections.push_back(x);
+  x.type = IntersectionType::x_crossing;
+  result.features.intersections.push_back(x);
+  const nlohmann::json json = nlohmann::json::parse(
+      config::json_text(config::result_to_json("a.png", config::DetectorConfig{}, result)));  // through text
+  EXPECT_FALSE(json["segments"][0].contains("circle"));
+  EXPECT_EQ(json["segments"][1]["circle"], 0);
+  EXPECT_DOUBLE_EQ(json["features"]["ellipses"][0]["coverage"].get<double>(), 0.944);
+  const FieldFeatures back = config::features_from_json(json, "a.json");
+  ASSERT_EQ(back.ellipses.size(), 1u);
+  EXPECT_DOUBLE_EQ(back.ellipses[0].centre.x, 320.25);
+  EXPECT_DOUBLE_EQ(back.ellipses[0].centre.y, 140.5);
+  EXPECT_DOUBLE_EQ(back.ellipses[0].semi_major, 200.125);
+  EXPECT_DOUBLE_EQ(back.ellipses[0].semi_minor, 40.5);
+  EXPECT_NEAR(back.ellipses[0].angle, 0.25, 1e-4);  // written in degrees to 0.001
+  EXPECT_EQ(back.ellipses[0].points, 90);
+  EXPECT_EQ(back.ellipses[0].chords, 1);
+  EXPECT_EQ(back.ellipses[0].arc_bins, e.arc_bins);
+  ASSERT_EQ(back.intersections.size(), 2u);
+  EXPECT_EQ(back.intersections[0].type, IntersectionType::t_junction);
+  EXPECT_EQ(back.intersections[1].type, IntersectionType::x_crossing);
+  EXPECT_DOUBLE_EQ(back.intersections[0].at.x, 100.5);
+  EXPECT_DOUBLE_EQ(back.intersections[0].at.y, 200.25);
+  EXPECT_EQ(back.intersections[0].first, 3);
+  EXPECT_EQ(back.intersections[0].second, 1);
+  EXPECT_DOUBLE_EQ(back.intersections[0].angle_deg, 72.5);
+  // A bad type is named.
+  nlohmann::json bad = json;
+  bad["features"]["intersections"][0]["type"] = "Y";
+  EXPECT_EQ(error_of([&] { config::features_from_json(bad, "a.json"); }),
+            "a.json: features: an intersection's 'type' is not L, T or X");
 }
 
 }  // namespace

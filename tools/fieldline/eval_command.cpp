@@ -23,6 +23,7 @@
 #include "fieldline/config/truth_json.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/truth/feature_scoring.hpp"
 #include "fieldline/truth/localization_scoring.hpp"
 #include "fieldline/truth/suite.hpp"
 
@@ -131,6 +132,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
   struct Row {
     Score score;
+    FeatureScore features;
     int scenes = 0;
   };
   std::map<std::pair<int, int>, Row> rows;  // (size index, look index)
@@ -138,6 +140,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   // One scene (a look and an index) at every size per task; one DetectorSet per thread.
   struct SceneScores {
     std::vector<std::optional<Score>> by_size;  // none: the detector failed on it
+    std::vector<FeatureScore> features_by_size;
     std::string messages;
   };
   const std::size_t scenes = suite.looks.size() * static_cast<std::size_t>(suite.scenes_per_look);
@@ -162,6 +165,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       render.colour = suite.colour;
       const Image image = render_scene(scene, render);
       std::vector<DetectedSegment> segments;
+      FieldFeatures features;  // none from the paper's method
       try {
         if (external) {
           const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) +
@@ -170,7 +174,9 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
           const auto png = io::encode_png(image.view());
           std::ofstream(path, std::ios::binary)
               .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-          segments = segments_from_json(run_detector_command(options.command, path.string()), name);
+          const nlohmann::json result = run_detector_command(options.command, path.string());
+          segments = segments_from_json(result, name);
+          features = features_from_json(result, name);
         } else if (config.mode == DetectorMode::paper) {
           worker->paper.detect(image.view(), worker->paper_result);
           for (const Segment& seg : worker->paper_result.segments) {
@@ -181,14 +187,17 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
           for (const RobustSegment& seg : worker->robust_result.segments) {
             segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
           }
+          features = worker->robust_result.features;
         }
       } catch (const std::exception& error) {
         scores.messages += "fieldline: " + options.suite + ": " + look_name(look) + " scene " + std::to_string(i) +
                            ": " + error.what() + "\n";
         scores.by_size.emplace_back();
+        scores.features_by_size.emplace_back();
         continue;
       }
       scores.by_size.emplace_back(score_segments(truth, segments));
+      scores.features_by_size.push_back(score_features(truth, features));
     }
     return scores;
   };
@@ -209,6 +218,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
                             }
                             Row& row = rows[{static_cast<int>(s), l}];
                             row.score += *scores.by_size[s];
+                            row.features += scores.features_by_size[s];
                             ++row.scenes;
                           }
                           return true;
@@ -227,6 +237,12 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   // the benchmarks (bench/), in interleaved runs.
   table << "| look | size | scenes | precision | recall | F1 | endpoint error (px) | fragmentation |\n";
   table << "|---|---|---|---|---|---|---|---|\n";
+  // Field features (fieldline/truth/feature_scoring.hpp): intersections matched by type within
+  // 2.5 % of the image width, ellipses (centre circle, corner arcs) by centre and axes.
+  std::ostringstream feature_table;
+  feature_table << "| look | size | scenes | true intersections | found | precision | recall | error (px) | "
+                   "wrong type | true ellipses | found | precision | recall | centre error (px) | axis error (px) |\n";
+  feature_table << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
       const Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
@@ -236,7 +252,28 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
             << fixed(row.score.f1(), 3) << " | " << fixed(row.score.endpoint_error(), 1) << " | "
             << fixed(row.score.fragmentation(), 2) << " |";
       table << "\n";
+      const FeatureScore& f = row.features;
+      feature_table << "| " << look_name(suite.looks[l]) << " | " << size << " | " << row.scenes << " | "
+                    << f.true_intersections << " | " << f.detected_intersections << " | "
+                    << fixed(f.intersection_precision(), 3) << " | " << fixed(f.intersection_recall(), 3) << " | "
+                    << fixed(f.intersection_error(), 1) << " | " << f.wrong_type << " | " << f.true_ellipses << " | "
+                    << f.detected_ellipses << " | " << fixed(f.ellipse_precision(), 3) << " | "
+                    << fixed(f.ellipse_recall(), 3) << " | " << fixed(f.centre_error(), 1) << " | "
+                    << fixed(f.axis_error(), 1) << " |\n";
       nlohmann::json entry = score_to_json(row.score);
+      const auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      entry["features"] = {{"true_intersections", f.true_intersections},
+                           {"detected_intersections", f.detected_intersections},
+                           {"intersection_precision", number(f.intersection_precision())},
+                           {"intersection_recall", number(f.intersection_recall())},
+                           {"intersection_error_px", number(f.intersection_error())},
+                           {"wrong_type", f.wrong_type},
+                           {"true_ellipses", f.true_ellipses},
+                           {"detected_ellipses", f.detected_ellipses},
+                           {"ellipse_precision", number(f.ellipse_precision())},
+                           {"ellipse_recall", number(f.ellipse_recall())},
+                           {"centre_error_px", number(f.centre_error())},
+                           {"axis_error_px", number(f.axis_error())}};
       entry["look"] = look_name(suite.looks[l]);
       entry["size"] = size;
       entry["scenes"] = row.scenes;
@@ -246,7 +283,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   if (options.format == "json") {
     out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name}, {"rows", json_rows}}) << "\n";
   } else {
-    out << table.str();
+    out << table.str() << "\nField features:\n\n" << feature_table.str();
   }
   return failures > 0 ? kExitInput : kExitOk;
 }

@@ -21,7 +21,10 @@ nlohmann::json pose_to_json(const RobotPose& pose);
 RobotPose pose_from_json(const nlohmann::json& json, const std::string& where);
 
 /// Ground truth file: {"width", "height", "pose", "camera", "look", "seed", "field",
-/// "lines": [{"line": name, "samples": [[u, v, half_width], ...]}], "limits": [...]}.
+/// "lines": [{"line": name, "samples": [[u, v, half_width], ...]}], "limits": [...], "features":
+/// {"intersections": [{"at": [u, v], "type": "L" | "T" | "X", "lines": [first, second], "complete"}],
+/// "ellipses": [{"arc", "centre": [u, v], "axes": [semi-major, semi-minor], "angle_deg",
+/// "visible_fraction"}]}} (feature_truth.hpp; a file without "features" reads as none).
 nlohmann::json truth_to_json(const GroundTruth& truth);
 /// A rendered scene's truth file: truth_to_json's keys plus "image" (the image's file name), "field"
 /// (the preset or file it was drawn on), "look", "seed", "camera", "robots" and "ball".

@@ -7,7 +7,9 @@
 //    intersection of the same type is a hit; of another type, a wrong type (counted false); an
 //    incomplete one (only its junction visible) is ignored either way. Precision = hits /
 //    (detections - ignored), recall = hits / complete true intersections.
-//  - ellipses: a true ellipse is required when visible_fraction >= min_visible_fraction; a
+//  - ellipses: a true ellipse is required when visible_fraction >= min_visible_fraction and its
+//    semi-minor axis is at least min_minor_fraction x the image width (a far arc seen edge-on is
+//    a thin sliver, not an ellipse anyone can fit); a
 //    detection matches one when the centres are within centre_fraction of its semi-major axis
 //    and both semi-axes within axis_tolerance (relative); matching an ellipse that is not
 //    required is ignored. Centre and axis errors are averaged over the matches.
@@ -22,6 +24,7 @@ namespace fieldline {
 struct FeatureScoreParams {
   double radius_fraction = 0.025;  ///< intersection match radius, of the image width (16 px at 640)
   double min_visible_fraction = 0.3;
+  double min_minor_fraction = 0.01;  ///< of the image width (6.4 px at 640)
   double centre_fraction = 0.25;
   double axis_tolerance = 0.35;
 };
