@@ -149,8 +149,9 @@ FeatureTruth features_truth_from_json(const nlohmann::json& json, const std::str
       e.ellipse.angle = finite_number(item.contains("angle_deg") ? item["angle_deg"] : nlohmann::json(), source,
                                       "a true ellipse's angle_deg") *
                         kPi / 180;
-      e.visible_fraction = finite_number(item.contains("visible_fraction") ? item["visible_fraction"] : nlohmann::json(),
-                                         source, "a true ellipse's visible_fraction");
+      e.visible_fraction =
+          finite_number(item.contains("visible_fraction") ? item["visible_fraction"] : nlohmann::json(), source,
+                        "a true ellipse's visible_fraction");
       features.ellipses.push_back(e);
     }
   }

@@ -78,7 +78,8 @@ FeatureScore score_features(const GroundTruth& truth, const FieldFeatures& detec
   const std::vector<TruthEllipse>& true_e = truth.features.ellipses;
   const auto required = [&](const TruthEllipse& t) {
     return t.visible_fraction >= params.min_visible_fraction &&
-           t.ellipse.semi_minor >= params.min_minor_fraction * truth.width;
+           t.ellipse.semi_minor >= params.min_minor_fraction * truth.width &&
+           t.ellipse.semi_major <= params.max_major_fraction * std::hypot(truth.width, truth.height);
   };
   for (const TruthEllipse& t : true_e) score.true_ellipses += required(t) ? 1 : 0;
   score.detected_ellipses = static_cast<int>(detected.ellipses.size());

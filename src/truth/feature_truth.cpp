@@ -86,6 +86,47 @@ FeatureTruth feature_truth(const Scene& scene, const std::function<bool(const Fi
     }
   }
 
+  // Where an arc meets a straight line (the centre circle crosses the halfway line, a corner arc
+  // ends on the touch and goal lines): a detector sees the arc as chords or as an ellipse, so the
+  // junctions it reports there are right in place but of no defined type. They are listed, never
+  // complete: finding one is neither required nor false.
+  for (const FieldArc& arc : field.arcs) {
+    for (const FieldLine& line : field.lines) {
+      const double length = std::hypot(line.end.x - line.start.x, line.end.y - line.start.y);
+      if (length < kTruthMinLineLength) continue;
+      const double ux = (line.end.x - line.start.x) / length, uy = (line.end.y - line.start.y) / length;
+      // |start + t u - centre| = radius: t^2 + 2 b t + c = 0.
+      const double ox = line.start.x - arc.centre.x, oy = line.start.y - arc.centre.y;
+      const double b = ox * ux + oy * uy, c = ox * ox + oy * oy - arc.radius * arc.radius;
+      const double discriminant = b * b - c;
+      if (discriminant < 0) continue;
+      for (double sign : {-1.0, 1.0}) {
+        const double t = -b + sign * std::sqrt(discriminant);
+        if (t < -kOnLine || t > length + kOnLine) continue;
+        const FieldPoint at{line.start.x + t * ux, line.start.y + t * uy};
+        double angle = std::atan2(at.y - arc.centre.y, at.x - arc.centre.x);
+        while (angle < arc.start_angle - kOnLine) angle += 2 * kPi;
+        if (angle > arc.end_angle + kOnLine) continue;
+        const bool arc_ends = arc.end_angle - arc.start_angle < 2 * kPi - kOnLine &&
+                              (angle < arc.start_angle + kOnLine || angle > arc.end_angle - kOnLine);
+        const bool line_ends = t < kOnLine || t > length - kOnLine;
+        Projection junction;
+        if (!seen(at, junction)) continue;
+        TruthIntersection x;
+        x.u = junction.pixel.u;
+        x.v = junction.pixel.v;
+        x.type = arc_ends && line_ends   ? IntersectionType::l_corner
+                 : arc_ends || line_ends ? IntersectionType::t_junction
+                                         : IntersectionType::x_crossing;
+        x.first = line_ends && !arc_ends ? line.name : arc.name;
+        x.second = line_ends && !arc_ends ? arc.name : line.name;
+        x.complete = false;
+        out.intersections.push_back(x);
+        if (discriminant == 0) break;  // a tangent touches once
+      }
+    }
+  }
+
   // Ellipses: the whole circle of each arc must lie in front of the camera (else its image is not
   // an ellipse), and some of the arc itself must be seen.
   const Vec3 origin = camera.position_in_field(scene.pose);

@@ -9,7 +9,8 @@
 //    (detections - ignored), recall = hits / complete true intersections.
 //  - ellipses: a true ellipse is required when visible_fraction >= min_visible_fraction and its
 //    semi-minor axis is at least min_minor_fraction x the image width (a far arc seen edge-on is
-//    a thin sliver, not an ellipse anyone can fit); a
+//    a thin sliver, not an ellipse anyone can fit) and its semi-major axis at most
+//    max_major_fraction x the image diagonal; a
 //    detection matches one when the centres are within centre_fraction of its semi-major axis
 //    and both semi-axes within axis_tolerance (relative); matching an ellipse that is not
 //    required is ignored. Centre and axis errors are averaged over the matches.
@@ -25,6 +26,9 @@ struct FeatureScoreParams {
   double radius_fraction = 0.025;  ///< intersection match radius, of the image width (16 px at 640)
   double min_visible_fraction = 0.3;
   double min_minor_fraction = 0.01;  ///< of the image width (6.4 px at 640)
+  /// A circle passing close to the camera images to an ellipse many times the image's size, of
+  /// which the image shows a nearly straight piece: required only up to this x the image diagonal.
+  double max_major_fraction = 2;
   double centre_fraction = 0.25;
   double axis_tolerance = 0.35;
 };

@@ -13,7 +13,7 @@
 
 namespace fieldline {
 
-/// Where two of the field's straight lines meet, as the image shows it.
+/// Where two of the field's lines meet, as the image shows it.
 struct TruthIntersection {
   double u = 0, v = 0;  ///< pixels
   IntersectionType type = IntersectionType::l_corner;
@@ -21,6 +21,7 @@ struct TruthIntersection {
   /// Every arm (kTruthArmLength metres of each line away from the junction, or the whole line if
   /// shorter) is visible, unoccluded and at least kTruthArmPixels long in the image: a detector
   /// should find it. Otherwise only the junction is visible: finding it is neither required nor false.
+  /// Where an arc meets a line (`first` or `second` names the arc) it is never complete.
   bool complete = false;
 };
 
