@@ -208,7 +208,7 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"features", "chain_turn_min_deg", 0, 90, "deg", "consecutive chords turn at least this much"},
         p.chain_turn_min_deg);
   visit(ParamInfo{"features", "chain_turn_max_deg", 0, 90, "deg",
-                  "and at most this much (a field corner turns 90; at least chain_turn_min_deg)"},
+                  "and at most this much (a field corner turns 90; below chain_turn_min_deg: no chains)"},
         p.chain_turn_max_deg);
   visit(ParamInfo{"features", "chain_spread_min_deg", 0, 360, "deg", "a chain's turns add up to at least this"},
         p.chain_spread_min_deg);

@@ -81,6 +81,13 @@ FieldFeatures features_from_json(const nlohmann::json& json, const std::string& 
       fail(std::string("'") + key + "' is not a finite number");
     return item[key].get<double>();
   };
+  // Counts and indices: whole numbers that fit an int (a double beyond it would not convert).
+  const auto whole = [&](double value, const char* key) {
+    if (!(value >= -1e9 && value <= 1e9) || value != std::floor(value)) {
+      fail(std::string("'") + key + "' is not a whole number of reasonable size");
+    }
+    return static_cast<int>(value);
+  };
   if (f.contains("ellipses")) {
     if (!f["ellipses"].is_array()) fail("'ellipses' is not a list");
     for (const nlohmann::json& item : f["ellipses"]) {
@@ -90,8 +97,8 @@ FieldFeatures features_from_json(const nlohmann::json& json, const std::string& 
       if (!(e.semi_major >= e.semi_minor && e.semi_minor > 0)) fail("an ellipse's axes are not major >= minor > 0");
       e.angle = number(item, "angle_deg") * kPi / 180;
       if (item.contains("rms_px")) e.rms_px = number(item, "rms_px");
-      if (item.contains("points")) e.points = static_cast<int>(number(item, "points"));
-      if (item.contains("chords")) e.chords = static_cast<int>(number(item, "chords"));
+      if (item.contains("points")) e.points = whole(number(item, "points"), "points");
+      if (item.contains("chords")) e.chords = whole(number(item, "chords"), "chords");
       if (item.contains("arc_bins")) {
         if (!item["arc_bins"].is_number_unsigned()) fail("'arc_bins' is not an unsigned number");
         e.arc_bins = item["arc_bins"].get<std::uint64_t>();
@@ -116,8 +123,8 @@ FieldFeatures features_from_json(const nlohmann::json& json, const std::string& 
       }
       if (item.contains("segments")) {
         const auto [first, second] = pair(item, "segments");
-        x.first = static_cast<int>(first);
-        x.second = static_cast<int>(second);
+        x.first = whole(first, "segments");
+        x.second = whole(second, "segments");
       }
       if (item.contains("angle_deg")) x.angle_deg = number(item, "angle_deg");
       features.intersections.push_back(x);

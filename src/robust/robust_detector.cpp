@@ -201,9 +201,6 @@ void validate(const RobustParams& p) {
   detail::check_param_ranges(p.features);
   // What a range cannot say.
   const StripeParams& s = p.stripes;
-  require(p.features.chain_turn_max_deg >= p.features.chain_turn_min_deg,
-          "features.chain_turn_max_deg must be at least chain_turn_min_deg (" + num(p.features.chain_turn_min_deg) +
-              "), got " + num(p.features.chain_turn_max_deg));
   require(s.trigger_max >= s.trigger_min,
           "stripes.trigger_max must be at least trigger_min (" + num(s.trigger_min) + "), got " + num(s.trigger_max));
   for (float w : s.max_width_by_row) {
