@@ -3,26 +3,33 @@
 # colour frames with -j 2 against -j 1, at 100, 1,000 and 10,000 frames: frames per second (decode
 # included) and peak RSS, which must stay flat as the run grows.
 #   usage: bench/batch_throughput.sh [FRAMES_DIR (default /tmp/fieldline-batch)] [ROUNDS (default 3)]
-# The frames are rendered once (10,000 PNGs, about 1.7 GB) and kept for later runs. Rounds alternate
+# Rounds alternate
 # -j 1 and -j 2 so that both see the same machine load; the median of the rounds is reported.
 # Writes docs/images/batch_throughput.png (needs python3-matplotlib) and prints a markdown table.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exe=build/fieldline
+exe=${FIELDLINE_EXE:-build/fieldline}
 dir=${1:-/tmp/fieldline-batch}
 rounds=${2:-3}
-mkdir -p "$dir/all"
-have=$(find "$dir/all" -name 'render_*.png' | wc -l)
-if [ "$have" -lt 10000 ]; then
-  echo "rendering 10,000 frames into $dir/all (once)" >&2
+# 1,000 distinct frames are rendered once (about 0.6 GB, 5 min of one core) and kept for later runs;
+# the 10,000-frame folder holds each of them 10 times under its own name (hard links: every file is
+# still read, decoded and detected, but the disk holds 1,000).
+mkdir -p "$dir/rendered"
+have=$(find "$dir/rendered" -name 'render_*.png' | wc -l)
+if [ "$have" -lt 1000 ]; then
+  echo "rendering 1,000 frames into $dir/rendered (once)" >&2
   "$exe" render --camera data/cameras/msl_front.yaml --size 640x480 --colour --supersampling 1 --random-poses \
-    --look noisy --count 10000 --seed 100 --quiet --out "$dir/all" > /dev/null
+    --look noisy --count 1000 --seed 100 --quiet --out "$dir/rendered" > /dev/null
 fi
-# Folders of the first 100 and 1,000 frames (symbolic links: no copies).
-for n in 100 1000; do
+for n in 100 1000 10000; do
   if [ ! -d "$dir/first$n" ]; then
     mkdir -p "$dir/first$n"
-    find "$dir/all" -name 'render_*.png' | sort | head -n "$n" | while read -r f; do ln -s "$f" "$dir/first$n/"; done
+    i=0
+    while [ "$i" -lt "$n" ]; do
+      source_frame=$(printf '%s/rendered/render_%04d.png' "$dir" $((i % 1000)))
+      ln "$source_frame" "$(printf '%s/first%d/frame_%05d.png' "$dir" "$n" "$i")"
+      i=$((i + 1))
+    done
   fi
 done
 results=$dir/results.tsv
@@ -30,7 +37,6 @@ echo -e "frames\tjobs\tround\tseconds\tpeak_rss_kb" > "$results"
 for round in $(seq "$rounds"); do
   for n in 100 1000 10000; do
     folder=$dir/first$n
-    [ "$n" = 10000 ] && folder=$dir/all
     for jobs in 1 2; do
       /usr/bin/time -f "%e %M" -o "$dir/time.txt" "$exe" detect -j "$jobs" --quiet --json /dev/null "$folder" 2> /dev/null
       read -r seconds rss < "$dir/time.txt"

@@ -9,6 +9,7 @@
 
 #include "../core/param_ranges.hpp"
 #include "../core/stage_clock.hpp"
+#include "field_features.hpp"
 #include "robust_stages.hpp"
 
 namespace fieldline {
@@ -197,6 +198,7 @@ void validate(const RobustParams& p) {
   detail::check_param_ranges(p.stripes);
   detail::check_param_ranges(p.boundary);
   detail::check_param_ranges(p.grouping);
+  detail::check_param_ranges(p.features);
   // What a range cannot say.
   const StripeParams& s = p.stripes;
   require(s.trigger_max >= s.trigger_min,
@@ -241,6 +243,7 @@ struct RobustDetector::State {
   std::vector<std::uint8_t> used_;
   std::vector<double> projections_;
   std::vector<RobustSegment> pieces_;
+  robust::FieldFeatureStage features_;  // stage 8's buffers
 
   void prepare_layout(const ImageView& image, const RobustParams& params);
 };
@@ -310,6 +313,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   result.candidates.clear();
   result.rejected.clear();
   result.segments.clear();
+  result.features.clear();
   result.timing = {};
   if (image.width < 8 || image.height < 8) {
     result.timing.total_us = microseconds(start, Clock::now());
@@ -444,6 +448,7 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   result.timing.candidates_us = microseconds(scanned, found);
   result.timing.grouping_us = microseconds(found, grouped);
   result.timing.total_us = microseconds(start, grouped);
+  st.features_.run(params_.features, result);  // stage 8: times itself into timing.features_us and total_us
 }
 
 }  // namespace fieldline

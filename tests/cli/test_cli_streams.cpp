@@ -126,11 +126,14 @@ TEST_F(Streams, SuiteCsvHasAHeaderAndOneRowPerLookAndSizeWithTheJsonNumbers) {
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const auto rows = lines_of(csv.out);
   ASSERT_EQ(rows.size(), 5u) << csv.out;  // the header, then 2 looks x 2 sizes
-  EXPECT_EQ(rows[0], "suite,detector,look,size,scenes,precision,recall,f1,endpoint_error_px,fragmentation");
+  EXPECT_EQ(rows[0],
+            "suite,detector,look,size,scenes,precision,recall,f1,endpoint_error_px,fragmentation,true_intersections,"
+            "detected_intersections,intersection_precision,intersection_recall,intersection_error_px,wrong_type,"
+            "true_ellipses,detected_ellipses,ellipse_precision,ellipse_recall,centre_error_px,axis_error_px");
   const auto expected = nlohmann::json::parse(json.out);
   for (std::size_t i = 0; i < 4; ++i) {
     const auto fields = csv_fields(rows[i + 1]);
-    ASSERT_EQ(fields.size(), 10u) << rows[i + 1];
+    ASSERT_EQ(fields.size(), 22u) << rows[i + 1];
     const auto& row = expected["rows"][i];
     EXPECT_EQ(fields[0], "tiny");
     EXPECT_EQ(fields[1], expected["detector"]);  // named in every row
@@ -139,6 +142,7 @@ TEST_F(Streams, SuiteCsvHasAHeaderAndOneRowPerLookAndSizeWithTheJsonNumbers) {
     EXPECT_EQ(std::stoi(fields[4]), row["scenes"].get<int>());
     EXPECT_EQ(std::stod(fields[7]), row["f1"].get<double>());
     EXPECT_TRUE(on_grid(std::stod(fields[7]), 1e-4));
+    EXPECT_EQ(std::stoi(fields[10]), row["features"]["true_intersections"].get<int>());
   }
 }
 

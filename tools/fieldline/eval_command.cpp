@@ -23,6 +23,7 @@
 #include "fieldline/config/truth_json.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
+#include "fieldline/truth/feature_scoring.hpp"
 #include "fieldline/truth/localization_scoring.hpp"
 #include "fieldline/truth/suite.hpp"
 #include "table.hpp"
@@ -125,6 +126,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
   struct Row {
     Score score;
+    FeatureScore features;
     int scenes = 0;
   };
   std::map<std::pair<int, int>, Row> rows;  // (size index, look index)
@@ -132,6 +134,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   // One scene (a look and an index) at every size per task; one DetectorSet per thread.
   struct SceneScores {
     std::vector<std::optional<Score>> by_size;  // none: the detector failed on it
+    std::vector<FeatureScore> features_by_size;
     std::string messages;
   };
   const std::size_t scenes = suite.looks.size() * static_cast<std::size_t>(suite.scenes_per_look);
@@ -156,6 +159,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       render.colour = suite.colour;
       const Image image = render_scene(scene, render);
       std::vector<DetectedSegment> segments;
+      FieldFeatures features;  // none from the paper's method
       try {
         if (external) {
           const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) +
@@ -164,7 +168,9 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
           const auto png = io::encode_png(image.view());
           std::ofstream(path, std::ios::binary)
               .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-          segments = segments_from_json(run_detector_command(options.command, path.string()), name);
+          const nlohmann::json result = run_detector_command(options.command, path.string());
+          segments = segments_from_json(result, name);
+          features = features_from_json(result, name);
         } else if (config.mode == DetectorMode::paper) {
           worker->paper.detect(image.view(), worker->paper_result);
           for (const Segment& seg : worker->paper_result.segments) {
@@ -175,14 +181,17 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
           for (const RobustSegment& seg : worker->robust_result.segments) {
             segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
           }
+          features = worker->robust_result.features;
         }
       } catch (const std::exception& error) {
         scores.messages += "fieldline: " + options.suite + ": " + look_name(look) + " scene " + std::to_string(i) +
                            ": " + error.what() + "\n";
         scores.by_size.emplace_back();
+        scores.features_by_size.emplace_back();
         continue;
       }
       scores.by_size.emplace_back(score_segments(truth, segments));
+      scores.features_by_size.push_back(score_features(truth, features));
     }
     return scores;
   };
@@ -203,6 +212,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
                             }
                             Row& row = rows[{static_cast<int>(s), l}];
                             row.score += *scores.by_size[s];
+                            row.features += scores.features_by_size[s];
                             ++row.scenes;
                           }
                           return true;
@@ -219,22 +229,70 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   // No times here: each frame runs cold, right after its scene was rendered. Speed is measured by
   // the benchmarks (bench/), in interleaved runs.
   Table table{{"look", "size", "scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"}, {}};
+  // Field features (fieldline/truth/feature_scoring.hpp): intersections matched by type within
+  // 2.5 % of the image width, ellipses (centre circle, corner arcs) by centre and axes.
+  Table feature_table{{"look", "size", "scenes", "true intersections", "found", "precision", "recall", "error (px)",
+                       "wrong type", "true ellipses", "found", "precision", "recall", "centre error (px)",
+                       "axis error (px)"},
+                      {}};
   Table csv{{"suite", "detector", "look", "size", "scenes", "precision", "recall", "f1", "endpoint_error_px",
-             "fragmentation"},
+             "fragmentation", "true_intersections", "detected_intersections", "intersection_precision",
+             "intersection_recall", "intersection_error_px", "wrong_type", "true_ellipses", "detected_ellipses",
+             "ellipse_precision", "ellipse_recall", "centre_error_px", "axis_error_px"},
             {}};
   for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
       const Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
       const std::string size = std::to_string(suite.sizes[s].first) + "x" + std::to_string(suite.sizes[s].second);
       const std::string look = look_name(suite.looks[l]);
+      const FeatureScore& f = row.features;
       table.rows.push_back({look, size, std::to_string(row.scenes), fixed(row.score.precision(), 3),
                             fixed(row.score.recall(), 3), fixed(row.score.f1(), 3),
                             fixed(row.score.endpoint_error(), 1), fixed(row.score.fragmentation(), 2)});
-      csv.rows.push_back({suite.name, detector_name, look, size, std::to_string(row.scenes),
-                          csv_number(row.score.precision(), 1e-4), csv_number(row.score.recall(), 1e-4),
-                          csv_number(row.score.f1(), 1e-4), csv_number(row.score.endpoint_error(), 0.01),
-                          csv_number(row.score.fragmentation(), 1e-4)});
+      feature_table.rows.push_back(
+          {look, size, std::to_string(row.scenes), std::to_string(f.true_intersections),
+           std::to_string(f.detected_intersections), fixed(f.intersection_precision(), 3),
+           fixed(f.intersection_recall(), 3), fixed(f.intersection_error(), 1), std::to_string(f.wrong_type),
+           std::to_string(f.true_ellipses), std::to_string(f.detected_ellipses), fixed(f.ellipse_precision(), 3),
+           fixed(f.ellipse_recall(), 3), fixed(f.centre_error(), 1), fixed(f.axis_error(), 1)});
+      csv.rows.push_back({suite.name,
+                          detector_name,
+                          look,
+                          size,
+                          std::to_string(row.scenes),
+                          csv_number(row.score.precision(), 1e-4),
+                          csv_number(row.score.recall(), 1e-4),
+                          csv_number(row.score.f1(), 1e-4),
+                          csv_number(row.score.endpoint_error(), 0.01),
+                          csv_number(row.score.fragmentation(), 1e-4),
+                          std::to_string(f.true_intersections),
+                          std::to_string(f.detected_intersections),
+                          csv_number(f.intersection_precision(), 1e-4),
+                          csv_number(f.intersection_recall(), 1e-4),
+                          csv_number(f.intersection_error(), 0.01),
+                          std::to_string(f.wrong_type),
+                          std::to_string(f.true_ellipses),
+                          std::to_string(f.detected_ellipses),
+                          csv_number(f.ellipse_precision(), 1e-4),
+                          csv_number(f.ellipse_recall(), 1e-4),
+                          csv_number(f.centre_error(), 0.01),
+                          csv_number(f.axis_error(), 0.01)});
       nlohmann::json entry = score_to_json(row.score);
+      const auto number = [](double v, double unit) {
+        return std::isfinite(v) ? nlohmann::json(round_to(v, unit)) : nlohmann::json(nullptr);
+      };
+      entry["features"] = {{"true_intersections", f.true_intersections},
+                           {"detected_intersections", f.detected_intersections},
+                           {"intersection_precision", number(f.intersection_precision(), 1e-4)},
+                           {"intersection_recall", number(f.intersection_recall(), 1e-4)},
+                           {"intersection_error_px", number(f.intersection_error(), 0.01)},
+                           {"wrong_type", f.wrong_type},
+                           {"true_ellipses", f.true_ellipses},
+                           {"detected_ellipses", f.detected_ellipses},
+                           {"ellipse_precision", number(f.ellipse_precision(), 1e-4)},
+                           {"ellipse_recall", number(f.ellipse_recall(), 1e-4)},
+                           {"centre_error_px", number(f.centre_error(), 0.01)},
+                           {"axis_error_px", number(f.axis_error(), 0.01)}};
       entry["look"] = look;
       entry["size"] = size;
       entry["scenes"] = row.scenes;
@@ -248,6 +306,8 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   } else {
     out << "suite " << suite.name << ", detector: " << detector_name << "\n\n";
     write_markdown(table, out);
+    out << "\nField features:\n\n";
+    write_markdown(feature_table, out);
   }
   return failures > 0 ? kExitInput : kExitOk;
 }
