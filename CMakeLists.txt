@@ -17,6 +17,11 @@ option(FIELDLINE_WERROR "Treat warnings as errors" ${FIELDLINE_TOP_LEVEL})
 # Off for builds where libpng/TurboJPEG (io) or yaml-cpp (the command) are missing, e.g. arm64
 # cross builds (scripts/test_arm64.sh): the standard-library-only libraries and their tests remain.
 option(FIELDLINE_BUILD_IO "Build fieldline::io (needs libpng and TurboJPEG)" ON)
+# fieldline::video (video files through FFmpeg's libavformat, libavcodec, libswscale, libavutil):
+# AUTO builds it when pkg-config finds them, ON requires them, OFF leaves it out (the command then
+# says "built without video support" for a video input).
+set(FIELDLINE_WITH_VIDEO AUTO CACHE STRING "Build fieldline::video (FFmpeg's libraries): AUTO, ON or OFF")
+set_property(CACHE FIELDLINE_WITH_VIDEO PROPERTY STRINGS AUTO ON OFF)
 option(FIELDLINE_BUILD_CLI "Build the command's code when tools or tests are on (needs CLI11, nlohmann_json, yaml-cpp)" ON)
 # The Python module (python/, pybind11): native top-level builds only. A cross build cannot load it
 # into the host's Python, nor can a sanitizer build (Python itself is not instrumented).
@@ -139,6 +144,32 @@ target_link_libraries(fieldline_io PUBLIC fieldline_core fieldline_geometry PRIV
 fieldline_warnings(fieldline_io)
 endif()
 
+# ---- fieldline::video: video files' frames as Images (FFmpeg, private). --------------------
+if(NOT FIELDLINE_WITH_VIDEO STREQUAL "OFF")
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    foreach(module IN ITEMS avformat avcodec swscale avutil)
+      string(TOUPPER ${module} prefix)
+      pkg_check_modules(${prefix} QUIET IMPORTED_TARGET lib${module})
+    endforeach()
+  endif()
+  if(AVFORMAT_FOUND AND AVCODEC_FOUND AND SWSCALE_FOUND AND AVUTIL_FOUND)
+    add_library(fieldline_video src/video/video_reader.cpp)
+    add_library(fieldline::video ALIAS fieldline_video)
+    set_target_properties(fieldline_video PROPERTIES EXPORT_NAME video OUTPUT_NAME fieldline_video
+                                                     POSITION_INDEPENDENT_CODE ON)
+    target_link_libraries(fieldline_video PUBLIC fieldline_core
+                          PRIVATE PkgConfig::AVFORMAT PkgConfig::AVCODEC PkgConfig::SWSCALE PkgConfig::AVUTIL)
+    fieldline_warnings(fieldline_video)
+    message(STATUS "fieldline: FFmpeg ${AVFORMAT_VERSION} (libavformat) found, building fieldline::video")
+  elseif(FIELDLINE_WITH_VIDEO STREQUAL "ON")
+    message(FATAL_ERROR "FIELDLINE_WITH_VIDEO=ON needs libavformat, libavcodec, libswscale and libavutil (pkg-config; "
+                        "apt-get install libavformat-dev libavcodec-dev libswscale-dev libavutil-dev)")
+  else()
+    message(STATUS "fieldline: FFmpeg's libraries not found, building without video support")
+  endif()
+endif()
+
 # ---- fieldline::config: the files robot code and the command share. -------------------------
 # The params YAML of both modes, camera files (fieldline's, OpenCV's calibration YAML, ROS
 # camera_info), field and suite files, and the renderer's truth and sequence JSON. yaml-cpp stays
@@ -179,6 +210,10 @@ if((FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS) AND FIELDLINE_BUILD_CLI AND 
   set_target_properties(fieldline_cli_support PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_link_libraries(fieldline_cli_support PUBLIC fieldline_config fieldline_io fieldline_truth fieldline_localization
                         CLI11::CLI11 Threads::Threads)
+  if(TARGET fieldline_video)
+    target_link_libraries(fieldline_cli_support PUBLIC fieldline_video)
+    target_compile_definitions(fieldline_cli_support PUBLIC FIELDLINE_HAS_VIDEO=1)
+  endif()
   fieldline_warnings(fieldline_cli_support)
   add_executable(fieldline tools/fieldline/main.cpp)
   target_link_libraries(fieldline PRIVATE fieldline_cli_support)
@@ -201,6 +236,15 @@ if(TARGET fieldline_io)
   fieldline_component(io TARGETS fieldline_io REQUIRES core geometry
                       FIND_STATIC "find_dependency(PNG)" "fieldline_find_pkg_config(TURBOJPEG libturbojpeg)"
                       PKG_CONFIG_PRIVATE libpng libturbojpeg)
+endif()
+if(TARGET fieldline_video)
+  # FFmpeg's libraries are private: a consumer needs them only to link the static archive.
+  fieldline_component(video TARGETS fieldline_video REQUIRES core
+                      FIND_STATIC "fieldline_find_pkg_config(AVFORMAT libavformat)"
+                                  "fieldline_find_pkg_config(AVCODEC libavcodec)"
+                                  "fieldline_find_pkg_config(SWSCALE libswscale)"
+                                  "fieldline_find_pkg_config(AVUTIL libavutil)"
+                      PKG_CONFIG_PRIVATE libavformat libavcodec libswscale libavutil)
 endif()
 if(TARGET fieldline_config)
   # nlohmann_json is in the headers; yaml-cpp is private (needed to link the static archive).

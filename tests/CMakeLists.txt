@@ -193,6 +193,15 @@ if(TARGET fieldline_cli_support)
   target_compile_definitions(test_cli_hardening PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
                              FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   add_dependencies(test_cli_hardening fieldline)
+  if(TARGET fieldline_video)
+    fieldline_test(test_cli_video cli/test_cli_video.cpp)
+    target_link_libraries(test_cli_video PRIVATE fieldline_cli_support fieldline_video)
+    target_compile_definitions(test_cli_video PRIVATE FIELDLINE_EXE="$<TARGET_FILE:fieldline>"
+                               FIELDLINE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+    add_dependencies(test_cli_video fieldline)
+  else()
+    fieldline_skipped_test(cli.video "built without video support (FFmpeg's libraries not found or FIELDLINE_WITH_VIDEO=OFF)")
+  endif()
 endif()
 
 # The code follows .clang-format (scripts/check_format.sh; clang-format-14 from scripts/setup.sh).
@@ -202,4 +211,12 @@ if(FIELDLINE_CLANG_FORMAT)
   set_tests_properties(format.clang_format PROPERTIES ENVIRONMENT "CLANG_FORMAT=${FIELDLINE_CLANG_FORMAT}")
 else()
   fieldline_skipped_test(format.clang_format "clang-format-14 not found")
+endif()
+
+# fieldline::video: clips the tests encode themselves (libavcodec) from rendered frames.
+if(TARGET fieldline_video)
+  fieldline_test(test_video_reader video/test_video_reader.cpp)
+  target_link_libraries(test_video_reader PRIVATE fieldline_video fieldline_truth)
+else()
+  fieldline_skipped_test(video.reader "built without video support (FFmpeg's libraries not found or FIELDLINE_WITH_VIDEO=OFF)")
 endif()

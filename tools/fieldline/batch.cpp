@@ -143,7 +143,7 @@ void Progress::draw(bool final) {
   last_draw_ = now;
   const double elapsed = std::max(now - start_, 1e-9);
   const double rate = static_cast<double>(done_) / elapsed;
-  const double left = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0;
+  const double left = rate > 0 && total_ > done_ ? static_cast<double>(total_ - done_) / rate : 0;
   std::fprintf(stderr, "\r\033[K%s %zu/%zu, %.1f/s, %.0f s left", label_.c_str(), done_, total_, rate, left);
   std::fflush(stderr);
 }

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <cstddef>
 #include <exception>
 #include <map>
@@ -44,6 +46,8 @@ class Progress {
   Progress(std::string label, std::size_t total, bool quiet);
   ~Progress();
   void advance();
+  /// More work found on the way (a video's frame count, known once it is open).
+  void extend(std::size_t more) { total_ += more; }
 
  private:
   void draw(bool final);
@@ -120,6 +124,103 @@ std::size_t run_in_order(std::size_t count, int threads, MakeState make_state, W
       break;
     }
   }
+  for (std::thread& worker : workers) worker.join();
+  return emitted;
+}
+
+/// Like run_in_order, for inputs that come one after another from `next(item)` (a video's frames,
+/// decoded on the calling thread; false = no more): `work(state, item)` runs on `threads` threads
+/// and `emit(result)` on the calling thread in the order of the items. At most 4 items per thread
+/// are decoded ahead, and their `Item`s are recycled (`next` refills one that `work` is done with,
+/// so that buffers are reused). An interruption stops decoding; the items already taken are finished
+/// and emitted. Returns how many were emitted. `work` and `next` must not throw.
+template <typename Item, typename Next, typename MakeState, typename Work, typename Emit>
+std::size_t run_stream_in_order(int threads, Next next, MakeState make_state, Work work, Emit emit) {
+  using State = decltype(make_state());
+  using Result = decltype(work(std::declval<State&>(), std::declval<Item&>()));
+  std::size_t emitted = 0;
+  if (threads <= 1) {
+    State state = make_state();
+    Item item;
+    while (!interrupted() && next(item)) {
+      ++emitted;
+      if (!emit(work(state, item))) break;
+    }
+    return emitted;
+  }
+  const std::size_t window = 4 * static_cast<std::size_t>(threads);
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<std::pair<std::size_t, Item>> queue;  // decoded, waiting for a worker
+  std::vector<Item> spare;                         // done with, to be refilled
+  std::map<std::size_t, Result> ready;
+  std::size_t produced = 0;
+  bool no_more = false, stop = false;
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) {
+    workers.emplace_back([&] {
+      State state = make_state();
+      for (;;) {
+        std::pair<std::size_t, Item> job;
+        {
+          std::unique_lock<std::mutex> lock(mutex);
+          changed.wait(lock, [&] { return stop || !queue.empty() || no_more; });
+          if (stop || queue.empty()) break;
+          job = std::move(queue.front());
+          queue.pop_front();
+        }
+        Result result = work(state, job.second);
+        std::lock_guard<std::mutex> lock(mutex);
+        ready.emplace(job.first, std::move(result));
+        spare.push_back(std::move(job.second));
+        changed.notify_all();
+      }
+    });
+  }
+  std::unique_lock<std::mutex> lock(mutex);
+  for (;;) {
+    if (const auto found = ready.find(emitted); found != ready.end()) {
+      Result result = std::move(found->second);
+      ready.erase(found);
+      lock.unlock();
+      const bool go_on = emit(std::move(result));
+      lock.lock();
+      ++emitted;
+      if (!go_on) break;
+      continue;
+    }
+    if (no_more && emitted == produced) break;
+    if (!no_more && interrupted()) {
+      // Stop after the frames under way: the waiting ones are dropped, never half written.
+      no_more = true;
+      produced -= queue.size();
+      queue.clear();
+      changed.notify_all();
+      continue;
+    }
+    if (!no_more && produced - emitted < window) {
+      Item item;
+      if (!spare.empty()) {
+        item = std::move(spare.back());
+        spare.pop_back();
+      }
+      lock.unlock();
+      const bool got = next(item);
+      lock.lock();
+      if (got) {
+        queue.emplace_back(produced++, std::move(item));
+      } else {
+        no_more = true;
+      }
+      changed.notify_all();
+      continue;
+    }
+    // Waiting for a result; polled, because a signal handler cannot notify the condition variable.
+    changed.wait_for(lock, std::chrono::milliseconds(50));
+  }
+  stop = true;
+  changed.notify_all();
+  lock.unlock();
   for (std::thread& worker : workers) worker.join();
   return emitted;
 }

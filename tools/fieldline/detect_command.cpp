@@ -1,6 +1,8 @@
 #include "detect_command.hpp"
 
+#include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +18,9 @@
 #include "fieldline/config/truth_json.hpp"
 #include "fieldline/debug_figures.hpp"
 #include "fieldline/io/image_file.hpp"
+#ifdef FIELDLINE_HAS_VIDEO
+#include "fieldline/video/video_reader.hpp"
+#endif
 
 namespace fieldline::cli {
 
@@ -153,10 +158,81 @@ int run_config(const ParamFlags& flags, bool markdown, std::ostream& out, std::o
   }
 }
 
+namespace {
+
+// A video frame's place, as the JSON lines give it (the CLI's copy of video::VideoFrame, so that
+// detection code does not depend on whether video support is built).
+struct VideoFrameInfo {
+  long long index = 0;
+  bool has_pts = false;
+  double pts = 0;
+};
+
+// Video files by name: the containers FFmpeg reads that robots' and phones' cameras write. A file
+// named so is a video even when FFmpeg cannot read it (then that is the error, not "unknown
+// image format"); a raw MJPEG stream starts like a JPEG image and is told apart only by its name.
+constexpr const char* kVideoExtensions[] = {".mp4", ".m4v", ".mov", ".mkv", ".webm", ".avi", ".mjpeg", ".mjpg",
+                                            ".mpg", ".mpeg", ".ts", ".m2ts", ".h264", ".264", ".hevc", ".flv",
+                                            ".wmv", ".ogv", ".3gp", ".y4m"};
+
+std::string lower_extension(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
+}
+
+// "--start 120" (a frame index) or "--start 4.5s" (seconds of presentation time).
+struct StartAt {
+  long long index = 0;
+  double seconds = -1;  // < 0: by index
+};
+
+StartAt parse_start(const std::string& text) {
+  StartAt start;
+  if (text.empty()) return start;
+  const bool seconds = text.back() == 's';
+  const std::string number = seconds ? text.substr(0, text.size() - 1) : text;
+  std::size_t used = 0;
+  try {
+    if (seconds) {
+      start.seconds = std::stod(number, &used);
+    } else {
+      start.index = std::stoll(number, &used);
+    }
+  } catch (const std::exception&) {
+    used = std::string::npos;
+  }
+  if (number.empty() || used != number.size() || start.index < 0 || (seconds && !(start.seconds >= 0 && start.seconds <= 1e9))) {
+    throw ConfigError("--start: expected a frame index (120) or seconds (4.5s), got '" + text + "'");
+  }
+  return start;
+}
+
+}  // namespace
+
+bool is_video_input(const std::string& path) {
+  const std::string extension = lower_extension(path);
+  for (const char* known : kVideoExtensions) {
+    if (extension == known) return true;
+  }
+  std::ifstream file(path, std::ios::binary);
+  std::uint8_t head[4096];
+  file.read(reinterpret_cast<char*>(head), sizeof head);
+  const auto size = static_cast<std::size_t>(file.gcount());
+  if (size == 0 || io::sniff_format(head, size) != io::FileFormat::unknown) return false;
+#ifdef FIELDLINE_HAS_VIDEO
+  return video::looks_like_video(head, size);
+#else
+  return false;
+#endif
+}
+
 int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
   DetectorConfig config;
+  StartAt start;
   try {
     config = effective_params(flags);
+    start = parse_start(options.start);
   } catch (const ConfigError& error) {
     err << "fieldline: " << error.what() << "\n";
     return kExitUsage;
@@ -209,14 +285,21 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     return kExitUsage;
   }
   for (const std::string& note : inputs.notes) err << "fieldline: " << note << "\n";
-  const std::vector<std::string>& images = inputs.files;
+  const std::vector<std::string>& files = inputs.files;
+  std::vector<bool> is_video(files.size());
+  std::size_t video_count = 0;
+  for (std::size_t i = 0; i < files.size(); ++i) video_count += (is_video[i] = is_video_input(files[i]));
+  if (options.video_flags_given && video_count == 0) {
+    err << "fieldline: --every, --start and --frames apply to video inputs, and none of the inputs is a video\n";
+    return kExitUsage;
+  }
   const bool paper = config.mode == DetectorMode::paper;
   // Figure names are fixed in input order, so that they do not depend on which thread runs first.
-  std::vector<std::string> stems(images.size());
+  std::vector<std::string> stems(files.size());
   if (!options.debug_dir.empty()) {
     std::map<std::string, int> stems_used;
-    for (std::size_t i = 0; i < images.size(); ++i) {
-      stems[i] = std::filesystem::path(images[i]).stem().string();
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      stems[i] = std::filesystem::path(files[i]).stem().string();
       if (const int seen = stems_used[stems[i]]++; seen > 0) stems[i] += "-" + std::to_string(seen + 1);
     }
   }
@@ -228,11 +311,11 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
   const auto make_worker = [&] {
     return std::make_unique<DetectorSet>(params, config.robust, camera ? &*camera : nullptr);
   };
-  const auto detect_one = [&](std::unique_ptr<DetectorSet>& worker, std::size_t index) {
+  // Detection on one image or video frame (`frame` null for an image file).
+  const auto detect_frame = [&](DetectorSet& worker, const Image& image, const std::string& path,
+                                const std::string& stem, const VideoFrameInfo* frame) {
     Outcome outcome;
-    const std::string& path = images[index];
     try {
-      const Image image = io::read_image(path);
       if (paper && params.detection_lines.origin == RayOrigin::pixel && image.width() >= 2 && image.height() >= 2) {
         // A pixel origin outside the image is the parameter's fault, not the image's.
         try {
@@ -245,23 +328,26 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
         }
       }
       // Serialised whole before writing: a failure cannot leave half an object behind.
+      nlohmann::json object;
       if (paper) {
-        worker->paper.detect(image.view(), worker->paper_result);
-        outcome.line = json_text(result_to_json(path, config, worker->paper_result));
+        worker.paper.detect(image.view(), worker.paper_result);
+        object = result_to_json(path, config, worker.paper_result);
       } else {
-        worker->robust.for_size(image.width(), image.height()).detect(image.view(), worker->robust_result);
-        outcome.line = json_text(result_to_json(path, config, worker->robust_result));
+        worker.robust.for_size(image.width(), image.height()).detect(image.view(), worker.robust_result);
+        object = result_to_json(path, config, worker.robust_result);
       }
+      if (frame) {
+        object["frame"] = frame->index;
+        object["pts"] = frame->has_pts ? nlohmann::json(frame->pts) : nlohmann::json(nullptr);
+      }
+      outcome.line = json_text(object);
       if (!options.debug_dir.empty()) {
         if (paper) {
-          write_figures(debug_dir, stems[index], image, worker->paper_result, params);
+          write_figures(debug_dir, stem, image, worker.paper_result, params);
         } else {
-          write_robust_figures(debug_dir, stems[index], image, worker->robust_result);
+          write_robust_figures(debug_dir, stem, image, worker.robust_result);
         }
       }
-    } catch (const io::ImageFileError& error) {
-      outcome.messages = "fieldline: " + path + ": " + error.what() + "\n";
-      outcome.code = kExitInput;
     } catch (const std::invalid_argument& error) {
       outcome.messages = "fieldline: " + path + ": " + error.what() + "\n";
       outcome.code = kExitInput;
@@ -283,22 +369,128 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     };
     if (rank(code) > rank(exit_code)) exit_code = code;
   };
-  Progress progress("detect", images.size(), options.quiet);
-  const std::size_t emitted = run_in_order(
-      images.size(), worker_count(options.jobs), make_worker, detect_one, [&](std::size_t, Outcome outcome) {
-        progress.advance();
-        err << outcome.messages;
-        note_failure(outcome.code);
-        if (outcome.line.empty()) return true;
-        *json << outcome.line << "\n";
-        json->flush();
-        if (*json) return true;
-        err << "fieldline: " << options.json_path << ": cannot write the JSON output\n";
-        note_failure(kExitOutput);
+  Progress progress("detect", files.size() - video_count, options.quiet);
+  bool output_failed = false;
+  const auto write_outcome = [&](const Outcome& outcome) {
+    progress.advance();
+    err << outcome.messages;
+    note_failure(outcome.code);
+    if (outcome.line.empty()) return true;
+    *json << outcome.line << "\n";
+    json->flush();
+    if (*json) return true;
+    err << "fieldline: " << options.json_path << ": cannot write the JSON output\n";
+    note_failure(kExitOutput);
+    output_failed = true;
+    return false;
+  };
+  const int threads = worker_count(options.jobs);
+  std::size_t results = 0;  // images and frames whose outcome was written
+  // Images run in batches of consecutive image inputs, each video on its own, in input order.
+  for (std::size_t first = 0; first < files.size() && !output_failed && !interrupted();) {
+    if (!is_video[first]) {
+      std::size_t end = first;
+      while (end < files.size() && !is_video[end]) ++end;
+      const auto detect_one = [&](std::unique_ptr<DetectorSet>& worker, std::size_t offset) {
+        const std::size_t index = first + offset;
+        try {
+          const Image image = io::read_image(files[index]);
+          return detect_frame(*worker, image, files[index], stems[index], nullptr);
+        } catch (const io::ImageFileError& error) {
+          Outcome outcome;
+          outcome.messages = "fieldline: " + files[index] + ": " + error.what() + "\n";
+          outcome.code = kExitInput;
+          return outcome;
+        }
+      };
+      results += run_in_order(end - first, threads, make_worker, detect_one,
+                              [&](std::size_t, Outcome outcome) { return write_outcome(outcome); });
+      first = end;
+      continue;
+    }
+    const std::string& path = files[first];
+    const std::string& stem = stems[first];
+    ++first;
+#ifndef FIELDLINE_HAS_VIDEO
+    err << "fieldline: " << path << ": a video file, and this fieldline was built without video support "
+        << "(FFmpeg's libraries; see the README's Video input)\n";
+    note_failure(kExitInput);
+#else
+    std::optional<video::VideoReader> reader;
+    try {
+      video::ReaderOptions reader_options;
+      reader_options.format = PixelFormat::grey8;  // paper mode reads grey
+      if (!paper) {
+        // Robust mode's colour tests read YUV 4:2:2 as directly as RGB, and packing the decoder's
+        // 4:2:0 planes into it is far cheaper than a conversion to RGB.
+        const video::VideoReader probe_size(path, reader_options);
+        reader_options.format = probe_size.info().width % 2 == 0 ? PixelFormat::yuyv8 : PixelFormat::rgb8;
+      }
+      reader.emplace(path, reader_options);
+    } catch (const video::VideoError& error) {
+      err << "fieldline: " << path << ": " << error.what() << "\n";
+      note_failure(kExitInput);
+      continue;
+    }
+    const video::VideoInfo& info = reader->info();
+    long long expected = info.frame_count > 0 ? info.frame_count : std::llround(info.duration * info.fps);
+    expected = std::max(0LL, expected - (start.seconds >= 0 ? std::llround(start.seconds * info.fps) : start.index));
+    expected = (expected + options.every - 1) / options.every;
+    if (options.max_frames > 0) expected = std::min(expected, options.max_frames);
+    progress.extend(static_cast<std::size_t>(expected));
+
+    // Decoding on this thread, one frame ahead of what it hands out; detection on the workers.
+    struct Frame {
+      Image image;
+      VideoFrameInfo info;
+    };
+    std::string damage;
+    long long taken = 0, decoded = 0, first_taken = -1;
+    const auto next_frame = [&](Frame& item) {
+      if (options.max_frames > 0 && taken >= options.max_frames) return false;
+      try {
+        for (;;) {
+          const long long index = decoded;
+          // Frames known by their index to be dropped are decoded (the codec needs them) but not converted.
+          const bool by_index = start.seconds < 0;
+          const bool wanted =
+              first_taken >= 0 ? (index - first_taken) % options.every == 0 : !by_index || index >= start.index;
+          video::VideoFrame frame;
+          if (!(wanted ? reader->read(item.image, frame) : reader->skip(frame))) return false;
+          ++decoded;
+          if (!wanted) continue;
+          if (first_taken < 0) {
+            if (!by_index && !(frame.has_pts && frame.pts >= start.seconds - 1e-9)) continue;
+            first_taken = frame.index;
+          }
+          item.info = {frame.index, frame.has_pts, frame.pts};
+          ++taken;
+          return true;
+        }
+      } catch (const video::VideoError& error) {
+        damage = error.what();
         return false;
-      });
-  if (emitted < images.size() && interrupted()) {
-    err << "fieldline: interrupted after " << emitted << " of " << images.size() << " images; the output holds those\n";
+      }
+    };
+    const auto detect_video_frame = [&](std::unique_ptr<DetectorSet>& worker, Frame& item) {
+      const std::string frame_stem = options.debug_dir.empty() ? std::string() : stem + "_f" + std::to_string(item.info.index);
+      return detect_frame(*worker, item.image, path, frame_stem, &item.info);
+    };
+    results += run_stream_in_order<Frame>(threads, next_frame, make_worker, detect_video_frame,
+                                          [&](Outcome outcome) { return write_outcome(outcome); });
+    if (!damage.empty() && !interrupted() && !output_failed) {
+      err << "fieldline: " << path << ": " << damage << "\n";
+      note_failure(kExitInput);
+    }
+#endif
+  }
+  if (interrupted() && (video_count > 0 || results < files.size())) {
+    if (video_count == 0) {
+      err << "fieldline: interrupted after " << results << " of " << files.size()
+          << " images; the output holds those\n";
+    } else {
+      err << "fieldline: interrupted after " << results << " images and video frames; the output holds those\n";
+    }
     return kExitInterrupted;
   }
   return exit_code;

@@ -46,7 +46,16 @@ struct DetectOptions {
   std::string camera;           ///< robust mode: a pinhole camera file for the expected line widths
   int jobs = 0;                 ///< worker threads; 0 = every core
   bool quiet = false;           ///< no progress line
+  // Video inputs only (a usage error when no input is a video):
+  int every = 1;             ///< every Nth frame of those from `start` on
+  std::string start;         ///< the first frame: an index ("120") or a time in seconds ("4.5s"); empty = 0
+  long long max_frames = 0;  ///< at most this many frames of each video (0 = all); `--frames`
+  bool video_flags_given = false;
 };
+
+/// Whether `path` is read as a video: a video file name extension (.mp4, .mkv, .avi, .mjpeg, ...),
+/// else a container FFmpeg recognises in the first bytes of a file that is not an image.
+bool is_video_input(const std::string& path);
 
 /// Runs detection over every image (folders and numbered patterns expanded), on `jobs` threads with
 /// the output in input order; returns the exit code. JSON goes to `out` (or the file),

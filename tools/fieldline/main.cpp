@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "fieldline: finds the lines of a soccer field in camera images (Ribeiro & Lopes' method) and\n"
       "the robot's pose on the field from them.\n"
-      "Exit codes: 0 ok, 2 usage or config error, 3 an input image failed, 4 internal error,\n"
+      "Exit codes: 0 ok, 2 usage or config error, 3 an input image or video failed, 4 internal error,\n"
       "5 an output could not be written, 130 interrupted (Ctrl-C, SIGTERM).",
       "fieldline"};
   app.set_version_flag("--version", std::string("fieldline ") + fieldline::kVersion);
@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
       "detect", "detect field-line segments in images (robust mode; --mode paper for the paper's method)");
   detect
       ->add_option("images", detect_options.images,
-                   "image files (PGM/PPM, PNG, JPEG), folders (their images in name order) or numbered patterns "
-                   "(frames/%05d.png)")
+                   "image files (PGM/PPM, PNG, JPEG), video files (MP4, MKV, AVI, MJPEG, ...: one JSON line per frame), "
+                   "folders (their images in name order) or numbered patterns (frames/%05d.png)")
       ->required();
   add_param_flags(*detect, detect_flags);
   detect->add_option("--json", detect_options.json_path, "write JSON here, one object per line; - = stdout (default)");
@@ -47,6 +47,20 @@ int main(int argc, char** argv) {
   detect->add_option("--debug-dir", detect_options.debug_dir,
                      "write figures as PNG here (paper mode: the paper's Fig. 3, 4, 5, 8; robust mode: candidates with "
                      "rejection reasons, segments)");
+
+  CLI::Option* every_option =
+      detect
+          ->add_option("--every", detect_options.every,
+                       "video inputs: every Nth frame from --start on (1 = every frame; the others are decoded, "
+                       "not detected)")
+          ->check(CLI::Range(1, 1000000));
+  CLI::Option* start_option = detect->add_option(
+      "--start", detect_options.start,
+      "video inputs: the first frame, by index (120) or presentation time in seconds (4.5s); the frames before "
+      "are decoded, not detected");
+  CLI::Option* frames_option =
+      detect->add_option("--frames", detect_options.max_frames, "video inputs: at most N frames of each video")
+          ->check(CLI::Range(1LL, 1000000000LL));
 
   ParamFlags config_flags;
   bool config_markdown = false;
@@ -85,6 +99,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    detect_options.video_flags_given = every_option->count() + start_option->count() + frames_option->count() > 0;
     if (*detect) return run_detect(detect_options, detect_flags, std::cout, std::cerr);
     if (*config) return run_config(config_flags, config_markdown, std::cout, std::cerr);
     if (*render) return run_render(render_options, std::cout, std::cerr);
