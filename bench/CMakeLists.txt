@@ -33,3 +33,11 @@ fieldline_warnings(fieldline_instruction_count)
 add_executable(fieldline_bench_localization bench_localization.cpp)
 target_link_libraries(fieldline_bench_localization PRIVATE fieldline_localization fieldline_truth benchmark::benchmark)
 fieldline_warnings(fieldline_bench_localization)
+
+# Video input: decoding plus detection of a rendered 640x480 H.264 clip on one core.
+if(TARGET fieldline_video)
+  add_executable(fieldline_bench_video bench_video.cpp)
+  target_link_libraries(fieldline_bench_video PRIVATE fieldline_bench_support fieldline_video)
+  target_include_directories(fieldline_bench_video PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/video_clips.hpp
+  fieldline_warnings(fieldline_bench_video)
+endif()

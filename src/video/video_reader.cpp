@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -337,6 +338,9 @@ VideoReader::VideoReader(const std::string& path, const ReaderOptions& options) 
   State& s = *state_;
   s.options = options;
   int status = avformat_open_input(&s.format, path.c_str(), nullptr, nullptr);
+  if (status == AVERROR(ENOENT) || status == AVERROR(EACCES) || status == AVERROR(EISDIR) || status == AVERROR(EIO)) {
+    throw VideoError("cannot read the file: " + error_text(status));
+  }
   if (status < 0) throw VideoError(with_log("not a video file FFmpeg can read: " + error_text(status)));
   status = avformat_find_stream_info(s.format, nullptr);
   if (status < 0) throw VideoError(with_log("cannot read the streams: " + error_text(status)));

@@ -11,25 +11,40 @@
 
 namespace fieldline::test {
 
-/// `count` rgb8 frames of a robot walking 3 cm per frame across an MSL field of `look`, width x
-/// height, deterministic for `seed`.
-inline std::vector<Image> walking_frames(int count, int width, int height, Look look = Look::noisy,
-                                         std::uint64_t seed = 7) {
+/// A robot walking across an MSL field of `look`, seen by a 0.75 m high camera at width x height;
+/// frame i is the start pose moved `step` metres per frame along the field's x and turned `turn`
+/// radians per frame. Deterministic for `seed`.
+struct WalkingClip {
+  Scene start;
+  double step = 0.03, turn = 0;
+  RenderOptions options;
+  Image frame(int i) const {
+    Scene scene = start;
+    scene.pose.x += step * i;
+    scene.pose.theta += turn * i;
+    return render_scene(scene, options);
+  }
+};
+
+inline WalkingClip walking_clip(int width, int height, Look look = Look::noisy, std::uint64_t seed = 7) {
   PinholeIntrinsics k;
   k.fx = k.fy = 320;
   CameraMount mount;
   mount.height = 0.75;
   mount.pitch = 0.349;
   const PinholeCamera camera = PinholeCamera(k, mount).resized(width, height);
-  SuiteScene start = random_scene(field_preset("msl"), camera, look, seed, 3.0 * (width + height));
-  RenderOptions options;
-  options.supersampling = 1;
+  // A pose with plenty of line in view (3 px of line per pixel of the image's width and height).
+  WalkingClip clip{random_scene(field_preset("msl"), camera, look, seed, 3.0 * (width + height)).scene, 0.03, 0, {}};
+  clip.options.supersampling = 1;
+  return clip;
+}
+
+/// `count` rgb8 frames of walking_clip (3 cm per frame, straight on).
+inline std::vector<Image> walking_frames(int count, int width, int height, Look look = Look::noisy,
+                                         std::uint64_t seed = 7) {
+  const WalkingClip clip = walking_clip(width, height, look, seed);
   std::vector<Image> frames;
-  for (int i = 0; i < count; ++i) {
-    Scene scene = start.scene;
-    scene.pose.x += 0.03 * i;
-    frames.push_back(render_scene(scene, options));
-  }
+  for (int i = 0; i < count; ++i) frames.push_back(clip.frame(i));
   return frames;
 }
 
