@@ -12,6 +12,8 @@
 // own clock (total_us of every frame, a steady clock) over the round's wall time. Decode-only rounds time the
 // reader alone.
 
+#include <time.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,8 +23,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <time.h>
-#include <unistd.h>
 
 #include "bench_support.hpp"
 #include "fieldline/paper_detector.hpp"
@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
     std::vector<std::thread> threads;
     for (unsigned t = 0; t < cores; ++t) {
       threads.emplace_back([&, t] {
-        for (int i = static_cast<int>(t); i < frames; i += static_cast<int>(cores)) rendered[static_cast<std::size_t>(i)] = clip.frame(i);
+        for (int i = static_cast<int>(t); i < frames; i += static_cast<int>(cores))
+          rendered[static_cast<std::size_t>(i)] = clip.frame(i);
       });
     }
     for (std::thread& thread : threads) thread.join();
@@ -115,13 +116,16 @@ int main(int argc, char** argv) {
   }
   const std::vector<std::uint8_t> bytes = encoder.finish();
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("fieldline_bench_video_" + std::to_string(::getpid()) + ".mp4")).string();
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      (std::filesystem::temp_directory_path() / ("fieldline_bench_video_" + std::to_string(::getpid()) + ".mp4"))
+          .string();
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 
-  std::printf("# fieldline_bench_video: %d frames %dx%d, H.264 (libx264 defaults: CRF 23, preset medium), %.0f kB "
-              "(%.1f kB/frame), %d rounds, median\n",
-              frames, width, height, static_cast<double>(bytes.size()) / 1e3,
-              static_cast<double>(bytes.size()) / 1e3 / frames, rounds);
+  std::printf(
+      "# fieldline_bench_video: %d frames %dx%d, H.264 (libx264 defaults: CRF 23, preset medium), %.0f kB "
+      "(%.1f kB/frame), %d rounds, median\n",
+      frames, width, height, static_cast<double>(bytes.size()) / 1e3, static_cast<double>(bytes.size()) / 1e3 / frames,
+      rounds);
   std::printf("# %s\n\n", bench::machine_description().c_str());
   std::printf(
       "| work (one thread) | format | frames/s (CPU time) | ms/frame (CPU) | frames/s (wall) | detector's share |\n"
@@ -143,11 +147,13 @@ int main(int argc, char** argv) {
     std::sort(results.begin(), results.end(),
               [](const Round& a, const Round& b) { return a.cpu_seconds < b.cpu_seconds; });
     const Round& median = results[results.size() / 2];
-    if (median.frames != frames) std::fprintf(stderr, "warning: %ld frames decoded, %d encoded\n", median.frames, frames);
+    if (median.frames != frames)
+      std::fprintf(stderr, "warning: %ld frames decoded, %d encoded\n", median.frames, frames);
     const double fps = static_cast<double>(median.frames) / median.cpu_seconds;
     const char* format = c.format == PixelFormat::grey8 ? "grey8" : c.format == PixelFormat::yuyv8 ? "yuyv8" : "rgb8";
     char share[32] = "-";
-    if (c.work != Work::decode_only) std::snprintf(share, sizeof share, "%.0f %%", 100.0 * median.detector_us / 1e6 / median.seconds);
+    if (c.work != Work::decode_only)
+      std::snprintf(share, sizeof share, "%.0f %%", 100.0 * median.detector_us / 1e6 / median.seconds);
     std::printf("| %s | %s | %.0f | %.3f | %.0f | %s |\n", c.name, format, fps,
                 1e3 * median.cpu_seconds / static_cast<double>(median.frames),
                 static_cast<double>(median.frames) / median.seconds, share);

@@ -207,7 +207,8 @@ struct VideoReader::State {
         check_complete();
         return false;
       }
-      if (status != AVERROR(EAGAIN)) fail("the decoder failed after frame " + std::to_string(next_index) + ": " + error_text(status));
+      if (status != AVERROR(EAGAIN))
+        fail("the decoder failed after frame " + std::to_string(next_index) + ": " + error_text(status));
       if (draining) fail("the decoder wants data after the end of the stream");
       feed();
     }
@@ -234,7 +235,8 @@ struct VideoReader::State {
       const double end = have_last_pts ? last_pts - start_time + frame_time : 0;
       if (end + 1.5 * frame_time < info.duration) {
         char text[200];
-        std::snprintf(text, sizeof text, "truncated: the stream ends after %lld frames (%.3f s) of the %.3f s the container gives",
+        std::snprintf(text, sizeof text,
+                      "truncated: the stream ends after %lld frames (%.3f s) of the %.3f s the container gives",
                       static_cast<long long>(next_index), end, info.duration);
         fail(text);
       }
@@ -374,7 +376,8 @@ VideoReader::VideoReader(const std::string& path, const ReaderOptions& options) 
   // Damage is an error, not something to conceal: the detector would see smeared frames.
   s.codec->err_recognition |= AV_EF_EXPLODE;
   status = avcodec_open2(s.codec, decoder, nullptr);
-  if (status < 0) throw VideoError(with_log("cannot open the " + std::string(decoder->name) + " decoder: " + error_text(status)));
+  if (status < 0)
+    throw VideoError(with_log("cannot open the " + std::string(decoder->name) + " decoder: " + error_text(status)));
   s.packet = av_packet_alloc();
   s.frame = av_frame_alloc();
   if (!s.packet || !s.frame) throw std::bad_alloc();
@@ -467,46 +470,47 @@ struct VideoEncoder::State {
   }
 
 #if LIBAVFORMAT_VERSION_MAJOR >= 61
-  static int write(void* opaque, const std::uint8_t* data, int size) {
+  static int write(void* opaque, const std::uint8_t* data, int size){
 #else
   static int write(void* opaque, std::uint8_t* data, int size) {
 #endif
-    State& s = *static_cast<State*>(opaque);
-    const std::size_t end = static_cast<std::size_t>(s.position) + static_cast<std::size_t>(size);
-    if (end > s.bytes.size()) s.bytes.resize(end);
-    std::memcpy(s.bytes.data() + s.position, data, static_cast<std::size_t>(size));
-    s.position = static_cast<std::int64_t>(end);
-    return size;
-  }
+      State& s = *static_cast<State*>(opaque);
+  const std::size_t end = static_cast<std::size_t>(s.position) + static_cast<std::size_t>(size);
+  if (end > s.bytes.size()) s.bytes.resize(end);
+  std::memcpy(s.bytes.data() + s.position, data, static_cast<std::size_t>(size));
+  s.position = static_cast<std::int64_t>(end);
+  return size;
+}
 
-  static std::int64_t seek(void* opaque, std::int64_t offset, int whence) {
-    State& s = *static_cast<State*>(opaque);
-    const auto size = static_cast<std::int64_t>(s.bytes.size());
-    if (whence == AVSEEK_SIZE) return size;
-    std::int64_t target = offset;
-    switch (whence & ~AVSEEK_FORCE) {
-      case SEEK_SET: break;
-      case SEEK_CUR: target += s.position; break;
-      case SEEK_END: target += size; break;
-      default: return AVERROR(EINVAL);
-    }
-    if (target < 0) return AVERROR(EINVAL);
-    s.position = target;
-    return target;
+static std::int64_t
+seek(void* opaque, std::int64_t offset, int whence) {
+  State& s = *static_cast<State*>(opaque);
+  const auto size = static_cast<std::int64_t>(s.bytes.size());
+  if (whence == AVSEEK_SIZE) return size;
+  std::int64_t target = offset;
+  switch (whence & ~AVSEEK_FORCE) {
+    case SEEK_SET: break;
+    case SEEK_CUR: target += s.position; break;
+    case SEEK_END: target += size; break;
+    default: return AVERROR(EINVAL);
   }
+  if (target < 0) return AVERROR(EINVAL);
+  s.position = target;
+  return target;
+}
 
-  void write_packets() {
-    for (;;) {
-      const int status = avcodec_receive_packet(codec, packet);
-      if (status == AVERROR(EAGAIN) || status == AVERROR_EOF) return;
-      if (status < 0) throw VideoError("encoding failed: " + error_text(status));
-      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
-      packet->stream_index = stream->index;
-      const int written = av_interleaved_write_frame(format, packet);  // takes the packet's data
-      if (written < 0) throw VideoError("muxing failed: " + error_text(written));
-    }
+void write_packets() {
+  for (;;) {
+    const int status = avcodec_receive_packet(codec, packet);
+    if (status == AVERROR(EAGAIN) || status == AVERROR_EOF) return;
+    if (status < 0) throw VideoError("encoding failed: " + error_text(status));
+    av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
+    packet->stream_index = stream->index;
+    const int written = av_interleaved_write_frame(format, packet);  // takes the packet's data
+    if (written < 0) throw VideoError("muxing failed: " + error_text(written));
   }
-};
+}
+};  // namespace fieldline::video
 
 VideoEncoder::VideoEncoder(int width, int height, const EncodeOptions& options) : state_(std::make_unique<State>()) {
   // Wider than the readers' caps, so that tests can make files the reader must refuse.
@@ -580,7 +584,8 @@ VideoEncoder::VideoEncoder(int width, int height, const EncodeOptions& options) 
   }
   s.format->pb = s.io;
   const int header = avformat_write_header(s.format, nullptr);
-  if (header < 0) throw VideoError(with_log("cannot write the " + options.container + " header: " + error_text(header)));
+  if (header < 0)
+    throw VideoError(with_log("cannot write the " + options.container + " header: " + error_text(header)));
   s.frame = av_frame_alloc();
   s.packet = av_packet_alloc();
   if (!s.frame || !s.packet) throw std::bad_alloc();
@@ -598,7 +603,8 @@ void VideoEncoder::add(const ImageView& image) {
   State& s = *state_;
   if (s.finished) throw std::invalid_argument("VideoEncoder::add after finish");
   // Not validate_image: the encoder takes frames over the detectors' caps (see the constructor).
-  if (!image.data || image.stride < static_cast<std::ptrdiff_t>(image.width) * (image.format == PixelFormat::rgb8 ? 3 : 1)) {
+  if (!image.data ||
+      image.stride < static_cast<std::ptrdiff_t>(image.width) * (image.format == PixelFormat::rgb8 ? 3 : 1)) {
     throw std::invalid_argument("VideoEncoder::add: no pixels, or a stride shorter than a row");
   }
   if (image.width != s.width || image.height != s.height) {
@@ -615,8 +621,8 @@ void VideoEncoder::add(const ImageView& image) {
                                  nullptr, nullptr);
     if (!s.sws) throw VideoError("cannot convert frames to the encoder's pixel format");
     const int range = s.codec->color_range == AVCOL_RANGE_JPEG ? 1 : 0;
-    sws_setColorspaceDetails(s.sws, sws_getCoefficients(SWS_CS_ITU601), 1, sws_getCoefficients(SWS_CS_ITU601), range,
-                             0, 1 << 16, 1 << 16);
+    sws_setColorspaceDetails(s.sws, sws_getCoefficients(SWS_CS_ITU601), 1, sws_getCoefficients(SWS_CS_ITU601), range, 0,
+                             1 << 16, 1 << 16);
     s.sws_source = image.format;
   }
   if (av_frame_make_writable(s.frame) < 0) throw std::bad_alloc();

@@ -94,7 +94,8 @@ TEST_F(VideoCli, EveryStartAndFramesChooseTheFrames) {
   EXPECT_EQ(past.out, "");
   // A chosen frame's line is the one the full run gives for it.
   const std::vector<nlohmann::json> all = json_lines(run("detect --mode paper " + path("clip.mkv")).out);
-  const std::vector<nlohmann::json> some = json_lines(run("detect --mode paper " + path("clip.mkv") + " --start 7 --frames 1").out);
+  const std::vector<nlohmann::json> some =
+      json_lines(run("detect --mode paper " + path("clip.mkv") + " --start 7 --frames 1").out);
   ASSERT_EQ(some.size(), 1u);
   EXPECT_EQ(some[0]["segments"], all[7]["segments"]);
 }
@@ -109,7 +110,8 @@ TEST_F(VideoCli, BadVideoFlagsAreUsageErrors) {
 }
 
 TEST_F(VideoCli, ATruncatedVideoGivesItsFramesBeforeTheDamageThenTheErrorAndTheOtherInputs) {
-  write_bytes("half.mkv", std::vector<std::uint8_t>(clip_.begin(), clip_.begin() + static_cast<std::ptrdiff_t>(clip_.size() / 2)));
+  write_bytes("half.mkv",
+              std::vector<std::uint8_t>(clip_.begin(), clip_.begin() + static_cast<std::ptrdiff_t>(clip_.size() / 2)));
   write_bytes("after.png", io::encode_png(frames_[0].view()));
   const CliRun r = run("detect " + path("half.mkv") + " " + path("after.png"));
   EXPECT_EQ(r.exit_code, 3) << r.err;
@@ -140,7 +142,8 @@ TEST_F(VideoCli, AVideoWithoutAVideoNameIsRecognisedByItsContent) {
 }
 
 TEST_F(VideoCli, TwoJobsWriteWhatOneWrites) {
-  write_bytes("half.mkv", std::vector<std::uint8_t>(clip_.begin(), clip_.begin() + static_cast<std::ptrdiff_t>(clip_.size() * 2 / 3)));
+  write_bytes("half.mkv", std::vector<std::uint8_t>(clip_.begin(),
+                                                    clip_.begin() + static_cast<std::ptrdiff_t>(clip_.size() * 2 / 3)));
   write_bytes("still.png", io::encode_png(frames_[3].view()));
   for (const std::string mode : {"paper", "robust"}) {
     const std::string args = "detect --mode " + mode + " " + path("clip.mkv") + " " + path("still.png") + " " +
@@ -176,8 +179,8 @@ TEST_F(VideoCli, CtrlCStopsAfterTheCurrentFramesWithWholeLinesAndExitCode130) {
     std::filesystem::remove(out);
     std::filesystem::remove_all(dir_ / "figures");
     const std::string command = "( " + std::string(FIELDLINE_EXE) + " detect -j " + std::to_string(jobs) + " " +
-                                path("long.avi") + " --debug-dir " + path("figures") + " --json " + out + " 2> " +
-                                err + " & pid=$!; for i in $(seq 600); do [ -s " + out +
+                                path("long.avi") + " --debug-dir " + path("figures") + " --json " + out + " 2> " + err +
+                                " & pid=$!; for i in $(seq 600); do [ -s " + out +
                                 " ] && break; sleep 0.05; done; kill -INT $pid; wait $pid; echo $? > " + status_file +
                                 " )";
     ASSERT_EQ(std::system(command.c_str()), 0);

@@ -3,13 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "fieldline/paper_detector.hpp"
@@ -26,16 +26,16 @@ using video::VideoReader;
 class Video : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("fieldline_video_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("fieldline_video_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
 
   std::string write(const std::string& name, const std::vector<std::uint8_t>& bytes, std::size_t size) const {
     const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
     return path;
   }
   std::string write(const std::string& name, const std::vector<std::uint8_t>& bytes) const {
@@ -120,8 +120,7 @@ TEST_F(Video, GreyAndYuyvAreFullRangeLikeTheImageFormats) {
 
 TEST_F(Video, DetectionOnDecodedFramesMatchesTheSourceFrames) {
   const std::vector<Image> frames = test::walking_frames(6, 320, 240, Look::clean);
-  const std::string path =
-      write("walk.mp4", test::encode_clip(frames, test::clip_options("mp4", "libx264")));
+  const std::string path = write("walk.mp4", test::encode_clip(frames, test::clip_options("mp4", "libx264")));
   // Robust segments: the length of the source segments that decoded segments on the same line (both
   // ends within 2 px of it) cover, and the other way round. Where a run of stripes ends moves along
   // a line with the compression noise; across it, it must not.
@@ -130,7 +129,9 @@ TEST_F(Video, DetectionOnDecodedFramesMatchesTheSourceFrames) {
     for (const RobustSegment& s : from) {
       const double dx = s.end.x - s.start.x, dy = s.end.y - s.start.y, l = std::hypot(dx, dy);
       length += l;
-      const auto across = [&](SubpixelPoint p) { return std::abs((p.x - s.start.x) * dy - (p.y - s.start.y) * dx) / l; };
+      const auto across = [&](SubpixelPoint p) {
+        return std::abs((p.x - s.start.x) * dy - (p.y - s.start.y) * dx) / l;
+      };
       const auto along = [&](SubpixelPoint p) { return ((p.x - s.start.x) * dx + (p.y - s.start.y) * dy) / l; };
       double best = 0;
       for (const RobustSegment& t : by) {
@@ -225,13 +226,17 @@ TEST_F(Video, ACorruptPacketStopsAfterTheFramesBeforeIt) {
   std::vector<std::uint8_t> bytes = test::encode_clip(frames, test::clip_options("avi", "mjpeg"));
   // Frame 8's JPEG data overwritten (AVI's chunks are in frame order, after "movi").
   const std::string movi = "movi";
-  std::size_t at = static_cast<std::size_t>(std::search(bytes.begin(), bytes.end(), movi.begin(), movi.end()) - bytes.begin());
+  std::size_t at =
+      static_cast<std::size_t>(std::search(bytes.begin(), bytes.end(), movi.begin(), movi.end()) - bytes.begin());
   for (int seen = 0; seen <= 8; ++seen) {
-    for (++at; at + 4 < bytes.size() && !(bytes[at] == '0' && bytes[at + 1] == '0' && bytes[at + 2] == 'd' && bytes[at + 3] == 'c');) ++at;
+    for (++at; at + 4 < bytes.size() &&
+               !(bytes[at] == '0' && bytes[at + 1] == '0' && bytes[at + 2] == 'd' && bytes[at + 3] == 'c');)
+      ++at;
   }
   ASSERT_LT(at + 600, bytes.size());
   // The JPEG's markers (start of image, tables) after the chunk's 8-byte header: undecodable.
-  std::fill(bytes.begin() + static_cast<std::ptrdiff_t>(at + 8), bytes.begin() + static_cast<std::ptrdiff_t>(at + 200), 0);
+  std::fill(bytes.begin() + static_cast<std::ptrdiff_t>(at + 8), bytes.begin() + static_cast<std::ptrdiff_t>(at + 200),
+            0);
   const std::string path = write("corrupt.avi", bytes);
   VideoReader reader(path);
   Image image;

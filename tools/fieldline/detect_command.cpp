@@ -171,9 +171,9 @@ struct VideoFrameInfo {
 // Video files by name: the containers FFmpeg reads that robots' and phones' cameras write. A file
 // named so is a video even when FFmpeg cannot read it (then that is the error, not "unknown
 // image format"); a raw MJPEG stream starts like a JPEG image and is told apart only by its name.
-constexpr const char* kVideoExtensions[] = {".mp4", ".m4v", ".mov", ".mkv", ".webm", ".avi", ".mjpeg", ".mjpg",
-                                            ".mpg", ".mpeg", ".ts", ".m2ts", ".h264", ".264", ".hevc", ".flv",
-                                            ".wmv", ".ogv", ".3gp", ".y4m"};
+constexpr const char* kVideoExtensions[] = {".mp4",  ".m4v", ".mov",  ".mkv", ".webm", ".avi",  ".mjpeg",
+                                            ".mjpg", ".mpg", ".mpeg", ".ts",  ".m2ts", ".h264", ".264",
+                                            ".hevc", ".flv", ".wmv",  ".ogv", ".3gp",  ".y4m"};
 
 std::string lower_extension(const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
@@ -202,7 +202,8 @@ StartAt parse_start(const std::string& text) {
   } catch (const std::exception&) {
     used = std::string::npos;
   }
-  if (number.empty() || used != number.size() || start.index < 0 || (seconds && !(start.seconds >= 0 && start.seconds <= 1e9))) {
+  if (number.empty() || used != number.size() || start.index < 0 ||
+      (seconds && !(start.seconds >= 0 && start.seconds <= 1e9))) {
     throw ConfigError("--start: expected a frame index (120) or seconds (4.5s), got '" + text + "'");
   }
   return start;
@@ -473,7 +474,8 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
       }
     };
     const auto detect_video_frame = [&](std::unique_ptr<DetectorSet>& worker, Frame& item) {
-      const std::string frame_stem = options.debug_dir.empty() ? std::string() : stem + "_f" + std::to_string(item.info.index);
+      const std::string frame_stem =
+          options.debug_dir.empty() ? std::string() : stem + "_f" + std::to_string(item.info.index);
       return detect_frame(*worker, item.image, path, frame_stem, &item.info);
     };
     results += run_stream_in_order<Frame>(threads, next_frame, make_worker, detect_video_frame,

@@ -28,9 +28,10 @@ int main(int argc, char** argv) {
   CLI::App* detect = app.add_subcommand(
       "detect", "detect field-line segments in images (robust mode; --mode paper for the paper's method)");
   detect
-      ->add_option("images", detect_options.images,
-                   "image files (PGM/PPM, PNG, JPEG), video files (MP4, MKV, AVI, MJPEG, ...: one JSON line per frame), "
-                   "folders (their images in name order) or numbered patterns (frames/%05d.png)")
+      ->add_option(
+          "images", detect_options.images,
+          "image files (PGM/PPM, PNG, JPEG), video files (MP4, MKV, AVI, MJPEG, ...: one JSON line per frame), "
+          "folders (their images in name order) or numbered patterns (frames/%05d.png)")
       ->required();
   add_param_flags(*detect, detect_flags);
   detect->add_option("--json", detect_options.json_path, "write JSON here, one object per line; - = stdout (default)");
