@@ -130,6 +130,7 @@ TEST_F(VideoCli, ATruncatedVideoGivesItsFramesBeforeTheDamageThenTheErrorAndTheO
 TEST_F(VideoCli, AFileNamedLikeAVideoThatIsNotOneIsAnInputError) {
   write_text("notes.mp4", "these are notes, not a video\n");
   expect_one_line_error("detect " + path("notes.mp4"), 3, path("notes.mp4") + ": not a video file FFmpeg can read");
+  expect_one_line_error("detect " + path("missing.mp4"), 3, path("missing.mp4") + ": cannot read the file");
   write_bytes("empty.mkv", {});
   expect_one_line_error("detect " + path("empty.mkv"), 3, path("empty.mkv") + ": ");
 }
