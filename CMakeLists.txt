@@ -238,13 +238,16 @@ if(TARGET fieldline_io)
                       PKG_CONFIG_PRIVATE libpng libturbojpeg)
 endif()
 if(TARGET fieldline_video)
-  # FFmpeg's libraries are private: a consumer needs them only to link the static archive.
+  # FFmpeg's libraries are private: a consumer needs them only to link the static archive. In
+  # fieldline.pc they are plain Libs.private flags, not Requires.private: Debian's FFmpeg .pc files
+  # list, for --static, the archives of every codec library (libgme, libopenmpt, ...), which are
+  # not installed, so `pkg-config --static --libs fieldline` would fail for every consumer.
   fieldline_component(video TARGETS fieldline_video REQUIRES core
                       FIND_STATIC "fieldline_find_pkg_config(AVFORMAT libavformat)"
                                   "fieldline_find_pkg_config(AVCODEC libavcodec)"
                                   "fieldline_find_pkg_config(SWSCALE libswscale)"
                                   "fieldline_find_pkg_config(AVUTIL libavutil)"
-                      PKG_CONFIG_PRIVATE libavformat libavcodec libswscale libavutil)
+                      LIBS_PRIVATE -lavformat -lavcodec -lswscale -lavutil)
 endif()
 if(TARGET fieldline_config)
   # nlohmann_json is in the headers; yaml-cpp is private (needed to link the static archive).

@@ -2,14 +2,16 @@
 #
 # fieldline_component(<name> TARGETS <target>... [REQUIRES <component>...]
 #                     [FIND <line>...] [FIND_STATIC <line>...]
-#                     [PKG_CONFIG <module>...] [PKG_CONFIG_PRIVATE <module>...])
+#                     [PKG_CONFIG <module>...] [PKG_CONFIG_PRIVATE <module>...]
+#                     [LIBS_PRIVATE <flag>...])
 #   Installs the targets with their own export set, fieldline-<name>-targets.cmake, which
 #   fieldlineConfig.cmake loads only when <name>, or a component that REQUIRES it, is asked for.
 #   FIND lines run in the package config just before that (find_dependency(...) for a public
 #   dependency); FIND_STATIC lines only when the component's libraries are static archives (their
 #   private dependencies are then needed at link time). PKG_CONFIG / PKG_CONFIG_PRIVATE are
 #   pkg-config modules for fieldline.pc's Requires / Requires.private (the private ones only for
-#   static archives). Call it in dependency order: a component after those it REQUIRES.
+#   static archives); LIBS_PRIVATE are plain -l flags for fieldline.pc's Libs.private (static
+#   archives only), for a dependency whose own .pc files cannot be used with --static. Call it in dependency order: a component after those it REQUIRES.
 #   Adding a component is one call, e.g. (fieldline::config: nlohmann_json public, yaml-cpp private)
 #     fieldline_component(config TARGETS fieldline_config REQUIRES core geometry
 #                         FIND "find_dependency(nlohmann_json 3)" FIND_STATIC "find_dependency(yaml-cpp)"
@@ -29,7 +31,7 @@ set(FIELDLINE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fieldline)
 set(FIELDLINE_PACKAGING_DIR ${CMAKE_CURRENT_LIST_DIR})
 
 function(fieldline_component name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "TARGETS;REQUIRES;FIND;FIND_STATIC;PKG_CONFIG;PKG_CONFIG_PRIVATE")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "TARGETS;REQUIRES;FIND;FIND_STATIC;PKG_CONFIG;PKG_CONFIG_PRIVATE;LIBS_PRIVATE")
   get_property(known GLOBAL PROPERTY FIELDLINE_COMPONENTS)
   foreach(required IN LISTS arg_REQUIRES)
     if(NOT required IN_LIST known)
@@ -61,6 +63,7 @@ function(fieldline_component name)
   if(static)
     list(APPEND find ${arg_FIND_STATIC})
     set_property(GLOBAL APPEND PROPERTY FIELDLINE_PC_REQUIRES_PRIVATE ${arg_PKG_CONFIG_PRIVATE})
+    set_property(GLOBAL APPEND PROPERTY FIELDLINE_PC_LIBS_PRIVATE ${arg_LIBS_PRIVATE})
   endif()
   set_property(GLOBAL APPEND PROPERTY FIELDLINE_PC_REQUIRES ${arg_PKG_CONFIG})
   set(dependencies ${PROJECT_BINARY_DIR}/package/fieldline-${name}-dependencies.cmake)
@@ -122,6 +125,8 @@ function(fieldline_install_package)
   get_property(requires_private GLOBAL PROPERTY FIELDLINE_PC_REQUIRES_PRIVATE)
   list(REMOVE_DUPLICATES requires_private)
   string(REPLACE ";" " " FIELDLINE_PC_REQUIRES_PRIVATE "${requires_private}")
+  get_property(libs_private GLOBAL PROPERTY FIELDLINE_PC_LIBS_PRIVATE)
+  string(REPLACE ";" " " FIELDLINE_PC_LIBS_PRIVATE "${libs_private}")
   configure_file(${FIELDLINE_PACKAGING_DIR}/fieldline.pc.in ${PROJECT_BINARY_DIR}/package/fieldline.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/package/fieldline.pc DESTINATION ${pc_dir})
 

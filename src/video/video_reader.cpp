@@ -438,7 +438,11 @@ bool looks_like_video(const std::uint8_t* bytes, std::size_t size) {
   const AVInputFormat* format = av_probe_input_format3(&probe, 1, &score);
   // A container's signature (ftyp, EBML, RIFF AVI, ...) scores the maximum; weak guesses from
   // arbitrary bytes (MP3 frame sync, raw streams) score far lower.
-  return format != nullptr && score > AVPROBE_SCORE_MAX / 2;
+  if (format == nullptr || score <= AVPROBE_SCORE_MAX / 2) return false;
+  // FFmpeg reads still images too (its image2 demuxers: png_pipe, gif, ...): those are not videos.
+  const std::string name = format->name;
+  return name.find("_pipe") == std::string::npos && name.rfind("image2", 0) != 0 && name != "gif" && name != "apng" &&
+         name != "ico";
 }
 
 // ---- VideoEncoder --------------------------------------------------------------------------

@@ -308,6 +308,8 @@ TEST_F(Video, ContainersAreRecognisedByTheirFirstBytes) {
   }
   const std::string text = "just some text, not a video at all\n";
   EXPECT_FALSE(video::looks_like_video(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  const std::string gif = "GIF89a and then some";  // an image FFmpeg reads too
+  EXPECT_FALSE(video::looks_like_video(reinterpret_cast<const std::uint8_t*>(gif.data()), gif.size()));
   std::vector<std::uint8_t> noise(4096);
   for (std::size_t i = 0; i < noise.size(); ++i) noise[i] = static_cast<std::uint8_t>((i * 2654435761u) >> 13);
   EXPECT_FALSE(video::looks_like_video(noise.data(), noise.size()));

@@ -89,8 +89,10 @@ class VideoReader {
   std::unique_ptr<State> state_;
 };
 
-/// True when FFmpeg recognises a container in the first bytes of a file (the header alone, with
-/// no help from the file's name), e.g. for telling video files from images in a list of inputs.
+/// True when FFmpeg recognises a video container in the first bytes of a file (the header alone,
+/// with no help from the file's name), e.g. for telling video files from images in a list of
+/// inputs. Still-image formats FFmpeg also reads (PNG, JPEG, GIF, ... through its image
+/// demuxers) are not videos.
 bool looks_like_video(const std::uint8_t* bytes, std::size_t size);
 
 struct EncodeOptions {
