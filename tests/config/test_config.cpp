@@ -251,14 +251,14 @@ TEST_F(ConfigFiles, DetectedFeaturesRoundTripThroughTheResultJson) {
       config::json_text(config::result_to_json("a.png", config::DetectorConfig{}, result)));  // through text
   EXPECT_FALSE(json["segments"][0].contains("circle"));
   EXPECT_EQ(json["segments"][1]["circle"], 0);
-  EXPECT_DOUBLE_EQ(json["features"]["ellipses"][0]["coverage"].get<double>(), 0.944);
+  EXPECT_DOUBLE_EQ(json["features"]["ellipses"][0]["coverage"].get<double>(), 0.9444);  // 34 / 36, to 4 digits
   const FieldFeatures back = config::features_from_json(json, "a.json");
   ASSERT_EQ(back.ellipses.size(), 1u);
   EXPECT_DOUBLE_EQ(back.ellipses[0].centre.x, 320.25);
   EXPECT_DOUBLE_EQ(back.ellipses[0].centre.y, 140.5);
-  EXPECT_DOUBLE_EQ(back.ellipses[0].semi_major, 200.125);
+  EXPECT_DOUBLE_EQ(back.ellipses[0].semi_major, 200.13);  // pixels to 0.01
   EXPECT_DOUBLE_EQ(back.ellipses[0].semi_minor, 40.5);
-  EXPECT_NEAR(back.ellipses[0].angle, 0.25, 1e-4);  // written in degrees to 0.001
+  EXPECT_NEAR(back.ellipses[0].angle, 0.25, 1e-4);  // written in degrees to 0.01
   EXPECT_EQ(back.ellipses[0].points, 90);
   EXPECT_EQ(back.ellipses[0].chords, 1);
   EXPECT_EQ(back.ellipses[0].arc_bins, e.arc_bins);

@@ -231,14 +231,32 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   Table table{{"look", "size", "scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"}, {}};
   // Field features (fieldline/truth/feature_scoring.hpp): intersections matched by type within
   // 2.5 % of the image width, ellipses (centre circle, corner arcs) by centre and axes.
-  Table feature_table{{"look", "size", "scenes", "true intersections", "found", "precision", "recall", "error (px)",
-                       "wrong type", "true ellipses", "found", "precision", "recall", "centre error (px)",
-                       "axis error (px)"},
-                      {}};
-  Table csv{{"suite", "detector", "look", "size", "scenes", "precision", "recall", "f1", "endpoint_error_px",
-             "fragmentation", "true_intersections", "detected_intersections", "intersection_precision",
-             "intersection_recall", "intersection_error_px", "wrong_type", "true_ellipses", "detected_ellipses",
-             "ellipse_precision", "ellipse_recall", "centre_error_px", "axis_error_px"},
+  Table feature_table{
+      {"look", "size", "scenes", "true intersections", "found", "precision", "recall", "error (px)", "wrong type",
+       "true ellipses", "found", "precision", "recall", "centre error (px)", "axis error (px)"},
+      {}};
+  Table csv{{"suite",
+             "detector",
+             "look",
+             "size",
+             "scenes",
+             "precision",
+             "recall",
+             "f1",
+             "endpoint_error_px",
+             "fragmentation",
+             "true_intersections",
+             "detected_intersections",
+             "intersection_precision",
+             "intersection_recall",
+             "intersection_error_px",
+             "wrong_type",
+             "true_ellipses",
+             "detected_ellipses",
+             "ellipse_precision",
+             "ellipse_recall",
+             "centre_error_px",
+             "axis_error_px"},
             {}};
   for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
