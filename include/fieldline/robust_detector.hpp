@@ -24,6 +24,8 @@
 // Degenerate input: images smaller than 8x8 give an empty result. Output coordinates are pixel
 // centres of the painted line's centre line.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -141,11 +143,26 @@ struct RobustSegment {
   double confidence = 0;  ///< in [0, 1]: from support and fit residual
 };
 
+/// Robust mode's stages, in the order RobustDetector::detect() runs them.
+enum class RobustStage : std::uint8_t {
+  read_columns,       ///< the vertical scan lines' signal and colours (grey: every scan line), smoothed
+  field_boundary,     ///< the top of the carpet in each column, and their lower convex hull
+  carpet_statistics,  ///< the carpet's gradient noise (the adaptive trigger) and greenness
+  read_rows,          ///< the other scan lines, those above the boundary skipped
+  candidates,         ///< two-sided stripes and their tests
+  grouping,           ///< hypotheses, fits and splits at gaps: collinear pieces
+  merging,            ///< pieces merged across gaps into the segments, by support
+  count
+};
+inline constexpr std::size_t kRobustStageCount = static_cast<std::size_t>(RobustStage::count);
+const char* robust_stage_name(RobustStage stage);
+
 struct RobustTimings {
   double scan_us = 0;        ///< reading scan lines, boundary, trigger
-  double candidates_us = 0;  ///< stripes and their tests
+  double candidates_us = 0;  ///< the other scan lines, stripes and their tests
   double grouping_us = 0;    ///< hypotheses, fits, merging
   double total_us = 0;
+  std::array<double, kRobustStageCount> stage_us{};  ///< by RobustStage
 };
 
 struct RobustResult {

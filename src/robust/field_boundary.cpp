@@ -11,12 +11,10 @@ int column_boundary(const PixelColour* colours, int count, int run_limit) {
   int top_green = -1, run = 0;
   for (int i = 0; i < count; ++i) {
     const PixelColour& c = colours[i];
-    const bool green = c.greenness > 8 && c.greenness * 4 > c.chroma;  // clearly greener than red and blue
-    const bool white = c.chroma < 40 && c.luma > 120;                  // lines are part of the carpet
-    if (green) {
+    if (is_carpet_green(c)) {
       top_green = i;
       run = 0;
-    } else if (!white && top_green >= 0 && ++run >= run_limit) {
+    } else if (!is_line_white(c) && top_green >= 0 && ++run >= run_limit) {  // lines are part of the carpet
       // Only after the carpet began: the bottom rows may be off it (the robot's own body, a
       // vignetted, colourless corner) without ending it.
       break;

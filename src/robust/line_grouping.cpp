@@ -16,7 +16,19 @@ namespace fieldline::robust {
 
 namespace {
 
-constexpr int kCell = 16;
+// Side of the grid cells that index the candidates, px: a few scan-line spacings, so that a
+// line's band crosses few cells and a cell holds few candidates.
+constexpr int kGridCell = 16;
+// A seed is tried only if its neighbourhood (this many cells each way) holds this many agreeing
+// free candidates, itself included (or min_support, if smaller): most failing seeds are isolated.
+constexpr int kSeedNeighbourhoodCells = 2;
+constexpr std::size_t kSeedNeighbourhoodSupport = 3;
+// Least-squares refits of a hypothesis, each on the inliers of the previous fit.
+constexpr int kRefits = 2;
+// A segment's confidence: (1 - exp(-support / kConfidenceSupport)) * exp(-rms / kConfidenceRms_px),
+// i.e. near 1 from about 3 x 8 candidates on and a fit residual well below 1.5 px.
+constexpr double kConfidenceSupport = 8.0;
+constexpr double kConfidenceRmsPx = 1.5;
 constexpr double kPi = 3.14159265358979323846;
 
 struct Line {
@@ -46,55 +58,101 @@ Line fit(const std::vector<LineCandidate>& c, const std::vector<std::uint32_t>& 
   return line;
 }
 
-}  // namespace
+// One frame's grouping: the candidates, the params and the buffers, with a member function per step.
+class Grouping {
+ public:
+  Grouping(const std::vector<LineCandidate>& candidates, int width, int height, const GroupingParams& params,
+           GroupingBuffers& buffers)
+      : c_(candidates),
+        p_(params),
+        b_(buffers),
+        width_(width),
+        height_(height),
+        columns_((width + kGridCell - 1) / kGridCell),
+        rows_((height + kGridCell - 1) / kGridCell),
+        cos_angle_(std::cos(params.angle_deg * kPi / 180)),
+        min_support_(static_cast<std::size_t>(params.min_support)) {}
 
-void group_candidates(const std::vector<LineCandidate>& c, int width, int height, const GroupingParams& params,
-                      std::size_t rejected_cap, GroupingBuffers& b, std::vector<RobustSegment>& segments,
-                      std::vector<RejectedCandidate>& rejected) {
-  segments.clear();
-  const std::size_t n = c.size();
-  if (n == 0) return;
-  // The grid: candidates by cell (counting sort).
-  const int columns = (width + kCell - 1) / kCell, rows = (height + kCell - 1) / kCell;
-  const std::size_t cells = static_cast<std::size_t>(columns) * rows;
-  const auto cell_of = [&](double x, double y) {
-    const int cx = std::clamp(static_cast<int>(x) / kCell, 0, columns - 1);
-    const int cy = std::clamp(static_cast<int>(y) / kCell, 0, rows - 1);
-    return static_cast<std::size_t>(cy) * columns + cx;
-  };
-  b.cell_start.assign(cells + 1, 0);
-  for (const LineCandidate& k : c) ++b.cell_start[cell_of(k.at.x, k.at.y) + 1];
-  for (std::size_t i = 0; i < cells; ++i) b.cell_start[i + 1] += b.cell_start[i];
-  b.cell_items.resize(n);
-  b.run.assign(b.cell_start.begin(), b.cell_start.end() - 1);  // fill positions
-  for (std::uint32_t i = 0; i < n; ++i) b.cell_items[b.run[cell_of(c[i].at.x, c[i].at.y)]++] = i;
-  b.used.assign(n, 0);
+  // The grid: candidates by cell (counting sort); none used yet.
+  void index_by_cell() {
+    const std::size_t n = c_.size();
+    const std::size_t cells = static_cast<std::size_t>(columns_) * rows_;
+    b_.cell_start.assign(cells + 1, 0);
+    for (const LineCandidate& k : c_) ++b_.cell_start[cell_of(k.at.x, k.at.y) + 1];
+    for (std::size_t i = 0; i < cells; ++i) b_.cell_start[i + 1] += b_.cell_start[i];
+    b_.cell_items.resize(n);
+    b_.run.assign(b_.cell_start.begin(), b_.cell_start.end() - 1);  // fill positions
+    for (std::uint32_t i = 0; i < n; ++i) b_.cell_items[b_.run[cell_of(c_[i].at.x, c_[i].at.y)]++] = i;
+    b_.used.assign(n, 0);
+    // The band around a line that holds every possible inlier: the largest tolerance of any candidate.
+    band_ = p_.distance_px;
+    for (const LineCandidate& k : c_) band_ = std::max(band_, tolerance(k));
+  }
+
   // Seeds: strongest first, ties by position (deterministic).
-  b.order.resize(n);
-  std::iota(b.order.begin(), b.order.end(), 0u);
-  std::sort(b.order.begin(), b.order.end(), [&](std::uint32_t a, std::uint32_t d) {
-    if (c[a].contrast != c[d].contrast) return c[a].contrast > c[d].contrast;
-    return a < d;
-  });
-  const double cos_angle = std::cos(params.angle_deg * kPi / 180);
-  const auto tolerance = [&](const LineCandidate& k) { return params.distance_px + params.width_factor * k.width; };
+  void order_seeds() {
+    b_.order.resize(c_.size());
+    std::iota(b_.order.begin(), b_.order.end(), 0u);
+    std::sort(b_.order.begin(), b_.order.end(), [&](std::uint32_t a, std::uint32_t d) {
+      if (c_[a].contrast != c_[d].contrast) return c_[a].contrast > c_[d].contrast;
+      return a < d;
+    });
+  }
 
-  // The band around a line that holds every possible inlier: the largest tolerance of any candidate.
-  double band = params.distance_px;
-  for (const LineCandidate& k : c) band = std::max(band, tolerance(k));
+  // From each free seed in order: a hypothesis along its direction, grown and split into pieces.
+  void grow_pieces_from_seeds() {
+    b_.pieces.clear();
+    int hypotheses = 0;
+    for (std::uint32_t seed : b_.order) {
+      if (b_.used[seed]) continue;
+      if (hypotheses++ >= p_.max_hypotheses || static_cast<int>(b_.pieces.size()) >= p_.max_segments) break;
+      Line line{c_[seed].at.x, c_[seed].at.y, c_[seed].dx, c_[seed].dy};
+      if (!seed_has_neighbours(seed, line)) continue;
+      if (!grow(line)) continue;
+      split_into_pieces(line);
+    }
+  }
 
-  // All free candidates near `line` that agree with its direction, in `b.inliers`, in index order.
-  const auto gather = [&](const Line& line) {
-    b.inliers.clear();
+ private:
+  std::size_t cell_of(double x, double y) const {
+    const int cx = std::clamp(static_cast<int>(x) / kGridCell, 0, columns_ - 1);
+    const int cy = std::clamp(static_cast<int>(y) / kGridCell, 0, rows_ - 1);
+    return static_cast<std::size_t>(cy) * columns_ + cx;
+  }
+  double tolerance(const LineCandidate& k) const { return p_.distance_px + p_.width_factor * k.width; }
+  bool agrees(std::uint32_t i, const Line& line) const {
+    const double distance = std::abs((c_[i].at.x - line.px) * -line.dy + (c_[i].at.y - line.py) * line.dx);
+    return distance <= tolerance(c_[i]) && std::abs(c_[i].dx * line.dx + c_[i].dy * line.dy) >= cos_angle_;
+  }
+
+  // Agreeing free neighbours of the seed in its neighbourhood of cells, counted before the whole
+  // line is walked.
+  bool seed_has_neighbours(std::uint32_t seed, const Line& line) const {
+    const int cx = std::clamp(static_cast<int>(c_[seed].at.x) / kGridCell, 0, columns_ - 1);
+    const int cy = std::clamp(static_cast<int>(c_[seed].at.y) / kGridCell, 0, rows_ - 1);
+    const int reach = kSeedNeighbourhoodCells;
+    std::size_t near = 0;
+    for (int oy = std::max(0, cy - reach); oy <= std::min(rows_ - 1, cy + reach) && near + 1 < min_support_; ++oy) {
+      for (int ox = std::max(0, cx - reach); ox <= std::min(columns_ - 1, cx + reach); ++ox) {
+        const std::size_t cell = static_cast<std::size_t>(oy) * columns_ + ox;
+        for (std::uint32_t k = b_.cell_start[cell]; k < b_.cell_start[cell + 1]; ++k) {
+          const std::uint32_t i = b_.cell_items[k];
+          if (i == seed || b_.used[i]) continue;
+          if (agrees(i, line)) ++near;
+        }
+      }
+    }
+    return near + 1 >= std::min(min_support_, kSeedNeighbourhoodSupport);
+  }
+
+  // All free candidates near `line` that agree with its direction, in `b_.inliers`, in index order.
+  void gather(const Line& line) {
+    b_.inliers.clear();
     const auto visit = [&](int cx, int cy) {
-      const std::size_t cell = static_cast<std::size_t>(cy) * columns + cx;
-      for (std::uint32_t k = b.cell_start[cell]; k < b.cell_start[cell + 1]; ++k) {
-        const std::uint32_t i = b.cell_items[k];
-        if (b.used[i]) continue;
-        const double distance = std::abs((c[i].at.x - line.px) * -line.dy + (c[i].at.y - line.py) * line.dx);
-        if (distance > tolerance(c[i])) continue;
-        if (std::abs(c[i].dx * line.dx + c[i].dy * line.dy) < cos_angle) continue;
-        b.inliers.push_back(i);
+      const std::size_t cell = static_cast<std::size_t>(cy) * columns_ + cx;
+      for (std::uint32_t k = b_.cell_start[cell]; k < b_.cell_start[cell + 1]; ++k) {
+        const std::uint32_t i = b_.cell_items[k];
+        if (!b_.used[i] && agrees(i, line)) b_.inliers.push_back(i);
       }
     };
     // Along the line's main axis, cell by cell: in each column (or row) of cells, the cells that
@@ -102,101 +160,109 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
     const bool along_x = std::abs(line.dx) >= std::abs(line.dy);
     const double slope = along_x ? line.dy / line.dx : line.dx / line.dy;
     const double p_main = along_x ? line.px : line.py, p_cross = along_x ? line.py : line.px;
-    const int main_cells = along_x ? columns : rows, cross_cells = along_x ? rows : columns;
-    const double cross_limit = along_x ? height - 1 : width - 1;
-    const double half = band / (along_x ? std::abs(line.dx) : std::abs(line.dy));  // band measured across the axis
+    const int main_cells = along_x ? columns_ : rows_, cross_cells = along_x ? rows_ : columns_;
+    const double cross_limit = along_x ? height_ - 1 : width_ - 1;
+    const double half = band_ / (along_x ? std::abs(line.dx) : std::abs(line.dy));  // band measured across the axis
     for (int m = 0; m < main_cells; ++m) {
-      const double a = m * kCell, e = a + kCell - 1;
+      const double a = m * kGridCell, e = a + kGridCell - 1;
       const double ya = p_cross + (a - p_main) * slope, ye = p_cross + (e - p_main) * slope;
       const double lo = std::min(ya, ye) - half, hi = std::max(ya, ye) + half;
       if (hi < 0 || lo > cross_limit) continue;
-      const int first = std::clamp(static_cast<int>(std::floor(lo / kCell)), 0, cross_cells - 1);
-      const int last = std::clamp(static_cast<int>(std::floor(hi / kCell)), 0, cross_cells - 1);
+      const int first = std::clamp(static_cast<int>(std::floor(lo / kGridCell)), 0, cross_cells - 1);
+      const int last = std::clamp(static_cast<int>(std::floor(hi / kGridCell)), 0, cross_cells - 1);
       for (int k = first; k <= last; ++k) along_x ? visit(m, k) : visit(k, m);
     }
-    std::sort(b.inliers.begin(), b.inliers.end());
-  };
+    std::sort(b_.inliers.begin(), b_.inliers.end());
+  }
 
-  b.pieces.clear();
-  int hypotheses = 0;
-  const std::size_t min_support = static_cast<std::size_t>(params.min_support);
-  for (std::uint32_t seed : b.order) {
-    if (b.used[seed]) continue;
-    if (hypotheses++ >= params.max_hypotheses || static_cast<int>(b.pieces.size()) >= params.max_segments) break;
-    Line line{c[seed].at.x, c[seed].at.y, c[seed].dx, c[seed].dy};
-    // Most seeds that fail are isolated: count agreeing free neighbours in the seed's 5x5 cells
-    // first, and walk the whole line only if there could be enough.
-    {
-      const int cx = std::clamp(static_cast<int>(c[seed].at.x) / kCell, 0, columns - 1);
-      const int cy = std::clamp(static_cast<int>(c[seed].at.y) / kCell, 0, rows - 1);
-      std::size_t near = 0;
-      for (int oy = std::max(0, cy - 2); oy <= std::min(rows - 1, cy + 2) && near + 1 < min_support; ++oy) {
-        for (int ox = std::max(0, cx - 2); ox <= std::min(columns - 1, cx + 2); ++ox) {
-          const std::size_t cell = static_cast<std::size_t>(oy) * columns + ox;
-          for (std::uint32_t k = b.cell_start[cell]; k < b.cell_start[cell + 1]; ++k) {
-            const std::uint32_t i = b.cell_items[k];
-            if (i == seed || b.used[i]) continue;
-            const double distance = std::abs((c[i].at.x - line.px) * -line.dy + (c[i].at.y - line.py) * line.dx);
-            if (distance <= tolerance(c[i]) && std::abs(c[i].dx * line.dx + c[i].dy * line.dy) >= cos_angle) ++near;
-          }
-        }
-      }
-      if (near + 1 < std::min<std::size_t>(min_support, 3)) continue;
-    }
+  // The hypothesis' inliers, refitted kRefits times; false if it has too few.
+  bool grow(Line& line) {
     gather(line);
-    if (b.inliers.size() < min_support) continue;
+    if (b_.inliers.size() < min_support_) return false;
     double rms = 0;
-    for (int refit = 0; refit < 2; ++refit) {
-      line = fit(c, b.inliers, rms);
+    for (int refit = 0; refit < kRefits; ++refit) {
+      line = fit(c_, b_.inliers, rms);
       gather(line);
-      if (b.inliers.size() < min_support) break;
+      if (b_.inliers.size() < min_support_) break;
     }
-    if (b.inliers.size() < min_support) continue;
-    // Split along the line at gaps; each long-enough run with enough support is a segment.
-    b.projections.resize(b.inliers.size());
-    std::sort(b.inliers.begin(), b.inliers.end(), [&](std::uint32_t a, std::uint32_t d) {
-      const double ta = (c[a].at.x - line.px) * line.dx + (c[a].at.y - line.py) * line.dy;
-      const double td = (c[d].at.x - line.px) * line.dx + (c[d].at.y - line.py) * line.dy;
+    return b_.inliers.size() >= min_support_;
+  }
+
+  // Split along the line at gaps; each long-enough run with enough support is a piece.
+  void split_into_pieces(const Line& line) {
+    b_.projections.resize(b_.inliers.size());
+    std::sort(b_.inliers.begin(), b_.inliers.end(), [&](std::uint32_t a, std::uint32_t d) {
+      const double ta = (c_[a].at.x - line.px) * line.dx + (c_[a].at.y - line.py) * line.dy;
+      const double td = (c_[d].at.x - line.px) * line.dx + (c_[d].at.y - line.py) * line.dy;
       return ta != td ? ta < td : a < d;
     });
-    for (std::size_t k = 0; k < b.inliers.size(); ++k) {
-      const LineCandidate& m = c[b.inliers[k]];
-      b.projections[k] = (m.at.x - line.px) * line.dx + (m.at.y - line.py) * line.dy;
+    for (std::size_t k = 0; k < b_.inliers.size(); ++k) {
+      const LineCandidate& m = c_[b_.inliers[k]];
+      b_.projections[k] = (m.at.x - line.px) * line.dx + (m.at.y - line.py) * line.dy;
     }
     std::size_t start = 0;
-    for (std::size_t k = 1; k <= b.inliers.size(); ++k) {
-      if (k < b.inliers.size() && b.projections[k] - b.projections[k - 1] <= params.max_gap_px) continue;
-      if (k - start >= min_support && b.projections[k - 1] - b.projections[start] >= params.min_length_px) {
-        b.run.assign(b.inliers.begin() + static_cast<std::ptrdiff_t>(start),
-                     b.inliers.begin() + static_cast<std::ptrdiff_t>(k));
-        double run_rms = 0;
-        const Line run_line = fit(c, b.run, run_rms);
-        double lo = 1e18, hi = -1e18;
-        for (std::uint32_t i : b.run) {
-          const double t = (c[i].at.x - run_line.px) * run_line.dx + (c[i].at.y - run_line.py) * run_line.dy;
-          lo = std::min(lo, t), hi = std::max(hi, t);
-          b.used[i] = 1;
-        }
-        // Median width, by a partial sort of the run's indices.
-        std::nth_element(b.run.begin(), b.run.begin() + static_cast<std::ptrdiff_t>(b.run.size() / 2), b.run.end(),
-                         [&](std::uint32_t a, std::uint32_t d) { return c[a].width < c[d].width; });
-        // The extreme inliers lie on scan lines; the painted line goes on to the next scan line at
-        // most, so the ends are extended by a part of that spacing.
-        lo -= params.extend_px;
-        hi += params.extend_px;
-        RobustSegment segment;
-        segment.start = {run_line.px + lo * run_line.dx, run_line.py + lo * run_line.dy};
-        segment.end = {run_line.px + hi * run_line.dx, run_line.py + hi * run_line.dy};
-        segment.width = c[b.run[b.run.size() / 2]].width;
-        segment.support = static_cast<int>(b.run.size());
-        segment.confidence = (1 - std::exp(-segment.support / 8.0)) * std::exp(-run_rms / 1.5);
-        b.pieces.push_back(segment);
+    for (std::size_t k = 1; k <= b_.inliers.size(); ++k) {
+      if (k < b_.inliers.size() && b_.projections[k] - b_.projections[k - 1] <= p_.max_gap_px) continue;
+      if (k - start >= min_support_ && b_.projections[k - 1] - b_.projections[start] >= p_.min_length_px) {
+        b_.run.assign(b_.inliers.begin() + static_cast<std::ptrdiff_t>(start),
+                      b_.inliers.begin() + static_cast<std::ptrdiff_t>(k));
+        b_.pieces.push_back(piece_of_run());
       }
       start = k;
     }
   }
 
-  // Merge collinear pieces across gaps, longest first, until nothing changes (bounded by count).
+  // The run in `b_.run` as a piece (its candidates now used): its own fit, ends at the extreme
+  // inliers plus extend_px, its median width.
+  RobustSegment piece_of_run() {
+    double run_rms = 0;
+    const Line run_line = fit(c_, b_.run, run_rms);
+    double lo = 1e18, hi = -1e18;
+    for (std::uint32_t i : b_.run) {
+      const double t = (c_[i].at.x - run_line.px) * run_line.dx + (c_[i].at.y - run_line.py) * run_line.dy;
+      lo = std::min(lo, t), hi = std::max(hi, t);
+      b_.used[i] = 1;
+    }
+    // Median width, by a partial sort of the run's indices.
+    std::nth_element(b_.run.begin(), b_.run.begin() + static_cast<std::ptrdiff_t>(b_.run.size() / 2), b_.run.end(),
+                     [&](std::uint32_t a, std::uint32_t d) { return c_[a].width < c_[d].width; });
+    // The extreme inliers lie on scan lines; the painted line goes on to the next scan line at
+    // most, so the ends are extended by a part of that spacing.
+    lo -= p_.extend_px;
+    hi += p_.extend_px;
+    RobustSegment segment;
+    segment.start = {run_line.px + lo * run_line.dx, run_line.py + lo * run_line.dy};
+    segment.end = {run_line.px + hi * run_line.dx, run_line.py + hi * run_line.dy};
+    segment.width = c_[b_.run[b_.run.size() / 2]].width;
+    segment.support = static_cast<int>(b_.run.size());
+    segment.confidence = (1 - std::exp(-segment.support / kConfidenceSupport)) * std::exp(-run_rms / kConfidenceRmsPx);
+    return segment;
+  }
+
+  const std::vector<LineCandidate>& c_;
+  const GroupingParams& p_;
+  GroupingBuffers& b_;
+  int width_, height_, columns_, rows_;
+  double cos_angle_;
+  std::size_t min_support_;
+  double band_ = 0;
+};
+
+}  // namespace
+
+void group_into_pieces(const std::vector<LineCandidate>& candidates, int width, int height,
+                       const GroupingParams& params, GroupingBuffers& buffers) {
+  buffers.pieces.clear();
+  buffers.used.assign(candidates.size(), 0);
+  if (candidates.empty()) return;
+  Grouping grouping(candidates, width, height, params, buffers);
+  grouping.index_by_cell();
+  grouping.order_seeds();
+  grouping.grow_pieces_from_seeds();
+}
+
+void merge_collinear_pieces(const GroupingParams& params, GroupingBuffers& b, std::vector<RobustSegment>& segments) {
+  // Collinear pieces across gaps, longest first, until nothing changes (bounded by count).
   const auto length = [](const RobustSegment& s) { return std::hypot(s.end.x - s.start.x, s.end.y - s.start.y); };
   std::sort(b.pieces.begin(), b.pieces.end(),
             [&](const RobustSegment& a, const RobustSegment& d) { return length(a) > length(d); });
@@ -245,8 +311,12 @@ void group_candidates(const std::vector<LineCandidate>& c, int width, int height
     for (; j > 0 && segments[j - 1].support < moving.support; --j) segments[j] = segments[j - 1];
     segments[j] = moving;
   }
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (!b.used[i] && rejected.size() < rejected_cap) rejected.push_back({c[i].at, RejectReason::not_on_a_line});
+}
+
+void record_free_candidates(const std::vector<LineCandidate>& c, const std::vector<std::uint8_t>& used, std::size_t cap,
+                            std::vector<RejectedCandidate>& rejected) {
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (!used[i] && rejected.size() < cap) rejected.push_back({c[i].at, RejectReason::not_on_a_line});
   }
 }
 

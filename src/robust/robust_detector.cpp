@@ -137,10 +137,10 @@ void read_columns_422(const ImageView& image, const ScanLines& lines, const std:
 
 // `bytes[k]`: column k's byte offset within a row.
 // `scratch` and `offsets`: buffers for the YUYV or UYVY chroma (resized here, kept by the caller).
-void read_columns(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
-                  const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
-                  std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out, std::vector<std::uint8_t>& scratch,
-                  std::vector<std::int16_t>& offsets) {
+void read_columns_of(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first,
+                     const std::vector<std::ptrdiff_t>& bytes, int n, int colour_every, ScanSignal signal,
+                     std::vector<PixelColour>& colours, std::vector<std::uint8_t>& out,
+                     std::vector<std::uint8_t>& scratch, std::vector<std::int16_t>& offsets) {
   switch (image.format) {
     case PixelFormat::rgb8:
     case PixelFormat::rgba8:  // a column's pixel is at its byte offset; alpha is never read
@@ -190,7 +190,29 @@ int histogram_median(const std::uint32_t* histogram, int size) {
   return size - 1;
 }
 
+// The median absolute deviation of normally distributed values times this is their standard
+// deviation (1 / Phi^-1(3/4)): the carpet's gradient noise, robust to the lines in it.
+constexpr double kMadToSigma = 1.4826;
+// The carpet's gradient statistics read every this many samples of a column: plenty for a median.
+constexpr int kStatisticsStep = 4;
+// Images with a side below this give an empty result (no stripe has room for its flanks).
+constexpr int kMinImageSide = 8;
+
 }  // namespace
+
+const char* robust_stage_name(RobustStage stage) {
+  switch (stage) {
+    case RobustStage::read_columns: return "read_columns";
+    case RobustStage::field_boundary: return "field_boundary";
+    case RobustStage::carpet_statistics: return "carpet_statistics";
+    case RobustStage::read_rows: return "read_rows";
+    case RobustStage::candidates: return "candidates";
+    case RobustStage::grouping: return "grouping";
+    case RobustStage::merging: return "merging";
+    case RobustStage::count: break;
+  }
+  return "unknown";
+}
 
 void validate(const RobustParams& p) {
   validate(p.scan);
@@ -211,10 +233,35 @@ const RobustParams& validated(const RobustParams& params) {
   validate(params);
   return params;
 }
+
+// Per-stage timing: each mark() closes the stage that ran since the previous one.
+class StageTimer {
+ public:
+  explicit StageTimer(RobustTimings& timing) : timing_(timing), start_(Clock::now()), last_(start_) {}
+  void mark(RobustStage stage) {
+    const Clock::time_point now = Clock::now();
+    timing_.stage_us[static_cast<std::size_t>(stage)] = microseconds(last_, now);
+    last_ = now;
+  }
+  // The totals by the coarse groups that RobustTimings has always reported.
+  void finish() {
+    const auto us = [&](RobustStage stage) { return timing_.stage_us[static_cast<std::size_t>(stage)]; };
+    timing_.scan_us =
+        us(RobustStage::read_columns) + us(RobustStage::field_boundary) + us(RobustStage::carpet_statistics);
+    timing_.candidates_us = us(RobustStage::read_rows) + us(RobustStage::candidates);
+    timing_.grouping_us = us(RobustStage::grouping) + us(RobustStage::merging);
+    timing_.total_us = microseconds(start_, Clock::now());
+  }
+
+ private:
+  RobustTimings& timing_;
+  Clock::time_point start_, last_;
+};
 }  // namespace
 
 // Everything a detector keeps between frames besides its params: the scan lines of the last
-// image layout and every per-frame buffer, allocated when the layout changes and reused.
+// image layout and every per-frame buffer, allocated when the layout changes and reused. Each
+// stage of detect() is one member function over these buffers.
 struct RobustDetector::State {
   ScanLines lines_;
   std::vector<std::uint8_t> luma_;               // every scan line's scan signal
@@ -230,10 +277,14 @@ struct RobustDetector::State {
   std::vector<std::uint32_t> column_first_;   // its first pixel in ScanLines::pixels
   std::vector<std::ptrdiff_t> column_bytes_;  // its byte offset within a row
   int column_samples_ = 0;                    // samples per column
+  int colour_every_ = 1;                      // column samples per colour sample
+  int colour_samples_ = 0;                    // colour samples per column, from the bottom
   std::vector<std::uint8_t> chroma_scratch_;  // YUYV, UYVY: one row's U and V at the columns
   std::vector<std::int16_t> chroma_offsets_;  // and their min(R, G, B) - Y offsets
+  std::vector<int> column_top_;               // per column: its topmost carpet sample, -1 if none
+  std::vector<int> column_top_colour_;        // and its topmost carpet colour sample
   std::vector<std::uint32_t> gradient_histogram_;
-  std::vector<int> column_boundary_;  // per vertical scan line: boundary y
+  std::vector<std::uint32_t> greenness_histogram_;
   std::vector<SubpixelPoint> boundary_points_;
   std::vector<float> boundary_by_x_;
   std::vector<std::uint32_t> cell_start_, cell_items_;
@@ -241,8 +292,26 @@ struct RobustDetector::State {
   std::vector<std::uint8_t> used_;
   std::vector<double> projections_;
   std::vector<RobustSegment> pieces_;
+  robust::CarpetStats carpet_;
+  bool use_boundary_ = false;  // this frame: colour input and params.boundary.enabled
 
   void prepare_layout(const ImageView& image, const RobustParams& params);
+  // The stages of one frame, in order.
+  void read_columns(const ImageView& image, const RobustParams& params);
+  void find_field_boundary(const ImageView& image, const RobustParams& params, RobustResult& result);
+  void measure_carpet(const RobustParams& params, RobustResult& result);
+  void read_rows(const ImageView& image, const RobustParams& params);
+  void find_candidates(const ImageView& image, const RobustParams& params, RobustResult& result);
+  void group_candidates(const ImageView& image, const RobustParams& params, RobustResult& result);
+  void merge_pieces(const RobustParams& params, RobustResult& result);
+
+ private:
+  void smooth_column(const StripeParams& params, std::uint8_t* y, int count);
+  void smooth_row_or_ray(const StripeParams& params, int scan, std::uint8_t* y, int count);
+  void read_and_smooth(const ImageView& image, const StripeParams& params, int scan);
+  robust::GroupingBuffers grouping_buffers() {
+    return {cell_start_, cell_items_, order_, inliers_, run_, used_, projections_, pieces_};
+  }
 };
 
 RobustDetector::RobustDetector(const RobustParams& params)
@@ -257,6 +326,41 @@ RobustDetector& RobustDetector::operator=(const RobustDetector& other) {
 // A moved-from detector has no state; its next detect() makes a new one.
 RobustDetector::RobustDetector(RobustDetector&& other) noexcept = default;
 RobustDetector& RobustDetector::operator=(RobustDetector&& other) noexcept = default;
+
+void RobustDetector::detect(const ImageView& image, RobustResult& result) {
+  StageTimer timer(result.timing = {});
+  validate_image(image);
+  result.width = image.width;
+  result.height = image.height;
+  result.trigger = 0;
+  result.field_boundary.clear();
+  result.candidates.clear();
+  result.rejected.clear();
+  result.segments.clear();
+  if (image.width < kMinImageSide || image.height < kMinImageSide) return timer.finish();
+  if (!state_) state_ = std::make_unique<State>();  // after a move
+  State& st = *state_;
+  if (!st.lines_.matches(image)) {
+    make_scan_lines(image, params_.scan, st.lines_);
+    st.prepare_layout(image, params_);
+  }
+  st.read_columns(image, params_);
+  timer.mark(RobustStage::read_columns);
+  st.find_field_boundary(image, params_, result);
+  timer.mark(RobustStage::field_boundary);
+  st.measure_carpet(params_, result);
+  timer.mark(RobustStage::carpet_statistics);
+  st.read_rows(image, params_);
+  timer.mark(RobustStage::read_rows);
+  st.find_candidates(image, params_, result);
+  timer.mark(RobustStage::candidates);
+  st.group_candidates(image, params_, result);
+  timer.mark(RobustStage::grouping);
+  st.merge_pieces(params_, result);
+  timer.mark(RobustStage::merging);
+  // result.segments are final here: stages that use them (field features) follow, one call each.
+  timer.finish();
+}
 
 // Everything that follows from the scan lines and the params alone, once per image layout.
 void RobustDetector::State::prepare_layout(const ImageView& image, const RobustParams& params) {
@@ -296,154 +400,174 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   }
   column_samples_ =
       columns ? static_cast<int>(lines_.begin[static_cast<std::size_t>(column_index_[0]) + 1] - column_first_[0]) : 0;
-  const int colour_every = std::max(1, kColourStep / lines_.column_step);
-  colours_.resize(columns * static_cast<std::size_t>((column_samples_ + colour_every - 1) / colour_every));
+  colour_every_ = std::max(1, kColourStep / lines_.column_step);
+  colour_samples_ = (column_samples_ + colour_every_ - 1) / colour_every_;
+  colours_.resize(columns * static_cast<std::size_t>(colour_samples_));
+  column_top_.resize(columns);
+  column_top_colour_.resize(columns);
+  gradient_histogram_.resize(256);
+  greenness_histogram_.resize(256);
 }
 
-void RobustDetector::detect(const ImageView& image, RobustResult& result) {
-  const Clock::time_point start = Clock::now();
-  validate_image(image);
-  result.width = image.width;
-  result.height = image.height;
-  result.trigger = 0;
-  result.field_boundary.clear();
-  result.candidates.clear();
-  result.rejected.clear();
-  result.segments.clear();
-  result.timing = {};
-  if (image.width < 8 || image.height < 8) {
-    result.timing.total_us = microseconds(start, Clock::now());
+void RobustDetector::State::smooth_column(const StripeParams& params, std::uint8_t* y, int count) {
+  std::uint8_t* scratch = smoothing_scratch_.data();
+  if (params.box_radius_fraction > 0) {
+    std::memcpy(scratch, y, static_cast<std::size_t>(count));
+    for (const BoxRun& run : column_runs_) {
+      if (run.radius > 0 && run.begin < count)
+        robust::box_mean(scratch, y, run.begin, std::min(run.end, count), count, run.radius);
+    }
+  }
+  if (params.smoothing) robust::smooth_121(y, count, scratch);
+}
+
+// A row has one radius; a ray one per pixel.
+void RobustDetector::State::smooth_row_or_ray(const StripeParams& params, int scan, std::uint8_t* y, int count) {
+  std::uint8_t* scratch = smoothing_scratch_.data();
+  const bool box = params.box_radius_fraction > 0;
+  const PixelPoint origin = lines_.start[static_cast<std::size_t>(scan)],
+                   step = lines_.step[static_cast<std::size_t>(scan)];
+  if (box && step.y == 0 && step.x != 0) {
+    std::memcpy(scratch, y, static_cast<std::size_t>(count));
+    robust::box_mean(scratch, y, 0, count, count, radius_by_row_[static_cast<std::size_t>(origin.y)]);
+  } else if (box) {
+    for (int i = 0; i < count; ++i)
+      line_radius_[static_cast<std::size_t>(i)] = radius_by_row_[static_cast<std::size_t>(lines_.pixel_of(scan, i).y)];
+    robust::smooth_box(y, count, line_radius_.data(), scratch);
+  }
+  if (params.smoothing) robust::smooth_121(y, count, scratch);
+}
+
+void RobustDetector::State::read_and_smooth(const ImageView& image, const StripeParams& params, int scan) {
+  const std::uint32_t first = lines_.begin[static_cast<std::size_t>(scan)];
+  const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(scan) + 1] - first);
+  robust::read_signal(image, lines_, scan, params.signal, luma_.data() + first);
+  smooth_row_or_ray(params, scan, luma_.data() + first, count);
+}
+
+// Stage 1. With a boundary to find: the columns' signal and their colours, read row by row
+// (memory order) rather than column by column, then each column smoothed. Without one (grey
+// input, or the boundary off): every scan line, since none is skipped.
+void RobustDetector::State::read_columns(const ImageView& image, const RobustParams& params) {
+  carpet_ = {};
+  carpet_.colour = image.format != PixelFormat::grey8;
+  use_boundary_ = carpet_.colour && params.boundary.enabled;
+  if (!use_boundary_) {
+    for (int s = 0; s < lines_.count(); ++s) read_and_smooth(image, params.stripes, s);
     return;
   }
-  if (!state_) state_ = std::make_unique<State>();  // after a move
-  State& st = *state_;
-  if (!st.lines_.matches(image)) {
-    make_scan_lines(image, params_.scan, st.lines_);
-    st.prepare_layout(image, params_);
-  }
+  read_columns_of(image, lines_, column_first_, column_bytes_, column_samples_, colour_every_, params.stripes.signal,
+                  colours_, luma_, chroma_scratch_, chroma_offsets_);
+  for (std::size_t k = 0; k < column_index_.size(); ++k)
+    smooth_column(params.stripes, luma_.data() + column_first_[k], column_samples_);
+}
 
-  const bool box = params_.stripes.box_radius_fraction > 0;
-  std::uint8_t* scratch = st.smoothing_scratch_.data();
-  const auto smooth_column = [&](std::uint8_t* y, int count) {
-    if (box) {
-      std::memcpy(scratch, y, static_cast<std::size_t>(count));
-      for (const State::BoxRun& run : st.column_runs_) {
-        if (run.radius > 0 && run.begin < count)
-          robust::box_mean(scratch, y, run.begin, std::min(run.end, count), count, run.radius);
-      }
+// Stage 2. The top of the carpet in each column from its colours, and the lower convex hull of
+// those points.
+void RobustDetector::State::find_field_boundary(const ImageView& image, const RobustParams& params,
+                                                RobustResult& result) {
+  boundary_points_.clear();
+  boundary_by_x_.clear();
+  if (!use_boundary_) return;
+  const int n = column_samples_;
+  const int run_limit = std::max(3, static_cast<int>(params.boundary.run_fraction * image.height));
+  const int run_samples = std::max(2, run_limit / (colour_every_ * lines_.column_step));
+  for (std::size_t k = 0; k < column_index_.size(); ++k) {
+    const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(colour_samples_);
+    const int top_sample = robust::column_boundary(c, colour_samples_, run_samples);
+    const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every_ * top_sample + colour_every_ - 1);
+    column_top_colour_[k] = top_sample;
+    column_top_[k] = top;
+    // A column without any green (a vignetted corner, a robot filling it) says nothing about
+    // where the carpet ends; the hull interpolates across it.
+    if (top >= 0) {
+      const PixelPoint column = lines_.start[static_cast<std::size_t>(column_index_[k])];
+      boundary_points_.push_back({double(column.x), double(lines_.pixel_of(column_index_[k], top).y)});
     }
-    if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
-  };
-  // A row has one radius; a ray one per pixel.
-  const auto smooth_row_or_ray = [&](int scan, std::uint8_t* y, int count) {
-    const PixelPoint origin = st.lines_.start[static_cast<std::size_t>(scan)],
-                     step = st.lines_.step[static_cast<std::size_t>(scan)];
-    if (box && step.y == 0 && step.x != 0) {
-      std::memcpy(scratch, y, static_cast<std::size_t>(count));
-      robust::box_mean(scratch, y, 0, count, count, st.radius_by_row_[static_cast<std::size_t>(origin.y)]);
-    } else if (box) {
-      for (int i = 0; i < count; ++i)
-        st.line_radius_[static_cast<std::size_t>(i)] =
-            st.radius_by_row_[static_cast<std::size_t>(st.lines_.pixel_of(scan, i).y)];
-      robust::smooth_box(y, count, st.line_radius_.data(), scratch);
-    }
-    if (params_.stripes.smoothing) robust::smooth_121(y, count, scratch);
-  };
-  robust::CarpetStats carpet;
-  carpet.colour = image.format != PixelFormat::grey8;
-  const bool use_boundary = carpet.colour && params_.boundary.enabled;
-  const int run_limit = std::max(3, static_cast<int>(params_.boundary.run_fraction * image.height));
-  st.gradient_histogram_.assign(256 * 3, 0);
-  std::uint32_t* gradients = st.gradient_histogram_.data();
-  std::uint32_t* chromas = gradients + 256;
-  std::uint32_t* greens = gradients + 512;
-  st.boundary_points_.clear();
-  if (use_boundary) {
-    // The columns' colours, read row by row (memory order) rather than column by column.
-    const std::size_t columns = st.column_index_.size();
-    const int n = st.column_samples_;
-    const int colour_every = std::max(1, kColourStep / st.lines_.column_step);
-    const int samples = (n + colour_every - 1) / colour_every;  // colour samples per column, from the bottom
-    read_columns(image, st.lines_, st.column_first_, st.column_bytes_, n, colour_every, params_.stripes.signal,
-                 st.colours_, st.luma_, st.chroma_scratch_, st.chroma_offsets_);
-    const int run_samples = std::max(2, run_limit / (colour_every * st.lines_.column_step));
-    for (std::size_t k = 0; k < columns; ++k) {
-      const std::uint32_t first = st.column_first_[k];
-      const PixelColour* c = st.colours_.data() + k * static_cast<std::size_t>(samples);
-      std::uint8_t* y = st.luma_.data() + first;
-      smooth_column(y, n);
-      const int top_sample = robust::column_boundary(c, samples, run_samples);
-      const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every * top_sample + colour_every - 1);
-      const PixelPoint column = st.lines_.start[static_cast<std::size_t>(st.column_index_[k])];
-      // A column without any green (a vignetted corner, a robot filling it) says nothing about
-      // where the carpet ends; the hull interpolates across it.
-      if (top >= 0)
-        st.boundary_points_.push_back({double(column.x), double(st.lines_.pixel_of(st.column_index_[k], top).y)});
-      // Statistics from every fourth carpet pixel: plenty for a median.
-      const int span = params_.stripes.edge_span;
-      for (int i = span; i + span <= top; i += 4)
+  }
+  if (boundary_points_.empty()) return;
+  robust::lower_hull(boundary_points_);
+  robust::boundary_by_column(boundary_points_, image.width, boundary_by_x_);
+  result.field_boundary.assign(boundary_points_.begin(), boundary_points_.end());
+}
+
+// Stage 3. The carpet's gradient noise (the adaptive trigger) and its median greenness, from the
+// columns below the boundary (without one: from every scan line).
+void RobustDetector::State::measure_carpet(const RobustParams& params, RobustResult& result) {
+  std::fill(gradient_histogram_.begin(), gradient_histogram_.end(), 0u);
+  std::fill(greenness_histogram_.begin(), greenness_histogram_.end(), 0u);
+  std::uint32_t* gradients = gradient_histogram_.data();
+  std::uint32_t* greens = greenness_histogram_.data();
+  const int span = params.stripes.edge_span;
+  if (use_boundary_) {
+    for (std::size_t k = 0; k < column_index_.size(); ++k) {
+      const std::uint8_t* y = luma_.data() + column_first_[k];
+      const int top = column_top_[k];
+      for (int i = span; i + span <= top; i += kStatisticsStep)
         ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
-      for (int i = 1; i <= top_sample; ++i) {
-        if (c[i].greenness > 8) {
-          ++chromas[c[i].chroma];
-          ++greens[std::min(255, int{c[i].greenness})];
-        }
+      const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(colour_samples_);
+      for (int i = 1; i <= column_top_colour_[k]; ++i) {
+        if (c[i].greenness > robust::kGreenFloor) ++greens[std::min(255, int{c[i].greenness})];
       }
     }
   } else {
-    for (int s = 0; s < st.lines_.count(); ++s) {
-      const std::uint32_t first = st.lines_.begin[static_cast<std::size_t>(s)];
-      const int count = static_cast<int>(st.lines_.begin[static_cast<std::size_t>(s) + 1] - first);
-      std::uint8_t* y = st.luma_.data() + first;
-      robust::read_signal(image, st.lines_, s, params_.stripes.signal, y);
-      smooth_row_or_ray(s, y, count);
-      const int span = params_.stripes.edge_span;
+    for (int s = 0; s < lines_.count(); ++s) {
+      const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
+      const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
+      const std::uint8_t* y = luma_.data() + first;
       for (int i = span; i + span < count; ++i)
         ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
   }
-  if (use_boundary && !st.boundary_points_.empty()) {
-    robust::lower_hull(st.boundary_points_);
-    robust::boundary_by_column(st.boundary_points_, image.width, st.boundary_by_x_);
-    result.field_boundary.assign(st.boundary_points_.begin(), st.boundary_points_.end());
-  } else {
-    st.boundary_by_x_.clear();
-  }
-  const double sigma = 1.4826 * histogram_median(gradients, 256);
-  carpet.trigger = std::clamp(static_cast<int>(std::lround(params_.stripes.noise_factor * sigma)),
-                              params_.stripes.trigger_min, params_.stripes.trigger_max);
-  carpet.chroma = histogram_median(chromas, 256);
-  carpet.greenness = histogram_median(greens, 256);
-  result.trigger = carpet.trigger;
-  const Clock::time_point scanned = Clock::now();
+  const double sigma = kMadToSigma * histogram_median(gradients, 256);
+  carpet_.trigger = std::clamp(static_cast<int>(std::lround(params.stripes.noise_factor * sigma)),
+                               params.stripes.trigger_min, params.stripes.trigger_max);
+  carpet_.greenness = histogram_median(greens, 256);
+  result.trigger = carpet_.trigger;
+}
 
-  // Two-sided candidates on every scan line; rows entirely above the boundary are not read.
+// Stage 4. With a boundary, the rows and rays still unread, those entirely above it skipped.
+void RobustDetector::State::read_rows(const ImageView& image, const RobustParams& params) {
+  if (!use_boundary_) return;  // read with the columns
   float highest_field = 0;
-  if (!st.boundary_by_x_.empty()) highest_field = *std::min_element(st.boundary_by_x_.begin(), st.boundary_by_x_.end());
-  const robust::StripeContext context{&image,  &st.lines_,         &params_.stripes,
-                                      &carpet, &st.boundary_by_x_, params_.boundary.margin_px};
-  for (int s = 0; s < st.lines_.count(); ++s) {
-    const std::uint32_t first = st.lines_.begin[static_cast<std::size_t>(s)];
-    const int count = static_cast<int>(st.lines_.begin[static_cast<std::size_t>(s) + 1] - first);
-    if (use_boundary && !st.lines_.vertical[static_cast<std::size_t>(s)]) {
-      if (st.lines_.start[static_cast<std::size_t>(s)].y < highest_field - params_.boundary.margin_px) continue;
-      robust::read_signal(image, st.lines_, s, params_.stripes.signal, st.luma_.data() + first);
-      smooth_row_or_ray(s, st.luma_.data() + first, count);
-    }
-    robust::find_stripes(context, s, st.luma_.data() + first, count, result.candidates, result.rejected);
+  if (!boundary_by_x_.empty()) highest_field = *std::min_element(boundary_by_x_.begin(), boundary_by_x_.end());
+  for (int s = 0; s < lines_.count(); ++s) {
+    if (lines_.vertical[static_cast<std::size_t>(s)] ||
+        lines_.start[static_cast<std::size_t>(s)].y < highest_field - params.boundary.margin_px)
+      continue;
+    read_and_smooth(image, params.stripes, s);
   }
-  const Clock::time_point found = Clock::now();
+}
 
-  robust::GroupingBuffers buffers{st.cell_start_, st.cell_items_, st.order_,       st.inliers_,
-                                  st.run_,        st.used_,       st.projections_, st.pieces_};
-  robust::group_candidates(result.candidates, image.width, image.height, params_.grouping,
-                           static_cast<std::size_t>(params_.stripes.max_candidates), buffers, result.segments,
-                           result.rejected);
-  const Clock::time_point grouped = Clock::now();
-  result.timing.scan_us = microseconds(start, scanned);
-  result.timing.candidates_us = microseconds(scanned, found);
-  result.timing.grouping_us = microseconds(found, grouped);
-  result.timing.total_us = microseconds(start, grouped);
+// Stage 5. Two-sided candidates on every scan line read.
+void RobustDetector::State::find_candidates(const ImageView& image, const RobustParams& params, RobustResult& result) {
+  float highest_field = 0;
+  if (!boundary_by_x_.empty()) highest_field = *std::min_element(boundary_by_x_.begin(), boundary_by_x_.end());
+  const robust::StripeContext context{&image,   &lines_,         &params.stripes,
+                                      &carpet_, &boundary_by_x_, params.boundary.margin_px};
+  for (int s = 0; s < lines_.count(); ++s) {
+    const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
+    const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
+    if (use_boundary_ && !lines_.vertical[static_cast<std::size_t>(s)] &&
+        lines_.start[static_cast<std::size_t>(s)].y < highest_field - params.boundary.margin_px)
+      continue;  // not read (read_rows)
+    robust::find_stripes(context, s, luma_.data() + first, count, result.candidates, result.rejected);
+  }
+}
+
+// Stage 6. Candidates into collinear pieces (robust/line_grouping.cpp).
+void RobustDetector::State::group_candidates(const ImageView& image, const RobustParams& params, RobustResult& result) {
+  robust::GroupingBuffers buffers = grouping_buffers();
+  robust::group_into_pieces(result.candidates, image.width, image.height, params.grouping, buffers);
+}
+
+// Stage 7. Pieces merged across gaps into result.segments, by support; the candidates no segment
+// took recorded as rejected.
+void RobustDetector::State::merge_pieces(const RobustParams& params, RobustResult& result) {
+  robust::GroupingBuffers buffers = grouping_buffers();
+  robust::merge_collinear_pieces(params.grouping, buffers, result.segments);
+  robust::record_free_candidates(result.candidates, buffers.used,
+                                 static_cast<std::size_t>(params.stripes.max_candidates), result.rejected);
 }
 
 }  // namespace fieldline

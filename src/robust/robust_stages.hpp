@@ -70,10 +70,22 @@ inline double max_stripe_width(const StripeParams& params, int row, int height) 
 /// Carpet statistics of one frame, from the vertical scan lines below the boundary.
 struct CarpetStats {
   int trigger = 0;
-  int chroma = 0;     ///< median chroma of green pixels
   int greenness = 0;  ///< median greenness of green pixels
   bool colour = false;
 };
+
+/// The colour classes of the field boundary and the carpet's statistics. Green: greenness
+/// (G - max(R, B)) above kGreenFloor and more than 1 / kGreenChromaShare of the chroma, i.e.
+/// clearly greener than red and blue, not a grey with a green cast. White (a line, part of the
+/// carpet): chroma below kWhiteMaxChroma and luma above kWhiteMinLuma.
+constexpr int kGreenFloor = 8;
+constexpr int kGreenChromaShare = 4;
+constexpr int kWhiteMaxChroma = 40;
+constexpr int kWhiteMinLuma = 120;
+inline bool is_carpet_green(const PixelColour& c) {
+  return c.greenness > kGreenFloor && c.greenness * kGreenChromaShare > c.chroma;
+}
+inline bool is_line_white(const PixelColour& c) { return c.chroma < kWhiteMaxChroma && c.luma > kWhiteMinLuma; }
 
 /// Index (from the start of a bottom-to-top column) of the topmost carpet pixel before a run of
 /// `run_limit` pixels that are neither green nor white, counted from the first green pixel on;
@@ -107,20 +119,32 @@ int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int tri
 /// Reads one scan line's scan signal into `out` (whole rows of packed pixels are vectorised).
 void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanSignal signal, std::uint8_t* out);
 
-/// Groups candidates into segments (deterministic, bounded), then merges collinear pieces; free
-/// candidates are recorded as rejected up to `rejected_cap` entries in all.
+/// Grouping's buffers, kept by the detector across frames.
 struct GroupingBuffers {
   std::vector<std::uint32_t>& cell_start;
   std::vector<std::uint32_t>& cell_items;
   std::vector<std::uint32_t>& order;
   std::vector<std::uint32_t>& inliers;
   std::vector<std::uint32_t>& run;
-  std::vector<std::uint8_t>& used;
+  std::vector<std::uint8_t>& used;  ///< per candidate: taken by a piece
   std::vector<double>& projections;
   std::vector<RobustSegment>& pieces;
 };
-void group_candidates(const std::vector<LineCandidate>& candidates, int width, int height, const GroupingParams& params,
-                      std::size_t rejected_cap, GroupingBuffers& buffers, std::vector<RobustSegment>& segments,
-                      std::vector<RejectedCandidate>& rejected);
+
+/// Groups candidates into collinear pieces in `buffers.pieces` (deterministic, bounded): the
+/// candidates indexed by grid cell, seeds ordered strongest first, and from each free seed a
+/// hypothesis grown, refitted and split at gaps.
+void group_into_pieces(const std::vector<LineCandidate>& candidates, int width, int height,
+                       const GroupingParams& params, GroupingBuffers& buffers);
+
+/// Merges `buffers.pieces` across small gaps, longest first, into `segments` by support, highest
+/// first.
+void merge_collinear_pieces(const GroupingParams& params, GroupingBuffers& buffers,
+                            std::vector<RobustSegment>& segments);
+
+/// Records the candidates that no piece took (`used[i] == 0`) as not_on_a_line, up to `cap`
+/// rejections in all.
+void record_free_candidates(const std::vector<LineCandidate>& candidates, const std::vector<std::uint8_t>& used,
+                            std::size_t cap, std::vector<RejectedCandidate>& rejected);
 
 }  // namespace fieldline::robust

@@ -49,6 +49,13 @@ int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int tri
 
 namespace {
 
+// The colour tests' floors: a side is green if its greenness reaches green_side_fraction of the
+// carpet's median and at least kMinSideGreenness (a dull carpet's median is small); a centre is
+// white if its chroma is at most white_chroma_ratio times its sides' plus kWhiteChromaSlack (the
+// chroma of a grey-white line on a greyish carpet is a few levels of sensor noise).
+constexpr int kMinSideGreenness = 3;
+constexpr int kWhiteChromaSlack = 8;
+
 // Sub-pixel offset of a peak from the parabola through three samples.
 double parabola_offset(int left, int centre, int right) {
   const double denominator = left - 2.0 * centre + right;
@@ -233,7 +240,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const int flank = std::max(step > 1 ? 1 : 0, params.flank_px / step);
   const int height = lines.height;
   const bool colour = carpet.colour && params.use_colour;
-  const int green_side = std::max(3, static_cast<int>(params.green_side_fraction * carpet.greenness));
+  const int green_side = std::max(kMinSideGreenness, static_cast<int>(params.green_side_fraction * carpet.greenness));
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
   // Gradient over 2 * span samples: a wider span keeps the soft edges of blurred lines above the
   // trigger.
@@ -324,7 +331,8 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
       }
       // Whitish: brighter than its sides without being more colourful (a white line's chroma is
       // at most the carpet's, mixed with grass at its edges; a sun patch is brighter and greener).
-      if (colour_at(middle).chroma > params.white_chroma_ratio * 0.5 * (side_a.chroma + side_b.chroma) + 8) {
+      if (colour_at(middle).chroma >
+          params.white_chroma_ratio * 0.5 * (side_a.chroma + side_b.chroma) + kWhiteChromaSlack) {
         reject(centre, RejectReason::not_white);
         continue;
       }
