@@ -154,6 +154,9 @@ void for_each_param(P& p, Visit&& visit) {
         p.white_chroma_ratio);
   visit(ParamInfo{"stripes", "use_colour", 0, 0, "", "apply the colour tests to colour input"}, p.use_colour);
   visit(ParamInfo{"stripes", "max_candidates", 1, 1 << 20, "candidates", "cap per frame"}, p.max_candidates);
+  visit(ParamInfo{"stripes", "record_rejected", 0, 0, "",
+                  "keep the rejected candidates with their reasons (debug figures; the CLI turns it on)"},
+        p.record_rejected);
 }
 
 template <typename P, typename Visit, detail::EnableFor<P, BoundaryParams> = 0>

@@ -75,6 +75,9 @@ struct StripeParams {
   double white_chroma_ratio = 1.2;
   bool use_colour = true;
   int max_candidates = 4096;  ///< cap per frame
+  /// Keep the rejected candidates with their reasons in RobustResult::rejected (debug figures,
+  /// counts); off, rejections cost nothing and `rejected` stays empty.
+  bool record_rejected = false;
 };
 
 struct BoundaryParams {
@@ -152,6 +155,7 @@ enum class RobustStage : std::uint8_t {
   candidates,         ///< two-sided stripes and their tests
   grouping,           ///< hypotheses, fits and splits at gaps: collinear pieces
   merging,            ///< pieces merged across gaps into the segments, by support
+  clip_to_image,      ///< segments cut at the image's border
   count
 };
 inline constexpr std::size_t kRobustStageCount = static_cast<std::size_t>(RobustStage::count);
@@ -170,7 +174,7 @@ struct RobustResult {
   int trigger = 0;                            ///< the adaptive trigger of this frame
   std::vector<SubpixelPoint> field_boundary;  ///< polyline, left to right (empty without colour)
   std::vector<LineCandidate> candidates;      ///< accepted candidates
-  std::vector<RejectedCandidate> rejected;    ///< with reasons (debug data), capped like candidates
+  std::vector<RejectedCandidate> rejected;    ///< with stripes.record_rejected: with reasons, capped like candidates
   std::vector<RobustSegment> segments;        ///< by support, highest first
   RobustTimings timing;
 };

@@ -8,7 +8,8 @@ from conftest import SAMPLE, cli_json
 
 
 def test_robust_segments_match_the_command(sample):
-    result = fieldline.detect(sample)
+    # The command records the rejected candidates (their counts are in its JSON); the library only when asked.
+    result = fieldline.detect(sample, params={"stripes": {"record_rejected": True}})
     expected = cli_json(SAMPLE)
     assert result.width == expected["width"] and result.height == expected["height"]
     assert result.trigger == expected["trigger"]

@@ -313,6 +313,30 @@ void merge_collinear_pieces(const GroupingParams& params, GroupingBuffers& b, st
   }
 }
 
+void clip_to_image(std::vector<RobustSegment>& segments, int width, int height) {
+  const double right = width - 1, bottom = height - 1;
+  for (RobustSegment& s : segments) {
+    // Liang-Barsky: the segment is start + t (end - start), t in [0, 1]; each border cuts t.
+    const double dx = s.end.x - s.start.x, dy = s.end.y - s.start.y;
+    double t0 = 0, t1 = 1;
+    bool inside = true;
+    const auto cut = [&](double p, double q) {  // keep where p t <= q
+      if (p == 0) {
+        inside = inside && q >= 0;
+      } else if (p < 0) {
+        t0 = std::max(t0, q / p);
+      } else {
+        t1 = std::min(t1, q / p);
+      }
+    };
+    cut(-dx, s.start.x), cut(dx, right - s.start.x), cut(-dy, s.start.y), cut(dy, bottom - s.start.y);
+    if (!inside || t0 > t1) continue;
+    const SubpixelPoint start = s.start;
+    s.start = {start.x + t0 * dx, start.y + t0 * dy};
+    s.end = {start.x + t1 * dx, start.y + t1 * dy};
+  }
+}
+
 void record_free_candidates(const std::vector<LineCandidate>& c, const std::vector<std::uint8_t>& used, std::size_t cap,
                             std::vector<RejectedCandidate>& rejected) {
   for (std::size_t i = 0; i < c.size(); ++i) {

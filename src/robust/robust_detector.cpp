@@ -209,6 +209,7 @@ const char* robust_stage_name(RobustStage stage) {
     case RobustStage::candidates: return "candidates";
     case RobustStage::grouping: return "grouping";
     case RobustStage::merging: return "merging";
+    case RobustStage::clip_to_image: return "clip_to_image";
     case RobustStage::count: break;
   }
   return "unknown";
@@ -249,7 +250,7 @@ class StageTimer {
     timing_.scan_us =
         us(RobustStage::read_columns) + us(RobustStage::field_boundary) + us(RobustStage::carpet_statistics);
     timing_.candidates_us = us(RobustStage::read_rows) + us(RobustStage::candidates);
-    timing_.grouping_us = us(RobustStage::grouping) + us(RobustStage::merging);
+    timing_.grouping_us = us(RobustStage::grouping) + us(RobustStage::merging) + us(RobustStage::clip_to_image);
     timing_.total_us = microseconds(start_, Clock::now());
   }
 
@@ -358,6 +359,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   timer.mark(RobustStage::grouping);
   st.merge_pieces(params_, result);
   timer.mark(RobustStage::merging);
+  robust::clip_to_image(result.segments, image.width, image.height);
+  timer.mark(RobustStage::clip_to_image);
   // result.segments are final here: stages that use them (field features) follow, one call each.
   timer.finish();
 }
@@ -566,8 +569,9 @@ void RobustDetector::State::group_candidates(const ImageView& image, const Robus
 void RobustDetector::State::merge_pieces(const RobustParams& params, RobustResult& result) {
   robust::GroupingBuffers buffers = grouping_buffers();
   robust::merge_collinear_pieces(params.grouping, buffers, result.segments);
-  robust::record_free_candidates(result.candidates, buffers.used,
-                                 static_cast<std::size_t>(params.stripes.max_candidates), result.rejected);
+  if (params.stripes.record_rejected)
+    robust::record_free_candidates(result.candidates, buffers.used,
+                                   static_cast<std::size_t>(params.stripes.max_candidates), result.rejected);
 }
 
 }  // namespace fieldline

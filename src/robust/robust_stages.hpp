@@ -142,6 +142,11 @@ void group_into_pieces(const std::vector<LineCandidate>& candidates, int width, 
 void merge_collinear_pieces(const GroupingParams& params, GroupingBuffers& buffers,
                             std::vector<RobustSegment>& segments);
 
+/// Clips each segment to the image's pixel centres, [0, width - 1] x [0, height - 1]: the end
+/// extension and the fit can carry an end past the border, where no line is seen. A segment with
+/// no part inside (its inliers are inside, so none has) is left as it is.
+void clip_to_image(std::vector<RobustSegment>& segments, int width, int height);
+
 /// Records the candidates that no piece took (`used[i] == 0`) as not_on_a_line, up to `cap`
 /// rejections in all.
 void record_free_candidates(const std::vector<LineCandidate>& candidates, const std::vector<std::uint8_t>& used,

@@ -251,7 +251,8 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     return read_colour(context.image->data, lines.offset_of(scan, i), lines.pixel_of(scan, i).x, context.image->format);
   };
   const auto reject = [&](double index, RejectReason reason) {
-    if (rejected.size() < cap) rejected.push_back({position_of(lines, scan, count, index), reason});
+    if (params.record_rejected && rejected.size() < cap)
+      rejected.push_back({position_of(lines, scan, count, index), reason});
   };
 
   const std::vector<float>& boundary = *context.boundary_by_x;

@@ -340,7 +340,13 @@ TEST_F(Cli, RobustModeTakesACameraForTheExpectedWidths) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CliRun with = run("detect --camera " + camera_file() + " " + path("s/render_0000.png"));
   ASSERT_EQ(with.exit_code, 0) << with.err;
-  EXPECT_FALSE(nlohmann::json::parse(with.out)["segments"].empty());
+  const CliRun without = run("detect " + path("s/render_0000.png"));
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  const auto a = nlohmann::json::parse(with.out), b = nlohmann::json::parse(without.out);
+  EXPECT_FALSE(a["segments"].empty());
+  // The camera's widths are not the linear rule's: other stripes are too wide, other segments form.
+  EXPECT_NE(a["rejected"]["too_wide"], b["rejected"]["too_wide"]);
+  EXPECT_NE(a["segments"], b["segments"]);
   expect_one_line_error("detect --mode paper --camera " + camera_file() + " " + path("s/render_0000.png"), 2,
                         "--camera applies to robust mode");
 }

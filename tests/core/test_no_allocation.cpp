@@ -136,11 +136,19 @@ TEST(NoAllocation, PaperModeInEveryPixelFormat) {
 }
 
 TEST(NoAllocation, RobustModeInEveryPixelFormat) {
-  RobustDetector detector;
-  RobustResult result;
-  std::vector<PixelFormat> formats;
-  EXPECT_EQ(allocations_after_warm_up(detector, result, in_every_format(line_frames()), formats), 0);
-  EXPECT_EQ(formats.size(), std::size(kAllFormats));
+  // The default, and with the rejected candidates recorded (the CLI's setting).
+  for (const bool record : {false, true}) {
+    RobustParams params;
+    params.stripes.record_rejected = record;
+    RobustDetector detector(params);
+    RobustResult result;
+    std::vector<PixelFormat> formats;
+    EXPECT_EQ(allocations_after_warm_up(detector, result, in_every_format(line_frames()), formats), 0) << record;
+    EXPECT_EQ(formats.size(), std::size(kAllFormats));
+    if (record) {
+      EXPECT_FALSE(result.rejected.empty());
+    }
+  }
 }
 
 TEST(NoAllocation, EachFormatOnItsOwn) {

@@ -117,6 +117,7 @@ std::vector<std::pair<std::string, RobustParams>> robust_variants() {
   RobustParams every_second_row;
   every_second_row.scan.column_step = 2;
   v.emplace_back("column_step 2", every_second_row);
+  for (auto& [name, params] : v) params.stripes.record_rejected = true;  // the rejections must agree too
   return v;
 }
 

@@ -47,7 +47,9 @@ double line_distance(SubpixelPoint p, double ax, double ay, double bx, double by
   return std::abs((p.x - ax) * dy - (p.y - ay) * dx) / std::hypot(dx, dy);
 }
 
-RobustResult detect(const Image& image, const RobustParams& params = {}) {
+// With the rejected candidates recorded (stripes.record_rejected), which several tests read.
+RobustResult detect(const Image& image, RobustParams params = {}) {
+  params.stripes.record_rejected = true;
   RobustDetector detector(params);
   RobustResult result;
   detector.detect(image.view(), result);
@@ -327,6 +329,106 @@ TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
     EXPECT_NEAR(full.segments[i].end.x, dim.segments[i].end.x, 1.5);
     EXPECT_NEAR(full.segments[i].end.y, dim.segments[i].end.y, 1.5);
   }
+}
+
+// A carpet with seeded sensor noise of `sigma` grey levels (the same on every channel, so that its
+// colour stays green) under `paint`'s white lines.
+template <typename Paint>
+Image noisy_field_image(int width, int height, Paint paint, double sigma, std::uint64_t seed) {
+  Image image = field_image(width, height, paint);
+  SplitMix64 engine(seed);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double noise = sigma * engine.normal();
+      std::uint8_t* p = image.row(y) + 3 * x;
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(std::clamp(std::lround(p[c] + noise), 0L, 255L));
+    }
+  return image;
+}
+
+TEST(AdaptiveTrigger, RisesWithTheCarpetsNoise) {
+  // Sensor noise of sd 12 on the carpet. After the smoothing ([1 2 1]: sd x sqrt(6) / 4 = 0.61)
+  // the gradient over 2 x edge_span samples has sd ~ sqrt(2) x 0.61 x 12 = 10.4 grey levels; the
+  // robust sigma is that, and the trigger 2.5 x it = 26 (the box mean lowers it near the bottom):
+  // well above trigger_min (10), where a clean carpet's trigger stays.
+  const auto paint = [](int x, int y) { return std::max(coverage(y, 40.0, 2.0), coverage(x, 0.6 * y + 70, 2.0)); };
+  const RobustResult clean = detect(field_image(200, 120, paint));
+  const RobustResult noisy = detect(noisy_field_image(200, 120, paint, 12, 7));
+  EXPECT_EQ(clean.trigger, RobustParams{}.stripes.trigger_min);
+  EXPECT_GE(noisy.trigger, 18);
+  EXPECT_LE(noisy.trigger, 30);
+  // Both lines are still found, and nothing else: at the fixed trigger_min the noise makes stripes.
+  ASSERT_GE(noisy.segments.size(), 2u);
+  for (const RobustSegment& s : noisy.segments) {
+    const bool horizontal = std::abs(s.start.y - 40) < 2 && std::abs(s.end.y - 40) < 2;
+    const bool sloped = line_distance(s.start, 70, 0, 142, 120) < 2 && line_distance(s.end, 70, 0, 142, 120) < 2;
+    EXPECT_TRUE(horizontal || sloped) << s.start.x << "," << s.start.y << " " << s.end.x << "," << s.end.y;
+  }
+  RobustParams fixed;
+  fixed.stripes.trigger_max = fixed.stripes.trigger_min;
+  EXPECT_GT(detect(noisy_field_image(200, 120, paint, 12, 7), fixed).candidates.size(), 2 * noisy.candidates.size());
+}
+
+TEST(RobustDetector, SegmentsEndInsideTheImage) {
+  // A line across the whole image and one leaving through the bottom: grouping.extend_px and the
+  // fit would carry their ends past the border.
+  const Image image = field_image(
+      200, 120, [](int x, int y) { return std::max(coverage(y, 30.0, 2.0), coverage(x, 0.5 * y + 100, 2.0)); });
+  RobustParams params;
+  params.grouping.extend_px = 20;
+  const RobustResult result = detect(image, params);
+  ASSERT_GE(result.segments.size(), 2u);
+  bool reaches_left = false, reaches_bottom = false;
+  for (const RobustSegment& s : result.segments) {
+    for (const SubpixelPoint& p : {s.start, s.end}) {
+      EXPECT_GE(p.x, 0.0);
+      EXPECT_LE(p.x, 199.0);
+      EXPECT_GE(p.y, 0.0);
+      EXPECT_LE(p.y, 119.0);
+      reaches_left = reaches_left || p.x < 0.5;
+      reaches_bottom = reaches_bottom || p.y > 118.5;
+    }
+  }
+  // Cut at the border, not short of it.
+  EXPECT_TRUE(reaches_left);
+  EXPECT_TRUE(reaches_bottom);
+}
+
+TEST(RobustDetector, RejectionsAreRecordedOnlyWhenAsked) {
+  const Image image =
+      field_image(160, 100, [](int, int y) { return std::max(coverage(y, 62.0, 12.0), coverage(y, 30.0, 2.0)); });
+  RobustParams quiet;
+  RobustDetector detector(quiet);
+  RobustResult result;
+  detector.detect(image.view(), result);
+  EXPECT_FALSE(result.candidates.empty());
+  EXPECT_TRUE(result.rejected.empty());
+  EXPECT_FALSE(detect(image).rejected.empty());  // the test helper records them: the wide band
+}
+
+TEST(Stripes, ACameraModelsWidthsReplaceTheLinearRule) {
+  // A 14 px band at row 60 of 120: the linear rule allows 8 + (14.4 - 8) x 60 / 119 = 11.2 px
+  // there, so it is too wide; a camera model that allows 20 px at every row takes it, and one that
+  // allows 6 px rejects the 8 px line at row 20, which the linear rule (8.6 px there) takes.
+  const Image image =
+      field_image(160, 120, [](int, int y) { return std::max(coverage(y, 60.0, 7.0), coverage(y, 20.0, 4.0)); });
+  const auto widths_at = [](const RobustResult& r, double row) {
+    std::vector<double> widths;
+    for (const LineCandidate& c : r.candidates)
+      if (std::abs(c.at.y - row) < 1) widths.push_back(c.width);
+    return widths;
+  };
+  const RobustResult linear = detect(image);
+  EXPECT_TRUE(widths_at(linear, 60).empty());
+  ASSERT_FALSE(widths_at(linear, 20).empty());
+  RobustParams wide;
+  wide.stripes.max_width_by_row.assign(120, 20.0f);
+  const std::vector<double> wide_widths = widths_at(detect(image, wide), 60);
+  ASSERT_FALSE(wide_widths.empty());
+  for (double w : wide_widths) EXPECT_NEAR(w, 14.0, 1.0);
+  RobustParams narrow;
+  narrow.stripes.max_width_by_row.assign(120, 6.0f);
+  EXPECT_TRUE(widths_at(detect(image, narrow), 20).empty());
 }
 
 TEST(Grouping, TwoCrossingLines) {

@@ -54,6 +54,24 @@ TEST(Torso21, SunPatchesAreNotLinesAndTheShadedLinesAreFound) {
   EXPECT_GE(score.f1(), 0.60);
 }
 
+TEST(Torso21, SegmentsEndInsideTheImage) {
+  // grouping.extend_px carried 3 of image 1's 14 segments past its 800 px border before the
+  // segments were clipped to the image.
+  for (int index : {1, 2}) {
+    const Image image = io::read_image(sample("torso21_" + std::to_string(index) + ".png"));
+    RobustDetector detector;
+    RobustResult result;
+    detector.detect(image.view(), result);
+    ASSERT_FALSE(result.segments.empty());
+    for (const RobustSegment& s : result.segments) {
+      for (const SubpixelPoint& p : {s.start, s.end}) {
+        EXPECT_TRUE(p.x >= 0 && p.x <= image.width() - 1 && p.y >= 0 && p.y <= image.height() - 1)
+            << "image " << index << ": " << p.x << "," << p.y;
+      }
+    }
+  }
+}
+
 TEST(Torso21, StraightSegmentsByHandBoundWhatImage2CanScore) {
   std::ifstream file(sample("torso21_2_hand_segments.json"));
   ASSERT_TRUE(file) << "torso21_2_hand_segments.json";

@@ -162,6 +162,8 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     return kExitUsage;
   }
   const PaperParams& params = config.paper;
+  // The JSON reports the rejections by reason and the debug figures draw them.
+  config.robust.stripes.record_rejected = true;
 
   const std::filesystem::path debug_dir = options.debug_dir;
   if (!options.debug_dir.empty()) {
