@@ -127,6 +127,14 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"stripes", "max_width_bottom_fraction", 0, 1, "of the height",
                   "widest stripe at the bottom row (linear in between; a camera model replaces the rule)", true},
         p.max_width_bottom_fraction);
+  visit(
+      ParamInfo{
+          "stripes", "wide_search_factor", 1, 10, "",
+          "no camera model: stripes up to this x the rule's width are measured for the frame's own rule (1: off)"},
+      p.wide_search_factor);
+  visit(ParamInfo{"stripes", "width_fit_slack", 1, 10, "",
+                  "such a stripe is a line if at most this x the frame's fitted width at its row"},
+        p.width_fit_slack);
   visit(ParamInfo{"stripes", "fall_fraction", 0, 1, "",
                   "the falling edge must reach this fraction of the rising edge's strength"},
         p.fall_fraction);

@@ -52,6 +52,12 @@ struct StripeParams {
   /// see expected_stripe_widths in geometry/camera.hpp). Replaces the linear rule above when its
   /// size equals the image height.
   std::vector<float> max_width_by_row;
+  /// Without a camera model the widths the frame shows set the rule too: stripes up to this many
+  /// times the linear rule's width are measured, and those within width_fit_slack times a robust
+  /// fit of the frame's stripe widths against row are lines (a lower or closer camera than the
+  /// rule's sees its nearest line wider). 1: the linear rule alone.
+  double wide_search_factor = 3.0;
+  double width_fit_slack = 1.5;
   /// The falling edge must be at least this fraction of the rising edge's strength (and beyond
   /// the trigger), so that a worn line's texture does not end the stripe early.
   double fall_fraction = 0.5;
@@ -153,6 +159,7 @@ enum class RobustStage : std::uint8_t {
   carpet_statistics,  ///< the carpet's gradient noise (the adaptive trigger) and greenness
   read_rows,          ///< the other scan lines, those above the boundary skipped
   candidates,         ///< two-sided stripes and their tests
+  width_rule,         ///< without a camera model: stripes beyond the linear rule the frame's widths admit
   grouping,           ///< hypotheses, fits and splits at gaps: collinear pieces
   merging,            ///< pieces merged across gaps into the segments, by support
   clip_to_image,      ///< segments cut at the image's border

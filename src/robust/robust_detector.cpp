@@ -207,6 +207,7 @@ const char* robust_stage_name(RobustStage stage) {
     case RobustStage::carpet_statistics: return "carpet_statistics";
     case RobustStage::read_rows: return "read_rows";
     case RobustStage::candidates: return "candidates";
+    case RobustStage::width_rule: return "width_rule";
     case RobustStage::grouping: return "grouping";
     case RobustStage::merging: return "merging";
     case RobustStage::clip_to_image: return "clip_to_image";
@@ -249,7 +250,7 @@ class StageTimer {
     const auto us = [&](RobustStage stage) { return timing_.stage_us[static_cast<std::size_t>(stage)]; };
     timing_.scan_us =
         us(RobustStage::read_columns) + us(RobustStage::field_boundary) + us(RobustStage::carpet_statistics);
-    timing_.candidates_us = us(RobustStage::read_rows) + us(RobustStage::candidates);
+    timing_.candidates_us = us(RobustStage::read_rows) + us(RobustStage::candidates) + us(RobustStage::width_rule);
     timing_.grouping_us = us(RobustStage::grouping) + us(RobustStage::merging) + us(RobustStage::clip_to_image);
     timing_.total_us = microseconds(start_, Clock::now());
   }
@@ -293,6 +294,8 @@ struct RobustDetector::State {
   std::vector<std::uint8_t> used_;
   std::vector<double> projections_;
   std::vector<RobustSegment> pieces_;
+  std::vector<LineCandidate> wide_;  // stripes beyond the width rule, for the frame's own rule
+  std::vector<robust::WidthSample> width_samples_;
   robust::CarpetStats carpet_;
   bool use_boundary_ = false;  // this frame: colour input and params.boundary.enabled
 
@@ -303,6 +306,7 @@ struct RobustDetector::State {
   void measure_carpet(const RobustParams& params, RobustResult& result);
   void read_rows(const ImageView& image, const RobustParams& params);
   void find_candidates(const ImageView& image, const RobustParams& params, RobustResult& result);
+  void fit_width_rule(const ImageView& image, const RobustParams& params, RobustResult& result);
   void group_candidates(const ImageView& image, const RobustParams& params, RobustResult& result);
   void merge_pieces(const RobustParams& params, RobustResult& result);
 
@@ -355,6 +359,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   timer.mark(RobustStage::read_rows);
   st.find_candidates(image, params_, result);
   timer.mark(RobustStage::candidates);
+  st.fit_width_rule(image, params_, result);
+  timer.mark(RobustStage::width_rule);
   st.group_candidates(image, params_, result);
   timer.mark(RobustStage::grouping);
   st.merge_pieces(params_, result);
@@ -408,6 +414,9 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   colours_.resize(columns * static_cast<std::size_t>(colour_samples_));
   column_top_.resize(columns);
   column_top_colour_.resize(columns);
+  // Bounded by max_candidates: reserved once, so that no frame allocates.
+  wide_.reserve(static_cast<std::size_t>(params.stripes.max_candidates));
+  width_samples_.reserve(2 * static_cast<std::size_t>(params.stripes.max_candidates));
   gradient_histogram_.resize(256);
   greenness_histogram_.resize(256);
 }
@@ -546,8 +555,12 @@ void RobustDetector::State::read_rows(const ImageView& image, const RobustParams
 void RobustDetector::State::find_candidates(const ImageView& image, const RobustParams& params, RobustResult& result) {
   float highest_field = 0;
   if (!boundary_by_x_.empty()) highest_field = *std::min_element(boundary_by_x_.begin(), boundary_by_x_.end());
-  const robust::StripeContext context{&image,   &lines_,         &params.stripes,
-                                      &carpet_, &boundary_by_x_, params.boundary.margin_px};
+  // A camera model's widths are final; otherwise the frame's own widths extend the linear rule.
+  const bool camera_widths = params.stripes.max_width_by_row.size() == static_cast<std::size_t>(image.height);
+  wide_.clear();
+  std::vector<LineCandidate>* wide = !camera_widths && params.stripes.wide_search_factor > 1 ? &wide_ : nullptr;
+  const robust::StripeContext context{
+      &image, &lines_, &params.stripes, &carpet_, &boundary_by_x_, params.boundary.margin_px, wide};
   for (int s = 0; s < lines_.count(); ++s) {
     const std::uint32_t first = lines_.begin[static_cast<std::size_t>(s)];
     const int count = static_cast<int>(lines_.begin[static_cast<std::size_t>(s) + 1] - first);
@@ -558,13 +571,18 @@ void RobustDetector::State::find_candidates(const ImageView& image, const Robust
   }
 }
 
-// Stage 6. Candidates into collinear pieces (robust/line_grouping.cpp).
+// Stage 6. The stripes wider than the linear rule that the frame's own widths admit.
+void RobustDetector::State::fit_width_rule(const ImageView& image, const RobustParams& params, RobustResult& result) {
+  robust::admit_wide_stripes(wide_, image.height, params.stripes, width_samples_, result.candidates, result.rejected);
+}
+
+// Stage 7. Candidates into collinear pieces (robust/line_grouping.cpp).
 void RobustDetector::State::group_candidates(const ImageView& image, const RobustParams& params, RobustResult& result) {
   robust::GroupingBuffers buffers = grouping_buffers();
   robust::group_into_pieces(result.candidates, image.width, image.height, params.grouping, buffers);
 }
 
-// Stage 7. Pieces merged across gaps into result.segments, by support; the candidates no segment
+// Stage 8. Pieces merged across gaps into result.segments, by support; the candidates no segment
 // took recorded as rejected.
 void RobustDetector::State::merge_pieces(const RobustParams& params, RobustResult& result) {
   robust::GroupingBuffers buffers = grouping_buffers();

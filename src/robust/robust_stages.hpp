@@ -106,7 +106,25 @@ struct StripeContext {
   const CarpetStats* carpet;
   const std::vector<float>* boundary_by_x;  ///< empty: no boundary
   double boundary_margin;
+  /// Stripes wider than the width rule allows, up to wide_search_factor times, that pass every
+  /// other test go here (null: the rule is final, as with a camera model).
+  std::vector<LineCandidate>* wide;
 };
+/// The frame's own width rule from its stripes (StripeParams::wide_search_factor): `wide` stripes
+/// that are at most width_fit_slack times the width a robust fit of width against row gives at
+/// their row are appended to `candidates`; the others are rejected as too_wide. The fit is a
+/// Theil-Sen line through the median widths of kWidthFitBins bands of rows, over `candidates`
+/// and `wide` together. `scratch` holds (row band, width) pairs; `rejected` gets too_wide entries
+/// up to `cap` in all when `record` is set.
+constexpr int kWidthFitBins = 16;
+struct WidthSample {
+  int bin;
+  float width;
+};
+void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, const StripeParams& params,
+                        std::vector<WidthSample>& scratch, std::vector<LineCandidate>& candidates,
+                        std::vector<RejectedCandidate>& rejected);
+
 /// `luma` holds the scan line's `count` pixels' luma; colour is read from the image where needed.
 void find_stripes(const StripeContext& context, int scan, const std::uint8_t* luma, int count,
                   std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);

@@ -1,6 +1,7 @@
 // Robust mode: two-sided line candidates along one scan line.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #if defined(__SSE2__)
@@ -242,6 +243,8 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const bool colour = carpet.colour && params.use_colour;
   const int green_side = std::max(kMinSideGreenness, static_cast<int>(params.green_side_fraction * carpet.greenness));
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
+  std::vector<LineCandidate>* wide = context.wide;
+  const double search_factor = params.wide_search_factor;
   // Gradient over 2 * span samples: a wider span keeps the soft edges of blurred lines above the
   // trigger.
   const int span = params.edge_span;
@@ -290,7 +293,12 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     // The falling edge: the first gradient valley below -max(trigger, fall_fraction * rise) within
     // the width allowed here (a worn line's texture makes weaker valleys inside it).
     int j = i + 1;
-    const int limit = std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_width / step)) + 1);
+    // Without a camera model the falling edge is searched wide_search_factor times farther; a
+    // stripe found beyond the rule's limit is kept aside (`wide`) for the frame's own width rule.
+    const int rule_limit = std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_width / step)) + 1);
+    const int limit =
+        wide ? std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_width * search_factor / step)) + 1)
+             : rule_limit;
     const int fall_trigger = std::max(trigger, static_cast<int>(params.fall_fraction * g));
     bool found = false;
     for (; j <= limit; ++j) {
@@ -361,7 +369,80 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     candidate.dy = gx / norm;
     candidate.contrast = contrast;
     candidate.scan = scan;
-    candidates.push_back(candidate);
+    if (j > rule_limit) {
+      if (wide->size() < cap) wide->push_back(candidate);
+    } else {
+      candidates.push_back(candidate);
+    }
+  }
+}
+
+}  // namespace fieldline::robust
+
+namespace fieldline::robust {
+
+namespace {
+// A band of rows takes part in the width fit with at least this many stripes, by their upper
+// quartile width: near the camera a band holds a line seen across (wide) and one seen along it
+// (narrower), and the rule must admit the wider.
+constexpr std::size_t kWidthFitMinSamples = 3;
+constexpr double kWidthFitQuantile = 0.75;
+
+template <std::size_t N>
+double median_of(std::array<double, N>& values, std::size_t count) {
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(count / 2),
+                   values.begin() + static_cast<std::ptrdiff_t>(count));
+  return values[count / 2];
+}
+}  // namespace
+
+void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, const StripeParams& params,
+                        std::vector<WidthSample>& scratch, std::vector<LineCandidate>& candidates,
+                        std::vector<RejectedCandidate>& rejected) {
+  if (wide.empty()) return;
+  const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
+  const auto bin_of = [&](double y) {
+    return std::clamp(static_cast<int>(y * kWidthFitBins / height), 0, kWidthFitBins - 1);
+  };
+  scratch.clear();
+  for (const LineCandidate& c : candidates) scratch.push_back({bin_of(c.at.y), static_cast<float>(c.width)});
+  for (const LineCandidate& c : wide) scratch.push_back({bin_of(c.at.y), static_cast<float>(c.width)});
+  std::sort(scratch.begin(), scratch.end(), [](const WidthSample& a, const WidthSample& b) {
+    return a.bin != b.bin ? a.bin < b.bin : a.width < b.width;
+  });
+  // Each band's upper-quartile width at its middle row.
+  std::array<double, kWidthFitBins> rows{}, widths{};
+  std::size_t bands = 0;
+  for (std::size_t a = 0; a < scratch.size();) {
+    std::size_t e = a;
+    while (e < scratch.size() && scratch[e].bin == scratch[a].bin) ++e;
+    if (e - a >= kWidthFitMinSamples) {
+      rows[bands] = (scratch[a].bin + 0.5) * height / kWidthFitBins;
+      widths[bands] = scratch[a + static_cast<std::size_t>(kWidthFitQuantile * static_cast<double>(e - a - 1))].width;
+      ++bands;
+    }
+    a = e;
+  }
+  // Theil-Sen: the median of the bands' pairwise slopes (not below 0: a line is never narrower
+  // nearer the camera), then the median intercept.
+  double slope = 0, intercept = 0;
+  if (bands > 0) {
+    std::array<double, kWidthFitBins*(kWidthFitBins - 1) / 2> slopes{};
+    std::size_t pairs = 0;
+    for (std::size_t i = 0; i < bands; ++i)
+      for (std::size_t j = i + 1; j < bands; ++j) slopes[pairs++] = (widths[j] - widths[i]) / (rows[j] - rows[i]);
+    if (pairs > 0) slope = std::max(0.0, median_of(slopes, pairs));
+    std::array<double, kWidthFitBins> offsets{};
+    for (std::size_t i = 0; i < bands; ++i) offsets[i] = widths[i] - slope * rows[i];
+    intercept = median_of(offsets, bands);
+  }
+  for (const LineCandidate& c : wide) {
+    const bool fits = bands > 0 && c.width <= params.width_fit_slack * (intercept + slope * c.at.y);
+    if (fits && candidates.size() < cap) {
+      candidates.push_back(c);
+    } else if (params.record_rejected && rejected.size() < cap) {
+      rejected.push_back({c.at, RejectReason::too_wide});
+    }
   }
 }
 

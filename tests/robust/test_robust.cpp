@@ -396,7 +396,7 @@ TEST(RobustDetector, SegmentsEndInsideTheImage) {
 
 TEST(RobustDetector, RejectionsAreRecordedOnlyWhenAsked) {
   const Image image =
-      field_image(160, 100, [](int, int y) { return std::max(coverage(y, 62.0, 12.0), coverage(y, 30.0, 2.0)); });
+      field_image(160, 100, [](int, int y) { return std::max(coverage(y, 60.0, 20.0), coverage(y, 30.0, 2.0)); });
   RobustParams quiet;
   RobustDetector detector(quiet);
   RobustResult result;
@@ -418,7 +418,9 @@ TEST(Stripes, ACameraModelsWidthsReplaceTheLinearRule) {
       if (std::abs(c.at.y - row) < 1) widths.push_back(c.width);
     return widths;
   };
-  const RobustResult linear = detect(image);
+  RobustParams rule_only;  // the linear rule alone, not the frame's own widths
+  rule_only.stripes.wide_search_factor = 1;
+  const RobustResult linear = detect(image, rule_only);
   EXPECT_TRUE(widths_at(linear, 60).empty());
   ASSERT_FALSE(widths_at(linear, 20).empty());
   RobustParams wide;
@@ -429,6 +431,46 @@ TEST(Stripes, ACameraModelsWidthsReplaceTheLinearRule) {
   RobustParams narrow;
   narrow.stripes.max_width_by_row.assign(120, 6.0f);
   EXPECT_TRUE(widths_at(detect(image, narrow), 20).empty());
+}
+
+TEST(Stripes, TheFramesOwnWidthsAdmitANearLineTheLinearRuleCallsTooWide) {
+  // Lines across the image widening toward the bottom as a low camera sees them: 3, 6 and 10 px
+  // at rows 20, 45 and 70, and 22 px at row 100, where the linear rule allows 8 + (14.4 - 8) x
+  // 100 / 119 = 13.4 px. The frame's fit through its widths admits the near line.
+  const auto paint = [](int, int y) {
+    return std::max({coverage(y, 20.0, 1.5), coverage(y, 45.0, 3.0), coverage(y, 70.0, 5.0), coverage(y, 100.0, 11.0)});
+  };
+  const Image image = field_image(200, 120, paint);
+  const auto on_row = [](const RobustResult& r, double row) {
+    for (const RobustSegment& s : r.segments)
+      if (std::abs(s.start.y - row) < 1.5 && std::abs(s.end.y - row) < 1.5 && std::abs(s.end.x - s.start.x) > 150)
+        return &s;
+    return static_cast<const RobustSegment*>(nullptr);
+  };
+  const RobustResult own = detect(image);
+  for (double row : {20.0, 45.0, 70.0}) EXPECT_NE(on_row(own, row), nullptr) << row;
+  const RobustSegment* near = on_row(own, 100);
+  ASSERT_NE(near, nullptr);
+  EXPECT_NEAR(near->width, 22.0, 1.0);
+  RobustParams rule_only;
+  rule_only.stripes.wide_search_factor = 1;
+  EXPECT_EQ(on_row(detect(image, rule_only), 100), nullptr);
+}
+
+TEST(Stripes, TheFramesOwnWidthsStillRejectABandTooWideForItsRow) {
+  // The same narrow lines (3, 6, 8 px at rows 20, 70, 100) and a 26 px white band at row 40:
+  // within wide_search_factor x the rule there (3 x 10.2 px), so it is measured, but the frame's
+  // fit gives about 4.5 px at row 40, and 1.5 x that is far below 26.
+  const auto paint = [](int, int y) {
+    return std::max({coverage(y, 20.0, 1.5), coverage(y, 40.0, 13.0), coverage(y, 70.0, 3.0), coverage(y, 100.0, 4.0)});
+  };
+  const RobustResult result = detect(field_image(200, 120, paint));
+  for (const LineCandidate& c : result.candidates) EXPECT_GT(std::abs(c.at.y - 40), 10) << c.at.x << "," << c.at.y;
+  bool too_wide = false;
+  for (const RejectedCandidate& r : result.rejected)
+    too_wide = too_wide || (r.reason == RejectReason::too_wide && std::abs(r.at.y - 40) < 2);
+  EXPECT_TRUE(too_wide);
+  EXPECT_GE(result.segments.size(), 3u);
 }
 
 TEST(Grouping, TwoCrossingLines) {
