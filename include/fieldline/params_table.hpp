@@ -176,6 +176,12 @@ void for_each_param(P& p, Visit&& visit) {
         p.run_fraction);
   visit(ParamInfo{"boundary", "margin_px", 0, 4096, "px", "candidates may lie this far above the boundary"},
         p.margin_px);
+  visit(ParamInfo{"boundary", "outlier_columns", 0, 8, "columns",
+                  "a column's top is compared with the median of this many neighbours each side (0: off)"},
+        p.outlier_columns);
+  visit(ParamInfo{"boundary", "outlier_fraction", 0, 1, "of the height",
+                  "a top this far above that median is an outlier and takes the median"},
+        p.outlier_fraction);
 }
 
 template <typename P, typename Visit, detail::EnableFor<P, GroupingParams> = 0>

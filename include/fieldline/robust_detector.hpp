@@ -90,6 +90,12 @@ struct BoundaryParams {
   bool enabled = true;         ///< needs colour input; grey input has no boundary
   double run_fraction = 0.08;  ///< non-green run (fraction of the height) that ends the carpet
   double margin_px = 4;        ///< candidates may lie this far above the boundary
+  /// A column whose carpet top is more than outlier_fraction of the height above the median of
+  /// its outlier_columns neighbours on each side takes that median: a few columns that look green
+  /// to the top (a goal net, a green shirt, the image edge) must not lift the hull (0: off; not yet
+  /// tuned on the suites, hence off by default).
+  int outlier_columns = 0;
+  double outlier_fraction = 0.1;
 };
 
 struct GroupingParams {

@@ -1,6 +1,7 @@
 // Robust mode: the field boundary (the paper's "game field limits") from the vertical scan lines.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "robust_stages.hpp"
@@ -21,6 +22,26 @@ int column_boundary(const PixelColour* colours, int count, int run_limit) {
     }
   }
   return top_green;
+}
+
+void replace_boundary_outliers(std::vector<SubpixelPoint>& points, int neighbours, double threshold,
+                               std::vector<double>& scratch) {
+  if (neighbours <= 0 || points.size() < 3) return;
+  scratch.clear();
+  for (const SubpixelPoint& p : points) scratch.push_back(p.y);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(points.size());
+  std::array<double, 2 * 8 + 1> window{};
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::ptrdiff_t a = std::max<std::ptrdiff_t>(0, i - neighbours), e = std::min(n - 1, i + neighbours);
+    std::size_t count = 0;
+    for (std::ptrdiff_t k = a; k <= e; ++k) window[count++] = scratch[static_cast<std::size_t>(k)];
+    // The upper median (the larger y of an even count): at an image edge two outliers of four
+    // do not make the median.
+    std::nth_element(window.begin(), window.begin() + static_cast<std::ptrdiff_t>(count / 2),
+                     window.begin() + static_cast<std::ptrdiff_t>(count));
+    const double median = window[count / 2];
+    if (scratch[static_cast<std::size_t>(i)] < median - threshold) points[static_cast<std::size_t>(i)].y = median;
+  }
 }
 
 void lower_hull(std::vector<SubpixelPoint>& points) {

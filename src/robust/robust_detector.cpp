@@ -289,6 +289,7 @@ struct RobustDetector::State {
   std::vector<std::uint32_t> greenness_histogram_;
   std::vector<SubpixelPoint> boundary_points_;
   std::vector<float> boundary_by_x_;
+  std::vector<double> boundary_ys_;  // the columns' tops before the outlier test
   std::vector<std::uint32_t> cell_start_, cell_items_;
   std::vector<std::uint32_t> order_, inliers_, run_;
   std::vector<std::uint8_t> used_;
@@ -413,6 +414,7 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   colour_samples_ = (column_samples_ + colour_every_ - 1) / colour_every_;
   colours_.resize(columns * static_cast<std::size_t>(colour_samples_));
   column_top_.resize(columns);
+  boundary_ys_.reserve(columns);
   column_top_colour_.resize(columns);
   // Bounded by max_candidates: reserved once, so that no frame allocates.
   wide_.reserve(static_cast<std::size_t>(params.stripes.max_candidates));
@@ -498,6 +500,8 @@ void RobustDetector::State::find_field_boundary(const ImageView& image, const Ro
     }
   }
   if (boundary_points_.empty()) return;
+  robust::replace_boundary_outliers(boundary_points_, params.boundary.outlier_columns,
+                                    params.boundary.outlier_fraction * image.height, boundary_ys_);
   robust::lower_hull(boundary_points_);
   robust::boundary_by_column(boundary_points_, image.width, boundary_by_x_);
   result.field_boundary.assign(boundary_points_.begin(), boundary_points_.end());

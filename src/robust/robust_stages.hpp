@@ -92,6 +92,12 @@ inline bool is_line_white(const PixelColour& c) { return c.chroma < kWhiteMaxChr
 /// -1 if the column has no green pixel.
 int column_boundary(const PixelColour* colours, int count, int run_limit);
 
+/// Each point whose y is more than `threshold` above (smaller than) the median y of its
+/// `neighbours` neighbours on each side (fewer at the ends), itself included, takes that median.
+/// `scratch` holds the original ys. Bounded: neighbours <= 8.
+void replace_boundary_outliers(std::vector<SubpixelPoint>& points, int neighbours, double threshold,
+                               std::vector<double>& scratch);
+
 /// Lower convex hull (smallest y) of boundary points sorted by x, in place.
 void lower_hull(std::vector<SubpixelPoint>& points);
 

@@ -585,6 +585,33 @@ TEST(RobustDetector, FieldBoundaryIgnoresWhatIsAboveTheCarpet) {
   EXPECT_TRUE(above);
 }
 
+TEST(RobustDetector, AFewColumnsGreenToTheTopDoNotLiftTheBoundary) {
+  // A grey hall above row 30 and, at x 100..107, a green goal net up to the top of the image: one
+  // or two columns see green to the top. With boundary.outlier_columns their tops take their
+  // neighbours' median; without it the hull rises to the top of the image there.
+  Image image = field_image(200, 120, [](int, int y) { return std::abs(y - 80) <= 2 ? 1.0 : 0.0; });
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 200; ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      if (x >= 100 && x < 108) {
+        p[0] = kCarpet[0], p[1] = kCarpet[1], p[2] = kCarpet[2];
+      } else {
+        p[0] = p[1] = p[2] = 110;
+      }
+    }
+  RobustParams robust_boundary;
+  robust_boundary.boundary.outlier_columns = 3;
+  const RobustResult fixed = detect(image, robust_boundary);
+  ASSERT_FALSE(fixed.field_boundary.empty());
+  for (const SubpixelPoint& p : fixed.field_boundary) EXPECT_NEAR(p.y, 30, 4) << p.x;
+  RobustParams plain;
+  plain.boundary.outlier_columns = 0;
+  const RobustResult lifted = detect(image, plain);
+  double highest = 1e9;
+  for (const SubpixelPoint& p : lifted.field_boundary) highest = std::min(highest, p.y);
+  EXPECT_LT(highest, 10);  // the failure the parameter fixes
+}
+
 TEST(RobustDetector, RenderedScenesMeetPrecisionAndRecallFloors) {
   // Three fixed-seed scenes per look at 320x200 from the standard suite's camera.
   PinholeIntrinsics k;
