@@ -127,6 +127,14 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"stripes", "max_width_bottom_fraction", 0, 1, "of the height",
                   "widest stripe at the bottom row (linear in between; a camera model replaces the rule)", true},
         p.max_width_bottom_fraction);
+  visit(
+      ParamInfo{
+          "stripes", "wide_search_factor", 1, 10, "",
+          "no camera model: stripes up to this x the rule's width are measured for the frame's own rule (1: off)"},
+      p.wide_search_factor);
+  visit(ParamInfo{"stripes", "width_fit_slack", 1, 10, "",
+                  "such a stripe is a line if at most this x the frame's fitted width at its row"},
+        p.width_fit_slack);
   visit(ParamInfo{"stripes", "fall_fraction", 0, 1, "",
                   "the falling edge must reach this fraction of the rising edge's strength"},
         p.fall_fraction);
@@ -154,6 +162,9 @@ void for_each_param(P& p, Visit&& visit) {
         p.white_chroma_ratio);
   visit(ParamInfo{"stripes", "use_colour", 0, 0, "", "apply the colour tests to colour input"}, p.use_colour);
   visit(ParamInfo{"stripes", "max_candidates", 1, 1 << 20, "candidates", "cap per frame"}, p.max_candidates);
+  visit(ParamInfo{"stripes", "record_rejected", 0, 0, "",
+                  "keep the rejected candidates with their reasons (debug figures; the CLI turns it on)"},
+        p.record_rejected);
 }
 
 template <typename P, typename Visit, detail::EnableFor<P, BoundaryParams> = 0>
@@ -165,6 +176,12 @@ void for_each_param(P& p, Visit&& visit) {
         p.run_fraction);
   visit(ParamInfo{"boundary", "margin_px", 0, 4096, "px", "candidates may lie this far above the boundary"},
         p.margin_px);
+  visit(ParamInfo{"boundary", "outlier_columns", 0, 8, "columns",
+                  "a column's top is compared with the median of this many neighbours each side (0: off)"},
+        p.outlier_columns);
+  visit(ParamInfo{"boundary", "outlier_fraction", 0, 1, "of the height",
+                  "a top this far above that median is an outlier and takes the median"},
+        p.outlier_fraction);
 }
 
 template <typename P, typename Visit, detail::EnableFor<P, GroupingParams> = 0>

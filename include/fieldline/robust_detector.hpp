@@ -26,6 +26,8 @@
 // Degenerate input: images smaller than 8x8 give an empty result. Output coordinates are pixel
 // centres of the painted line's centre line.
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -53,6 +55,12 @@ struct StripeParams {
   /// see expected_stripe_widths in geometry/camera.hpp). Replaces the linear rule above when its
   /// size equals the image height.
   std::vector<float> max_width_by_row;
+  /// Without a camera model the widths the frame shows set the rule too: stripes up to this many
+  /// times the linear rule's width are measured, and those within width_fit_slack times a robust
+  /// fit of the frame's stripe widths against row are lines (a lower or closer camera than the
+  /// rule's sees its nearest line wider). 1: the linear rule alone.
+  double wide_search_factor = 3.0;
+  double width_fit_slack = 1.5;
   /// The falling edge must be at least this fraction of the rising edge's strength (and beyond
   /// the trigger), so that a worn line's texture does not end the stripe early.
   double fall_fraction = 0.5;
@@ -76,12 +84,21 @@ struct StripeParams {
   double white_chroma_ratio = 1.2;
   bool use_colour = true;
   int max_candidates = 4096;  ///< cap per frame
+  /// Keep the rejected candidates with their reasons in RobustResult::rejected (debug figures,
+  /// counts); off, rejections cost nothing and `rejected` stays empty.
+  bool record_rejected = false;
 };
 
 struct BoundaryParams {
   bool enabled = true;         ///< needs colour input; grey input has no boundary
   double run_fraction = 0.08;  ///< non-green run (fraction of the height) that ends the carpet
   double margin_px = 4;        ///< candidates may lie this far above the boundary
+  /// A column whose carpet top is more than outlier_fraction of the height above the median of
+  /// its outlier_columns neighbours on each side takes that median: a few columns that look green
+  /// to the top (a goal net, a green shirt, the image edge) must not lift the hull (0: off; not yet
+  /// tuned on the suites, hence off by default).
+  int outlier_columns = 0;
+  double outlier_fraction = 0.1;
 };
 
 struct GroupingParams {
@@ -142,12 +159,30 @@ struct RobustSegment {
   int circle = -1;        ///< index into RobustResult::features.ellipses when this is a chord of one, else -1
 };
 
+/// Robust mode's stages, in the order RobustDetector::detect() runs them.
+enum class RobustStage : std::uint8_t {
+  read_columns,       ///< the vertical scan lines' signal and colours (grey: every scan line), smoothed
+  field_boundary,     ///< the top of the carpet in each column, and their lower convex hull
+  carpet_statistics,  ///< the carpet's gradient noise (the adaptive trigger) and greenness
+  read_rows,          ///< the other scan lines, those above the boundary skipped
+  candidates,         ///< two-sided stripes and their tests
+  width_rule,         ///< without a camera model: stripes beyond the linear rule the frame's widths admit
+  grouping,           ///< hypotheses, fits and splits at gaps: collinear pieces
+  merging,            ///< pieces merged across gaps into the segments, by support
+  clip_to_image,      ///< segments cut at the image's border
+  features,           ///< the centre circle as an ellipse (its chords marked), L/T/X intersections
+  count
+};
+inline constexpr std::size_t kRobustStageCount = static_cast<std::size_t>(RobustStage::count);
+const char* robust_stage_name(RobustStage stage);
+
 struct RobustTimings {
   double scan_us = 0;        ///< reading scan lines, boundary, trigger
-  double candidates_us = 0;  ///< stripes and their tests
+  double candidates_us = 0;  ///< the other scan lines, stripes and their tests
   double grouping_us = 0;    ///< hypotheses, fits, merging
   double features_us = 0;    ///< ellipses and intersections
   double total_us = 0;
+  std::array<double, kRobustStageCount> stage_us{};  ///< by RobustStage
 };
 
 struct RobustResult {
@@ -155,7 +190,7 @@ struct RobustResult {
   int trigger = 0;                            ///< the adaptive trigger of this frame
   std::vector<SubpixelPoint> field_boundary;  ///< polyline, left to right (empty without colour)
   std::vector<LineCandidate> candidates;      ///< accepted candidates
-  std::vector<RejectedCandidate> rejected;    ///< with reasons (debug data), capped like candidates
+  std::vector<RejectedCandidate> rejected;    ///< with stripes.record_rejected: with reasons, capped like candidates
   std::vector<RobustSegment> segments;        ///< by support, highest first
   FieldFeatures features;                     ///< ellipses and intersections (chords marked in segments)
   RobustTimings timing;

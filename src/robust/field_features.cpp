@@ -510,16 +510,14 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
   }
 }
 
+// Timed by the detector (RobustStage::features).
 void FieldFeatureStage::run(const FeatureParams& params, RobustResult& result) {
-  const detail::StageClock::time_point start = detail::StageClock::now();
   result.features.clear();
   for (RobustSegment& segment : result.segments) segment.circle = -1;
   if (params.enabled) {
     find_ellipses(params, result);
     find_intersections(result.segments, params, result.features.intersections);
   }
-  result.timing.features_us = detail::microseconds(start, detail::StageClock::now());
-  result.timing.total_us += result.timing.features_us;
 }
 
 }  // namespace robust

@@ -22,8 +22,8 @@ void find_intersections(const std::vector<RobustSegment>& segments, const Featur
 /// The whole stage over one frame's result, with its buffers kept between frames.
 class FieldFeatureStage {
  public:
-  /// Reads result.candidates, marks chords in result.segments, overwrites result.features and
-  /// result.timing.features_us (and adds it to total_us).
+  /// Reads result.candidates, marks chords in result.segments and overwrites result.features
+  /// (the detector times it as RobustStage::features).
   void run(const FeatureParams& params, RobustResult& result);
 
  private:

@@ -47,7 +47,9 @@ double line_distance(SubpixelPoint p, double ax, double ay, double bx, double by
   return std::abs((p.x - ax) * dy - (p.y - ay) * dx) / std::hypot(dx, dy);
 }
 
-RobustResult detect(const Image& image, const RobustParams& params = {}) {
+// With the rejected candidates recorded (stripes.record_rejected), which several tests read.
+RobustResult detect(const Image& image, RobustParams params = {}) {
+  params.stripes.record_rejected = true;
   RobustDetector detector(params);
   RobustResult result;
   detector.detect(image.view(), result);
@@ -329,6 +331,148 @@ TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
   }
 }
 
+// A carpet with seeded sensor noise of `sigma` grey levels (the same on every channel, so that its
+// colour stays green) under `paint`'s white lines.
+template <typename Paint>
+Image noisy_field_image(int width, int height, Paint paint, double sigma, std::uint64_t seed) {
+  Image image = field_image(width, height, paint);
+  SplitMix64 engine(seed);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const double noise = sigma * engine.normal();
+      std::uint8_t* p = image.row(y) + 3 * x;
+      for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(std::clamp(std::lround(p[c] + noise), 0L, 255L));
+    }
+  return image;
+}
+
+TEST(AdaptiveTrigger, RisesWithTheCarpetsNoise) {
+  // Sensor noise of sd 12 on the carpet. After the smoothing ([1 2 1]: sd x sqrt(6) / 4 = 0.61)
+  // the gradient over 2 x edge_span samples has sd ~ sqrt(2) x 0.61 x 12 = 10.4 grey levels; the
+  // robust sigma is that, and the trigger 2.5 x it = 26 (the box mean lowers it near the bottom):
+  // well above trigger_min (10), where a clean carpet's trigger stays.
+  const auto paint = [](int x, int y) { return std::max(coverage(y, 40.0, 2.0), coverage(x, 0.6 * y + 70, 2.0)); };
+  const RobustResult clean = detect(field_image(200, 120, paint));
+  const RobustResult noisy = detect(noisy_field_image(200, 120, paint, 12, 7));
+  EXPECT_EQ(clean.trigger, RobustParams{}.stripes.trigger_min);
+  EXPECT_GE(noisy.trigger, 18);
+  EXPECT_LE(noisy.trigger, 30);
+  // Both lines are still found, and nothing else: at the fixed trigger_min the noise makes stripes.
+  ASSERT_GE(noisy.segments.size(), 2u);
+  for (const RobustSegment& s : noisy.segments) {
+    const bool horizontal = std::abs(s.start.y - 40) < 2 && std::abs(s.end.y - 40) < 2;
+    const bool sloped = line_distance(s.start, 70, 0, 142, 120) < 2 && line_distance(s.end, 70, 0, 142, 120) < 2;
+    EXPECT_TRUE(horizontal || sloped) << s.start.x << "," << s.start.y << " " << s.end.x << "," << s.end.y;
+  }
+  RobustParams fixed;
+  fixed.stripes.trigger_max = fixed.stripes.trigger_min;
+  EXPECT_GT(detect(noisy_field_image(200, 120, paint, 12, 7), fixed).candidates.size(), 2 * noisy.candidates.size());
+}
+
+TEST(RobustDetector, SegmentsEndInsideTheImage) {
+  // A line across the whole image and one leaving through the bottom: grouping.extend_px and the
+  // fit would carry their ends past the border.
+  const Image image = field_image(
+      200, 120, [](int x, int y) { return std::max(coverage(y, 30.0, 2.0), coverage(x, 0.5 * y + 100, 2.0)); });
+  RobustParams params;
+  params.grouping.extend_px = 20;
+  const RobustResult result = detect(image, params);
+  ASSERT_GE(result.segments.size(), 2u);
+  bool reaches_left = false, reaches_bottom = false;
+  for (const RobustSegment& s : result.segments) {
+    for (const SubpixelPoint& p : {s.start, s.end}) {
+      EXPECT_GE(p.x, 0.0);
+      EXPECT_LE(p.x, 199.0);
+      EXPECT_GE(p.y, 0.0);
+      EXPECT_LE(p.y, 119.0);
+      reaches_left = reaches_left || p.x < 0.5;
+      reaches_bottom = reaches_bottom || p.y > 118.5;
+    }
+  }
+  // Cut at the border, not short of it.
+  EXPECT_TRUE(reaches_left);
+  EXPECT_TRUE(reaches_bottom);
+}
+
+TEST(RobustDetector, RejectionsAreRecordedOnlyWhenAsked) {
+  const Image image =
+      field_image(160, 100, [](int, int y) { return std::max(coverage(y, 60.0, 20.0), coverage(y, 30.0, 2.0)); });
+  RobustParams quiet;
+  RobustDetector detector(quiet);
+  RobustResult result;
+  detector.detect(image.view(), result);
+  EXPECT_FALSE(result.candidates.empty());
+  EXPECT_TRUE(result.rejected.empty());
+  EXPECT_FALSE(detect(image).rejected.empty());  // the test helper records them: the wide band
+}
+
+TEST(Stripes, ACameraModelsWidthsReplaceTheLinearRule) {
+  // A 14 px band at row 60 of 120: the linear rule allows 8 + (14.4 - 8) x 60 / 119 = 11.2 px
+  // there, so it is too wide; a camera model that allows 20 px at every row takes it, and one that
+  // allows 6 px rejects the 8 px line at row 20, which the linear rule (8.6 px there) takes.
+  const Image image =
+      field_image(160, 120, [](int, int y) { return std::max(coverage(y, 60.0, 7.0), coverage(y, 20.0, 4.0)); });
+  const auto widths_at = [](const RobustResult& r, double row) {
+    std::vector<double> widths;
+    for (const LineCandidate& c : r.candidates)
+      if (std::abs(c.at.y - row) < 1) widths.push_back(c.width);
+    return widths;
+  };
+  RobustParams rule_only;  // the linear rule alone, not the frame's own widths
+  rule_only.stripes.wide_search_factor = 1;
+  const RobustResult linear = detect(image, rule_only);
+  EXPECT_TRUE(widths_at(linear, 60).empty());
+  ASSERT_FALSE(widths_at(linear, 20).empty());
+  RobustParams wide;
+  wide.stripes.max_width_by_row.assign(120, 20.0f);
+  const std::vector<double> wide_widths = widths_at(detect(image, wide), 60);
+  ASSERT_FALSE(wide_widths.empty());
+  for (double w : wide_widths) EXPECT_NEAR(w, 14.0, 1.0);
+  RobustParams narrow;
+  narrow.stripes.max_width_by_row.assign(120, 6.0f);
+  EXPECT_TRUE(widths_at(detect(image, narrow), 20).empty());
+}
+
+TEST(Stripes, TheFramesOwnWidthsAdmitANearLineTheLinearRuleCallsTooWide) {
+  // Lines across the image widening toward the bottom as a low camera sees them: 3, 6 and 10 px
+  // at rows 20, 45 and 70, and 22 px at row 100, where the linear rule allows 8 + (14.4 - 8) x
+  // 100 / 119 = 13.4 px. The frame's fit through its widths admits the near line.
+  const auto paint = [](int, int y) {
+    return std::max({coverage(y, 20.0, 1.5), coverage(y, 45.0, 3.0), coverage(y, 70.0, 5.0), coverage(y, 100.0, 11.0)});
+  };
+  const Image image = field_image(200, 120, paint);
+  const auto on_row = [](const RobustResult& r, double row) {
+    for (const RobustSegment& s : r.segments)
+      if (std::abs(s.start.y - row) < 1.5 && std::abs(s.end.y - row) < 1.5 && std::abs(s.end.x - s.start.x) > 150)
+        return &s;
+    return static_cast<const RobustSegment*>(nullptr);
+  };
+  const RobustResult own = detect(image);
+  for (double row : {20.0, 45.0, 70.0}) EXPECT_NE(on_row(own, row), nullptr) << row;
+  const RobustSegment* near = on_row(own, 100);
+  ASSERT_NE(near, nullptr);
+  EXPECT_NEAR(near->width, 22.0, 1.0);
+  RobustParams rule_only;
+  rule_only.stripes.wide_search_factor = 1;
+  EXPECT_EQ(on_row(detect(image, rule_only), 100), nullptr);
+}
+
+TEST(Stripes, TheFramesOwnWidthsStillRejectABandTooWideForItsRow) {
+  // The same narrow lines (3, 6, 8 px at rows 20, 70, 100) and a 26 px white band at row 40:
+  // within wide_search_factor x the rule there (3 x 10.2 px), so it is measured, but the frame's
+  // fit gives about 4.5 px at row 40, and 1.5 x that is far below 26.
+  const auto paint = [](int, int y) {
+    return std::max({coverage(y, 20.0, 1.5), coverage(y, 40.0, 13.0), coverage(y, 70.0, 3.0), coverage(y, 100.0, 4.0)});
+  };
+  const RobustResult result = detect(field_image(200, 120, paint));
+  for (const LineCandidate& c : result.candidates) EXPECT_GT(std::abs(c.at.y - 40), 10) << c.at.x << "," << c.at.y;
+  bool too_wide = false;
+  for (const RejectedCandidate& r : result.rejected)
+    too_wide = too_wide || (r.reason == RejectReason::too_wide && std::abs(r.at.y - 40) < 2);
+  EXPECT_TRUE(too_wide);
+  EXPECT_GE(result.segments.size(), 3u);
+}
+
 TEST(Grouping, TwoCrossingLines) {
   // y = 0.5 x + 20 and y = -0.8 x + 150, 5 px wide, crossing near (100, 70).
   const Image image = field_image(200, 140, [](int x, int y) {
@@ -439,6 +583,33 @@ TEST(RobustDetector, FieldBoundaryIgnoresWhatIsAboveTheCarpet) {
   bool above = false;
   for (const RejectedCandidate& r : result.rejected) above = above || r.reason == RejectReason::above_field_boundary;
   EXPECT_TRUE(above);
+}
+
+TEST(RobustDetector, AFewColumnsGreenToTheTopDoNotLiftTheBoundary) {
+  // A grey hall above row 30 and, at x 100..107, a green goal net up to the top of the image: one
+  // or two columns see green to the top. With boundary.outlier_columns their tops take their
+  // neighbours' median; without it the hull rises to the top of the image there.
+  Image image = field_image(200, 120, [](int, int y) { return std::abs(y - 80) <= 2 ? 1.0 : 0.0; });
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 200; ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      if (x >= 100 && x < 108) {
+        p[0] = kCarpet[0], p[1] = kCarpet[1], p[2] = kCarpet[2];
+      } else {
+        p[0] = p[1] = p[2] = 110;
+      }
+    }
+  RobustParams robust_boundary;
+  robust_boundary.boundary.outlier_columns = 3;
+  const RobustResult fixed = detect(image, robust_boundary);
+  ASSERT_FALSE(fixed.field_boundary.empty());
+  for (const SubpixelPoint& p : fixed.field_boundary) EXPECT_NEAR(p.y, 30, 4) << p.x;
+  RobustParams plain;
+  plain.boundary.outlier_columns = 0;
+  const RobustResult lifted = detect(image, plain);
+  double highest = 1e9;
+  for (const SubpixelPoint& p : lifted.field_boundary) highest = std::min(highest, p.y);
+  EXPECT_LT(highest, 10);  // the failure the parameter fixes
 }
 
 TEST(RobustDetector, RenderedScenesMeetPrecisionAndRecallFloors) {
