@@ -95,6 +95,7 @@ add_library(fieldline_truth
   src/truth/scene.cpp
   src/truth/renderer.cpp
   src/truth/suite.cpp
+  src/truth/variation.cpp
   src/truth/scoring.cpp
   src/truth/mask_scoring.cpp
   src/truth/trajectory.cpp

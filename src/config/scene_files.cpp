@@ -79,9 +79,59 @@ void check_render_size(const PinholeCamera& camera, const std::string& source) {
   }
 }
 
+namespace {
+
+// Every family with its probability and every parameter as [low, high]: the file documents the
+// whole distribution, so nothing may be left to the library's defaults.
+VariationSpec load_variation(const YAML::Node& node, const std::string& source, const std::string& prefix) {
+  VariationSpec spec = VariationSpec::defaults();
+  const auto& families = variation_families();
+  std::vector<std::vector<bool>> seen(families.size());
+  std::vector<bool> family_seen(families.size(), false), probability_seen(families.size(), false);
+  for (std::size_t f = 0; f < families.size(); ++f) seen[f].assign(families[f].parameters.size(), false);
+  yaml::for_each_key(node, source, prefix, [&](const std::string& name, const YAML::Node& value, const std::string& p) {
+    const int f = VariationSpec::family_index(name);
+    if (f < 0) return false;
+    const auto fi = static_cast<std::size_t>(f);
+    family_seen[fi] = true;
+    yaml::for_each_key(value, source, p, [&](const std::string& parameter, const YAML::Node& v, const std::string& q) {
+      if (parameter == "probability") {
+        spec.families[fi].probability = yaml::number(v, source, q);
+        probability_seen[fi] = true;
+        return true;
+      }
+      const int k = VariationSpec::parameter_index(f, parameter);
+      if (k < 0) return false;
+      if (!v.IsSequence() || v.size() != 2) yaml::fail(source, q, "expected a range [LOW, HIGH]");
+      spec.families[fi].ranges[static_cast<std::size_t>(k)] = {yaml::number(v[0], source, q),
+                                                                yaml::number(v[1], source, q)};
+      seen[fi][static_cast<std::size_t>(k)] = true;
+      return true;
+    });
+    return true;
+  });
+  for (std::size_t f = 0; f < families.size(); ++f) {
+    const std::string name = prefix + "." + families[f].name;
+    if (!family_seen[f]) yaml::fail(source, name, "missing: the suite file writes down every family");
+    if (!probability_seen[f]) yaml::fail(source, name + ".probability", "missing");
+    for (std::size_t k = 0; k < seen[f].size(); ++k) {
+      if (!seen[f][k]) yaml::fail(source, name + "." + families[f].parameters[k].name, "missing: a range [LOW, HIGH]");
+    }
+  }
+  try {
+    validate_variation_spec(spec);
+  } catch (const std::invalid_argument& error) {
+    yaml::fail(source, prefix, error.what());
+  }
+  return spec;
+}
+
+}  // namespace
+
 SuiteSpec load_suite(const std::string& path) {
   const YAML::Node root = yaml::load_file(path);
   SuiteSpec suite;
+  bool have_variation = false;
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
   yaml::for_each_key(root, path, "", [&](const std::string& key, const YAML::Node& value, const std::string& p) {
     if (key == "name") {
@@ -122,6 +172,20 @@ SuiteSpec load_suite(const std::string& path) {
       }
     } else if (key == "colour") {
       suite.colour = yaml::boolean(value, path, p);
+    } else if (key == "splits") {
+      yaml::for_each_key(value, path, p, [&](const std::string& name, const YAML::Node& range, const std::string& q) {
+        if (name != "tuning" && name != "held_out") return false;
+        if (!range.IsSequence() || range.size() != 2) yaml::fail(path, q, "expected [FIRST_SEED, LAST_SEED]");
+        const int first = yaml::integer(range[0], path, q), last = yaml::integer(range[1], path, q);
+        if (first < 0 || last < first || last - first >= 100000) {
+          yaml::fail(path, q, "expected 0 <= FIRST_SEED <= LAST_SEED, at most 100000 seeds");
+        }
+        suite.splits.push_back({name, static_cast<std::uint64_t>(first), static_cast<std::uint64_t>(last)});
+        return true;
+      });
+    } else if (key == "randomised") {
+      suite.variation = load_variation(value, path, p);
+      have_variation = true;
     } else if (key == "min_visible_line_px") {
       suite.min_visible_line_px = yaml::number(value, path, p);
       if (!(suite.min_visible_line_px >= 0)) yaml::fail(path, p, "must be a non-negative number");
@@ -133,6 +197,8 @@ SuiteSpec load_suite(const std::string& path) {
   if (suite.camera.empty()) yaml::fail(path, "camera", "missing: a pinhole camera YAML file");
   if (suite.looks.empty()) suite.looks = all_looks();
   if (suite.sizes.empty()) yaml::fail(path, "sizes", "missing: a list of WxH sizes");
+  if (!suite.splits.empty() && !have_variation) yaml::fail(path, "randomised", "missing: splits need a distribution");
+  if (suite.splits.empty() && have_variation) yaml::fail(path, "splits", "missing: a randomised suite needs splits");
   return suite;
 }
 

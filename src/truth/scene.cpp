@@ -65,7 +65,7 @@ RobotPose random_pose(const FieldModel& field, SplitMix64& engine) {
 
 Scene make_scene(const FieldModel& field, const PinholeCamera& camera, const RobotPose& pose, Look look,
                  std::uint64_t seed) {
-  Scene scene{field, camera, pose, look, seed, true, {}, std::nullopt};
+  Scene scene{field, camera, pose, look, seed, true, {}, std::nullopt, std::nullopt};
   if (look != Look::hard) return scene;
   SplitMix64 engine(seed ^ 0x5EED0B57AC1E5ULL);
   const double heading = pose.theta + camera.mount().yaw;

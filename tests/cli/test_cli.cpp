@@ -811,5 +811,45 @@ TEST_F(Cli, LocalizeBadInputsAreOneLineErrors) {
       5, "cannot write");
 }
 
+// A randomised suite (bench/randomised_quick.yaml's distribution, fewer seeds): a table per
+// split with the presets, the randomised scenes, the applied families and the overall row,
+// naming the detector; the same table for any thread count.
+TEST_F(Cli, RandomisedSuiteReportsPerSplitAndIsTheSameForAnyThreadCount) {
+  std::string text = slurp(std::string(FIELDLINE_DATA_DIR) + "/../bench/randomised_quick.yaml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("camera: ../data/cameras/msl_front.yaml", "camera: " + camera_file());
+  replace("scenes_per_look: 2", "scenes_per_look: 1");
+  replace("looks: [clean, noisy, hard, dim, sun]", "looks: [clean, hard]");
+  replace("sizes: [320x200]", "sizes: [160x100]");
+  replace("tuning: [1000, 1011]", "tuning: [1000, 1003]");
+  replace("held_out: [5000, 5011]", "held_out: [5000, 5003]");
+  write_text("random.yaml", text);
+  const CliRun one = run("eval --suite " + path("random.yaml") + " -j 1 --quiet");
+  const CliRun two = run("eval --suite " + path("random.yaml") + " -j 2 --quiet");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(one.out, two.out);
+  EXPECT_NE(one.out.find("detector: fieldline robust mode (built in)"), std::string::npos) << one.out;
+  for (const std::string split : {"tuning", "held_out"}) {
+    EXPECT_NE(one.out.find("| " + split + " | 160x100 | preset clean | 1 |"), std::string::npos) << one.out;
+    EXPECT_NE(one.out.find("| " + split + " | 160x100 | preset hard | 1 |"), std::string::npos) << one.out;
+    EXPECT_NE(one.out.find("| " + split + " | 160x100 | randomised (all) | 4 |"), std::string::npos) << one.out;
+    EXPECT_NE(one.out.find("| " + split + " | 160x100 | overall | 6 |"), std::string::npos) << one.out;
+  }
+  EXPECT_NE(one.out.find("| tuning | 160x100 | family "), std::string::npos) << one.out;
+  const CliRun paper = run("eval --suite " + path("random.yaml") + " -j 2 --quiet --mode paper --format json");
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  const auto json = nlohmann::json::parse(paper.out);
+  EXPECT_EQ(json["detector"], "fieldline paper mode (built in)");
+  EXPECT_EQ(json["rows"].back()["group"], "overall");
+  // A split suite without its distribution is refused, naming the key.
+  replace("randomised:", "not_randomised:");
+  write_text("broken.yaml", text.substr(0, text.find("not_randomised:")));
+  expect_one_line_error("eval --suite " + path("broken.yaml"), 2, "randomised");
+}
+
 }  // namespace
 }  // namespace fieldline

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include <unistd.h>
 
@@ -97,6 +98,201 @@ std::string fixed(double value, int digits) {
   return text.str();
 }
 
+// The detector's segments on one rendered image: the built-in detector, or the user's command
+// on the image written to `image_dir/name`.
+std::vector<DetectedSegment> detect_segments(const EvalOptions& options, const DetectorConfig& config,
+                                             DetectorSet& worker, const Image& image,
+                                             const std::filesystem::path& image_dir, const std::string& name) {
+  std::vector<DetectedSegment> segments;
+  if (!options.command.empty()) {
+    const std::filesystem::path path = image_dir / name;
+    const auto png = io::encode_png(image.view());
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    return segments_from_json(run_detector_command(options.command, path.string()), name);
+  }
+  if (config.mode == DetectorMode::paper) {
+    worker.paper.detect(image.view(), worker.paper_result);
+    for (const Segment& seg : worker.paper_result.segments) {
+      segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
+    }
+  } else {
+    worker.robust.for_size(image.width(), image.height()).detect(image.view(), worker.robust_result);
+    for (const RobustSegment& seg : worker.robust_result.segments) {
+      segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
+    }
+  }
+  return segments;
+}
+
+// ---- eval --suite with splits: presets and randomised scenes, per split, family and size. --
+
+// One scene to render and score at every size: a preset look's scene or a randomised one.
+struct SplitTask {
+  std::size_t split = 0;
+  int look = -1;  // index into suite.looks for a preset, -1 for a randomised scene
+  int index = 0;  // preset: scene number in the split; randomised: offset from the split's first seed
+  std::uint64_t seed = 0;
+};
+
+int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const FieldModel& field,
+                    const PinholeCamera& base, const DetectorConfig& config, std::ostream& out, std::ostream& err) {
+  std::filesystem::path image_dir = options.keep_dir;
+  const bool temporary = options.keep_dir.empty();
+  if (temporary) image_dir = std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()));
+  std::error_code dir_error;
+  std::filesystem::create_directories(image_dir, dir_error);
+  if (dir_error || !std::filesystem::is_directory(image_dir)) {
+    err << "fieldline: " << image_dir.string() << ": cannot create the image folder"
+        << (dir_error ? ": " + dir_error.message() : std::string()) << "\n";
+    return kExitOutput;
+  }
+  const bool external = !options.command.empty();
+  const std::string detector_name =
+      external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
+  std::vector<SplitTask> tasks;
+  for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
+    const SuiteSplit& split = suite.splits[sp];
+    for (std::size_t l = 0; l < suite.looks.size(); ++l) {
+      for (int i = 0; i < suite.scenes_per_look; ++i) {
+        tasks.push_back({sp, static_cast<int>(l), i,
+                         suite_scene_seed(split.first_seed, static_cast<int>(suite.looks[l]), i)});
+      }
+    }
+    for (std::uint64_t seed = split.first_seed; seed <= split.last_seed; ++seed) {
+      tasks.push_back({sp, -1, static_cast<int>(seed - split.first_seed), seed});
+    }
+  }
+  struct SceneScores {
+    std::vector<std::optional<Score>> by_size;
+    std::vector<std::string> groups;  // the rows the scene counts in (besides "overall")
+    std::string messages;
+  };
+  const auto make_worker = [&] {
+    return std::make_unique<DetectorSet>(config.paper, config.robust, options.camera_widths ? &base : nullptr);
+  };
+  const auto score_scene = [&](std::unique_ptr<DetectorSet>& worker, std::size_t t) {
+    const SplitTask task = tasks[t];
+    SceneScores scores;
+    // Plain ints, not a structured binding: clang-14 refuses to capture those in a lambda.
+    const int w0 = suite.sizes.front().first, h0 = suite.sizes.front().second;
+    std::string kind = "random";
+    const auto choose = [&]() -> SuiteScene {
+      if (task.look >= 0) {
+        const Look look = suite.looks[static_cast<std::size_t>(task.look)];
+        kind = look_name(look);
+        scores.groups = {"preset " + kind, "presets (all)"};
+        return random_scene(field, base.resized(w0, h0), look, task.seed, suite.min_visible_line_px);
+      }
+      const SceneVariation variation = draw_variation(suite.variation, task.seed);
+      SuiteScene drawn = random_varied_scene(field, variation, w0, h0, task.seed, suite.min_visible_line_px);
+      scores.groups = {"randomised (all)"};
+      for (const std::string& name : drawn.scene.variation->applied_names(suite.variation)) {
+        scores.groups.push_back("family " + name);
+      }
+      return drawn;
+    };
+    const SuiteScene chosen = choose();
+    for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
+      const auto [w, h] = suite.sizes[s];
+      Scene scene = chosen.scene;
+      scene.camera = task.look >= 0 ? base.resized(w, h) : variation_camera(*scene.variation, w, h);
+      const GroundTruth truth = s == 0 ? chosen.truth : ground_truth(scene);
+      fieldline::RenderOptions render;
+      render.colour = suite.colour;
+      const Image image = render_scene(scene, render);
+      const std::string name = suite.splits[task.split].name + "_" + kind + "_" + std::to_string(w) + "x" +
+                               std::to_string(h) + "_" + std::to_string(task.seed) + ".png";
+      try {
+        scores.by_size.emplace_back(
+            score_segments(truth, detect_segments(options, config, *worker, image, image_dir, name)));
+      } catch (const std::exception& error) {
+        scores.messages += "fieldline: " + options.suite + ": " + name + ": " + error.what() + "\n";
+        scores.by_size.emplace_back();
+      }
+    }
+    return scores;
+  };
+  struct Row {
+    Score score;
+    int scenes = 0;
+  };
+  std::map<std::tuple<std::size_t, std::size_t, std::string>, Row> rows;  // (split, size, group)
+  std::vector<std::string> group_order;
+  int failures = 0;
+  install_interrupt_handlers();
+  std::size_t done = 0;
+  {
+    Progress progress("eval " + suite.name + ": " + detector_name, tasks.size(), options.quiet);
+    done = run_in_order(tasks.size(), worker_count(options.jobs), make_worker, score_scene,
+                        [&](std::size_t t, SceneScores scores) {
+                          progress.advance();
+                          err << scores.messages;
+                          std::vector<std::string> groups = scores.groups;
+                          groups.push_back("overall");
+                          for (std::size_t s = 0; s < scores.by_size.size(); ++s) {
+                            if (!scores.by_size[s]) {
+                              ++failures;
+                              continue;
+                            }
+                            for (const std::string& group : groups) {
+                              Row& row = rows[{tasks[t].split, s, group}];
+                              row.score += *scores.by_size[s];
+                              ++row.scenes;
+                            }
+                          }
+                          return true;
+                        });
+  }
+  if (temporary) std::filesystem::remove_all(image_dir);
+  if (done < tasks.size() && interrupted()) {
+    err << "fieldline: interrupted after " << done << " of " << tasks.size()
+        << " scenes; no table (it would be partial)\n";
+    return kExitInterrupted;
+  }
+  // Rows in a fixed order: presets, randomised, families (table order), overall.
+  std::vector<std::string> order;
+  for (Look look : suite.looks) order.push_back(std::string("preset ") + look_name(look));
+  order.push_back("presets (all)");
+  order.push_back("randomised (all)");
+  for (const VariationFamilyInfo& family : variation_families()) {
+    order.push_back(std::string("family ") + family.name);
+    if (std::string(family.name) == "robots") order.push_back("family white_robots");
+  }
+  order.push_back("overall");
+  nlohmann::json json_rows = nlohmann::json::array();
+  std::ostringstream table;
+  table << "suite " << suite.name << ", detector: " << detector_name << "\n\n";
+  table << "| split | size | scenes of | scenes | precision | recall | F1 | endpoint error (px) | fragmentation |\n";
+  table << "|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
+    for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
+      const std::string size = std::to_string(suite.sizes[s].first) + "x" + std::to_string(suite.sizes[s].second);
+      for (const std::string& group : order) {
+        const auto found = rows.find({sp, s, group});
+        if (found == rows.end()) continue;
+        const Row& row = found->second;
+        table << "| " << suite.splits[sp].name << " | " << size << " | " << group << " | " << row.scenes << " | "
+              << fixed(row.score.precision(), 3) << " | " << fixed(row.score.recall(), 3) << " | "
+              << fixed(row.score.f1(), 3) << " | " << fixed(row.score.endpoint_error(), 1) << " | "
+              << fixed(row.score.fragmentation(), 2) << " |\n";
+        nlohmann::json entry = score_to_json(row.score);
+        entry["split"] = suite.splits[sp].name;
+        entry["size"] = size;
+        entry["group"] = group;
+        entry["scenes"] = row.scenes;
+        json_rows.push_back(entry);
+      }
+    }
+  }
+  if (options.format == "json") {
+    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name}, {"rows", json_rows}}) << "\n";
+  } else {
+    out << table.str();
+  }
+  return failures > 0 ? kExitInput : kExitOk;
+}
+
 int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
   SuiteSpec suite;
   FieldModel field;
@@ -116,6 +312,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     err << "fieldline: " << error.what() << "\n";
     return kExitUsage;
   }
+  if (!suite.splits.empty()) return run_split_suite(options, suite, field, base, config, out, err);
   std::filesystem::path image_dir = options.keep_dir;
   const bool temporary = options.keep_dir.empty();
   if (temporary) image_dir = std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()));

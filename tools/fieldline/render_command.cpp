@@ -114,7 +114,12 @@ std::string sequence_step_name(int frame, int frames) {
 
 void add_render_options(CLI::App& command, RenderCommandOptions& o) {
   command.add_option("--field", o.field, "msl, msl18x12, spl, kidsize, or a field YAML file (msl)");
-  command.add_option("--camera", o.camera, "pinhole camera YAML file")->required()->check(CLI::ExistingFile);
+  command.add_option("--camera", o.camera, "pinhole camera YAML file (required unless --randomised)")
+      ->check(CLI::ExistingFile);
+  command.add_option("--randomised", o.randomised,
+                     "a randomised suite file (bench/randomised_suite.yaml): render its randomised scene of each "
+                     "seed (--seed, --count) as eval --suite does, at --size or the suite's first size; the "
+                     "truth file lists the drawn families");
   command.add_option("--pose", o.pose, "robot pose X,Y,THETA in m, m, rad (0,0,0)");
   command.add_option("--size", o.size, "image size WxH; the camera is rescaled (the camera file's size)");
   command.add_option("--seed", o.seed, "seed for noise, objects and random poses (1)");
@@ -148,7 +153,80 @@ void add_render_options(CLI::App& command, RenderCommandOptions& o) {
       ->needs(sequence);
 }
 
+namespace {
+
+// `render --randomised SUITE`: the suite's randomised scenes of seeds seed .. seed + count - 1.
+int render_randomised(const RenderCommandOptions& o, std::ostream& out, std::ostream& err) {
+  SuiteSpec suite;
+  FieldModel field;
+  std::pair<int, int> size;
+  try {
+    suite = load_suite(o.randomised);
+    if (suite.splits.empty()) throw ConfigError(o.randomised + ": not a randomised suite (no splits)");
+    field = load_field(suite.field);
+    size = o.size.empty() ? suite.sizes.front() : parse_size(o.size);
+  } catch (const ConfigError& error) {
+    err << "fieldline: " << error.what() << "\n";
+    return kExitUsage;
+  }
+  const std::filesystem::path dir = o.out_dir;
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir)) {
+    err << "fieldline: " << o.out_dir << ": cannot create the output folder\n";
+    return kExitOutput;
+  }
+  try {
+    for (int i = 0; i < o.count; ++i) {
+      const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
+      const SceneVariation variation = draw_variation(suite.variation, seed);
+      // As eval --suite: the pose is chosen at the suite's first size and kept at the others.
+      const auto [w0, h0] = suite.sizes.front();
+      SuiteScene scene = random_varied_scene(field, variation, w0, h0, seed, suite.min_visible_line_px);
+      scene.scene.camera = variation_camera(*scene.scene.variation, size.first, size.second);
+      scene.truth = ground_truth(scene.scene);
+      const std::string name = "random_" + std::to_string(seed);
+      fieldline::RenderOptions render;
+      render.colour = o.colour;
+      render.supersampling = o.supersampling;
+      const Image image = render_scene(scene.scene, render);
+      const std::vector<std::uint8_t> png = io::encode_png(image.view());
+      const std::filesystem::path image_path = dir / (name + ".png");
+      write_bytes(image_path, std::string(png.begin(), png.end()));
+      nlohmann::json json = scene_to_json(scene.scene, scene.truth, image_path.filename().string(), suite.field);
+      json["look"] = "randomised";
+      json["suite"] = o.randomised;
+      json["families"] = scene.scene.variation->applied_names(suite.variation);
+      nlohmann::json drawn = nlohmann::json::object();
+      const auto& families = variation_families();
+      for (std::size_t f = 0; f < families.size(); ++f) {
+        nlohmann::json values = {{"applied", scene.scene.variation->families[f].applied}};
+        for (std::size_t p = 0; p < families[f].parameters.size(); ++p) {
+          values[families[f].parameters[p].name] = scene.scene.variation->families[f].values[p];
+        }
+        drawn[families[f].name] = values;
+      }
+      json["variation"] = drawn;
+      write_bytes(dir / (name + ".truth.json"), json_text(json) + "\n");
+      out << json_text(nlohmann::json{{"image", image_path.string()}, {"truth", (dir / (name + ".truth.json")).string()}})
+          << "\n";
+    }
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    err << "fieldline: " << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what) << "\n";
+    return kExitOutput;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
 int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& err) {
+  if (!o.randomised.empty()) return render_randomised(o, out, err);
+  if (o.camera.empty()) {
+    err << "fieldline: render needs --camera (or --randomised SUITE)\n";
+    return kExitUsage;
+  }
   FieldModel field;
   PinholeCamera camera(PinholeIntrinsics{}, CameraMount{});
   RobotPose pose;

@@ -25,6 +25,7 @@ struct RenderCommandOptions {
   double max_speed = 1.5;        ///< --sequence: m/s
   std::vector<int> kidnap_at;    ///< --sequence: frames at which the robot is teleported
   bool kidnap_own_half = false;  ///< --sequence: kidnaps land in the own half (a penalty)
+  std::string randomised;        ///< a randomised suite file: render its scene of --seed instead
 };
 
 void add_render_options(CLI::App& command, RenderCommandOptions& options);

@@ -31,7 +31,14 @@ std::pair<int, int> parse_size(const std::string& text);
 /// Throws ConfigError (naming `source`) if the camera's image is over kMaxRenderSide.
 void check_render_size(const PinholeCamera& camera, const std::string& source);
 
-/// A suite of rendered scenes (bench/standard_suite.yaml).
+/// A split of a randomised suite: the seeds first..last (inclusive), one randomised scene each.
+struct SuiteSplit {
+  std::string name;  ///< "tuning" or "held_out"
+  std::uint64_t first_seed = 0, last_seed = 0;
+};
+
+/// A suite of rendered scenes (bench/standard_suite.yaml; bench/randomised_suite.yaml adds
+/// `splits` and `randomised`).
 struct SuiteSpec {
   std::string name = "suite";
   std::string field = "msl";
@@ -42,6 +49,11 @@ struct SuiteSpec {
   std::vector<std::pair<int, int>> sizes;
   bool colour = true;
   double min_visible_line_px = 100;
+  /// With splits: per split, scenes_per_look preset scenes per look (seeded from the split's
+  /// first seed) and one randomised scene per seed of the split.
+  std::vector<SuiteSplit> splits;
+  /// The randomised scenes' distribution; every family and parameter must be written in the file.
+  VariationSpec variation;
 };
 /// Throws ConfigError. Relative paths in the file are relative to the file.
 SuiteSpec load_suite(const std::string& path);

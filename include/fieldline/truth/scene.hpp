@@ -10,6 +10,7 @@
 
 #include "fieldline/geometry/camera.hpp"
 #include "fieldline/geometry/field_model.hpp"
+#include "fieldline/truth/variation.hpp"
 
 namespace fieldline {
 
@@ -62,8 +63,11 @@ struct Scene {
   Look look = Look::clean;
   std::uint64_t seed = 0;
   bool goals = true;
-  std::vector<BoxObstacle> robots;
+  std::vector<BoxObstacle> robots;  ///< robots, and in randomised scenes people's legs too
   std::optional<Ball> ball;
+  /// A randomised scene's drawn lighting, faults, carpet and occluder settings (variation.hpp);
+  /// absent for the five looks, which render as they always have.
+  std::optional<SceneVariation> variation;
 };
 
 /// A scene with the look's objects: `hard` gets 3 to 5 robots and a ball in front of the camera,

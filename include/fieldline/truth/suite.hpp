@@ -19,6 +19,16 @@ struct SuiteScene {
 SuiteScene random_scene(const FieldModel& field, const PinholeCamera& camera, Look look, std::uint64_t seed,
                         double min_visible_line_px, int max_tries = 200);
 
+/// A randomised scene: the field with the drawn line width, the drawn camera at width x height,
+/// and the drawn occluders placed in front of it (robots and people within the field of view,
+/// the ball, goal nets), from SplitMix64(seed). Deterministic.
+Scene make_varied_scene(const FieldModel& field, const SceneVariation& variation, const PinholeCamera& camera,
+                        const RobotPose& pose, std::uint64_t seed);
+
+/// As random_scene, for a randomised scene: poses from SplitMix64(seed) until enough line shows.
+SuiteScene random_varied_scene(const FieldModel& field, const SceneVariation& variation, int width, int height,
+                               std::uint64_t seed, double min_visible_line_px, int max_tries = 200);
+
 /// The seed of scene `index` of look number `look_index` in a suite with seed `suite_seed`.
 std::uint64_t suite_scene_seed(std::uint64_t suite_seed, int look_index, int index);
 
