@@ -17,6 +17,7 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -24,11 +25,14 @@
 #include <opencv2/ximgproc.hpp>
 
 #include "bench_support.hpp"
+#include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
+#include "fieldline/config/scene_files.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "fieldline/paper_detector.hpp"
 #include "fieldline/robust_detector.hpp"
 #include "fieldline/truth/scoring.hpp"
+#include "fieldline/truth/suite.hpp"
 
 namespace fieldline::bench {
 namespace {
@@ -123,6 +127,136 @@ std::string fixed(double value, int digits) {
 
 std::string size_name(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
+// `--randomised SUITE`: accuracy only (no timing), every peer on every scene of a randomised
+// suite (bench/randomised_suite.yaml), the scenes drawn exactly as `fieldline eval --suite`
+// draws them; per split and size: each preset look, all presets, all randomised scenes.
+int run_randomised(const std::string& suite_path, std::vector<Peer>& peers, const std::string& out_path) {
+  using namespace fieldline;
+  config::SuiteSpec suite;
+  FieldModel field;
+  PinholeCamera base(PinholeIntrinsics{}, CameraMount{});
+  try {
+    suite = config::load_suite(suite_path);
+    if (suite.splits.empty()) throw config::ConfigError(suite_path + ": not a randomised suite (no splits)");
+    field = config::load_field(suite.field);
+    base = config::load_pinhole_camera(suite.camera);
+  } catch (const config::ConfigError& error) {
+    std::cerr << "fieldline_compare_peers: " << error.what() << "\n";
+    return 2;
+  }
+  struct Task {
+    std::size_t split;
+    int look;  // -1: randomised
+    std::uint64_t seed;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
+    for (std::size_t l = 0; l < suite.looks.size(); ++l)
+      for (int i = 0; i < suite.scenes_per_look; ++i)
+        tasks.push_back(
+            {sp, static_cast<int>(l), suite_scene_seed(suite.splits[sp].first_seed, static_cast<int>(suite.looks[l]), i)});
+    for (std::uint64_t seed = suite.splits[sp].first_seed; seed <= suite.splits[sp].last_seed; ++seed)
+      tasks.push_back({sp, -1, seed});
+  }
+  struct Rendered {
+    std::vector<std::string> groups;
+    std::vector<Image> colour, grey;
+    std::vector<GroundTruth> truth;
+  };
+  const auto render_task = [&](const Task& task) {
+    Rendered r;
+    const int w0 = suite.sizes.front().first, h0 = suite.sizes.front().second;
+    SuiteScene chosen = task.look >= 0
+                            ? random_scene(field, base.resized(w0, h0), suite.looks[static_cast<std::size_t>(task.look)],
+                                           task.seed, suite.min_visible_line_px)
+                            : random_varied_scene(field, draw_variation(suite.variation, task.seed), w0, h0, task.seed,
+                                                  suite.min_visible_line_px);
+    if (task.look >= 0) {
+      r.groups = {std::string("preset ") + look_name(suite.looks[static_cast<std::size_t>(task.look)]),
+                  "presets (all)"};
+    } else {
+      r.groups = {"randomised (all)"};
+    }
+    r.groups.push_back("overall");
+    for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
+      Scene scene = chosen.scene;
+      const auto size = suite.sizes[s];
+      scene.camera =
+          task.look >= 0 ? base.resized(size.first, size.second) : variation_camera(*scene.variation, size.first, size.second);
+      r.truth.push_back(s == 0 ? chosen.truth : ground_truth(scene));
+      r.colour.push_back(render_scene(scene));
+      Image grey;
+      to_grey(r.colour.back().view(), grey);
+      r.grey.push_back(std::move(grey));
+    }
+    return r;
+  };
+  std::map<std::tuple<std::size_t, std::size_t, std::string, std::size_t>, Score> scores;  // split, size, group, peer
+  std::map<std::tuple<std::size_t, std::size_t, std::string>, int> counts;
+  std::vector<DetectedSegment> segments;
+  const std::size_t batch = 16;
+  for (std::size_t first = 0; first < tasks.size(); first += batch) {
+    const std::size_t n = std::min(batch, tasks.size() - first);
+    std::vector<Rendered> rendered(n);
+    std::vector<std::thread> threads;
+    const unsigned workers = std::max(1u, std::min(2u, std::thread::hardware_concurrency()));
+    for (unsigned w = 0; w < workers; ++w) {
+      threads.emplace_back([&, w] {
+        for (std::size_t i = w; i < n; i += workers) rendered[i] = render_task(tasks[first + i]);
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Rendered& r = rendered[i];
+      for (std::size_t s = 0; s < r.truth.size(); ++s) {
+        const cv::Mat grey(r.grey[s].height(), r.grey[s].width(), CV_8UC1, const_cast<std::uint8_t*>(r.grey[s].data()),
+                           static_cast<std::size_t>(r.grey[s].stride()));
+        const cv::Mat colour(r.colour[s].height(), r.colour[s].width(), CV_8UC3,
+                             const_cast<std::uint8_t*>(r.colour[s].data()),
+                             static_cast<std::size_t>(r.colour[s].stride()));
+        for (const std::string& group : r.groups) ++counts[{tasks[first + i].split, s, group}];
+        for (std::size_t p = 0; p < peers.size(); ++p) {
+          peers[p].detect(peers[p].colour ? colour : grey, segments);
+          const Score score = score_segments(r.truth[s], segments);
+          for (const std::string& group : r.groups) scores[{tasks[first + i].split, s, group, p}] += score;
+        }
+      }
+    }
+    std::cerr << "\r" << std::min(tasks.size(), first + n) << " / " << tasks.size() << " scenes" << std::flush;
+  }
+  std::cerr << "\n";
+  std::vector<std::string> order;
+  for (Look look : suite.looks) order.push_back(std::string("preset ") + look_name(look));
+  order.insert(order.end(), {"presets (all)", "randomised (all)", "overall"});
+  std::ostringstream report;
+  report << "Produced by `build/bench/fieldline_compare_peers --randomised " << suite_path << "`: F1 per split, size "
+         << "and scenes, every peer on the same images "
+         << "(robust mode RGB, the others grey).\n\n";
+  for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
+    for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
+      report << "### " << suite.splits[sp].name << ", " << size_name(suite.sizes[s].first, suite.sizes[s].second)
+             << " (precision / recall / F1)\n\n| scenes of | scenes |";
+      for (const Peer& peer : peers) report << " " << peer.name << " |";
+      report << "\n|---|---|";
+      for (std::size_t p = 0; p < peers.size(); ++p) report << "---|";
+      report << "\n";
+      for (const std::string& group : order) {
+        report << "| " << group << " | " << counts[{sp, s, group}] << " |";
+        for (std::size_t p = 0; p < peers.size(); ++p) {
+          const Score& score = scores[{sp, s, group, p}];
+          report << " " << fixed(score.precision(), 2) << " / " << fixed(score.recall(), 2) << " / "
+                 << fixed(score.f1(), 2) << " |";
+        }
+        report << "\n";
+      }
+      report << "\n";
+    }
+  }
+  std::cout << report.str();
+  if (!out_path.empty()) std::ofstream(out_path) << report.str();
+  return 0;
+}
+
 }  // namespace
 }  // namespace fieldline::bench
 
@@ -130,7 +264,8 @@ int main(int argc, char** argv) {
   using namespace fieldline;
   using namespace fieldline::bench;
   int rounds = 4, scenes = 25;
-  std::string out_path = "docs/BENCHMARKS.md", only, robust_config;
+  std::string out_path = "docs/BENCHMARKS.md", only, robust_config, randomised;
+  bool out_given = false;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--rounds") == 0 && a + 1 < argc) {
       rounds = std::max(1, std::atoi(argv[++a]));
@@ -138,17 +273,31 @@ int main(int argc, char** argv) {
       scenes = std::max(1, std::atoi(argv[++a]));
     } else if (std::strcmp(argv[a], "--out") == 0 && a + 1 < argc) {
       out_path = argv[++a];
+      out_given = true;
+    } else if (std::strcmp(argv[a], "--randomised") == 0 && a + 1 < argc) {
+      randomised = argv[++a];  // a randomised suite: accuracy per split, no timing
     } else if (std::strcmp(argv[a], "--robust-config") == 0 && a + 1 < argc) {
       robust_config = argv[++a];  // a fieldline YAML config; its robust sections set robust mode
     } else if (std::strcmp(argv[a], "--only") == 0 && a + 1 < argc) {
       only = argv[++a];  // keep only detectors whose name starts with this (for quick checks)
     } else {
       std::cerr << "usage: fieldline_compare_peers [--rounds N] [--scenes N] [--out FILE] [--only NAME_PREFIX]"
-                   " [--robust-config FILE.yaml]\n";
+                   " [--robust-config FILE.yaml] [--randomised SUITE.yaml]\n";
       return 2;
     }
   }
   cv::setNumThreads(1);
+  if (!randomised.empty()) {
+    config::DetectorConfig randomised_config;
+    if (!robust_config.empty()) config::apply_config_file(robust_config, randomised_config);
+    std::shared_ptr<RobustResult> result;
+    std::vector<Peer> all = make_peers(randomised_config.robust, result);
+    if (!only.empty()) {
+      all.erase(std::remove_if(all.begin(), all.end(), [&](const Peer& p) { return p.name.rfind(only, 0) != 0; }),
+                all.end());
+    }
+    return run_randomised(randomised, all, out_given ? out_path : std::string());
+  }
   std::cerr << "rendering the standard suite (" << scenes << " scenes per look)...\n";
   const std::vector<BenchImage> images = suite_images(FIELDLINE_SUITE, scenes);
   config::DetectorConfig config;
