@@ -26,6 +26,12 @@ else()
   message(STATUS "fieldline: OpenCV with ximgproc not found, fieldline_compare_peers is not built")
 endif()
 
+add_executable(fieldline_bench_render bench_render.cpp)
+target_link_libraries(fieldline_bench_render PRIVATE fieldline_bench_support)
+target_compile_definitions(fieldline_bench_render PRIVATE
+  FIELDLINE_RANDOMISED_SUITE="${PROJECT_SOURCE_DIR}/bench/randomised_suite.yaml")
+fieldline_warnings(fieldline_bench_render)
+
 add_executable(fieldline_instruction_count instruction_count.cpp)
 target_link_libraries(fieldline_instruction_count PRIVATE fieldline_io)
 fieldline_warnings(fieldline_instruction_count)

@@ -153,8 +153,8 @@ int run_randomised(const std::string& suite_path, std::vector<Peer>& peers, cons
   for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l)
       for (int i = 0; i < suite.scenes_per_look; ++i)
-        tasks.push_back(
-            {sp, static_cast<int>(l), suite_scene_seed(suite.splits[sp].first_seed, static_cast<int>(suite.looks[l]), i)});
+        tasks.push_back({sp, static_cast<int>(l),
+                         suite_scene_seed(suite.splits[sp].first_seed, static_cast<int>(suite.looks[l]), i)});
     for (std::uint64_t seed = suite.splits[sp].first_seed; seed <= suite.splits[sp].last_seed; ++seed)
       tasks.push_back({sp, -1, seed});
   }
@@ -166,11 +166,11 @@ int run_randomised(const std::string& suite_path, std::vector<Peer>& peers, cons
   const auto render_task = [&](const Task& task) {
     Rendered r;
     const int w0 = suite.sizes.front().first, h0 = suite.sizes.front().second;
-    SuiteScene chosen = task.look >= 0
-                            ? random_scene(field, base.resized(w0, h0), suite.looks[static_cast<std::size_t>(task.look)],
-                                           task.seed, suite.min_visible_line_px)
-                            : random_varied_scene(field, draw_variation(suite.variation, task.seed), w0, h0, task.seed,
-                                                  suite.min_visible_line_px);
+    SuiteScene chosen =
+        task.look >= 0 ? random_scene(field, base.resized(w0, h0), suite.looks[static_cast<std::size_t>(task.look)],
+                                      task.seed, suite.min_visible_line_px)
+                       : random_varied_scene(field, draw_variation(suite.variation, task.seed), w0, h0, task.seed,
+                                             suite.min_visible_line_px);
     if (task.look >= 0) {
       r.groups = {std::string("preset ") + look_name(suite.looks[static_cast<std::size_t>(task.look)]),
                   "presets (all)"};
@@ -181,8 +181,8 @@ int run_randomised(const std::string& suite_path, std::vector<Peer>& peers, cons
     for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
       Scene scene = chosen.scene;
       const auto size = suite.sizes[s];
-      scene.camera =
-          task.look >= 0 ? base.resized(size.first, size.second) : variation_camera(*scene.variation, size.first, size.second);
+      scene.camera = task.look >= 0 ? base.resized(size.first, size.second)
+                                    : variation_camera(*scene.variation, size.first, size.second);
       r.truth.push_back(s == 0 ? chosen.truth : ground_truth(scene));
       r.colour.push_back(render_scene(scene));
       Image grey;

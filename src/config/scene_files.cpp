@@ -104,7 +104,7 @@ VariationSpec load_variation(const YAML::Node& node, const std::string& source, 
       if (k < 0) return false;
       if (!v.IsSequence() || v.size() != 2) yaml::fail(source, q, "expected a range [LOW, HIGH]");
       spec.families[fi].ranges[static_cast<std::size_t>(k)] = {yaml::number(v[0], source, q),
-                                                                yaml::number(v[1], source, q)};
+                                                               yaml::number(v[1], source, q)};
       seen[fi][static_cast<std::size_t>(k)] = true;
       return true;
     });

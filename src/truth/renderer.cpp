@@ -205,8 +205,8 @@ class SceneGeometry {
   explicit SceneGeometry(const Scene& scene) : scene_(scene) {
     if (scene.goals) goals_ = goal_boxes(scene.field);
     for (const BoxObstacle& robot : scene.robots) {
-      robots_.push_back({robot, std::cos(robot.yaw), std::sin(robot.yaw),
-                         std::hypot(robot.half_length, robot.half_width)});
+      robots_.push_back(
+          {robot, std::cos(robot.yaw), std::sin(robot.yaw), std::hypot(robot.half_length, robot.half_width)});
     }
     // Bounding boxes that contain every point painted() can accept for a line or an arc (the
     // exact tests below decide; these only skip lines that cannot pass, so results are equal).
@@ -309,8 +309,8 @@ class SceneGeometry {
     for (std::size_t i = 0; i + 3 < nets_.size(); i += 4) {  // one side's four planes: back, two sides, top
       const NetPlane& back = nets_[i];
       const NetPlane& top = nets_[i + 3];
-      net_bounds_.push_back(bounds_of(box_corners({top.lo_a - 1e-3, back.lo_a - 1e-3, -1e-3},
-                                                  {top.hi_a + 1e-3, back.hi_a + 1e-3, top.at + 1e-3})));
+      net_bounds_.push_back(bounds_of(
+          box_corners({top.lo_a - 1e-3, back.lo_a - 1e-3, -1e-3}, {top.hi_a + 1e-3, back.hi_a + 1e-3, top.at + 1e-3})));
     }
   }
 
@@ -413,7 +413,8 @@ class SceneGeometry {
       const double q = (g.x * v.stripe_cos + g.y * v.stripe_sin) / v.stripe_width;
       stripe = (static_cast<std::int64_t>(std::floor(q)) & 1) ? 1 + v.stripe_contrast : 1 - v.stripe_contrast;
     }
-    const double cell = hash_unit(std::llround(g.x * v.grain_per_m), std::llround(g.y * v.grain_per_m), scene_.seed + 3);
+    const double cell =
+        hash_unit(std::llround(g.x * v.grain_per_m), std::llround(g.y * v.grain_per_m), scene_.seed + 3);
     const double grain = 1 - v.grain / 2 + v.grain * cell;
     const bool paint = painted(g) && !worn(g);
     Colour colour = paint ? kLine * (0.97 + 0.03 * cell) : v.carpet * (stripe * grain);
@@ -752,7 +753,8 @@ Image render_varied(const Scene& scene, const RenderOptions& options, const Scen
   const double gradient = variation.applied("gradient") ? variation.value("gradient", "strength") : 0;
   const double gx = std::cos(variation.gradient_angle), gy = std::sin(variation.gradient_angle);
   const bool dim = variation.applied("dim");
-  const double contrast = dim ? variation.value("dim", "contrast") : 1, offset = dim ? variation.value("dim", "offset") : 0;
+  const double contrast = dim ? variation.value("dim", "contrast") : 1,
+               offset = dim ? variation.value("dim", "offset") : 0;
   const double corner2 = 0.25 * (double(width) * width + double(height) * height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {

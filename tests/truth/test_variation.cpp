@@ -166,9 +166,7 @@ double truth_row_at_centre(const GroundTruth& truth, const std::string& line, do
 }
 
 TEST(Variation, TheDrawnCameraMovesTheTruth) {
-  const struct {
-    double height, pitch, hfov;
-  } cameras[] = {{1.0, 30, 90}, {0.4, 10, 60}, {1.2, 45, 110}};
+  const struct { double height, pitch, hfov; } cameras[] = {{1.0, 30, 90}, {0.4, 10, 60}, {1.2, 45, 110}};
   const FieldModel field = field_preset("msl");
   std::string halfway;
   for (const FieldLine& line : field.lines) {
@@ -181,8 +179,7 @@ TEST(Variation, TheDrawnCameraMovesTheTruth) {
     EXPECT_NEAR(scene.camera.mount().height, c.height, 1e-12);
     const GroundTruth truth = ground_truth(scene);
     // The truth is the line's centre, projected through the drawn camera.
-    EXPECT_NEAR(truth_row_at_centre(truth, halfway, 159.5), expected_row(c.height, c.pitch, c.hfov, 3, 320, 240),
-                0.05)
+    EXPECT_NEAR(truth_row_at_centre(truth, halfway, 159.5), expected_row(c.height, c.pitch, c.hfov, 3, 320, 240), 0.05)
         << c.height << " " << c.pitch << " " << c.hfov;
   }
   // The drawn line width is the truth's: the projected half-width scales with it.
@@ -224,7 +221,8 @@ TEST(Variation, AWhiteRobotHidesTheTruthWhereItStands) {
     for (const TruthSample& s : piece.samples) {
       bool kept = false;
       for (const TruthPiece& other : hidden.lines) {
-        for (const TruthSample& t : other.samples) kept = kept || (std::abs(t.u - s.u) < 1.5 && std::abs(t.v - s.v) < 1.5);
+        for (const TruthSample& t : other.samples)
+          kept = kept || (std::abs(t.u - s.u) < 1.5 && std::abs(t.v - s.v) < 1.5);
       }
       if (kept) continue;
       ++removed;
@@ -240,9 +238,8 @@ TEST(Variation, AWhiteRobotHidesTheTruthWhereItStands) {
 
 // Families that change pixel values only: applied, the image changes and the truth does not.
 TEST(Variation, PixelFamiliesChangeTheImageNotTheTruth) {
-  const char* families[] = {"stripes", "dim",            "white_balance", "vignetting", "gradient",
-                            "sun_bands", "gaussian_noise", "salt_pepper",  "defocus",    "motion_blur",
-                            "jpeg"};
+  const char* families[] = {"stripes",        "dim",         "white_balance", "vignetting",  "gradient", "sun_bands",
+                            "gaussian_noise", "salt_pepper", "defocus",       "motion_blur", "jpeg"};
   const Scene plain = varied(fixed_camera(only({})), 31);
   const Image plain_image = render_scene(plain);
   const GroundTruth plain_truth = ground_truth(plain);
@@ -312,7 +309,7 @@ TEST(Variation, GoalNetsAreDrawnAndHideOnlyWhatTheirStringsCover) {
   without.variation->families[static_cast<std::size_t>(VariationSpec::family_index("goal_nets"))].applied = false;
   EXPECT_FALSE(same(render_scene(with), render_scene(without)));
   const double seen = ground_truth(with).visible_line_length(), open = ground_truth(without).visible_line_length();
-  EXPECT_LT(seen, open);       // some samples lie behind a string
+  EXPECT_LT(seen, open);        // some samples lie behind a string
   EXPECT_GT(seen, open * 0.5);  // most show through the gaps
 }
 
@@ -348,14 +345,14 @@ TEST(Variation, TheSuiteFileWritesTheDistribution) {
   EXPECT_EQ(suite.splits[1].name, "held_out");
   EXPECT_EQ(suite.splits[1].first_seed, 5000u);
   const auto camera = suite.variation.families[static_cast<std::size_t>(VariationSpec::family_index("camera"))];
-  EXPECT_EQ(camera.ranges[0], std::make_pair(0.3, 1.2));  // height_m
-  EXPECT_EQ(camera.ranges[1], std::make_pair(5.0, 50.0));  // pitch_deg
+  EXPECT_EQ(camera.ranges[0], std::make_pair(0.3, 1.2));     // height_m
+  EXPECT_EQ(camera.ranges[1], std::make_pair(5.0, 50.0));    // pitch_deg
   EXPECT_EQ(camera.ranges[2], std::make_pair(50.0, 120.0));  // hfov_deg
   EXPECT_EQ(suite.variation.families[static_cast<std::size_t>(VariationSpec::family_index("sun_bands"))].probability,
             0.3);
   // A file with other ranges draws from them.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("fieldline_variation_" +
-                                                                             std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fieldline_variation_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ifstream in(std::string(FIELDLINE_BENCH_DIR) + "/randomised_quick.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -373,7 +370,8 @@ TEST(Variation, TheSuiteFileWritesTheDistribution) {
   EXPECT_DOUBLE_EQ(draw_variation(changed.variation, 5).value("camera", "height_m"), 0.31);
   // A family left out, and a range beyond the limits, are refused with the key named.
   std::string missing = text;
-  missing.erase(missing.find("  ball: {"), missing.find('\n', missing.find("  ball: {")) - missing.find("  ball: {") + 1);
+  missing.erase(missing.find("  ball: {"),
+                missing.find('\n', missing.find("  ball: {")) - missing.find("  ball: {") + 1);
   try {
     config::load_suite(write("missing.yaml", missing));
     ADD_FAILURE() << "a missing family was accepted";

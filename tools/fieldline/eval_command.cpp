@@ -127,6 +127,26 @@ std::vector<DetectedSegment> detect_segments(const EvalOptions& options, const D
 
 // ---- eval --suite with splits: presets and randomised scenes, per split, family and size. --
 
+// Rows for the extremes of what every randomised scene draws (camera, line width), in the
+// order they are printed.
+const std::vector<std::string>& camera_group_names() {
+  static const std::vector<std::string> names = {
+      "camera height < 0.5 m", "camera height > 1.0 m", "camera pitch > 35 deg", "camera pitch < 15 deg",
+      "camera hfov > 100 deg", "camera hfov < 65 deg",  "line width > 10 cm",    "line width < 6.5 cm"};
+  return names;
+}
+
+std::vector<std::string> camera_groups(const SceneVariation& v) {
+  const double height = v.value("camera", "height_m"), pitch = v.value("camera", "pitch_deg");
+  const double fov = v.value("camera", "hfov_deg"), width = v.value("line_width", "width_m");
+  const bool in[] = {height<0.5, height> 1.0, pitch > 35, pitch<15, fov> 100, fov<65, width> 0.10, width < 0.065};
+  std::vector<std::string> groups;
+  for (std::size_t i = 0; i < camera_group_names().size(); ++i) {
+    if (in[i]) groups.push_back(camera_group_names()[i]);
+  }
+  return groups;
+}
+
 // One scene to render and score at every size: a preset look's scene or a randomised one.
 struct SplitTask {
   std::size_t split = 0;
@@ -155,8 +175,8 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
     const SuiteSplit& split = suite.splits[sp];
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
       for (int i = 0; i < suite.scenes_per_look; ++i) {
-        tasks.push_back({sp, static_cast<int>(l), i,
-                         suite_scene_seed(split.first_seed, static_cast<int>(suite.looks[l]), i)});
+        tasks.push_back(
+            {sp, static_cast<int>(l), i, suite_scene_seed(split.first_seed, static_cast<int>(suite.looks[l]), i)});
       }
     }
     for (std::uint64_t seed = split.first_seed; seed <= split.last_seed; ++seed) {
@@ -190,6 +210,8 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
       for (const std::string& name : drawn.scene.variation->applied_names(suite.variation)) {
         scores.groups.push_back("family " + name);
       }
+      // The camera and the line width are drawn for every scene: rows for their extremes.
+      for (const std::string& name : camera_groups(*drawn.scene.variation)) scores.groups.push_back(name);
       return drawn;
     };
     const SuiteScene chosen = choose();
@@ -259,6 +281,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
     order.push_back(std::string("family ") + family.name);
     if (std::string(family.name) == "robots") order.push_back("family white_robots");
   }
+  order.insert(order.end(), camera_group_names().begin(), camera_group_names().end());
   order.push_back("overall");
   nlohmann::json json_rows = nlohmann::json::array();
   std::ostringstream table;

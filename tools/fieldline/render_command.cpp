@@ -208,7 +208,8 @@ int render_randomised(const RenderCommandOptions& o, std::ostream& out, std::ost
       }
       json["variation"] = drawn;
       write_bytes(dir / (name + ".truth.json"), json_text(json) + "\n");
-      out << json_text(nlohmann::json{{"image", image_path.string()}, {"truth", (dir / (name + ".truth.json")).string()}})
+      out << json_text(
+                 nlohmann::json{{"image", image_path.string()}, {"truth", (dir / (name + ".truth.json")).string()}})
           << "\n";
     }
   } catch (const std::exception& e) {

@@ -73,7 +73,7 @@ struct VariationSpec {
 struct SceneVariation {
   struct Family {
     bool applied = false;
-    std::vector<double> values;  ///< drawn even when not applied (see the determinism note)
+    std::vector<double> values;                     ///< drawn even when not applied (see the determinism note)
     std::vector<std::pair<double, double>> ranges;  ///< the spec's, for objects that draw one value each
   };
   std::vector<Family> families;  ///< variation_families() order
