@@ -15,7 +15,8 @@ fieldline_warnings(fieldline_bench_stages)
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc ximgproc)
 if(OpenCV_FOUND)
   add_executable(fieldline_compare_peers compare_peers.cpp)
-  target_link_libraries(fieldline_compare_peers PRIVATE fieldline_bench_support ${OpenCV_LIBS})
+  # fieldline_io: the TORSO-21 samples are read from PNG files.
+  target_link_libraries(fieldline_compare_peers PRIVATE fieldline_bench_support fieldline_io ${OpenCV_LIBS})
   target_include_directories(fieldline_compare_peers SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(fieldline_compare_peers PRIVATE
     FIELDLINE_SUITE="${PROJECT_SOURCE_DIR}/bench/standard_suite.yaml"
