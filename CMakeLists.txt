@@ -102,6 +102,7 @@ add_library(fieldline_truth
   src/truth/renderer.cpp
   src/truth/feature_truth.cpp
   src/truth/suite.cpp
+  src/truth/variation.cpp
   src/truth/scoring.cpp
   src/truth/feature_scoring.cpp
   src/truth/mask_scoring.cpp

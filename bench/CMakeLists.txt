@@ -15,7 +15,8 @@ fieldline_warnings(fieldline_bench_stages)
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc ximgproc)
 if(OpenCV_FOUND)
   add_executable(fieldline_compare_peers compare_peers.cpp)
-  target_link_libraries(fieldline_compare_peers PRIVATE fieldline_bench_support ${OpenCV_LIBS})
+  # fieldline_io: the TORSO-21 samples are read from PNG files.
+  target_link_libraries(fieldline_compare_peers PRIVATE fieldline_bench_support fieldline_io ${OpenCV_LIBS})
   target_include_directories(fieldline_compare_peers SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(fieldline_compare_peers PRIVATE
     FIELDLINE_SUITE="${PROJECT_SOURCE_DIR}/bench/standard_suite.yaml"
@@ -25,6 +26,12 @@ if(OpenCV_FOUND)
 else()
   message(STATUS "fieldline: OpenCV with ximgproc not found, fieldline_compare_peers is not built")
 endif()
+
+add_executable(fieldline_bench_render bench_render.cpp)
+target_link_libraries(fieldline_bench_render PRIVATE fieldline_bench_support)
+target_compile_definitions(fieldline_bench_render PRIVATE
+  FIELDLINE_RANDOMISED_SUITE="${PROJECT_SOURCE_DIR}/bench/randomised_suite.yaml")
+fieldline_warnings(fieldline_bench_render)
 
 add_executable(fieldline_instruction_count instruction_count.cpp)
 target_link_libraries(fieldline_instruction_count PRIVATE fieldline_io)

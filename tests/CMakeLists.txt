@@ -132,6 +132,9 @@ fieldline_test(test_localization_no_allocation localization/test_localization_no
 target_link_libraries(test_localization_no_allocation PRIVATE fieldline_localization fieldline_truth)
 fieldline_test(test_renderer truth/test_renderer.cpp)
 target_link_libraries(test_renderer PRIVATE fieldline_truth)
+fieldline_test(test_variation truth/test_variation.cpp)
+target_link_libraries(test_variation PRIVATE fieldline_truth fieldline_config)
+target_compile_definitions(test_variation PRIVATE FIELDLINE_BENCH_DIR="${PROJECT_SOURCE_DIR}/bench")
 fieldline_test(test_scoring truth/test_scoring.cpp)
 target_link_libraries(test_scoring PRIVATE fieldline_truth)
 fieldline_test(test_feature_truth truth/test_feature_truth.cpp)  # the renderer's features and their scoring

@@ -300,7 +300,7 @@ struct RobustDetector::State {
   std::vector<double> projections_;
   std::vector<RobustSegment> pieces_;
   robust::FieldFeatureStage features_;  // the features stage's buffers
-  std::vector<LineCandidate> wide_;  // stripes beyond the width rule, for the frame's own rule
+  std::vector<LineCandidate> wide_;     // stripes beyond the width rule, for the frame's own rule
   std::vector<robust::WidthSample> width_samples_;
   robust::CarpetStats carpet_;
   bool use_boundary_ = false;  // this frame: colour input and params.boundary.enabled

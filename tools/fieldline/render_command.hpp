@@ -27,6 +27,7 @@ struct RenderCommandOptions {
   bool kidnap_own_half = false;  ///< --sequence: kidnaps land in the own half (a penalty)
   int jobs = 0;                  ///< worker threads (0 = every core); the files are the same for any
   bool quiet = false;            ///< no progress line
+  std::string randomised;        ///< a randomised suite file: render its scene of --seed instead
 };
 
 void add_render_options(CLI::App& command, RenderCommandOptions& options);
