@@ -1,6 +1,7 @@
 // Ground truth for real images: the two TORSO-21 pictures (data/samples, MIT) with their per-pixel
 // line masks, scored as `fieldline eval --mask` does. The floors are what robust mode reaches
-// today, so that it cannot silently get worse. Image 1 meets the target (F1 0.90); image 2 cannot
+// today, so that it cannot silently get worse. Image 1 is just short of the target (F1 0.896 of
+// 0.90); image 2 cannot
 // with this scorer: straight segments placed by hand along its painted lines
 // (data/samples/torso21_2_hand_segments.json) score F1 0.80. Directions come from the mask's line
 // pixels (before: the skeleton's zigzag, F1 0.65), but the skeleton's samples themselves leave the
@@ -39,10 +40,10 @@ Score score_sample(int index) {
 }
 
 TEST(Torso21, IndoorImageWithCentreCircle) {
-  // F1 0.905 today (precision 0.959, recall 0.858).
+  // F1 0.896 today (precision 0.975, recall 0.830; 0.905 before the frame's own width rule).
   const Score score = score_sample(1);
-  EXPECT_GE(score.precision(), 0.93);
-  EXPECT_GE(score.recall(), 0.83);
+  EXPECT_GE(score.precision(), 0.95);
+  EXPECT_GE(score.recall(), 0.82);
   EXPECT_GE(score.f1(), 0.89);
 }
 
