@@ -332,8 +332,12 @@ void clip_to_image(std::vector<RobustSegment>& segments, int width, int height) 
     cut(-dx, s.start.x), cut(dx, right - s.start.x), cut(-dy, s.start.y), cut(dy, bottom - s.start.y);
     if (!inside || t0 > t1) continue;
     const SubpixelPoint start = s.start;
-    s.start = {start.x + t0 * dx, start.y + t0 * dy};
-    s.end = {start.x + t1 * dx, start.y + t1 * dy};
+    // Clamped as well: start + t dx can land a rounding error past the border (with fused
+    // multiply-adds, as on arm64, 199 + 3e-14 for a cut at x = 199).
+    const auto inside_x = [&](double x) { return std::clamp(x, 0.0, right); };
+    const auto inside_y = [&](double y) { return std::clamp(y, 0.0, bottom); };
+    s.start = {inside_x(start.x + t0 * dx), inside_y(start.y + t0 * dy)};
+    s.end = {inside_x(start.x + t1 * dx), inside_y(start.y + t1 * dy)};
   }
 }
 
