@@ -13,8 +13,6 @@
 #include <cmath>
 #include <limits>
 
-#include "../core/stage_clock.hpp"
-
 namespace fieldline {
 
 namespace {
