@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 
+#include "intersection_classification.hpp"
+
 namespace fieldline {
 
 namespace {
@@ -251,14 +253,7 @@ void find_intersections(const std::vector<RobustSegment>& segments, const Featur
       x.at = {a.x0 + ta * a.ux, a.y0 + ta * a.uy};
       x.first = static_cast<int>(i);
       x.second = static_cast<int>(j);
-      if (a_ends && b_ends) {
-        x.type = IntersectionType::l_corner;
-      } else if (a_ends || b_ends) {
-        x.type = IntersectionType::t_junction;
-        if (b_ends) std::swap(x.first, x.second);
-      } else {
-        x.type = IntersectionType::x_crossing;
-      }
+      x.type = detail::classify_intersection(a_ends, b_ends, x.first, x.second);
       x.angle_deg = std::asin(std::min(1.0, std::abs(sine))) * 180 / kPi;
       // One line split in two pieces meets a crossing line twice at one place: keep the first
       // (the pieces with the most support come first).

@@ -8,6 +8,8 @@
 #include <array>
 #include <cmath>
 
+#include "../robust/intersection_classification.hpp"
+
 namespace fieldline {
 
 namespace {
@@ -44,14 +46,7 @@ FeatureTruth feature_truth(const Scene& scene, const std::function<bool(const Fi
       TruthIntersection x;
       x.first = a.name;
       x.second = b.name;
-      if (a_ends && b_ends) {
-        x.type = IntersectionType::l_corner;
-      } else if (a_ends || b_ends) {
-        x.type = IntersectionType::t_junction;
-        if (b_ends) std::swap(x.first, x.second);
-      } else {
-        x.type = IntersectionType::x_crossing;
-      }
+      x.type = detail::classify_intersection(a_ends, b_ends, x.first, x.second);
       const FieldPoint at{a.start.x + ta * ux, a.start.y + ta * uy};
       Projection junction;
       if (!seen(at, junction)) continue;
@@ -115,11 +110,9 @@ FeatureTruth feature_truth(const Scene& scene, const std::function<bool(const Fi
         TruthIntersection x;
         x.u = junction.pixel.u;
         x.v = junction.pixel.v;
-        x.type = arc_ends && line_ends   ? IntersectionType::l_corner
-                 : arc_ends || line_ends ? IntersectionType::t_junction
-                                         : IntersectionType::x_crossing;
-        x.first = line_ends && !arc_ends ? line.name : arc.name;
-        x.second = line_ends && !arc_ends ? arc.name : line.name;
+        x.first = arc.name;
+        x.second = line.name;
+        x.type = detail::classify_intersection(arc_ends, line_ends, x.first, x.second);
         x.complete = false;
         out.intersections.push_back(x);
         if (discriminant == 0) break;  // a tangent touches once
