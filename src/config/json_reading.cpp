@@ -28,4 +28,14 @@ RobotPose pose_member(const nlohmann::json& object, const char* angle_key, const
           finite_member(object, angle_key, where)};
 }
 
+std::optional<IntersectionType> intersection_type_member(const nlohmann::json& object) {
+  if (!object.is_object() || !object.contains("type") || !object["type"].is_string()) return std::nullopt;
+  const std::string& name = object["type"].get_ref<const std::string&>();
+  for (IntersectionType type :
+       {IntersectionType::l_corner, IntersectionType::t_junction, IntersectionType::x_crossing}) {
+    if (name == intersection_type_name(type)) return type;
+  }
+  return std::nullopt;
+}
+
 }  // namespace fieldline::config::json

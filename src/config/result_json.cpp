@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <tuple>
 
 #include "fieldline/config/config_error.hpp"
+#include "json_reading.hpp"
 
 namespace fieldline::config {
 
@@ -118,16 +120,9 @@ FieldFeatures features_from_json(const nlohmann::json& json, const std::string& 
     for (const nlohmann::json& item : f["intersections"]) {
       FieldIntersection x;
       std::tie(x.at.x, x.at.y) = pair(item, "at");
-      const std::string type = item.contains("type") && item["type"].is_string() ? item["type"].get<std::string>() : "";
-      if (type == "L") {
-        x.type = IntersectionType::l_corner;
-      } else if (type == "T") {
-        x.type = IntersectionType::t_junction;
-      } else if (type == "X") {
-        x.type = IntersectionType::x_crossing;
-      } else {
-        fail("an intersection's 'type' is not L, T or X");
-      }
+      const std::optional<IntersectionType> type = json::intersection_type_member(item);
+      if (!type) fail("an intersection's 'type' is not L, T or X");
+      x.type = *type;
       if (item.contains("segments")) {
         const auto [first, second] = pair(item, "segments");
         x.first = whole(first, "segments");

@@ -5,6 +5,7 @@
 #include "fieldline/config/camera_files.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -116,16 +117,9 @@ FeatureTruth features_truth_from_json(const nlohmann::json& json, const std::str
     for (const auto& item : json["intersections"]) {
       TruthIntersection x;
       std::tie(x.u, x.v) = pair(item, "at", "a true intersection");
-      const std::string type = item.contains("type") && item["type"].is_string() ? item["type"].get<std::string>() : "";
-      if (type == "L") {
-        x.type = IntersectionType::l_corner;
-      } else if (type == "T") {
-        x.type = IntersectionType::t_junction;
-      } else if (type == "X") {
-        x.type = IntersectionType::x_crossing;
-      } else {
-        throw ConfigError(source + ": a true intersection's 'type' must be L, T or X");
-      }
+      const std::optional<IntersectionType> type = json::intersection_type_member(item);
+      if (!type) throw ConfigError(source + ": a true intersection's 'type' must be L, T or X");
+      x.type = *type;
       if (item.contains("lines") && item["lines"].is_array() && item["lines"].size() == 2 &&
           item["lines"][0].is_string() && item["lines"][1].is_string()) {
         x.first = item["lines"][0].get<std::string>();

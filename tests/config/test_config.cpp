@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include "fieldline/config/camera_files.hpp"
@@ -219,6 +220,13 @@ TEST_F(ConfigFiles, SceneTruthFeaturesRoundTrip) {
   EXPECT_NEAR(b.ellipse.semi_minor, a.ellipse.semi_minor, 1e-3);
   EXPECT_NEAR(b.ellipse.angle, a.ellipse.angle, 1e-4);
   EXPECT_NEAR(b.visible_fraction, a.visible_fraction, 1e-3);
+  // Every type is read back by its name, and a name of no type is named in the truth file's words.
+  std::set<IntersectionType> types;
+  for (const TruthIntersection& x : back.features.intersections) types.insert(x.type);
+  EXPECT_EQ(types.size(), 3u);
+  nlohmann::json bad = config::scene_to_json(scene, truth, "a.png", "msl");
+  bad["features"]["intersections"][0]["type"] = "Y";
+  EXPECT_EQ(error_of([&] { config::truth_from_json(bad, "a"); }), "a: a true intersection's 'type' must be L, T or X");
 }
 
 TEST_F(ConfigFiles, DetectedFeaturesRoundTripThroughTheResultJson) {
