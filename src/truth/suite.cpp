@@ -4,14 +4,19 @@
 
 namespace fieldline {
 
-SuiteScene random_scene(const FieldModel& field, const PinholeCamera& camera, Look look, std::uint64_t seed,
-                        double min_visible_line_px, int max_tries) {
+namespace {
+
+// Poses from SplitMix64(seed) on `drawn_on`, each made a scene by `make(pose)`, until one shows
+// min_visible_line_px of line (at most max_tries); else the one that showed the most.
+template <typename MakeScene>
+SuiteScene draw_until_lines_show(const FieldModel& drawn_on, std::uint64_t seed, double min_visible_line_px,
+                                 int max_tries, const MakeScene& make) {
   SplitMix64 engine(seed);
-  SuiteScene best{make_scene(field, camera, RobotPose{}, look, seed), {}};
+  SuiteScene best{make(RobotPose{}), {}};
   double best_length = -1;
   for (int attempt = 0; attempt < max_tries; ++attempt) {
-    const RobotPose pose = random_pose(field, engine);
-    Scene scene = make_scene(field, camera, pose, look, seed);
+    const RobotPose pose = random_pose(drawn_on, engine);
+    Scene scene = make(pose);
     GroundTruth truth = ground_truth(scene);
     const double length = truth.visible_line_length();
     if (length > best_length) {
@@ -21,6 +26,14 @@ SuiteScene random_scene(const FieldModel& field, const PinholeCamera& camera, Lo
     if (length >= min_visible_line_px) break;
   }
   return best;
+}
+
+}  // namespace
+
+SuiteScene random_scene(const FieldModel& field, const PinholeCamera& camera, Look look, std::uint64_t seed,
+                        double min_visible_line_px, int max_tries) {
+  return draw_until_lines_show(field, seed, min_visible_line_px, max_tries,
+                               [&](const RobotPose& pose) { return make_scene(field, camera, pose, look, seed); });
 }
 
 std::uint64_t suite_scene_seed(std::uint64_t suite_seed, int look_index, int index) {
@@ -119,24 +132,12 @@ Scene make_varied_scene(const FieldModel& field, const SceneVariation& variation
 SuiteScene random_varied_scene(const FieldModel& field, const SceneVariation& variation, int width, int height,
                                std::uint64_t seed, double min_visible_line_px, int max_tries) {
   const PinholeCamera camera = variation_camera(variation, width, height);
-  SplitMix64 engine(seed);
-  SuiteScene best{make_varied_scene(field, variation, camera, RobotPose{}, seed), {}};
-  double best_length = -1;
   // The line width is the scene's, so poses are drawn on the field the scene is rendered with.
   FieldModel drawn = field;
   drawn.line_width = variation.value("line_width", "width_m");
-  for (int attempt = 0; attempt < max_tries; ++attempt) {
-    const RobotPose pose = random_pose(drawn, engine);
-    Scene scene = make_varied_scene(field, variation, camera, pose, seed);
-    GroundTruth truth = ground_truth(scene);
-    const double length = truth.visible_line_length();
-    if (length > best_length) {
-      best_length = length;
-      best = {std::move(scene), std::move(truth)};
-    }
-    if (length >= min_visible_line_px) break;
-  }
-  return best;
+  return draw_until_lines_show(drawn, seed, min_visible_line_px, max_tries, [&](const RobotPose& pose) {
+    return make_varied_scene(field, variation, camera, pose, seed);
+  });
 }
 
 }  // namespace fieldline
