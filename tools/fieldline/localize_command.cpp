@@ -370,6 +370,17 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
   };
   install_interrupt_handlers();
   int stop_code = kExitOk;
+  // A line that cannot be written stops the run (the frames after it would be lost anyway).
+  const auto write_line = [&](const nlohmann::json& line) {
+    try {
+      output->write(line);
+      return true;
+    } catch (const std::exception& error) {
+      err << "fieldline: " << error.what() << "\n";
+      stop_code = kExitOutput;
+      return false;
+    }
+  };
   const std::size_t emitted = run_in_order(
       sequence.steps.size(), worker_count(o.jobs), make_reader, read_frame, [&](std::size_t i, ReadFrame frame) {
         const SequenceStep& step = sequence.steps[i];
@@ -381,13 +392,7 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
           err << "fieldline: " << step.image << ": " << frame.error << "\n";
           line["error"] = frame.error;
           tracker.add_observations(step.time, {});  // the motion still happened
-          try {
-            output->write(line);
-          } catch (const std::exception& error) {
-            err << "fieldline: " << error.what() << "\n";
-            stop_code = kExitOutput;
-            return false;
-          }
+          if (!write_line(line)) return false;
           if (debug && step.pose) {
             plot.truth.push_back(*step.pose);
             plot.estimate.push_back(std::nullopt);
@@ -415,13 +420,7 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
                              {"global", round_to(update.timing.global_us, 0.1)},
                              {"localization", round_to(update.timing.total_us, 0.1)},
                              {"total", round_to(frame.read_us + microseconds(frame_start, Clock::now()), 0.1)}};
-        try {
-          output->write(line);
-        } catch (const std::exception& error) {
-          err << "fieldline: " << error.what() << "\n";
-          stop_code = kExitOutput;
-          return false;
-        }
+        if (!write_line(line)) return false;
         if (debug) {
           const std::string stem = std::filesystem::path(step.image).stem().string();
           if (!write_figure(std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
