@@ -93,31 +93,162 @@ nlohmann::json run_detector_command(const std::string& command_template, const s
   }
 }
 
-// The detector's segments on one rendered image: the built-in detector, or the user's command
-// on the image written to `image_dir/name`.
-std::vector<DetectedSegment> detect_segments(const EvalOptions& options, const DetectorConfig& config,
-                                             DetectorSet& worker, const Image& image,
-                                             const std::filesystem::path& image_dir, const std::string& name) {
+// What the detector found on one rendered image.
+struct Detection {
   std::vector<DetectedSegment> segments;
+  FieldFeatures features;  // none from the paper's method
+};
+
+// The detector's segments and, with `with_features`, field features on one rendered image: the
+// built-in detector, or the user's command on the image written to `image_dir/name`.
+Detection detect_scene(const EvalOptions& options, const DetectorConfig& config, DetectorSet& worker,
+                       const Image& image, const std::filesystem::path& image_dir, const std::string& name,
+                       bool with_features) {
+  Detection found;
   if (!options.command.empty()) {
     const std::filesystem::path path = image_dir / name;
     const auto png = io::encode_png(image.view());
     std::ofstream(path, std::ios::binary)
         .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    return segments_from_json(run_detector_command(options.command, path.string()), name);
+    const nlohmann::json result = run_detector_command(options.command, path.string());
+    found.segments = segments_from_json(result, name);
+    if (with_features) found.features = features_from_json(result, name);
+    return found;
   }
   if (config.mode == DetectorMode::paper) {
     worker.paper.detect(image.view(), worker.paper_result);
     for (const Segment& seg : worker.paper_result.segments) {
-      segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
+      found.segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
     }
   } else {
     worker.robust.for_size(image.width(), image.height()).detect(image.view(), worker.robust_result);
     for (const RobustSegment& seg : worker.robust_result.segments) {
-      segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
+      found.segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
+    }
+    if (with_features) found.features = worker.robust_result.features;
+  }
+  return found;
+}
+
+// ---- What both suite runners share: the image folder, the detector's name, the printing. ----
+
+// Where the suite's rendered images go for --cmd: --keep-dir, or a temporary folder removed when
+// the run ends (it is made for the built-in detector too, as the runners always did).
+class SuiteImageDir {
+ public:
+  SuiteImageDir() = default;
+  SuiteImageDir(const SuiteImageDir&) = delete;
+  SuiteImageDir& operator=(const SuiteImageDir&) = delete;
+  ~SuiteImageDir() {
+    std::error_code ignored;
+    if (temporary_) std::filesystem::remove_all(path_, ignored);
+  }
+  // False, after a one-line error, when the folder cannot be made (e.g. --keep-dir names a file:
+  // an output error, not an exception).
+  bool create(const std::string& keep_dir, std::ostream& err) {
+    path_ = keep_dir.empty()
+                ? std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()))
+                : std::filesystem::path(keep_dir);
+    std::error_code dir_error;
+    std::filesystem::create_directories(path_, dir_error);
+    if (dir_error || !std::filesystem::is_directory(path_)) {
+      err << "fieldline: " << path_.string() << ": cannot create the image folder"
+          << (dir_error ? ": " + dir_error.message() : std::string()) << "\n";
+      return false;
+    }
+    temporary_ = keep_dir.empty();
+    return true;
+  }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  bool temporary_ = false;
+};
+
+std::string detector_name(const EvalOptions& options, const DetectorConfig& config) {
+  return !options.command.empty() ? options.command
+                                  : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
+}
+
+nlohmann::json rounded_or_null(double value, double unit) {
+  return std::isfinite(value) ? nlohmann::json(round_to(value, unit)) : nlohmann::json(nullptr);
+}
+
+// Field features (fieldline/truth/feature_scoring.hpp): intersections matched by type within
+// 2.5 % of the image width, ellipses (centre circle, corner arcs) by centre and axes. Their
+// columns follow a row's own in the markdown table, the CSV and the JSON.
+const std::vector<std::string> kFeatureColumns = {
+    "true intersections", "found", "precision", "recall", "error (px)",        "wrong type",
+    "true ellipses",      "found", "precision", "recall", "centre error (px)", "axis error (px)"};
+const std::vector<std::string> kFeatureCsvColumns = {
+    "true_intersections",  "detected_intersections", "intersection_precision",
+    "intersection_recall", "intersection_error_px",  "wrong_type",
+    "true_ellipses",       "detected_ellipses",      "ellipse_precision",
+    "ellipse_recall",      "centre_error_px",        "axis_error_px"};
+
+std::vector<std::string> feature_cells(const FeatureScore& f) {
+  return {std::to_string(f.true_intersections), std::to_string(f.detected_intersections),
+          fixed(f.intersection_precision(), 3), fixed(f.intersection_recall(), 3),
+          fixed(f.intersection_error(), 1),     std::to_string(f.wrong_type),
+          std::to_string(f.true_ellipses),      std::to_string(f.detected_ellipses),
+          fixed(f.ellipse_precision(), 3),      fixed(f.ellipse_recall(), 3),
+          fixed(f.centre_error(), 1),           fixed(f.axis_error(), 1)};
+}
+
+std::vector<std::string> feature_csv_cells(const FeatureScore& f) {
+  return {std::to_string(f.true_intersections),
+          std::to_string(f.detected_intersections),
+          csv_number(f.intersection_precision(), 1e-4),
+          csv_number(f.intersection_recall(), 1e-4),
+          csv_number(f.intersection_error(), 0.01),
+          std::to_string(f.wrong_type),
+          std::to_string(f.true_ellipses),
+          std::to_string(f.detected_ellipses),
+          csv_number(f.ellipse_precision(), 1e-4),
+          csv_number(f.ellipse_recall(), 1e-4),
+          csv_number(f.centre_error(), 0.01),
+          csv_number(f.axis_error(), 0.01)};
+}
+
+nlohmann::json feature_json(const FeatureScore& f) {
+  return {{"true_intersections", f.true_intersections},
+          {"detected_intersections", f.detected_intersections},
+          {"intersection_precision", rounded_or_null(f.intersection_precision(), 1e-4)},
+          {"intersection_recall", rounded_or_null(f.intersection_recall(), 1e-4)},
+          {"intersection_error_px", rounded_or_null(f.intersection_error(), 0.01)},
+          {"wrong_type", f.wrong_type},
+          {"true_ellipses", f.true_ellipses},
+          {"detected_ellipses", f.detected_ellipses},
+          {"ellipse_precision", rounded_or_null(f.ellipse_precision(), 1e-4)},
+          {"ellipse_recall", rounded_or_null(f.ellipse_recall(), 1e-4)},
+          {"centre_error_px", rounded_or_null(f.centre_error(), 0.01)},
+          {"axis_error_px", rounded_or_null(f.axis_error(), 0.01)}};
+}
+
+template <typename T>
+std::vector<T> joined(std::vector<T> first, const std::vector<T>& second) {
+  first.insert(first.end(), second.begin(), second.end());
+  return first;
+}
+
+// The suite's results as --format asks: one JSON object, the CSV, or the markdown tables under
+// the suite's and the detector's names (the field features' table, when given, second).
+void print_suite_results(const EvalOptions& options, const SuiteSpec& suite, const std::string& detector,
+                         const nlohmann::json& json_rows, const Table& csv, const Table& table,
+                         const Table* feature_table, std::ostream& out) {
+  if (options.format == "json") {
+    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector}, {"rows", json_rows}}) << "\n";
+  } else if (options.format == "csv") {
+    write_csv(csv, out);
+  } else {
+    out << "suite " << suite.name << ", detector: " << detector << "\n\n";
+    write_markdown(table, out);
+    if (feature_table) {
+      out << "\nField features:\n\n";
+      write_markdown(*feature_table, out);
     }
   }
-  return segments;
 }
 
 // ---- eval --suite with splits: presets and randomised scenes, per split, family and size. --
@@ -152,19 +283,9 @@ struct SplitTask {
 
 int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const FieldModel& field,
                     const PinholeCamera& base, const DetectorConfig& config, std::ostream& out, std::ostream& err) {
-  std::filesystem::path image_dir = options.keep_dir;
-  const bool temporary = options.keep_dir.empty();
-  if (temporary) image_dir = std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()));
-  std::error_code dir_error;
-  std::filesystem::create_directories(image_dir, dir_error);
-  if (dir_error || !std::filesystem::is_directory(image_dir)) {
-    err << "fieldline: " << image_dir.string() << ": cannot create the image folder"
-        << (dir_error ? ": " + dir_error.message() : std::string()) << "\n";
-    return kExitOutput;
-  }
-  const bool external = !options.command.empty();
-  const std::string detector_name =
-      external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
+  SuiteImageDir image_dir;
+  if (!image_dir.create(options.keep_dir, err)) return kExitOutput;
+  const std::string detector = detector_name(options, config);
   std::vector<SplitTask> tasks;
   for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
     const SuiteSplit& split = suite.splits[sp];
@@ -221,8 +342,8 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
       const std::string name = suite.splits[task.split].name + "_" + kind + "_" + std::to_string(w) + "x" +
                                std::to_string(h) + "_" + std::to_string(task.seed) + ".png";
       try {
-        scores.by_size.emplace_back(
-            score_segments(truth, detect_segments(options, config, *worker, image, image_dir, name)));
+        scores.by_size.emplace_back(score_segments(
+            truth, detect_scene(options, config, *worker, image, image_dir.path(), name, false).segments));
       } catch (const std::exception& error) {
         scores.messages += "fieldline: " + options.suite + ": " + name + ": " + error.what() + "\n";
         scores.by_size.emplace_back();
@@ -240,7 +361,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
   install_interrupt_handlers();
   std::size_t done = 0;
   {
-    Progress progress("eval " + suite.name + ": " + detector_name, tasks.size(), options.quiet);
+    Progress progress("eval " + suite.name + ": " + detector, tasks.size(), options.quiet);
     done = run_in_order(tasks.size(), worker_count(options.jobs), make_worker, score_scene,
                         [&](std::size_t t, SceneScores scores) {
                           progress.advance();
@@ -261,7 +382,6 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
                           return true;
                         });
   }
-  if (temporary) std::filesystem::remove_all(image_dir);
   if (done < tasks.size() && interrupted()) {
     err << "fieldline: interrupted after " << done << " of " << tasks.size()
         << " scenes; no table (it would be partial)\n";
@@ -296,7 +416,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
         table.rows.push_back({split, size, group, std::to_string(row.scenes), fixed(row.score.precision(), 3),
                               fixed(row.score.recall(), 3), fixed(row.score.f1(), 3),
                               fixed(row.score.endpoint_error(), 1), fixed(row.score.fragmentation(), 2)});
-        csv.rows.push_back({suite.name, detector_name, split, size, group, std::to_string(row.scenes),
+        csv.rows.push_back({suite.name, detector, split, size, group, std::to_string(row.scenes),
                             csv_number(row.score.precision(), 1e-4), csv_number(row.score.recall(), 1e-4),
                             csv_number(row.score.f1(), 1e-4), csv_number(row.score.endpoint_error(), 0.01),
                             csv_number(row.score.fragmentation(), 1e-4)});
@@ -309,14 +429,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
       }
     }
   }
-  if (options.format == "json") {
-    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name}, {"rows", json_rows}}) << "\n";
-  } else if (options.format == "csv") {
-    write_csv(csv, out);
-  } else {
-    out << "suite " << suite.name << ", detector: " << detector_name << "\n\n";
-    write_markdown(table, out);
-  }
+  print_suite_results(options, suite, detector, json_rows, csv, table, nullptr, out);
   return failures > 0 ? kExitInput : kExitOk;
 }
 
@@ -340,19 +453,9 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     return kExitUsage;
   }
   if (!suite.splits.empty()) return run_split_suite(options, suite, field, base, config, out, err);
-  std::filesystem::path image_dir = options.keep_dir;
-  const bool temporary = options.keep_dir.empty();
-  if (temporary) image_dir = std::filesystem::temp_directory_path() / ("fieldline-suite-" + std::to_string(::getpid()));
-  std::error_code dir_error;  // e.g. --keep-dir names a file: an output error, not an exception
-  std::filesystem::create_directories(image_dir, dir_error);
-  if (dir_error || !std::filesystem::is_directory(image_dir)) {
-    err << "fieldline: " << image_dir.string() << ": cannot create the image folder"
-        << (dir_error ? ": " + dir_error.message() : std::string()) << "\n";
-    return kExitOutput;
-  }
-  const bool external = !options.command.empty();
-  const std::string detector_name =
-      external ? options.command : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
+  SuiteImageDir image_dir;
+  if (!image_dir.create(options.keep_dir, err)) return kExitOutput;
+  const std::string detector = detector_name(options, config);
   struct Row {
     Score score;
     FeatureScore features;
@@ -387,31 +490,11 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       fieldline::RenderOptions render;
       render.colour = suite.colour;
       const Image image = render_scene(scene, render);
-      std::vector<DetectedSegment> segments;
-      FieldFeatures features;  // none from the paper's method
+      const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) + "_" +
+                               std::to_string(1000 + i).substr(1) + ".png";
+      Detection found;
       try {
-        if (external) {
-          const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) +
-                                   "_" + std::to_string(1000 + i).substr(1) + ".png";
-          const std::filesystem::path path = image_dir / name;
-          const auto png = io::encode_png(image.view());
-          std::ofstream(path, std::ios::binary)
-              .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-          const nlohmann::json result = run_detector_command(options.command, path.string());
-          segments = segments_from_json(result, name);
-          features = features_from_json(result, name);
-        } else if (config.mode == DetectorMode::paper) {
-          worker->paper.detect(image.view(), worker->paper_result);
-          for (const Segment& seg : worker->paper_result.segments) {
-            segments.push_back({double(seg.start.x), double(seg.start.y), double(seg.end.x), double(seg.end.y)});
-          }
-        } else {
-          worker->robust.for_size(image.width(), image.height()).detect(image.view(), worker->robust_result);
-          for (const RobustSegment& seg : worker->robust_result.segments) {
-            segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
-          }
-          features = worker->robust_result.features;
-        }
+        found = detect_scene(options, config, *worker, image, image_dir.path(), name, true);
       } catch (const std::exception& error) {
         scores.messages += "fieldline: " + options.suite + ": " + look_name(look) + " scene " + std::to_string(i) +
                            ": " + error.what() + "\n";
@@ -419,8 +502,8 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
         scores.features_by_size.emplace_back();
         continue;
       }
-      scores.by_size.emplace_back(score_segments(truth, segments));
-      scores.features_by_size.push_back(score_features(truth, features));
+      scores.by_size.emplace_back(score_segments(truth, found.segments));
+      scores.features_by_size.push_back(score_features(truth, found.features));
     }
     return scores;
   };
@@ -428,7 +511,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
   // Scores are added in scene order whatever the thread count, so the table is the same for any -j.
   std::size_t done = 0;
   {
-    Progress progress("eval " + suite.name + ": " + detector_name, scenes, options.quiet);
+    Progress progress("eval " + suite.name + ": " + detector, scenes, options.quiet);
     done = run_in_order(scenes, worker_count(options.jobs), make_worker, score_scene,
                         [&](std::size_t task, SceneScores scores) {
                           progress.advance();
@@ -448,114 +531,42 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
                         });
   }
   if (done < scenes && interrupted()) {
-    if (temporary) std::filesystem::remove_all(image_dir);
     err << "fieldline: interrupted after " << done << " of " << scenes << " scenes; no table (it would be partial)\n";
     return kExitInterrupted;
   }
-  if (temporary) std::filesystem::remove_all(image_dir);
 
   nlohmann::json json_rows = nlohmann::json::array();
   // No times here: each frame runs cold, right after its scene was rendered. Speed is measured by
   // the benchmarks (bench/), in interleaved runs.
   Table table{{"look", "size", "scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"}, {}};
-  // Field features (fieldline/truth/feature_scoring.hpp): intersections matched by type within
-  // 2.5 % of the image width, ellipses (centre circle, corner arcs) by centre and axes.
-  Table feature_table{
-      {"look", "size", "scenes", "true intersections", "found", "precision", "recall", "error (px)", "wrong type",
-       "true ellipses", "found", "precision", "recall", "centre error (px)", "axis error (px)"},
-      {}};
-  Table csv{{"suite",
-             "detector",
-             "look",
-             "size",
-             "scenes",
-             "precision",
-             "recall",
-             "f1",
-             "endpoint_error_px",
-             "fragmentation",
-             "true_intersections",
-             "detected_intersections",
-             "intersection_precision",
-             "intersection_recall",
-             "intersection_error_px",
-             "wrong_type",
-             "true_ellipses",
-             "detected_ellipses",
-             "ellipse_precision",
-             "ellipse_recall",
-             "centre_error_px",
-             "axis_error_px"},
+  Table feature_table{joined({"look", "size", "scenes"}, kFeatureColumns), {}};
+  Table csv{joined({"suite", "detector", "look", "size", "scenes", "precision", "recall", "f1", "endpoint_error_px",
+                    "fragmentation"},
+                   kFeatureCsvColumns),
             {}};
   for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
       const Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
       const std::string size = std::to_string(suite.sizes[s].first) + "x" + std::to_string(suite.sizes[s].second);
       const std::string look = look_name(suite.looks[l]);
-      const FeatureScore& f = row.features;
       table.rows.push_back({look, size, std::to_string(row.scenes), fixed(row.score.precision(), 3),
                             fixed(row.score.recall(), 3), fixed(row.score.f1(), 3),
                             fixed(row.score.endpoint_error(), 1), fixed(row.score.fragmentation(), 2)});
-      feature_table.rows.push_back(
-          {look, size, std::to_string(row.scenes), std::to_string(f.true_intersections),
-           std::to_string(f.detected_intersections), fixed(f.intersection_precision(), 3),
-           fixed(f.intersection_recall(), 3), fixed(f.intersection_error(), 1), std::to_string(f.wrong_type),
-           std::to_string(f.true_ellipses), std::to_string(f.detected_ellipses), fixed(f.ellipse_precision(), 3),
-           fixed(f.ellipse_recall(), 3), fixed(f.centre_error(), 1), fixed(f.axis_error(), 1)});
-      csv.rows.push_back({suite.name,
-                          detector_name,
-                          look,
-                          size,
-                          std::to_string(row.scenes),
-                          csv_number(row.score.precision(), 1e-4),
-                          csv_number(row.score.recall(), 1e-4),
-                          csv_number(row.score.f1(), 1e-4),
-                          csv_number(row.score.endpoint_error(), 0.01),
-                          csv_number(row.score.fragmentation(), 1e-4),
-                          std::to_string(f.true_intersections),
-                          std::to_string(f.detected_intersections),
-                          csv_number(f.intersection_precision(), 1e-4),
-                          csv_number(f.intersection_recall(), 1e-4),
-                          csv_number(f.intersection_error(), 0.01),
-                          std::to_string(f.wrong_type),
-                          std::to_string(f.true_ellipses),
-                          std::to_string(f.detected_ellipses),
-                          csv_number(f.ellipse_precision(), 1e-4),
-                          csv_number(f.ellipse_recall(), 1e-4),
-                          csv_number(f.centre_error(), 0.01),
-                          csv_number(f.axis_error(), 0.01)});
+      feature_table.rows.push_back(joined({look, size, std::to_string(row.scenes)}, feature_cells(row.features)));
+      csv.rows.push_back(
+          joined({suite.name, detector, look, size, std::to_string(row.scenes), csv_number(row.score.precision(), 1e-4),
+                  csv_number(row.score.recall(), 1e-4), csv_number(row.score.f1(), 1e-4),
+                  csv_number(row.score.endpoint_error(), 0.01), csv_number(row.score.fragmentation(), 1e-4)},
+                 feature_csv_cells(row.features)));
       nlohmann::json entry = score_to_json(row.score);
-      const auto number = [](double v, double unit) {
-        return std::isfinite(v) ? nlohmann::json(round_to(v, unit)) : nlohmann::json(nullptr);
-      };
-      entry["features"] = {{"true_intersections", f.true_intersections},
-                           {"detected_intersections", f.detected_intersections},
-                           {"intersection_precision", number(f.intersection_precision(), 1e-4)},
-                           {"intersection_recall", number(f.intersection_recall(), 1e-4)},
-                           {"intersection_error_px", number(f.intersection_error(), 0.01)},
-                           {"wrong_type", f.wrong_type},
-                           {"true_ellipses", f.true_ellipses},
-                           {"detected_ellipses", f.detected_ellipses},
-                           {"ellipse_precision", number(f.ellipse_precision(), 1e-4)},
-                           {"ellipse_recall", number(f.ellipse_recall(), 1e-4)},
-                           {"centre_error_px", number(f.centre_error(), 0.01)},
-                           {"axis_error_px", number(f.axis_error(), 0.01)}};
+      entry["features"] = feature_json(row.features);
       entry["look"] = look;
       entry["size"] = size;
       entry["scenes"] = row.scenes;
       json_rows.push_back(entry);
     }
   }
-  if (options.format == "json") {
-    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector_name}, {"rows", json_rows}}) << "\n";
-  } else if (options.format == "csv") {
-    write_csv(csv, out);
-  } else {
-    out << "suite " << suite.name << ", detector: " << detector_name << "\n\n";
-    write_markdown(table, out);
-    out << "\nField features:\n\n";
-    write_markdown(feature_table, out);
-  }
+  print_suite_results(options, suite, detector, json_rows, csv, table, &feature_table, out);
   return failures > 0 ? kExitInput : kExitOk;
 }
 
