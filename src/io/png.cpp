@@ -93,6 +93,12 @@ Image decode_png(const std::uint8_t* bytes, std::size_t size) {
 }  // namespace detail
 
 std::vector<std::uint8_t> encode_png(const ImageView& image) {
+  std::vector<std::uint8_t> bytes;
+  encode_png(image, bytes);
+  return bytes;
+}
+
+void encode_png(const ImageView& image, std::vector<std::uint8_t>& bytes) {
   const Image packed = detail::packed_copy(image);
   if (packed.empty()) throw ImageFileError("cannot encode an empty image as PNG");
   png_image png;
@@ -105,12 +111,11 @@ std::vector<std::uint8_t> encode_png(const ImageView& image) {
   if (!png_image_write_to_memory(&png, nullptr, &size, 0, packed.data(), 0, nullptr)) {
     throw ImageFileError(std::string("PNG encoding failed: ") + png.message);
   }
-  std::vector<std::uint8_t> bytes(size);
+  bytes.resize(size);
   if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, packed.data(), 0, nullptr)) {
     throw ImageFileError(std::string("PNG encoding failed: ") + png.message);
   }
   bytes.resize(size);
-  return bytes;
 }
 
 }  // namespace fieldline::io

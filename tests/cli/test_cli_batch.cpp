@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
@@ -11,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "batch.hpp"
 #include "cli_test_support.hpp"
 #include "fieldline/io/image_file.hpp"
 #include "support/synthetic.hpp"
@@ -161,6 +163,38 @@ TEST_F(Batch, NoProgressLineWhenStderrIsNotATerminal) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(r.err, "");
   EXPECT_EQ(run("detect --quiet " + path("frames") + " --json " + path("out.ndjson")).err, "");
+}
+
+// Results carry buffers from the workers to the emitter and back (localize's ground points,
+// render's PNG files): over 200 items on 2 threads only the results in flight ever get a new one.
+TEST(BufferPool, ResultsInFlightAreAllTheBuffersEverMade) {
+  cli::BufferPool<std::vector<int>> pool;
+  std::atomic<int> made{0};
+  std::vector<int> firsts;
+  const std::size_t emitted = cli::run_in_order(
+      200, 2, [] { return 0; },
+      [&](int&, std::size_t i) {
+        std::vector<int> values = pool.take();
+        if (values.capacity() == 0) ++made;
+        values.assign(50, static_cast<int>(i));
+        return values;
+      },
+      [&](std::size_t, std::vector<int> values) {
+        firsts.push_back(values.front());
+        pool.give(std::move(values));
+        return true;
+      });
+  ASSERT_EQ(emitted, 200u);
+  for (int i = 0; i < 200; ++i) EXPECT_EQ(firsts[static_cast<std::size_t>(i)], i);
+  // At most the window (4 per thread) waiting, one in work per thread, one being emitted.
+  EXPECT_LE(made.load(), 4 * 2 + 2 + 1);
+  // One thread: one buffer, taken and given back frame after frame.
+  cli::BufferPool<std::vector<int>> single;
+  std::vector<int> first = single.take();
+  first.assign(50, 1);
+  const int* buffer = first.data();
+  single.give(std::move(first));
+  EXPECT_EQ(single.take().data(), buffer);
 }
 
 }  // namespace

@@ -136,6 +136,18 @@ TEST(Png, RoundTripGreyAndColour) {
   EXPECT_EQ(decoded.data()[2], 1);
 }
 
+TEST(Png, EncodingIntoABufferGivesTheSameFileAndReusesTheBuffer) {
+  const Image large = gradient(64, 48, PixelFormat::rgb8), small = gradient(17, 9, PixelFormat::grey8);
+  std::vector<std::uint8_t> bytes;
+  encode_png(large.view(), bytes);
+  EXPECT_EQ(bytes, encode_png(large.view()));
+  const std::uint8_t* buffer = bytes.data();
+  encode_png(small.view(), bytes);  // a smaller file fits in the buffer already there
+  EXPECT_EQ(bytes.data(), buffer);
+  EXPECT_EQ(bytes, encode_png(small.view()));
+  EXPECT_TRUE(same_pixels(decode(bytes), small));
+}
+
 TEST(Png, FourByteAndUyvyFormatsAreStoredAsTheirRgb) {
   // rgba8 and bgra8 as the rgb8 they hold (alpha dropped); uyvy8 as the yuyv8 it reorders.
   const Image rgb = gradient(16, 9, PixelFormat::rgb8);

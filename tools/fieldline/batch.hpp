@@ -13,6 +13,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace fieldline::cli {
@@ -55,6 +56,30 @@ class Progress {
   std::size_t total_, done_ = 0;
   bool enabled_;
   double start_, last_draw_ = -1;
+};
+
+/// Buffers that results carry from run_in_order's workers to `emit`, handed back once emitted, so
+/// that each frame reuses a buffer (its capacity kept) instead of allocating one: as many are ever
+/// made as results are in flight (about 4 per thread). Thread-safe.
+template <typename Buffer>
+class BufferPool {
+ public:
+  /// A buffer given back earlier, or a new one.
+  Buffer take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (spare_.empty()) return Buffer();
+    Buffer buffer = std::move(spare_.back());
+    spare_.pop_back();
+    return buffer;
+  }
+  void give(Buffer&& buffer) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    spare_.push_back(std::move(buffer));
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<Buffer> spare_;
 };
 
 /// Runs `work(state, i)` for i in [0, count) on `threads` threads, each with its own `State` from

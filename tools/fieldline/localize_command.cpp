@@ -333,16 +333,18 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
     std::optional<PinholeCamera> sized_camera;
   };
   struct ReadFrame {
-    std::vector<GroundObservation> observations;
-    std::string error;  // the image could not be read
+    std::vector<GroundObservation> observations;  // from observation_buffers, given back once tracked
+    std::string error;                            // the image could not be read
     double detect_us = 0, observe_us = 0, read_us = 0;
   };
   const auto make_reader = [&] {
     return std::unique_ptr<FrameReader>(new FrameReader{
         RobustDetectors(config.robust, &*camera), PaperDetector(config.paper), {}, {}, {}, std::nullopt});
   };
+  BufferPool<std::vector<GroundObservation>> observation_buffers;
   const auto read_frame = [&](std::unique_ptr<FrameReader>& reader, std::size_t i) {
     ReadFrame frame;
+    frame.observations = observation_buffers.take();
     const auto start = Clock::now();
     try {
       const Image image = io::read_image(sequence.steps[i].image);
@@ -381,61 +383,66 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
       return false;
     }
   };
-  const std::size_t emitted = run_in_order(
-      sequence.steps.size(), worker_count(o.jobs), make_reader, read_frame, [&](std::size_t i, ReadFrame frame) {
-        const SequenceStep& step = sequence.steps[i];
-        const auto frame_start = Clock::now();
-        if (i > 0) tracker.add_odometry(step.time, step.odometry);
-        nlohmann::json line = {{"frame", step.frame}, {"image", step.image}, {"time", round_to(step.time, 1e-6)}};
-        if (!frame.error.empty()) {
-          ++failures;
-          err << "fieldline: " << step.image << ": " << frame.error << "\n";
-          line["error"] = frame.error;
-          tracker.add_observations(step.time, {});  // the motion still happened
-          if (!write_line(line)) return false;
-          if (debug && step.pose) {
-            plot.truth.push_back(*step.pose);
-            plot.estimate.push_back(std::nullopt);
-          }
-          return true;
-        }
-        const TrackerUpdate update = tracker.add_observations(step.time, frame.observations);
-        line["status"] = tracker_status_name(update.status);
-        if (update.status == TrackerStatus::uninitialised || update.status == TrackerStatus::stale) {
-          line["pose"] = nullptr;
-        } else {
-          line["pose"] = pose_json(update.pose);
-          line["covariance"] = covariance_json(update.covariance);
-          line["quality"] = round_to(update.quality, 1e-4);
-        }
-        line["hypotheses"] = hypotheses_json(tracker.hypotheses());
-        line["observations"] = update.observations;
-        line["global_search"] = update.global_search;
-        // "total" is this frame's own work (reading, detection, ground points, the tracker), not
-        // the wall time between frames, which read-ahead shortens.
-        line["timing_us"] = {{"detect", round_to(frame.detect_us, 0.1)},
-                             {"observations", round_to(frame.observe_us, 0.1)},
-                             {"predict", round_to(update.timing.predict_us, 0.1)},
-                             {"update", round_to(update.timing.update_us, 0.1)},
-                             {"global", round_to(update.timing.global_us, 0.1)},
-                             {"localization", round_to(update.timing.total_us, 0.1)},
-                             {"total", round_to(frame.read_us + microseconds(frame_start, Clock::now()), 0.1)}};
-        if (!write_line(line)) return false;
-        if (debug) {
-          const std::string stem = std::filesystem::path(step.image).stem().string();
-          if (!write_figure(std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
-                            io::draw_field_view(field_view_frame(field, update, tracker.hypotheses(),
-                                                                 frame.observations, step.pose)))) {
-            stop_code = kExitOutput;
-            return false;
-          }
-          if (step.pose) {
-            plot.truth.push_back(*step.pose);
-            plot.estimate.push_back(line["pose"].is_null() ? std::nullopt : std::optional<RobotPose>(update.pose));
-          }
-        }
-        return true;
-      });
+  const auto track_frame = [&](std::size_t i, const ReadFrame& frame) {
+    const SequenceStep& step = sequence.steps[i];
+    const auto frame_start = Clock::now();
+    if (i > 0) tracker.add_odometry(step.time, step.odometry);
+    nlohmann::json line = {{"frame", step.frame}, {"image", step.image}, {"time", round_to(step.time, 1e-6)}};
+    if (!frame.error.empty()) {
+      ++failures;
+      err << "fieldline: " << step.image << ": " << frame.error << "\n";
+      line["error"] = frame.error;
+      tracker.add_observations(step.time, {});  // the motion still happened
+      if (!write_line(line)) return false;
+      if (debug && step.pose) {
+        plot.truth.push_back(*step.pose);
+        plot.estimate.push_back(std::nullopt);
+      }
+      return true;
+    }
+    const TrackerUpdate update = tracker.add_observations(step.time, frame.observations);
+    line["status"] = tracker_status_name(update.status);
+    if (update.status == TrackerStatus::uninitialised || update.status == TrackerStatus::stale) {
+      line["pose"] = nullptr;
+    } else {
+      line["pose"] = pose_json(update.pose);
+      line["covariance"] = covariance_json(update.covariance);
+      line["quality"] = round_to(update.quality, 1e-4);
+    }
+    line["hypotheses"] = hypotheses_json(tracker.hypotheses());
+    line["observations"] = update.observations;
+    line["global_search"] = update.global_search;
+    // "total" is this frame's own work (reading, detection, ground points, the tracker), not
+    // the wall time between frames, which read-ahead shortens.
+    line["timing_us"] = {{"detect", round_to(frame.detect_us, 0.1)},
+                         {"observations", round_to(frame.observe_us, 0.1)},
+                         {"predict", round_to(update.timing.predict_us, 0.1)},
+                         {"update", round_to(update.timing.update_us, 0.1)},
+                         {"global", round_to(update.timing.global_us, 0.1)},
+                         {"localization", round_to(update.timing.total_us, 0.1)},
+                         {"total", round_to(frame.read_us + microseconds(frame_start, Clock::now()), 0.1)}};
+    if (!write_line(line)) return false;
+    if (debug) {
+      const std::string stem = std::filesystem::path(step.image).stem().string();
+      if (!write_figure(std::filesystem::path(o.debug_dir) / (stem + ".field_view.png"),
+                        io::draw_field_view(
+                            field_view_frame(field, update, tracker.hypotheses(), frame.observations, step.pose)))) {
+        stop_code = kExitOutput;
+        return false;
+      }
+      if (step.pose) {
+        plot.truth.push_back(*step.pose);
+        plot.estimate.push_back(line["pose"].is_null() ? std::nullopt : std::optional<RobotPose>(update.pose));
+      }
+    }
+    return true;
+  };
+  const std::size_t emitted = run_in_order(sequence.steps.size(), worker_count(o.jobs), make_reader, read_frame,
+                                           [&](std::size_t i, ReadFrame frame) {
+                                             const bool go_on = track_frame(i, frame);
+                                             observation_buffers.give(std::move(frame.observations));
+                                             return go_on;
+                                           });
   if (stop_code != kExitOk) return stop_code;
   if (emitted < sequence.steps.size() && interrupted()) {
     err << "fieldline: interrupted after " << emitted << " of " << sequence.steps.size()

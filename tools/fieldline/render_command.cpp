@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 #include "batch.hpp"
 #include "exit_codes.hpp"
@@ -24,7 +25,7 @@ using namespace fieldline::config;
 
 namespace {
 
-void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
+void write_bytes(const std::filesystem::path& path, std::string_view bytes) {
   const std::filesystem::path temporary = path.string() + ".partial";
   {
     std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
@@ -34,27 +35,36 @@ void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
   std::filesystem::rename(temporary, path);
 }
 
+std::string_view as_bytes(const std::vector<std::uint8_t>& bytes) {
+  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
+
 // A scene rendered and encoded on a worker thread, written by the calling thread in order.
 struct RenderedScene {
   std::string name;
-  std::vector<std::uint8_t> png;
+  std::vector<std::uint8_t> png;  // from the PNG buffers, given back once written
   std::string truth_json;
 };
 
+using PngBuffers = BufferPool<std::vector<std::uint8_t>>;
+
 RenderedScene render_to_files(const std::string& name, const Scene& scene, const GroundTruth& truth, bool colour,
-                              int supersampling, const std::string& field) {
+                              int supersampling, const std::string& field, PngBuffers& png_buffers) {
   fieldline::RenderOptions render;
   render.colour = colour;
   render.supersampling = supersampling;
   const Image image = render_scene(scene, render);
-  return {name, io::encode_png(image.view()), json_text(scene_to_json(scene, truth, name + ".png", field)) + "\n"};
+  RenderedScene rendered{name, png_buffers.take(), json_text(scene_to_json(scene, truth, name + ".png", field)) + "\n"};
+  io::encode_png(image.view(), rendered.png);
+  return rendered;
 }
 
-// Writes NAME.png and NAME.truth.json; returns the image path.
-std::string write_scene(const std::filesystem::path& dir, const RenderedScene& rendered) {
+// Writes NAME.png and NAME.truth.json, then gives the PNG buffer back; returns the image path.
+std::string write_scene(const std::filesystem::path& dir, RenderedScene& rendered, PngBuffers& png_buffers) {
   const std::filesystem::path image_path = dir / (rendered.name + ".png");
-  write_bytes(image_path, std::string(rendered.png.begin(), rendered.png.end()));
+  write_bytes(image_path, as_bytes(rendered.png));
   write_bytes(dir / (rendered.name + ".truth.json"), rendered.truth_json);
+  png_buffers.give(std::move(rendered.png));
   return image_path.string();
 }
 
@@ -93,17 +103,18 @@ std::size_t write_sequence(const RenderCommandOptions& o, const std::filesystem:
   std::vector<std::string> truth_files;
   const int frames = static_cast<int>(trajectory.size());
   Progress progress("render", trajectory.size(), o.quiet);
+  PngBuffers png_buffers;
   const std::size_t written = run_in_order(
       trajectory.size(), worker_count(o.jobs), [] { return 0; },
       [&](int&, std::size_t i) {
         const TrajectoryStep& step = trajectory[i];
         const Scene scene = make_scene(field, camera, step.pose, look, o.seed + static_cast<std::uint64_t>(step.frame));
         return render_to_files(sequence_step_name(step.frame, frames), scene, ground_truth(scene), o.colour,
-                               o.supersampling, o.field);
+                               o.supersampling, o.field, png_buffers);
       },
       [&](std::size_t i, RenderedScene rendered) {
         const TrajectoryStep& step = trajectory[i];
-        const std::string image = write_scene(dir, rendered);
+        const std::string image = write_scene(dir, rendered, png_buffers);
         sequence.steps.push_back(
             {step.frame, step.time, rendered.name + ".png", step.pose, step.odometry, step.kidnapped});
         if (step.kidnapped) sequence.kidnap_frames.push_back(step.frame);
@@ -207,6 +218,7 @@ int render_randomised(const RenderCommandOptions& o, std::ostream& out, std::ost
     return kExitOutput;
   }
   try {
+    std::vector<std::uint8_t> png;  // reused frame after frame
     for (int i = 0; i < o.count; ++i) {
       const std::uint64_t seed = o.seed + static_cast<std::uint64_t>(i);
       const SceneVariation variation = draw_variation(suite.variation, seed);
@@ -220,9 +232,9 @@ int render_randomised(const RenderCommandOptions& o, std::ostream& out, std::ost
       render.colour = o.colour;
       render.supersampling = o.supersampling;
       const Image image = render_scene(scene.scene, render);
-      const std::vector<std::uint8_t> png = io::encode_png(image.view());
+      io::encode_png(image.view(), png);
       const std::filesystem::path image_path = dir / (name + ".png");
-      write_bytes(image_path, std::string(png.begin(), png.end()));
+      write_bytes(image_path, as_bytes(png));
       nlohmann::json json = scene_to_json(scene.scene, scene.truth, image_path.filename().string(), suite.field);
       json["look"] = "randomised";
       json["suite"] = o.randomised;
@@ -304,6 +316,7 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
     } else {
       // Scenes depend only on seed + index, so any thread count writes the same files.
       Progress progress("render", wanted, o.quiet);
+      PngBuffers png_buffers;
       written = run_in_order(
           wanted, worker_count(o.jobs), [] { return 0; },
           [&](int&, std::size_t i) {
@@ -312,10 +325,10 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
                                               : SuiteScene{make_scene(field, camera, pose, look, seed), {}};
             if (!o.random_poses) scene.truth = ground_truth(scene.scene);
             const std::string name = "render_" + std::to_string(10000 + i).substr(1);
-            return render_to_files(name, scene.scene, scene.truth, o.colour, o.supersampling, o.field);
+            return render_to_files(name, scene.scene, scene.truth, o.colour, o.supersampling, o.field, png_buffers);
           },
           [&](std::size_t, RenderedScene rendered) {
-            const std::string image = write_scene(dir, rendered);
+            const std::string image = write_scene(dir, rendered, png_buffers);
             out << json_text(
                        nlohmann::json{{"image", image}, {"truth", (dir / (rendered.name + ".truth.json")).string()}})
                 << "\n";

@@ -43,6 +43,9 @@ std::vector<std::uint8_t> read_file_bytes(const std::string& path);
 /// Encoders, for figures and test data. Colour is stored as RGB; bgr8, rgba8 and bgra8 are
 /// reordered (alpha dropped), yuyv8 and uyvy8 converted.
 std::vector<std::uint8_t> encode_png(const ImageView& image);
+/// The same into `bytes` (resized to the file; its capacity is reused, so a caller encoding frame
+/// after frame allocates once).
+void encode_png(const ImageView& image, std::vector<std::uint8_t>& bytes);
 /// quality 1..100.
 std::vector<std::uint8_t> encode_jpeg(const ImageView& image, int quality = 90);
 /// Binary PGM (grey8) or PPM (colour), maxval 255.
