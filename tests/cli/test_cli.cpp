@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -819,7 +820,8 @@ TEST_F(Cli, LocalizeBadInputsAreOneLineErrors) {
 
 // A randomised suite (bench/randomised_quick.yaml's distribution, fewer seeds): a table per
 // split with the presets, the randomised scenes, the applied families and the overall row,
-// naming the detector; the same table for any thread count.
+// naming the detector, and the field features' table, CSV columns and JSON beside it; the same
+// table for any thread count.
 TEST_F(Cli, RandomisedSuiteReportsPerSplitAndIsTheSameForAnyThreadCount) {
   std::string text = slurp(std::string(FIELDLINE_DATA_DIR) + "/../bench/randomised_quick.yaml");
   const auto replace = [&](const std::string& from, const std::string& to) {
@@ -851,6 +853,34 @@ TEST_F(Cli, RandomisedSuiteReportsPerSplitAndIsTheSameForAnyThreadCount) {
   const auto json = nlohmann::json::parse(paper.out);
   EXPECT_EQ(json["detector"], "fieldline paper mode (built in)");
   EXPECT_EQ(json["rows"].back()["group"], "overall");
+  // Field features, scored per split as the standard suite scores them. Every scene counts in
+  // either the presets' row or the randomised row, so the overall row is their sum.
+  EXPECT_NE(one.out.find("\nField features:\n\n| split | size | scenes of | scenes | true intersections | found |"),
+            std::string::npos)
+      << one.out;
+  EXPECT_EQ(json["rows"].back()["features"]["detected_intersections"], 0);  // the paper's method finds none
+  const CliRun robust = run("eval --suite " + path("random.yaml") + " -j 2 --quiet --format json");
+  ASSERT_EQ(robust.exit_code, 0) << robust.err;
+  std::map<std::string, nlohmann::json> tuning;
+  const auto robust_json = nlohmann::json::parse(robust.out);
+  for (const auto& row : robust_json["rows"]) {
+    if (row["split"] == "tuning") tuning[row["group"].get<std::string>()] = row["features"];
+  }
+  ASSERT_EQ(tuning.count("overall"), 1u);
+  for (const char* key : {"true_intersections", "detected_intersections", "true_ellipses", "detected_ellipses"}) {
+    EXPECT_EQ(tuning["overall"][key].get<int>(),
+              tuning["presets (all)"][key].get<int>() + tuning["randomised (all)"][key].get<int>())
+        << key;
+  }
+  EXPECT_GT(tuning["overall"]["true_intersections"].get<int>(), 0);
+  EXPECT_GT(tuning["overall"]["detected_intersections"].get<int>(), 0);
+  const CliRun csv = run("eval --suite " + path("random.yaml") + " -j 2 --quiet --format csv");
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_EQ(csv.out.substr(0, csv.out.find('\n')),
+            "suite,detector,split,size,group,scenes,precision,recall,f1,endpoint_error_px,fragmentation,"
+            "true_intersections,detected_intersections,intersection_precision,intersection_recall,"
+            "intersection_error_px,wrong_type,true_ellipses,detected_ellipses,ellipse_precision,ellipse_recall,"
+            "centre_error_px,axis_error_px");
   // A split suite without its distribution is refused, naming the key.
   replace("randomised:", "not_randomised:");
   write_text("broken.yaml", text.substr(0, text.find("not_randomised:")));

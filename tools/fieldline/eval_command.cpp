@@ -99,11 +99,10 @@ struct Detection {
   FieldFeatures features;  // none from the paper's method
 };
 
-// The detector's segments and, with `with_features`, field features on one rendered image: the
-// built-in detector, or the user's command on the image written to `image_dir/name`.
+// The detector's segments and field features on one rendered image: the built-in detector, or
+// the user's command on the image written to `image_dir/name`.
 Detection detect_scene(const EvalOptions& options, const DetectorConfig& config, DetectorSet& worker,
-                       const Image& image, const std::filesystem::path& image_dir, const std::string& name,
-                       bool with_features) {
+                       const Image& image, const std::filesystem::path& image_dir, const std::string& name) {
   Detection found;
   if (!options.command.empty()) {
     const std::filesystem::path path = image_dir / name;
@@ -112,7 +111,7 @@ Detection detect_scene(const EvalOptions& options, const DetectorConfig& config,
         .write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
     const nlohmann::json result = run_detector_command(options.command, path.string());
     found.segments = segments_from_json(result, name);
-    if (with_features) found.features = features_from_json(result, name);
+    found.features = features_from_json(result, name);
     return found;
   }
   if (config.mode == DetectorMode::paper) {
@@ -125,7 +124,7 @@ Detection detect_scene(const EvalOptions& options, const DetectorConfig& config,
     for (const RobustSegment& seg : worker.robust_result.segments) {
       found.segments.push_back({seg.start.x, seg.start.y, seg.end.x, seg.end.y});
     }
-    if (with_features) found.features = worker.robust_result.features;
+    found.features = worker.robust_result.features;
   }
   return found;
 }
@@ -232,11 +231,11 @@ std::vector<T> joined(std::vector<T> first, const std::vector<T>& second) {
   return first;
 }
 
-// The suite's results as --format asks: one JSON object, the CSV, or the markdown tables under
-// the suite's and the detector's names (the field features' table, when given, second).
+// The suite's results as --format asks: one JSON object, the CSV, or the markdown tables (the
+// lines', then the field features') under the suite's and the detector's names.
 void print_suite_results(const EvalOptions& options, const SuiteSpec& suite, const std::string& detector,
                          const nlohmann::json& json_rows, const Table& csv, const Table& table,
-                         const Table* feature_table, std::ostream& out) {
+                         const Table& feature_table, std::ostream& out) {
   if (options.format == "json") {
     out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector}, {"rows", json_rows}}) << "\n";
   } else if (options.format == "csv") {
@@ -244,10 +243,8 @@ void print_suite_results(const EvalOptions& options, const SuiteSpec& suite, con
   } else {
     out << "suite " << suite.name << ", detector: " << detector << "\n\n";
     write_markdown(table, out);
-    if (feature_table) {
-      out << "\nField features:\n\n";
-      write_markdown(*feature_table, out);
-    }
+    out << "\nField features:\n\n";
+    write_markdown(feature_table, out);
   }
 }
 
@@ -300,7 +297,8 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
     }
   }
   struct SceneScores {
-    std::vector<std::optional<Score>> by_size;
+    std::vector<std::optional<Score>> by_size;  // none: the detector failed on it
+    std::vector<FeatureScore> features_by_size;
     std::vector<std::string> groups;  // the rows the scene counts in (besides "overall")
     std::string messages;
   };
@@ -342,17 +340,21 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
       const std::string name = suite.splits[task.split].name + "_" + kind + "_" + std::to_string(w) + "x" +
                                std::to_string(h) + "_" + std::to_string(task.seed) + ".png";
       try {
-        scores.by_size.emplace_back(score_segments(
-            truth, detect_scene(options, config, *worker, image, image_dir.path(), name, false).segments));
+        const Detection found = detect_scene(options, config, *worker, image, image_dir.path(), name);
+        const Score score = score_segments(truth, found.segments);
+        scores.features_by_size.push_back(score_features(truth, found.features));
+        scores.by_size.emplace_back(score);
       } catch (const std::exception& error) {
         scores.messages += "fieldline: " + options.suite + ": " + name + ": " + error.what() + "\n";
         scores.by_size.emplace_back();
+        scores.features_by_size.emplace_back();
       }
     }
     return scores;
   };
   struct Row {
     Score score;
+    FeatureScore features;
     int scenes = 0;
   };
   std::map<std::tuple<std::size_t, std::size_t, std::string>, Row> rows;  // (split, size, group)
@@ -376,6 +378,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
                             for (const std::string& group : groups) {
                               Row& row = rows[{tasks[t].split, s, group}];
                               row.score += *scores.by_size[s];
+                              row.features += scores.features_by_size[s];
                               ++row.scenes;
                             }
                           }
@@ -402,8 +405,10 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
   Table table{
       {"split", "size", "scenes of", "scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"},
       {}};
-  Table csv{{"suite", "detector", "split", "size", "group", "scenes", "precision", "recall", "f1", "endpoint_error_px",
-             "fragmentation"},
+  Table feature_table{joined({"split", "size", "scenes of", "scenes"}, kFeatureColumns), {}};
+  Table csv{joined({"suite", "detector", "split", "size", "group", "scenes", "precision", "recall", "f1",
+                    "endpoint_error_px", "fragmentation"},
+                   kFeatureCsvColumns),
             {}};
   for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
     for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
@@ -416,11 +421,15 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
         table.rows.push_back({split, size, group, std::to_string(row.scenes), fixed(row.score.precision(), 3),
                               fixed(row.score.recall(), 3), fixed(row.score.f1(), 3),
                               fixed(row.score.endpoint_error(), 1), fixed(row.score.fragmentation(), 2)});
-        csv.rows.push_back({suite.name, detector, split, size, group, std::to_string(row.scenes),
-                            csv_number(row.score.precision(), 1e-4), csv_number(row.score.recall(), 1e-4),
-                            csv_number(row.score.f1(), 1e-4), csv_number(row.score.endpoint_error(), 0.01),
-                            csv_number(row.score.fragmentation(), 1e-4)});
+        feature_table.rows.push_back(
+            joined({split, size, group, std::to_string(row.scenes)}, feature_cells(row.features)));
+        csv.rows.push_back(joined({suite.name, detector, split, size, group, std::to_string(row.scenes),
+                                   csv_number(row.score.precision(), 1e-4), csv_number(row.score.recall(), 1e-4),
+                                   csv_number(row.score.f1(), 1e-4), csv_number(row.score.endpoint_error(), 0.01),
+                                   csv_number(row.score.fragmentation(), 1e-4)},
+                                  feature_csv_cells(row.features)));
         nlohmann::json entry = score_to_json(row.score);
+        entry["features"] = feature_json(row.features);
         entry["split"] = split;
         entry["size"] = size;
         entry["group"] = group;
@@ -429,7 +438,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
       }
     }
   }
-  print_suite_results(options, suite, detector, json_rows, csv, table, nullptr, out);
+  print_suite_results(options, suite, detector, json_rows, csv, table, feature_table, out);
   return failures > 0 ? kExitInput : kExitOk;
 }
 
@@ -494,7 +503,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
                                std::to_string(1000 + i).substr(1) + ".png";
       Detection found;
       try {
-        found = detect_scene(options, config, *worker, image, image_dir.path(), name, true);
+        found = detect_scene(options, config, *worker, image, image_dir.path(), name);
       } catch (const std::exception& error) {
         scores.messages += "fieldline: " + options.suite + ": " + look_name(look) + " scene " + std::to_string(i) +
                            ": " + error.what() + "\n";
@@ -566,7 +575,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       json_rows.push_back(entry);
     }
   }
-  print_suite_results(options, suite, detector, json_rows, csv, table, &feature_table, out);
+  print_suite_results(options, suite, detector, json_rows, csv, table, feature_table, out);
   return failures > 0 ? kExitInput : kExitOk;
 }
 
