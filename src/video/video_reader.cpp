@@ -364,7 +364,10 @@ VideoReader::VideoReader(const std::string& path, const ReaderOptions& options) 
   const AVCodecParameters* parameters = stream->codecpar;
   check_frame_size(parameters->width, parameters->height);  // before the decoder allocates anything
   if (options.format == PixelFormat::yuyv8 && parameters->width % 2 != 0) {
-    throw VideoError("odd frame width " + std::to_string(parameters->width) + ", which yuyv8 cannot hold");
+    if (!options.odd_width_as_rgb8) {
+      throw VideoError("odd frame width " + std::to_string(parameters->width) + ", which yuyv8 cannot hold");
+    }
+    s.options.format = PixelFormat::rgb8;
   }
   s.codec = avcodec_alloc_context3(decoder);
   if (!s.codec) throw std::bad_alloc();

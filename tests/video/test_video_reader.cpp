@@ -300,6 +300,32 @@ TEST_F(Video, TheImageBufferIsReusedFrameAfterFrame) {
   EXPECT_EQ(image.data(), first);
 }
 
+// yuyv8 holds pixel pairs: an odd width is refused, or read as rgb8 when the reader says it reads
+// both (robust mode), with the same pixels as an rgb8 reader's.
+TEST_F(Video, AnOddWidthIsReadAsRgb8WhenTheReaderTakesEither) {
+  const std::string path =
+      write("odd.avi", test::encode_clip(test::walking_frames(2, 161, 120), test::clip_options("avi", "mjpeg")));
+  EXPECT_THROW(VideoReader(path, {PixelFormat::yuyv8}), VideoError);
+  video::ReaderOptions either;
+  either.format = PixelFormat::yuyv8;
+  either.odd_width_as_rgb8 = true;
+  VideoReader reader(path, either);
+  EXPECT_EQ(reader.format(), PixelFormat::rgb8);
+  VideoReader rgb(path, {PixelFormat::rgb8});
+  Image image, expected;
+  VideoFrame frame;
+  ASSERT_TRUE(reader.read(image, frame));
+  ASSERT_TRUE(rgb.read(expected, frame));
+  EXPECT_EQ(image.width(), 161);
+  EXPECT_EQ(image.format(), PixelFormat::rgb8);
+  EXPECT_EQ(mean_abs_difference(image, expected), 0.0);
+  // An even width stays yuyv8.
+  VideoReader even(
+      write("even.avi", test::encode_clip(test::walking_frames(1, 160, 120), test::clip_options("avi", "mjpeg"))),
+      either);
+  EXPECT_EQ(even.format(), PixelFormat::yuyv8);
+}
+
 TEST_F(Video, ContainersAreRecognisedByTheirFirstBytes) {
   const std::vector<Image> frames = test::walking_frames(2, 64, 48);
   for (const Clip& clip : kClips) {

@@ -423,13 +423,11 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     std::optional<video::VideoReader> reader;
     try {
       video::ReaderOptions reader_options;
-      reader_options.format = PixelFormat::grey8;  // paper mode reads grey
-      if (!paper) {
-        // Robust mode's colour tests read YUV 4:2:2 as directly as RGB, and packing the decoder's
-        // 4:2:0 planes into it is far cheaper than a conversion to RGB.
-        const video::VideoReader probe_size(path, reader_options);
-        reader_options.format = probe_size.info().width % 2 == 0 ? PixelFormat::yuyv8 : PixelFormat::rgb8;
-      }
+      // Paper mode reads grey. Robust mode's colour tests read YUV 4:2:2 as directly as RGB, and
+      // packing the decoder's 4:2:0 planes into it is far cheaper than a conversion to RGB; a video
+      // of odd width, which 4:2:2 cannot hold, is read as RGB.
+      reader_options.format = paper ? PixelFormat::grey8 : PixelFormat::yuyv8;
+      reader_options.odd_width_as_rgb8 = true;
       reader.emplace(path, reader_options);
     } catch (const video::VideoError& error) {
       err << "fieldline: " << path << ": " << error.what() << "\n";

@@ -45,6 +45,9 @@ struct ReaderOptions {
   /// grey8 (paper mode; the luma plane, limited range expanded to 0..255), rgb8 or yuyv8 (robust
   /// mode; full range as image.hpp defines them). Others throw std::invalid_argument.
   PixelFormat format = PixelFormat::grey8;
+  /// With yuyv8: a video of odd width (which yuyv8 cannot hold) is read as rgb8 instead of refused;
+  /// format() says which. For readers of both, such as robust mode, which then open a file once.
+  bool odd_width_as_rgb8 = false;
   /// libavcodec's decoder threads. 1 by default: `fieldline detect -j N` gives the other cores to
   /// detectors, which cost more per frame than decoding; 0 lets FFmpeg choose (every core).
   int decoder_threads = 1;
