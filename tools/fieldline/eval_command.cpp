@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 #include <unistd.h>
 
@@ -231,22 +232,61 @@ std::vector<T> joined(std::vector<T> first, const std::vector<T>& second) {
   return first;
 }
 
-// The suite's results as --format asks: one JSON object, the CSV, or the markdown tables (the
-// lines', then the field features') under the suite's and the detector's names.
-void print_suite_results(const EvalOptions& options, const SuiteSpec& suite, const std::string& detector,
-                         const nlohmann::json& json_rows, const Table& csv, const Table& table,
-                         const Table& feature_table, std::ostream& out) {
-  if (options.format == "json") {
-    out << json_text(nlohmann::json{{"suite", suite.name}, {"detector", detector}, {"rows", json_rows}}) << "\n";
-  } else if (options.format == "csv") {
-    write_csv(csv, out);
-  } else {
-    out << "suite " << suite.name << ", detector: " << detector << "\n\n";
-    write_markdown(table, out);
-    out << "\nField features:\n\n";
-    write_markdown(feature_table, out);
+// A suite's results in the forms eval prints: the markdown tables of the lines and of the field
+// features, the CSV and the JSON rows. Rows are named by their keys (look and size; split, size
+// and group): `columns` name them in the markdown tables, `csv_columns` in the CSV and the JSON.
+class SuiteTables {
+ public:
+  SuiteTables(std::string suite, std::string detector, const std::vector<std::string>& columns,
+              const std::vector<std::string>& csv_columns)
+      : suite_(std::move(suite)),
+        detector_(std::move(detector)),
+        csv_keys_(csv_columns),
+        lines_{joined(columns, {"scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"}), {}},
+        features_{joined(joined(columns, {"scenes"}), kFeatureColumns), {}},
+        csv_{joined(joined(joined({"suite", "detector"}, csv_columns),
+                           {"scenes", "precision", "recall", "f1", "endpoint_error_px", "fragmentation"}),
+                    kFeatureCsvColumns),
+             {}} {}
+
+  void add(const std::vector<std::string>& keys, int scenes, const Score& score, const FeatureScore& features) {
+    const std::vector<std::string> named = joined(keys, {std::to_string(scenes)});
+    lines_.rows.push_back(joined(named, {fixed(score.precision(), 3), fixed(score.recall(), 3), fixed(score.f1(), 3),
+                                         fixed(score.endpoint_error(), 1), fixed(score.fragmentation(), 2)}));
+    features_.rows.push_back(joined(named, feature_cells(features)));
+    csv_.rows.push_back(joined(
+        joined(joined({suite_, detector_}, named),
+               {csv_number(score.precision(), 1e-4), csv_number(score.recall(), 1e-4), csv_number(score.f1(), 1e-4),
+                csv_number(score.endpoint_error(), 0.01), csv_number(score.fragmentation(), 1e-4)}),
+        feature_csv_cells(features)));
+    nlohmann::json entry = score_to_json(score);
+    entry["features"] = feature_json(features);
+    for (std::size_t k = 0; k < keys.size(); ++k) entry[csv_keys_[k]] = keys[k];
+    entry["scenes"] = scenes;
+    json_rows_.push_back(entry);
   }
-}
+
+  // As --format asks: one JSON object, the CSV, or the markdown tables (the lines', then the field
+  // features') under the suite's and the detector's names.
+  void print(const std::string& format, std::ostream& out) const {
+    if (format == "json") {
+      out << json_text(nlohmann::json{{"suite", suite_}, {"detector", detector_}, {"rows", json_rows_}}) << "\n";
+    } else if (format == "csv") {
+      write_csv(csv_, out);
+    } else {
+      out << "suite " << suite_ << ", detector: " << detector_ << "\n\n";
+      write_markdown(lines_, out);
+      out << "\nField features:\n\n";
+      write_markdown(features_, out);
+    }
+  }
+
+ private:
+  std::string suite_, detector_;
+  std::vector<std::string> csv_keys_;
+  Table lines_, features_, csv_;
+  nlohmann::json json_rows_ = nlohmann::json::array();
+};
 
 // ---- eval --suite with splits: presets and randomised scenes, per split, family and size. --
 
@@ -401,15 +441,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
   }
   order.insert(order.end(), camera_group_names().begin(), camera_group_names().end());
   order.push_back("overall");
-  nlohmann::json json_rows = nlohmann::json::array();
-  Table table{
-      {"split", "size", "scenes of", "scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"},
-      {}};
-  Table feature_table{joined({"split", "size", "scenes of", "scenes"}, kFeatureColumns), {}};
-  Table csv{joined({"suite", "detector", "split", "size", "group", "scenes", "precision", "recall", "f1",
-                    "endpoint_error_px", "fragmentation"},
-                   kFeatureCsvColumns),
-            {}};
+  SuiteTables tables(suite.name, detector, {"split", "size", "scenes of"}, {"split", "size", "group"});
   for (std::size_t sp = 0; sp < suite.splits.size(); ++sp) {
     for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
       const std::string size = std::to_string(suite.sizes[s].first) + "x" + std::to_string(suite.sizes[s].second);
@@ -417,28 +449,11 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
         const auto found = rows.find({sp, s, group});
         if (found == rows.end()) continue;
         const Row& row = found->second;
-        const std::string& split = suite.splits[sp].name;
-        table.rows.push_back({split, size, group, std::to_string(row.scenes), fixed(row.score.precision(), 3),
-                              fixed(row.score.recall(), 3), fixed(row.score.f1(), 3),
-                              fixed(row.score.endpoint_error(), 1), fixed(row.score.fragmentation(), 2)});
-        feature_table.rows.push_back(
-            joined({split, size, group, std::to_string(row.scenes)}, feature_cells(row.features)));
-        csv.rows.push_back(joined({suite.name, detector, split, size, group, std::to_string(row.scenes),
-                                   csv_number(row.score.precision(), 1e-4), csv_number(row.score.recall(), 1e-4),
-                                   csv_number(row.score.f1(), 1e-4), csv_number(row.score.endpoint_error(), 0.01),
-                                   csv_number(row.score.fragmentation(), 1e-4)},
-                                  feature_csv_cells(row.features)));
-        nlohmann::json entry = score_to_json(row.score);
-        entry["features"] = feature_json(row.features);
-        entry["split"] = split;
-        entry["size"] = size;
-        entry["group"] = group;
-        entry["scenes"] = row.scenes;
-        json_rows.push_back(entry);
+        tables.add({suite.splits[sp].name, size, group}, row.scenes, row.score, row.features);
       }
     }
   }
-  print_suite_results(options, suite, detector, json_rows, csv, table, feature_table, out);
+  tables.print(options.format, out);
   return failures > 0 ? kExitInput : kExitOk;
 }
 
@@ -544,38 +559,17 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     return kExitInterrupted;
   }
 
-  nlohmann::json json_rows = nlohmann::json::array();
   // No times here: each frame runs cold, right after its scene was rendered. Speed is measured by
   // the benchmarks (bench/), in interleaved runs.
-  Table table{{"look", "size", "scenes", "precision", "recall", "F1", "endpoint error (px)", "fragmentation"}, {}};
-  Table feature_table{joined({"look", "size", "scenes"}, kFeatureColumns), {}};
-  Table csv{joined({"suite", "detector", "look", "size", "scenes", "precision", "recall", "f1", "endpoint_error_px",
-                    "fragmentation"},
-                   kFeatureCsvColumns),
-            {}};
+  SuiteTables tables(suite.name, detector, {"look", "size"}, {"look", "size"});
   for (std::size_t s = 0; s < suite.sizes.size(); ++s) {
     for (std::size_t l = 0; l < suite.looks.size(); ++l) {
       const Row& row = rows[{static_cast<int>(s), static_cast<int>(l)}];
       const std::string size = std::to_string(suite.sizes[s].first) + "x" + std::to_string(suite.sizes[s].second);
-      const std::string look = look_name(suite.looks[l]);
-      table.rows.push_back({look, size, std::to_string(row.scenes), fixed(row.score.precision(), 3),
-                            fixed(row.score.recall(), 3), fixed(row.score.f1(), 3),
-                            fixed(row.score.endpoint_error(), 1), fixed(row.score.fragmentation(), 2)});
-      feature_table.rows.push_back(joined({look, size, std::to_string(row.scenes)}, feature_cells(row.features)));
-      csv.rows.push_back(
-          joined({suite.name, detector, look, size, std::to_string(row.scenes), csv_number(row.score.precision(), 1e-4),
-                  csv_number(row.score.recall(), 1e-4), csv_number(row.score.f1(), 1e-4),
-                  csv_number(row.score.endpoint_error(), 0.01), csv_number(row.score.fragmentation(), 1e-4)},
-                 feature_csv_cells(row.features)));
-      nlohmann::json entry = score_to_json(row.score);
-      entry["features"] = feature_json(row.features);
-      entry["look"] = look;
-      entry["size"] = size;
-      entry["scenes"] = row.scenes;
-      json_rows.push_back(entry);
+      tables.add({look_name(suite.looks[l]), size}, row.scenes, row.score, row.features);
     }
   }
-  print_suite_results(options, suite, detector, json_rows, csv, table, feature_table, out);
+  tables.print(options.format, out);
   return failures > 0 ? kExitInput : kExitOk;
 }
 
