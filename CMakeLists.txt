@@ -36,8 +36,10 @@ if(FIELDLINE_FUZZ)
   # Everything instrumented for libFuzzer's coverage and checked by ASan and UBSan, including the
   # float-to-int overflow check that -fsanitize=undefined leaves out. Line tables are all the
   # reports' stacks need (and compile much faster than full debug information).
+  # UBSan skips Eigen's own headers (fuzz/ubsan_ignorelist.txt says why); ASan still covers them.
   add_compile_options(-gline-tables-only -fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
-                      -fno-sanitize-recover=undefined,float-cast-overflow)
+                      -fno-sanitize-recover=undefined,float-cast-overflow
+                      -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/ubsan_ignorelist.txt)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 

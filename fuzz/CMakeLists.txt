@@ -11,5 +11,7 @@ target_link_libraries(fuzz_decode_detect PRIVATE fieldline_io)
 target_link_libraries(fuzz_image_view PRIVATE fieldline_core)
 target_link_libraries(fuzz_params_yaml PRIVATE fieldline_config)
 target_link_libraries(fuzz_camera_field_yaml PRIVATE fieldline_config)
+# The readers behind the public loaders, from a parsed document (src/config/yaml_loaders.hpp).
+target_include_directories(fuzz_camera_field_yaml PRIVATE ${PROJECT_SOURCE_DIR}/src/config)
 target_link_libraries(fuzz_truth_scoring PRIVATE fieldline_config)
 target_link_libraries(fuzz_localization PRIVATE fieldline_localization)

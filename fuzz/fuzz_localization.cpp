@@ -5,7 +5,7 @@
 // number is a special value (NaN, +-inf, +-1e308, 0, -0, denormals, raw bit patterns) instead of
 // a plausible one, and out-of-order times are as likely as ordered ones. Once the input's bytes
 // run out, the numbers continue from a PRNG seeded by the input, so a short input can still ask
-// for 400 observations. The oracle: no crash, no sanitizer report (UBSan includes
+// for 64 observations. The oracle: no crash, no sanitizer report (UBSan includes
 // float-cast-overflow), no exception (these calls document none), and bounded time (-timeout);
 // and, while every pose, prior, odometry increment and time so far was a plausible number, finite
 // results (poses and covariances) whatever the observations hold: observations come from outside
@@ -88,10 +88,14 @@ int observation_specials = 0;  // of Source::specials, those that went into obse
 void make_observations(Source& in, std::vector<GroundObservation>& out) {
   const int before = in.specials;
   out.clear();
-  // Mostly up to 40 (more inputs per second), one in eight up to 400, the observation caps
-  // (ObservationParams, GroundPointNoise).
+  // Mostly up to 24, one in eight up to 64. Not the 400 of the observation caps
+  // (ObservationParams, GroundPointNoise): every loop over the observations runs the same code for
+  // the 65th as for the 9th, and the only branch on their number above the minimums (6 for a
+  // refinement, 8 for a tracker update) is the global search's even subsample above
+  // max_search_observations (40), which 41..64 reach; a refinement's time grows with the count, and
+  // 400 held the target to tens of inputs per second.
   const std::uint8_t size_class = in.byte();
-  const int count = size_class < 224 ? size_class % 41 : in.u16() % 401;
+  const int count = size_class < 224 ? size_class % 25 : in.u16() % 65;
   for (int k = 0; k < count; ++k) {
     GroundObservation ob;
     ob.point = {in.number(10), in.number(10)};
@@ -152,7 +156,8 @@ struct Fixture {
     return p;
   }
   PoseRefiner refiner{map, refinement()};
-  // The default search and a coarse one (the same code, cheaper, so more inputs per second).
+  // The default search and a coarse one (the same code with fewer grid poses and candidates; the
+  // default one takes 10 to 20 times as long, so it gets one search call in 64).
   GlobalSearchParams coarse_params() const {
     GlobalSearchParams p;
     p.position_step = 1.0;
@@ -166,12 +171,18 @@ struct Fixture {
   TrackerParams tracker_params() const {
     TrackerParams p;
     p.global = coarse_params();
+    // A coarser score map than the standalone searches' 0.1 m: each input copies this tracker, and
+    // copying the 0.1 m map cost more than the rest of a short input.
+    p.global.coarse_resolution = 0.25;
     p.max_hypotheses = 4;
     p.odometry_buffer = 8;  // small, so that a full buffer (the oldest applied) is reached
     p.lost_frames = 2;
     p.research_frames = 2;
     return p;
   }
+  // Each input starts from a copy of this fresh tracker: building one (its global search's grid and
+  // score map) per input took longer than most inputs' calls.
+  PoseTracker fresh_tracker{refiner, tracker_params()};
 };
 
 }  // namespace
@@ -183,7 +194,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Source in(data, size);
   observation_specials = 0;
   try {
-    PoseTracker tracker(fixture.refiner, fixture.tracker_params());
+    PoseTracker tracker = fixture.fresh_tracker;
     double time = 0;
     // At most 12 calls, and no more once the input is used up (the PRNG tail only fills numbers).
     for (int call = 0; call < 12 && !in.exhausted(); ++call) {
@@ -214,7 +225,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         case 1:
           make_observations(in, observations);
-          (in.byte() < 32 ? fixture.standard : fixture.coarse).search(observations, hypotheses);
+          (in.byte() < 4 ? fixture.standard : fixture.coarse).search(observations, hypotheses);
           for (const PoseHypothesis& h : hypotheses) check_finite(in, "search", h.estimate.pose, h.estimate.covariance);
           break;
         case 2:

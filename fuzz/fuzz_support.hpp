@@ -4,6 +4,7 @@
 // libFuzzer reports as a crash); time and memory are bounded by libFuzzer's -timeout and
 // -rss_limit_mb (scripts/fuzz.sh).
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -19,10 +20,23 @@ namespace fieldline::fuzz {
   std::abort();
 }
 
-// A file under /tmp holding `size` bytes, for loaders that take a path. One per process.
+// FNV-1a of the input: a deterministic choice per input (the same input takes the same path).
+inline std::uint64_t hash(const std::uint8_t* data, std::size_t size) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 1099511628211ull;
+  return h;
+}
+
+// A file holding `size` bytes, for loaders that take a path. One per process, in /dev/shm (tmpfs:
+// rewriting a file on a disk-backed /tmp costs more than parsing it) or /tmp where there is none.
 inline std::string write_temp(const char* stem, const std::uint8_t* data, std::size_t size) {
-  const std::string path = std::string("/tmp/") + stem + "." + std::to_string(static_cast<long>(::getpid())) + ".yaml";
+  const std::string name = std::string(stem) + "." + std::to_string(static_cast<long>(::getpid())) + ".yaml";
+  std::string path = "/dev/shm/" + name;
   std::FILE* file = std::fopen(path.c_str(), "wb");
+  if (!file) {
+    path = "/tmp/" + name;
+    file = std::fopen(path.c_str(), "wb");
+  }
   if (!file) std::abort();
   if (size > 0 && std::fwrite(data, 1, size, file) != size) std::abort();
   std::fclose(file);

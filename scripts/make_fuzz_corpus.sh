@@ -76,7 +76,8 @@ def line_points(pose):  # SPL centre lines (9 x 6 m, circle 0.75 m) seen from po
     robot = [(c * (x - x0) + s * (y - y0), -s * (x - x0) + c * (y - y0)) for x, y in pts]
     return [(x, y) for x, y in robot if math.hypot(x, y) < 4 and abs(x) < 10 and abs(y) < 10]
 def observations(points, sigma=0.05):
-    b = bytes([0xFF]) + struct.pack('<H', len(points))  # 0xFF: a count up to 400 follows
+    points = points[::-(-len(points) // 64)]  # an even subsample: the harness takes at most 64
+    b = bytes([0xFF]) + struct.pack('<H', len(points))  # 0xFF: a count up to 64 follows
     for x, y in points:
         b += plain(x, 10) + plain(y, 10) + plain(sigma, 0.5) + bytes([0])
     return b

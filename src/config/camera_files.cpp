@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "json_reading.hpp"
+#include "yaml_loaders.hpp"
 #include "yaml_reading.hpp"
 
 namespace fieldline::config {
@@ -164,20 +165,23 @@ PinholeIntrinsics read_fieldline_intrinsics(const YAML::Node& root, const std::s
 
 }  // namespace
 
-PinholeIntrinsics load_pinhole_intrinsics(const std::string& path) {
-  const YAML::Node root = yaml::load_file(path);
+PinholeIntrinsics read_pinhole_intrinsics(const YAML::Node& root, const std::string& path) {
   if (is_calibration_file(root)) return read_calibration(root, path);
   return read_fieldline_intrinsics(root, path);
 }
 
-CameraMount load_camera_mount(const std::string& path) {
-  const YAML::Node root = yaml::load_file(path);
+PinholeIntrinsics load_pinhole_intrinsics(const std::string& path) {
+  return read_pinhole_intrinsics(yaml::load_file(path), path);
+}
+
+CameraMount read_camera_mount(const YAML::Node& root, const std::string& path) {
   if (const YAML::Node mount = yaml::member(root, "mount")) return read_mount(mount, path, "mount");
   return read_mount(root, path, "");
 }
 
-PinholeCamera load_pinhole_camera(const std::string& path) {
-  const YAML::Node root = yaml::load_file(path);
+CameraMount load_camera_mount(const std::string& path) { return read_camera_mount(yaml::load_file(path), path); }
+
+PinholeCamera read_pinhole_camera(const YAML::Node& root, const std::string& path) {
   PinholeIntrinsics k;
   CameraMount mount;
   const YAML::Node mount_node = yaml::member(root, "mount");
@@ -201,8 +205,9 @@ PinholeCamera load_pinhole_camera(const std::string& path) {
   return yaml::wrap_invalid(path, [&] { return PinholeCamera(k, mount); });
 }
 
-OmniCamera load_omni_camera(const std::string& path) {
-  const YAML::Node root = yaml::load_file(path);
+PinholeCamera load_pinhole_camera(const std::string& path) { return read_pinhole_camera(yaml::load_file(path), path); }
+
+OmniCamera read_omni_camera(const YAML::Node& root, const std::string& path) {
   OmniCalibration calibration;
   yaml::for_each_key(root, path, "", [&](const std::string& key, const YAML::Node& value, const std::string& p) {
     if (key == "type") {
@@ -233,6 +238,8 @@ OmniCamera load_omni_camera(const std::string& path) {
   });
   return yaml::wrap_invalid(path, [&] { return OmniCamera(calibration); });
 }
+
+OmniCamera load_omni_camera(const std::string& path) { return read_omni_camera(yaml::load_file(path), path); }
 
 nlohmann::json camera_to_json(const PinholeCamera& camera) {
   const PinholeIntrinsics& k = camera.intrinsics();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "yaml_loaders.hpp"
 #include "yaml_reading.hpp"
 
 namespace fieldline::config {
@@ -15,8 +16,10 @@ FieldModel load_field(const std::string& preset_or_path) {
   if (!std::filesystem::exists(preset_or_path)) {
     throw ConfigError("--field " + preset_or_path + ": neither a preset (msl, msl18x12, spl, kidsize) nor a file");
   }
-  const std::string& source = preset_or_path;
-  const YAML::Node root = yaml::load_file(source);
+  return read_field(yaml::load_file(preset_or_path), preset_or_path);
+}
+
+FieldModel read_field(const YAML::Node& root, const std::string& source) {
   // Indexing a scalar or a list by key throws in yaml-cpp: the shape is checked first.
   if (!root.IsMap()) yaml::fail(source, "(top level)", "expected a mapping of keys");
   FieldLetters letters;

@@ -73,7 +73,8 @@ void validate(const TrackerParams& p) {
 PoseTracker::PoseTracker(const PoseRefiner& refiner, const TrackerParams& params)
     : refiner_(refiner), params_(params), global_(refiner, params.global) {
   validate(params);
-  hypotheses_.reserve(static_cast<std::size_t>(params.max_hypotheses + params.global.max_hypotheses));
+  hypotheses_.reserve(
+      static_cast<std::size_t>(params.max_hypotheses + params.global.max_hypotheses));  // the bank's room
   global_results_.reserve(static_cast<std::size_t>(2 * params.global.refined_candidates));
   pending_.reserve(static_cast<std::size_t>(params.odometry_buffer));
 }
@@ -219,8 +220,11 @@ void PoseTracker::add_global_hypotheses(const std::vector<GroundObservation>& ob
   GlobalSearchTimings global_timing;
   global_.search(observations, global_results_, &global_timing);
   timing.global_us = global_timing.total_us;
+  // The bank's room is what the constructor reserved, not hypotheses_.capacity(): a copy of a
+  // tracker need not keep the capacity, and an empty copy would never take a global search's finds.
+  const std::size_t room = static_cast<std::size_t>(params_.max_hypotheses + params_.global.max_hypotheses);
   for (const PoseHypothesis& g : global_results_) {
-    if (hypotheses_.size() >= hypotheses_.capacity()) break;
+    if (hypotheses_.size() >= room) break;
     TrackedHypothesis h;
     h.pose = g.estimate.pose;
     h.covariance = g.estimate.covariance;

@@ -188,6 +188,27 @@ TEST_F(Tracker, ANonFiniteObservationDoesNotPoisonTheTrack) {
   }
 }
 
+// Found while speeding up fuzz_localization (which copies one fresh tracker per input instead of
+// building its search grid again): the bank's room was hypotheses_.capacity(), which a copy does
+// not keep, so a copied tracker with an empty bank dropped every global search's find and stayed
+// uninitialised for good. A copy must start like the original.
+TEST_F(Tracker, ACopiedTrackerStartsFromAGlobalSearchLikeTheOriginal) {
+  const PoseTracker original(refiner);
+  PoseTracker copy = original;
+  PoseTracker fresh(refiner);
+  const RobotPose truth{-7.0, 3.0, 2.4};
+  const auto observations = visible_points(field, truth);
+  const TrackerUpdate from_copy = copy.add_observations(0, observations);
+  const TrackerUpdate from_fresh = fresh.add_observations(0, observations);
+  EXPECT_EQ(from_copy.status, TrackerStatus::searching);
+  ASSERT_EQ(copy.hypotheses().size(), fresh.hypotheses().size());
+  ASSERT_GE(copy.hypotheses().size(), 2u);  // the mirror pair at least
+  EXPECT_EQ(from_copy.pose.x, from_fresh.pose.x);
+  EXPECT_EQ(from_copy.pose.y, from_fresh.pose.y);
+  EXPECT_EQ(from_copy.pose.theta, from_fresh.pose.theta);
+  EXPECT_TRUE(position_error(from_copy.pose, truth) < 0.3 || position_error(from_copy.pose, mirrored(truth)) < 0.3);
+}
+
 TEST(TrackerParamsValidation, RejectsOutOfRange) {
   TrackerParams p;
   p.max_hypotheses = 0;
