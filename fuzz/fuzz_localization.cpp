@@ -148,20 +148,29 @@ PoseCovariance make_covariance(Source& in) {
 struct Fixture {
   FieldModel field = field_preset("spl");
   FieldDistanceMap map{field};
-  // 10 iterations instead of 30: the same code, a third of the worst-case time per call (a
-  // hostile observation set rejects every step, 8 attempts per iteration).
+  // 6 iterations instead of 30: the same code, a fifth of the worst-case time per call (a hostile
+  // observation set rejects every step, 8 attempts per iteration). Six still take the robust scale
+  // from its start (1 m) down to its floor (0.15 m, the 4th iteration) and leave room for the
+  // converged exit after it, and two iterations of rejected steps already reach lambda's cap.
   RefinementParams refinement() const {
     RefinementParams p;
-    p.max_iterations = 10;
+    p.max_iterations = 6;
     return p;
   }
   PoseRefiner refiner{map, refinement()};
-  // The default search and a coarse one (the same code with fewer grid poses and candidates; the
-  // default one takes 10 to 20 times as long, so it gets one search call in 64).
+  // The default search and a coarse one (the same code with fewer grid poses and candidates). The
+  // default one takes 10 to 20 times as long, so only one input in 64 uses it, chosen by the
+  // input's hash rather than by a byte: libFuzzer keeps inputs that reach new code, and with a byte
+  // to choose it the corpus filled with default searches (a third of all search calls).
   GlobalSearchParams coarse_params() const {
     GlobalSearchParams p;
-    p.position_step = 1.0;
-    p.heading_step_deg = 45;
+    // 20 positions (half the field) times 6 headings, against the default's 13 x 19 times 36.
+    p.position_step = 1.5;
+    p.heading_step_deg = 60;
+    // Wider than one grid step, so that neighbouring grid poses are the same candidate and the
+    // coarse search also reaches the branch where a better one replaces it.
+    p.distinct_distance = 2;
+    p.distinct_angle_deg = 70;
     p.refined_candidates = 2;
     p.max_hypotheses = 4;
     return p;
@@ -173,7 +182,7 @@ struct Fixture {
     p.global = coarse_params();
     // A coarser score map than the standalone searches' 0.1 m: each input copies this tracker, and
     // copying the 0.1 m map cost more than the rest of a short input.
-    p.global.coarse_resolution = 0.25;
+    p.global.coarse_resolution = 0.5;
     p.max_hypotheses = 4;
     p.odometry_buffer = 8;  // small, so that a full buffer (the oldest applied) is reached
     p.lost_frames = 2;
@@ -192,6 +201,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static std::vector<GroundObservation> observations;
   static std::vector<PoseHypothesis> hypotheses;
   Source in(data, size);
+  const bool default_search = fuzz::hash(data, size) % 64 == 0;
   observation_specials = 0;
   try {
     PoseTracker tracker = fixture.fresh_tracker;
@@ -225,7 +235,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         case 1:
           make_observations(in, observations);
-          (in.byte() < 4 ? fixture.standard : fixture.coarse).search(observations, hypotheses);
+          (default_search ? fixture.standard : fixture.coarse).search(observations, hypotheses);
           for (const PoseHypothesis& h : hypotheses) check_finite(in, "search", h.estimate.pose, h.estimate.covariance);
           break;
         case 2:

@@ -92,10 +92,19 @@ seen = observations(line_points(truth))
 track = bytes([0]) + op(6) + bytes([1]) + pose((-1.9, 1.1, 0.25)) + covariance((0.04, 0.04, 0.01))
 for frame in range(4):
     track += op(2) + plain(0, 1) + plain(0, 1) + plain(0, 1) + op(4) + seen
-track += op(7) + op(0) + seen + pose((-1.8, 0.9, 0.2)) + bytes([0]) + op(1) + seen + bytes([255])
+track += op(7) + op(0) + seen + pose((-1.8, 0.9, 0.2)) + bytes([0]) + op(1) + seen
 open(f'{out}/track.bin', 'wb').write(track)
-search = bytes([0]) + op(1) + seen + bytes([0]) + op(6) + bytes([0]) + op(4) + seen + op(4) + seen
+search = bytes([0]) + op(1) + seen + op(6) + bytes([0]) + op(4) + seen + op(4) + seen
 open(f'{out}/search.bin', 'wb').write(search)
+def fnv(b):  # the harness's input hash (fuzz::hash)
+    h = 1469598103934665603
+    for x in b:
+        h = ((h ^ x) * 1099511628211) % 2**64
+    return h
+# The same program with a final current() whose two bytes make the hash a multiple of 64: one of the
+# inputs whose searches use the default grid.
+default = next(search + bytes([op, t]) for op in range(7, 256, 8) for t in range(256) if fnv(search + bytes([op, t])) % 64 == 0)
+open(f'{out}/search_default_grid.bin', 'wb').write(default)
 hostile = bytes([128]) + op(0) + bytes([9])  # 9 observations
 for x, y, sigma in [(special(NAN), plain(1, 10), plain(0.05, 0.5)), (special(INF), special(NINF), plain(0.05, 0.5)),
                     (special(BIG), special(NBIG), special(ZERO)), (plain(1, 10), plain(2, 10), special(NAN)),
