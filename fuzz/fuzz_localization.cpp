@@ -33,12 +33,11 @@ using namespace fieldline;
 // Bytes of the input, then a PRNG (splitmix64) seeded by the input's hash.
 class Source {
  public:
-  Source(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 1099511628211ull;
-    state_ = h;
+  Source(const std::uint8_t* data, std::size_t size)
+      : data_(data), size_(size), hash_(fuzz::hash(data, size)), state_(hash_) {
     hostility_ = byte();
   }
+  std::uint64_t hash() const { return hash_; }  ///< of the whole input (fuzz::hash)
   std::uint8_t byte() {
     if (position_ < size_) return data_[position_++];
     state_ += 0x9e3779b97f4a7c15ull;
@@ -79,7 +78,7 @@ class Source {
  private:
   const std::uint8_t* data_;
   std::size_t size_, position_ = 0;
-  std::uint64_t state_;
+  std::uint64_t hash_, state_;
   std::uint8_t hostility_;
 };
 
@@ -183,7 +182,9 @@ struct Fixture {
     // A coarser score map than the standalone searches' 0.1 m: each input copies this tracker, and
     // copying the 0.1 m map cost more than the rest of a short input.
     p.global.coarse_resolution = 0.5;
-    p.max_hypotheses = 4;
+    // Two tracked (a mirror pair; each is refined every frame), up to four more from a search
+    // before the pruning: merging, pruning and the tie rule all need no more.
+    p.max_hypotheses = 2;
     p.odometry_buffer = 8;  // small, so that a full buffer (the oldest applied) is reached
     p.lost_frames = 2;
     p.research_frames = 2;
@@ -201,7 +202,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static std::vector<GroundObservation> observations;
   static std::vector<PoseHypothesis> hypotheses;
   Source in(data, size);
-  const bool default_search = fuzz::hash(data, size) % 64 == 0;
+  const bool default_search = in.hash() % 64 == 0;
   observation_specials = 0;
   try {
     PoseTracker tracker = fixture.fresh_tracker;
