@@ -5,7 +5,7 @@
 // number is a special value (NaN, +-inf, +-1e308, 0, -0, denormals, raw bit patterns) instead of
 // a plausible one, and out-of-order times are as likely as ordered ones. Once the input's bytes
 // run out, the numbers continue from a PRNG seeded by the input, so a short input can still ask
-// for 400 observations. The oracle: no crash, no sanitizer report (UBSan includes
+// for 64 observations. The oracle: no crash, no sanitizer report (UBSan includes
 // float-cast-overflow), no exception (these calls document none), and bounded time (-timeout);
 // and, while every pose, prior, odometry increment and time so far was a plausible number, finite
 // results (poses and covariances) whatever the observations hold: observations come from outside
@@ -33,12 +33,11 @@ using namespace fieldline;
 // Bytes of the input, then a PRNG (splitmix64) seeded by the input's hash.
 class Source {
  public:
-  Source(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::size_t i = 0; i < size; ++i) h = (h ^ data[i]) * 1099511628211ull;
-    state_ = h;
+  Source(const std::uint8_t* data, std::size_t size)
+      : data_(data), size_(size), hash_(fuzz::hash(data, size)), state_(hash_) {
     hostility_ = byte();
   }
+  std::uint64_t hash() const { return hash_; }  ///< of the whole input (fuzz::hash)
   std::uint8_t byte() {
     if (position_ < size_) return data_[position_++];
     state_ += 0x9e3779b97f4a7c15ull;
@@ -79,7 +78,7 @@ class Source {
  private:
   const std::uint8_t* data_;
   std::size_t size_, position_ = 0;
-  std::uint64_t state_;
+  std::uint64_t hash_, state_;
   std::uint8_t hostility_;
 };
 
@@ -88,10 +87,14 @@ int observation_specials = 0;  // of Source::specials, those that went into obse
 void make_observations(Source& in, std::vector<GroundObservation>& out) {
   const int before = in.specials;
   out.clear();
-  // Mostly up to 40 (more inputs per second), one in eight up to 400, the observation caps
-  // (ObservationParams, GroundPointNoise).
+  // Mostly up to 24, one in eight up to 64. Not the 400 of the observation caps
+  // (ObservationParams, GroundPointNoise): every loop over the observations runs the same code for
+  // the 65th as for the 9th, and the only branch on their number above the minimums (6 for a
+  // refinement, 8 for a tracker update) is the global search's even subsample above
+  // max_search_observations (40), which 41..64 reach; a refinement's time grows with the count, and
+  // 400 held the target to tens of inputs per second.
   const std::uint8_t size_class = in.byte();
-  const int count = size_class < 224 ? size_class % 41 : in.u16() % 401;
+  const int count = size_class < 224 ? size_class % 25 : in.u16() % 65;
   for (int k = 0; k < count; ++k) {
     GroundObservation ob;
     ob.point = {in.number(10), in.number(10)};
@@ -144,19 +147,29 @@ PoseCovariance make_covariance(Source& in) {
 struct Fixture {
   FieldModel field = field_preset("spl");
   FieldDistanceMap map{field};
-  // 10 iterations instead of 30: the same code, a third of the worst-case time per call (a
-  // hostile observation set rejects every step, 8 attempts per iteration).
+  // 6 iterations instead of 30: the same code, a fifth of the worst-case time per call (a hostile
+  // observation set rejects every step, 8 attempts per iteration). Six still take the robust scale
+  // from its start (1 m) down to its floor (0.15 m, the 4th iteration) and leave room for the
+  // converged exit after it, and two iterations of rejected steps already reach lambda's cap.
   RefinementParams refinement() const {
     RefinementParams p;
-    p.max_iterations = 10;
+    p.max_iterations = 6;
     return p;
   }
   PoseRefiner refiner{map, refinement()};
-  // The default search and a coarse one (the same code, cheaper, so more inputs per second).
+  // The default search and a coarse one (the same code with fewer grid poses and candidates). The
+  // default one takes 10 to 20 times as long, so only one input in 64 uses it, chosen by the
+  // input's hash rather than by a byte: libFuzzer keeps inputs that reach new code, and with a byte
+  // to choose it the corpus filled with default searches (a third of all search calls).
   GlobalSearchParams coarse_params() const {
     GlobalSearchParams p;
-    p.position_step = 1.0;
-    p.heading_step_deg = 45;
+    // 20 positions (half the field) times 6 headings, against the default's 13 x 19 times 36.
+    p.position_step = 1.5;
+    p.heading_step_deg = 60;
+    // Wider than one grid step, so that neighbouring grid poses are the same candidate and the
+    // coarse search also reaches the branch where a better one replaces it.
+    p.distinct_distance = 2;
+    p.distinct_angle_deg = 70;
     p.refined_candidates = 2;
     p.max_hypotheses = 4;
     return p;
@@ -166,12 +179,20 @@ struct Fixture {
   TrackerParams tracker_params() const {
     TrackerParams p;
     p.global = coarse_params();
-    p.max_hypotheses = 4;
+    // A coarser score map than the standalone searches' 0.1 m: each input copies this tracker, and
+    // copying the 0.1 m map cost more than the rest of a short input.
+    p.global.coarse_resolution = 0.5;
+    // Two tracked (a mirror pair; each is refined every frame), up to four more from a search
+    // before the pruning: merging, pruning and the tie rule all need no more.
+    p.max_hypotheses = 2;
     p.odometry_buffer = 8;  // small, so that a full buffer (the oldest applied) is reached
     p.lost_frames = 2;
     p.research_frames = 2;
     return p;
   }
+  // Each input starts from a copy of this fresh tracker: building one (its global search's grid and
+  // score map) per input took longer than most inputs' calls.
+  PoseTracker fresh_tracker{refiner, tracker_params()};
 };
 
 }  // namespace
@@ -181,9 +202,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static std::vector<GroundObservation> observations;
   static std::vector<PoseHypothesis> hypotheses;
   Source in(data, size);
+  const bool default_search = in.hash() % 64 == 0;
   observation_specials = 0;
   try {
-    PoseTracker tracker(fixture.refiner, fixture.tracker_params());
+    PoseTracker tracker = fixture.fresh_tracker;
     double time = 0;
     // At most 12 calls, and no more once the input is used up (the PRNG tail only fills numbers).
     for (int call = 0; call < 12 && !in.exhausted(); ++call) {
@@ -214,7 +236,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         case 1:
           make_observations(in, observations);
-          (in.byte() < 32 ? fixture.standard : fixture.coarse).search(observations, hypotheses);
+          (default_search ? fixture.standard : fixture.coarse).search(observations, hypotheses);
           for (const PoseHypothesis& h : hypotheses) check_finite(in, "search", h.estimate.pose, h.estimate.covariance);
           break;
         case 2:
