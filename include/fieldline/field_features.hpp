@@ -31,7 +31,7 @@ struct FeatureParams {
   // Circles and arcs.
   int max_ellipses = 3;              ///< cap per frame (the centre circle, a corner arc or two)
   int max_chains = 16;               ///< chains of turning segments tried as ellipses, per frame
-  double chain_gap_px = 24;          ///< endpoints of consecutive chords at most this far apart
+  double chain_gap_px = 32;          ///< endpoints of consecutive chords at most this far apart
   double chain_turn_min_deg = 3;     ///< consecutive chords turn at least this much,
   double chain_turn_max_deg = 50;    ///< and at most this much (a field corner turns 90)
   double chain_spread_min_deg = 20;  ///< a chain turns by at least this much in all

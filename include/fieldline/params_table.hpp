@@ -142,6 +142,14 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"stripes", "direction_scale_max", 1, 8, "px",
                   "largest scale of the gradient that gives a candidate's direction (1 = 3x3 Sobel)"},
         p.direction_scale_max);
+  visit(ParamInfo{"stripes", "neighbour_directions", 0, 0, "",
+                  "a candidate's direction from the stripes on both neighbouring scan lines where they lie on one line "
+                  "with it"},
+        p.neighbour_directions);
+  visit(ParamInfo{"stripes", "neighbour_angle_deg", 0, 90, "deg", "the two chords to those stripes agree this well"},
+        p.neighbour_angle_deg);
+  visit(ParamInfo{"stripes", "neighbour_width_ratio", 1, 100, "", "and their widths are within this ratio of its own"},
+        p.neighbour_width_ratio);
   visit(ParamInfo{"stripes", "edge_span", 1, 4, "px", "edges from S[i + span] - S[i - span] along the scan line"},
         p.edge_span);
   visit(ParamInfo{"stripes", "smoothing", 0, 0, "", "[1 2 1] smoothing along each scan line before the edges"},

@@ -68,6 +68,12 @@ struct StripeParams {
   /// A candidate's direction comes from the image gradient at its edges, on a scale of a quarter
   /// of its width (1 = the 3x3 Sobel) up to this many pixels.
   int direction_scale_max = 4;
+  /// Then, where the stripes on both neighbouring scan lines lie on one line with it (the chords
+  /// to them agree within neighbour_angle_deg, their widths within neighbour_width_ratio), the
+  /// direction of the chord between them replaces the gradient's.
+  bool neighbour_directions = true;
+  double neighbour_angle_deg = 5;
+  double neighbour_width_ratio = 2;
   int edge_span = 2;      ///< edges from Y[i + span] - Y[i - span] along the scan line (1..4)
   bool smoothing = true;  ///< [1 2 1] smoothing of the signal along each scan line before the edges
   /// Before it, a box mean whose radius is this fraction of the widest stripe expected at that row
@@ -167,6 +173,7 @@ enum class RobustStage : std::uint8_t {
   read_rows,          ///< the other scan lines, those above the boundary skipped
   candidates,         ///< two-sided stripes and their tests
   width_rule,         ///< without a camera model: stripes beyond the linear rule the frame's widths admit
+  directions,         ///< candidates' directions from their neighbours on the adjacent scan lines
   grouping,           ///< hypotheses, fits and splits at gaps: collinear pieces
   merging,            ///< pieces merged across gaps into the segments, by support
   clip_to_image,      ///< segments cut at the image's border

@@ -209,6 +209,7 @@ const char* robust_stage_name(RobustStage stage) {
     case RobustStage::read_rows: return "read_rows";
     case RobustStage::candidates: return "candidates";
     case RobustStage::width_rule: return "width_rule";
+    case RobustStage::directions: return "directions";
     case RobustStage::grouping: return "grouping";
     case RobustStage::merging: return "merging";
     case RobustStage::clip_to_image: return "clip_to_image";
@@ -253,7 +254,8 @@ class StageTimer {
     const auto us = [&](RobustStage stage) { return timing_.stage_us[static_cast<std::size_t>(stage)]; };
     timing_.scan_us =
         us(RobustStage::read_columns) + us(RobustStage::field_boundary) + us(RobustStage::carpet_statistics);
-    timing_.candidates_us = us(RobustStage::read_rows) + us(RobustStage::candidates) + us(RobustStage::width_rule);
+    timing_.candidates_us = us(RobustStage::read_rows) + us(RobustStage::candidates) + us(RobustStage::width_rule) +
+                            us(RobustStage::directions);
     timing_.grouping_us = us(RobustStage::grouping) + us(RobustStage::merging) + us(RobustStage::clip_to_image);
     timing_.features_us = us(RobustStage::features);
     timing_.total_us = microseconds(start_, Clock::now());
@@ -302,6 +304,7 @@ struct RobustDetector::State {
   robust::FieldFeatureStage features_;  // the features stage's buffers
   std::vector<LineCandidate> wide_;     // stripes beyond the width rule, for the frame's own rule
   std::vector<robust::WidthSample> width_samples_;
+  robust::NeighbourScratch neighbour_scratch_;
   robust::CarpetStats carpet_;
   bool use_boundary_ = false;  // this frame: colour input and params.boundary.enabled
 
@@ -368,6 +371,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   timer.mark(RobustStage::candidates);
   st.fit_width_rule(image, params_, result);
   timer.mark(RobustStage::width_rule);
+  robust::directions_from_neighbours(st.lines_, params_.stripes, st.neighbour_scratch_, result.candidates);
+  timer.mark(RobustStage::directions);
   st.group_candidates(image, params_, result);
   timer.mark(RobustStage::grouping);
   st.merge_pieces(params_, result);

@@ -131,6 +131,20 @@ void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, cons
                         std::vector<WidthSample>& scratch, std::vector<LineCandidate>& candidates,
                         std::vector<RejectedCandidate>& rejected);
 
+/// Each candidate whose neighbouring scan lines (same orientation, one each side) hold a stripe of
+/// a similar width (StripeParams::neighbour_width_ratio) such that the chords to both agree in
+/// direction within neighbour_angle_deg takes the direction of the chord between those two: on a
+/// thin, sharp line the image gradient at one edge pixel follows the aliased staircase of the
+/// edge (or a grain of noise), the stripes' sub-pixel centres do not.
+constexpr double kNeighbourMinAngleToScanDeg = 20;
+struct NeighbourScratch {
+  std::vector<std::uint32_t> order, first;
+  std::vector<double> along;
+  std::vector<SubpixelPoint> refined;  // the new unit directions
+};
+void directions_from_neighbours(const ScanLines& lines, const StripeParams& params, NeighbourScratch& scratch,
+                                std::vector<LineCandidate>& candidates);
+
 /// `luma` holds the scan line's `count` pixels' luma; colour is read from the image where needed.
 void find_stripes(const StripeContext& context, int scan, const std::uint8_t* luma, int count,
                   std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);

@@ -447,3 +447,99 @@ void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, cons
 }
 
 }  // namespace fieldline::robust
+
+namespace fieldline::robust {
+
+namespace {
+constexpr double kDegree = 3.14159265358979323846 / 180;
+
+// A scan line's unit direction (grid lines from their step, rays from their end pixels).
+void scan_direction(const ScanLines& lines, int scan, double& ux, double& uy) {
+  const auto s = static_cast<std::size_t>(scan);
+  double dx = lines.step[s].x, dy = lines.step[s].y;
+  if (dx == 0 && dy == 0) {
+    const PixelPoint a = lines.pixels[lines.begin[s]], e = lines.pixels[lines.begin[s + 1] - 1];
+    dx = e.x - a.x, dy = e.y - a.y;
+  }
+  const double norm = std::hypot(dx, dy);
+  ux = norm > 0 ? dx / norm : 1.0;
+  uy = norm > 0 ? dy / norm : 0.0;
+}
+}  // namespace
+
+void directions_from_neighbours(const ScanLines& lines, const StripeParams& params, NeighbourScratch& scratch,
+                                std::vector<LineCandidate>& candidates) {
+  if (!params.neighbour_directions || candidates.size() < 3) return;
+  const int scans = lines.count();
+  // Candidates by scan line, and along each scan line by position.
+  std::vector<std::uint32_t>& order = scratch.order;
+  std::vector<double>& along = scratch.along;
+  std::vector<std::uint32_t>& first = scratch.first;
+  along.resize(candidates.size());
+  order.resize(candidates.size());
+  first.assign(static_cast<std::size_t>(scans) + 1, 0);
+  for (std::uint32_t i = 0; i < candidates.size(); ++i) {
+    const LineCandidate& c = candidates[i];
+    double ux, uy;
+    scan_direction(lines, c.scan, ux, uy);
+    along[i] = c.at.x * ux + c.at.y * uy;
+    order[i] = i;
+    ++first[static_cast<std::size_t>(c.scan) + 1];
+  }
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t e) {
+    const LineCandidate &ca = candidates[a], &ce = candidates[e];
+    if (ca.scan != ce.scan) return ca.scan < ce.scan;
+    return along[a] != along[e] ? along[a] < along[e] : a < e;
+  });
+  for (int s = 0; s < scans; ++s) first[static_cast<std::size_t>(s) + 1] += first[static_cast<std::size_t>(s)];
+  const double cos_agree = std::cos(params.neighbour_angle_deg * kDegree);
+  // A chord nearly along the scan line joins two stripes of one scan line's neighbourhood that a
+  // line crossing it at a shallow angle would not give: such a line is measured as a wide stripe.
+  const double max_cos_to_scan = std::cos(kNeighbourMinAngleToScanDeg * kDegree);
+  // The new directions are applied after every candidate has been looked at: a chord is between
+  // the measured positions, never between directions already replaced.
+  std::vector<SubpixelPoint>& refined = scratch.refined;
+  refined.resize(candidates.size());
+  for (std::uint32_t i = 0; i < candidates.size(); ++i) {
+    const LineCandidate& c = candidates[i];
+    refined[i] = {c.dx, c.dy};
+    double ux, uy;
+    scan_direction(lines, c.scan, ux, uy);
+    // The stripe on each neighbouring scan line (same orientation) nearest to this one, as a unit
+    // chord from this one.
+    SubpixelPoint chord[2];
+    bool found[2] = {false, false};
+    for (int side = 0; side < 2; ++side) {
+      const int n = c.scan + (side == 0 ? -1 : 1);
+      if (n < 0 || n >= scans ||
+          lines.vertical[static_cast<std::size_t>(n)] != lines.vertical[static_cast<std::size_t>(c.scan)])
+        continue;
+      const std::uint32_t* a = order.data() + first[static_cast<std::size_t>(n)];
+      const std::uint32_t* e = order.data() + first[static_cast<std::size_t>(n) + 1];
+      const std::uint32_t* at =
+          std::lower_bound(a, e, along[i], [&](std::uint32_t k, double v) { return along[k] < v; });
+      double best = 1e300;
+      for (const std::uint32_t* k : {at - 1, at}) {
+        if (k < a || k >= e) continue;
+        const LineCandidate& o = candidates[*k];
+        const double dx = o.at.x - c.at.x, dy = o.at.y - c.at.y, length = std::sqrt(dx * dx + dy * dy);
+        if (length <= 0 || length >= best) continue;
+        if (std::abs(dx * ux + dy * uy) > max_cos_to_scan * length) continue;
+        if (o.width > params.neighbour_width_ratio * c.width || c.width > params.neighbour_width_ratio * o.width)
+          continue;
+        best = length;
+        found[side] = true;
+        chord[side] = {dx / length, dy / length};
+      }
+    }
+    if (!found[0] || !found[1]) continue;
+    // Both chords along one line (they point away from the candidate: opposite when straight).
+    if (-(chord[0].x * chord[1].x + chord[0].y * chord[1].y) < cos_agree) continue;
+    const double dx = chord[1].x - chord[0].x, dy = chord[1].y - chord[0].y;
+    const double norm = std::sqrt(dx * dx + dy * dy);
+    refined[i] = {dx / norm, dy / norm};
+  }
+  for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i].dx = refined[i].x, candidates[i].dy = refined[i].y;
+}
+
+}  // namespace fieldline::robust

@@ -16,6 +16,7 @@
 namespace fieldline {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint8_t kCarpet[3] = {40, 130, 45};
 constexpr std::uint8_t kWhite[3] = {230, 232, 228};
 
@@ -367,6 +368,44 @@ TEST(AdaptiveTrigger, RisesWithTheCarpetsNoise) {
   RobustParams fixed;
   fixed.stripes.trigger_max = fixed.stripes.trigger_min;
   EXPECT_GT(detect(noisy_field_image(200, 120, paint, 12, 7), fixed).candidates.size(), 2 * noisy.candidates.size());
+}
+
+TEST(Stripes, AThinSharpLineTakesItsDirectionFromTheNeighbouringStripes) {
+  // A 4 px line without anti-aliasing, 7 degrees off the rows (y = 120 - 0.125 x), under sensor
+  // noise of sd 6: its edges are staircases with a step every 8 px, and the 3x3 gradient at an
+  // edge pixel (the scale a 4 px stripe gets) leans towards the rows: almost every candidate is
+  // 5 to 9 degrees off. The stripe centres on the neighbouring columns (5 px apart) follow the
+  // line to about a pixel, so where both chords agree (stripes.neighbour_angle_deg, 5) the chord
+  // between them is within 5 degrees.
+  const auto paint = [](int x, int y) { return std::abs(y - (120 - 0.125 * x)) <= 2.0 ? 1.0 : 0.0; };
+  const Image image = noisy_field_image(320, 200, paint, 6, 11);
+  const double true_angle = std::atan2(-0.125, 1.0);
+  const auto off_by_deg = [&](const LineCandidate& c) {
+    const double d = std::abs(std::remainder(std::atan2(c.dy, c.dx) - true_angle, kPi));
+    return d * 180 / kPi;
+  };
+  const auto share_within = [&](const RobustResult& r, double degrees) {
+    int on_line = 0, aligned = 0;
+    for (const LineCandidate& c : r.candidates) {
+      if (line_distance(c.at, 0, 120, 320, 80) > 3) continue;
+      ++on_line;
+      aligned += off_by_deg(c) <= degrees;
+    }
+    EXPECT_GE(on_line, 25);  // about one per column
+    return on_line ? static_cast<double>(aligned) / on_line : 0.0;
+  };
+  const RobustResult result = detect(image);
+  EXPECT_GE(share_within(result, 5.0), 0.3);  // 0.34 (5 degrees of chord agreement at 5 px spacing)
+  // And the whole line is one segment.
+  ASSERT_FALSE(result.segments.empty());
+  const RobustSegment& s = result.segments.front();
+  EXPECT_LT(line_distance(s.start, 0, 120, 320, 80), 1.5);
+  EXPECT_LT(line_distance(s.end, 0, 120, 320, 80), 1.5);
+  EXPECT_GT(std::abs(s.end.x - s.start.x), 0.9 * 320);
+  // From the gradient alone, far fewer of them are that close (the test of the feature itself).
+  RobustParams gradient_only;
+  gradient_only.stripes.neighbour_directions = false;
+  EXPECT_LT(share_within(detect(image, gradient_only), 5.0), 0.15);  // 0.08
 }
 
 TEST(RobustDetector, SegmentsEndInsideTheImage) {

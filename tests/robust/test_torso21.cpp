@@ -40,16 +40,17 @@ Score score_sample(int index) {
 }
 
 TEST(Torso21, IndoorImageWithCentreCircle) {
-  // F1 0.896 today (precision 0.975, recall 0.830; 0.905 before the frame's own width rule).
+  // F1 0.920 today (precision 0.989, recall 0.860; 0.896 before the candidates took their
+  // directions from their neighbours, stripes.neighbour_directions).
   const Score score = score_sample(1);
   EXPECT_GE(score.precision(), 0.95);
-  EXPECT_GE(score.recall(), 0.82);
-  EXPECT_GE(score.f1(), 0.89);
+  EXPECT_GE(score.recall(), 0.85);
+  EXPECT_GE(score.f1(), 0.91);
 }
 
 TEST(Torso21, SunPatchesAreNotLinesAndTheShadedLinesAreFound) {
-  // F1 0.780 today (precision 0.900, recall 0.688): the main line from the goal area to the bottom
-  // edge, through shade and sun, and the goal area's lines; the sun patches' edges are not lines.
+  // F1 0.775 today (precision 0.899, recall 0.682; 0.780 before the neighbour directions): the main line from the goal
+  // area to the bottom edge, through shade and sun, and the goal area's lines; the sun patches' edges are not lines.
   const Score score = score_sample(2);
   EXPECT_GE(score.precision(), 0.85);
   EXPECT_GE(score.recall(), 0.65);
