@@ -177,11 +177,20 @@ void for_each_param(P& p, Visit&& visit) {
 
 template <typename P, typename Visit, detail::EnableFor<P, BoundaryParams> = 0>
 void for_each_param(P& p, Visit&& visit) {
-  visit(ParamInfo{"boundary", "enabled", 0, 0, "",
-                  "find the field boundary and ignore candidates above it (colour input only)"},
+  visit(ParamInfo{"boundary", "enabled", 0, 0, "", "find the field boundary and ignore candidates above it"},
         p.enabled);
-  visit(ParamInfo{"boundary", "run_fraction", 0, 1, "of the height", "a non-green run this long ends the carpet", true},
-        p.run_fraction);
+  visit(
+      ParamInfo{"boundary", "run_fraction", 0, 1, "of the height", "a non-carpet run this long ends the carpet", true},
+      p.run_fraction);
+  visit(ParamInfo{"boundary", "grey", 0, 0, "",
+                  "grey input too: its carpet is the lower image's median grey level, followed up each column"},
+        p.grey);
+  visit(ParamInfo{"boundary", "grey_band", 0.5, 20, "sigmas",
+                  "grey input: carpet within this many sigmas of its step noise from the level its column reached"},
+        p.grey_band);
+  visit(ParamInfo{"boundary", "grey_outlier_columns", 0, 8, "columns",
+                  "grey input: outlier_columns for it (a grey level is a weaker cue than green; 0: off)"},
+        p.grey_outlier_columns);
   visit(ParamInfo{"boundary", "margin_px", 0, 4096, "px", "candidates may lie this far above the boundary"},
         p.margin_px);
   visit(ParamInfo{"boundary", "outlier_columns", 0, 8, "columns",

@@ -96,9 +96,18 @@ struct StripeParams {
 };
 
 struct BoundaryParams {
-  bool enabled = true;         ///< needs colour input; grey input has no boundary
-  double run_fraction = 0.08;  ///< non-green run (fraction of the height) that ends the carpet
-  double margin_px = 4;        ///< candidates may lie this far above the boundary
+  bool enabled = true;
+  double run_fraction = 0.08;  ///< non-carpet run (fraction of the height) that ends the carpet
+  /// Grey input has no green: its carpet starts at the median grey level of the columns' lower
+  /// halves and each column follows it up (lighting changes it slowly); a sample is carpet within
+  /// grey_band robust sigmas of the carpet's step noise from that level, a brighter one is a line
+  /// (false: grey input has no boundary).
+  bool grey = true;
+  double grey_band = 3;
+  /// Grey input's outlier test (outlier_columns for grey input, with outlier_fraction): a grey
+  /// level is a weaker cue than green, and more columns climb into the stands.
+  int grey_outlier_columns = 8;
+  double margin_px = 4;  ///< candidates may lie this far above the boundary
   /// A column whose carpet top is more than outlier_fraction of the height above the median of
   /// its outlier_columns neighbours on each side takes that median: a few columns that look green
   /// to the top (a goal net, a green shirt, the image edge) must not lift the hull (0: off; not yet

@@ -56,9 +56,11 @@ def test_format_inference(sample):
     assert fieldline._core._input_view(np.zeros((4, 8, 2), np.uint8))[4] == "yuyv"
     assert fieldline._core._input_view(np.zeros((4, 8, 4), np.uint8))[4] == "rgba"
     assert fieldline._core._input_view(np.zeros((4, 8, 2), np.uint8), "uyvy")[4] == "uyvy"
-    # Grey input has no field boundary; colour does.
-    assert len(fieldline.detect(grey).field_boundary) == 0
+    # Both have a field boundary: colour from green, grey from its carpet's grey level; grey's
+    # goes when the grey boundary is turned off.
+    assert len(fieldline.detect(grey).field_boundary) > 0
     assert len(fieldline.detect(sample).field_boundary) > 0
+    assert len(fieldline.RobustDetector({"boundary": {"grey": False}}).detect(grey).field_boundary) == 0
     # BGR of the reversed channels is the same image as RGB.
     bgr = np.ascontiguousarray(sample[:, :, ::-1])
     np.testing.assert_array_equal(fieldline.detect(bgr, format="bgr").segments, fieldline.detect(sample).segments)

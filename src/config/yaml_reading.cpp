@@ -37,6 +37,16 @@ std::string one_line(const std::string& value, std::size_t max_length) {
   return out;
 }
 
+}  // namespace fieldline::config::yaml
+
+namespace fieldline::config {
+
+ConfigError::ConfigError(const std::string& message) : std::runtime_error(yaml::one_line(message, std::string::npos)) {}
+
+}  // namespace fieldline::config
+
+namespace fieldline::config::yaml {
+
 [[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem) {
   // Whatever reached the message (a key, a value, a library's text) is kept on one line.
   throw ConfigError(source + ": " + one_line(path, 200) + ": " + one_line(problem, 300));

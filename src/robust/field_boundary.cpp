@@ -8,20 +8,77 @@
 
 namespace fieldline::robust {
 
-int column_boundary(const PixelColour* colours, int count, int run_limit) {
-  int top_green = -1, run = 0;
+namespace {
+// The topmost carpet sample before `run_limit` samples that are neither carpet nor line, counted
+// from the first carpet sample on (lines are part of the carpet).
+template <typename IsCarpet, typename IsLine>
+int topmost_carpet(const PixelColour* colours, int count, int run_limit, IsCarpet is_carpet, IsLine is_line) {
+  int top = -1, run = 0;
   for (int i = 0; i < count; ++i) {
     const PixelColour& c = colours[i];
-    if (is_carpet_green(c)) {
-      top_green = i;
+    if (is_carpet(c)) {
+      top = i;
       run = 0;
-    } else if (!is_line_white(c) && top_green >= 0 && ++run >= run_limit) {  // lines are part of the carpet
+    } else if (!is_line(c) && top >= 0 && ++run >= run_limit) {
       // Only after the carpet began: the bottom rows may be off it (the robot's own body, a
       // vignetted, colourless corner) without ending it.
       break;
     }
   }
-  return top_green;
+  return top;
+}
+}  // namespace
+
+int column_boundary(const PixelColour* colours, int count, int run_limit) {
+  return topmost_carpet(colours, count, run_limit, is_carpet_green, is_line_white);
+}
+
+int column_boundary_grey(const PixelColour* samples, int count, int run_limit, GreyCarpetBand band) {
+  // The carpet's level follows the column up (vignetting, shadows, a lighting gradient change it
+  // slowly); a step beyond the tolerance is not carpet, brighter is a line, darker ends it.
+  // The level in 1/16 grey levels, so that it moves on steps smaller than 4 too.
+  int level16 = 16 * band.level, top = -1, run = 0, bright_run = 0;
+  for (int i = 0; i < count; ++i) {
+    const int grey16 = 16 * samples[i].luma;
+    if (std::abs(grey16 - level16) <= 16 * band.tolerance) {
+      top = i;
+      run = bright_run = 0;
+      level16 += (grey16 - level16) / 4;
+    } else if (top >= 0 && (grey16 > level16 ? ++bright_run >= 2 * run_limit : ++run >= run_limit)) {
+      break;
+    }
+  }
+  return top;
+}
+
+GreyCarpetBand grey_carpet_band(const PixelColour* samples, std::size_t columns, int samples_per_column,
+                                double band_sigmas, std::uint32_t* histogram) {
+  // The lower half of every column: mostly carpet, whatever stands above it.
+  const int lower = std::max(2, samples_per_column / 2);
+  std::array<std::uint32_t, 256> steps{};
+  std::fill(histogram, histogram + 256, 0u);
+  std::uint64_t total = 0;
+  for (std::size_t k = 0; k < columns; ++k) {
+    const PixelColour* c = samples + k * static_cast<std::size_t>(samples_per_column);
+    for (int i = 0; i < std::min(lower, samples_per_column); ++i) {
+      ++histogram[c[i].luma];
+      if (i > 0) ++steps[static_cast<std::size_t>(std::abs(c[i].luma - c[i - 1].luma))];
+    }
+    total += static_cast<std::uint64_t>(std::min(lower, samples_per_column));
+  }
+  const auto median_of = [](const std::uint32_t* h, std::uint64_t n) {
+    std::uint64_t seen = 0;
+    for (int v = 0; v < 256; ++v) {
+      seen += h[v];
+      if (2 * seen >= n) return v;
+    }
+    return 255;
+  };
+  // The step between neighbouring samples: the carpet's noise and texture, robust to its lines
+  // and to slow changes of its level (a difference of two samples has sqrt(2) x their sigma).
+  const double sigma =
+      std::max(kMinGreyCarpetSigma, kMadToSigma * median_of(steps.data(), total - columns) / std::sqrt(2.0));
+  return {median_of(histogram, total), static_cast<int>(std::lround(band_sigmas * sigma))};
 }
 
 void replace_boundary_outliers(std::vector<SubpixelPoint>& points, int neighbours, double threshold,

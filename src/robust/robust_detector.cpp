@@ -159,8 +159,18 @@ void read_columns_of(const ImageView& image, const ScanLines& lines, const std::
       read_columns_422<kUyvyLayout.y, kUyvyLayout.u, kUyvyLayout.v>(image, lines, first, bytes, n, colour_every, signal,
                                                                     colours, out, scratch, offsets);
       break;
-    case PixelFormat::grey8:  // no colour: there is no boundary to find, and this is not called
+    case PixelFormat::grey8: {  // the grey level is the signal and the sample's luma
+      const std::ptrdiff_t* at = bytes.data();
+      read_columns_as(
+          image, lines, first, n, colour_every, colours, out,
+          [at](const std::uint8_t* row, std::size_t k) {
+            PixelColour c;
+            c.luma = row[at[k]];
+            return c;
+          },
+          [at](const std::uint8_t* row, std::size_t k) { return row[at[k]]; });
       break;
+    }
   }
 }
 
@@ -191,9 +201,6 @@ int histogram_median(const std::uint32_t* histogram, int size) {
   return size - 1;
 }
 
-// The median absolute deviation of normally distributed values times this is their standard
-// deviation (1 / Phi^-1(3/4)): the carpet's gradient noise, robust to the lines in it.
-constexpr double kMadToSigma = 1.4826;
 // The carpet's gradient statistics read every this many samples of a column: plenty for a median.
 constexpr int kStatisticsStep = 4;
 // Images with a side below this give an empty result (no stripe has room for its flanks).
@@ -473,12 +480,12 @@ void RobustDetector::State::read_and_smooth(const ImageView& image, const Stripe
 }
 
 // Stage 1. With a boundary to find: the columns' signal and their colours, read row by row
-// (memory order) rather than column by column, then each column smoothed. Without one (grey
-// input, or the boundary off): every scan line, since none is skipped.
+// (memory order) rather than column by column, then each column smoothed. Without one (the boundary
+// off, or grey input with boundary.grey off): every scan line, since none is skipped.
 void RobustDetector::State::read_columns(const ImageView& image, const RobustParams& params) {
   carpet_ = {};
   carpet_.colour = image.format != PixelFormat::grey8;
-  use_boundary_ = carpet_.colour && params.boundary.enabled;
+  use_boundary_ = params.boundary.enabled && (carpet_.colour || params.boundary.grey);
   if (!use_boundary_) {
     for (int s = 0; s < lines_.count(); ++s) read_and_smooth(image, params.stripes, s);
     return;
@@ -499,9 +506,27 @@ void RobustDetector::State::find_field_boundary(const ImageView& image, const Ro
   const int n = column_samples_;
   const int run_limit = std::max(3, static_cast<int>(params.boundary.run_fraction * image.height));
   const int run_samples = std::max(2, run_limit / (colour_every_ * lines_.column_step));
+  robust::GreyCarpetBand grey_band;
+  if (!carpet_.colour) {
+    // Grey input: each sample becomes the mean of the smoothed signal over its colour_every_
+    // rows, so that the level's tolerance is not set by sensor noise.
+    for (std::size_t k = 0; k < column_index_.size(); ++k) {
+      const std::uint8_t* y = luma_.data() + column_first_[k];
+      PixelColour* c = colours_.data() + k * static_cast<std::size_t>(colour_samples_);
+      for (int i = 0; i < colour_samples_; ++i) {
+        const int a = i * colour_every_, e = std::min(n, a + colour_every_);
+        int sum = 0;
+        for (int j = a; j < e; ++j) sum += y[j];
+        c[i].luma = static_cast<std::uint8_t>(sum / std::max(1, e - a));
+      }
+    }
+    grey_band = robust::grey_carpet_band(colours_.data(), column_index_.size(), colour_samples_,
+                                         params.boundary.grey_band, greenness_histogram_.data());
+  }
   for (std::size_t k = 0; k < column_index_.size(); ++k) {
     const PixelColour* c = colours_.data() + k * static_cast<std::size_t>(colour_samples_);
-    const int top_sample = robust::column_boundary(c, colour_samples_, run_samples);
+    const int top_sample = carpet_.colour ? robust::column_boundary(c, colour_samples_, run_samples)
+                                          : robust::column_boundary_grey(c, colour_samples_, run_samples, grey_band);
     const int top = top_sample < 0 ? -1 : std::min(n - 1, colour_every_ * top_sample + colour_every_ - 1);
     column_top_colour_[k] = top_sample;
     column_top_[k] = top;
@@ -513,8 +538,9 @@ void RobustDetector::State::find_field_boundary(const ImageView& image, const Ro
     }
   }
   if (boundary_points_.empty()) return;
-  robust::replace_boundary_outliers(boundary_points_, params.boundary.outlier_columns,
-                                    params.boundary.outlier_fraction * image.height, boundary_ys_);
+  robust::replace_boundary_outliers(
+      boundary_points_, carpet_.colour ? params.boundary.outlier_columns : params.boundary.grey_outlier_columns,
+      params.boundary.outlier_fraction * image.height, boundary_ys_);
   robust::lower_hull(boundary_points_);
   robust::boundary_by_column(boundary_points_, image.width, boundary_by_x_);
   result.field_boundary.assign(boundary_points_.begin(), boundary_points_.end());
@@ -548,7 +574,8 @@ void RobustDetector::State::measure_carpet(const RobustParams& params, RobustRes
         ++gradients[std::min(255, std::abs(int{y[i + span]} - int{y[i - span]}))];
     }
   }
-  const double sigma = kMadToSigma * histogram_median(gradients, 256);
+  // The carpet's gradient noise, robust to the lines in it.
+  const double sigma = robust::kMadToSigma * histogram_median(gradients, 256);
   carpet_.trigger = std::clamp(static_cast<int>(std::lround(params.stripes.noise_factor * sigma)),
                                params.stripes.trigger_min, params.stripes.trigger_max);
   carpet_.greenness = histogram_median(greens, 256);

@@ -67,6 +67,10 @@ inline double max_stripe_width(const StripeParams& params, int row, int height) 
   return params.max_width_top + (bottom - params.max_width_top) * row / std::max(1, height - 1);
 }
 
+/// The median absolute deviation of normally distributed values times this is their standard
+/// deviation (1 / Phi^-1(3/4)).
+constexpr double kMadToSigma = 1.4826;
+
 /// Carpet statistics of one frame, from the vertical scan lines below the boundary.
 struct CarpetStats {
   int trigger = 0;
@@ -91,6 +95,22 @@ inline bool is_line_white(const PixelColour& c) { return c.chroma < kWhiteMaxChr
 /// `run_limit` pixels that are neither green nor white, counted from the first green pixel on;
 /// -1 if the column has no green pixel.
 int column_boundary(const PixelColour* colours, int count, int run_limit);
+
+/// Grey input's carpet: its median grey level and how far a carpet sample may be from the level
+/// the column has reached (a line is brighter).
+struct GreyCarpetBand {
+  int level = 0, tolerance = 255;
+};
+/// column_boundary for grey input: the level starts at band.level and follows the carpet samples
+/// up the column; a run of `run_limit` darker samples, or twice as many brighter, ends the carpet.
+int column_boundary_grey(const PixelColour* samples, int count, int run_limit, GreyCarpetBand band);
+/// The median grey level of the lower half of every column's `samples_per_column` samples, and
+/// `band_sigmas` x their robust step noise (1.4826 x the median absolute step between neighbouring
+/// samples / sqrt(2), at least kMinGreyCarpetSigma: a flat synthetic carpet has none) as the
+/// tolerance. `histogram`: 256 entries of scratch.
+constexpr double kMinGreyCarpetSigma = 2;
+GreyCarpetBand grey_carpet_band(const PixelColour* samples, std::size_t columns, int samples_per_column,
+                                double band_sigmas, std::uint32_t* histogram);
 
 /// Each point whose y is more than `threshold` above (smaller than) the median y of its
 /// `neighbours` neighbours on each side (fewer at the ends), itself included, takes that median.

@@ -135,6 +135,17 @@ TEST_F(ConfigFiles, AFieldlineFileMayReferToACalibrationButNotToAnotherFieldline
   EXPECT_DOUBLE_EQ(camera.mount().height, 0.9);
 }
 
+TEST_F(ConfigFiles, AReferencedFileNameWithANewlineGivesAOneLineMessage) {
+  // Found by fuzz_camera_field_yaml: the name of a file the camera file refers to is echoed in
+  // the loader's message ("<name>: cannot open the file"); a newline in it is escaped.
+  const std::string camera =
+      write("camera.yaml", "fx: 500\nfy: 500\ncx: 320\ncy: 240\nwidth: 640\nheight: 480\nmount: \"bad\\nname.yaml\"\n");
+  const std::string message = error_of([&] { config::load_pinhole_camera(camera); });
+  EXPECT_NE(message.find("bad\\nname.yaml"), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_EQ(std::string(config::ConfigError("a\tb\x01").what()), "a\\tb\\x01");
+}
+
 TEST_F(ConfigFiles, TunedParamsYamlRoundTripsThroughTheLibrary) {
   config::DetectorConfig tuned;
   tuned.robust.stripes.noise_factor = 3.25;

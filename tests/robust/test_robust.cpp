@@ -651,6 +651,89 @@ TEST(RobustDetector, AFewColumnsGreenToTheTopDoNotLiftTheBoundary) {
   EXPECT_LT(highest, 10);  // the failure the parameter fixes
 }
 
+TEST(FieldBoundary, GreyCarpetBandIsTheLowerHalfsMedianAndThreeStepSigmas) {
+  // Two columns of 8 samples alternating 90 and 94: the lower halves hold 90, 94, 90, 94 each,
+  // whose median is 90 (the lower of the two middle values); every step is 4, so sigma is
+  // 1.4826 x 4 / sqrt(2) = 4.19 and the tolerance round(3 x 4.19) = 13.
+  std::vector<PixelColour> samples(16);
+  for (int i = 0; i < 16; ++i) samples[static_cast<std::size_t>(i)].luma = i % 2 ? 94 : 90;
+  std::vector<std::uint32_t> histogram(256);
+  const robust::GreyCarpetBand band = robust::grey_carpet_band(samples.data(), 2, 8, 3.0, histogram.data());
+  EXPECT_EQ(band.level, 90);
+  EXPECT_EQ(band.tolerance, 13);
+  // A flat carpet has no steps: the floor kMinGreyCarpetSigma (2) gives 3 x 2 = 6.
+  for (PixelColour& c : samples) c.luma = 70;
+  const robust::GreyCarpetBand flat = robust::grey_carpet_band(samples.data(), 2, 8, 3.0, histogram.data());
+  EXPECT_EQ(flat.level, 70);
+  EXPECT_EQ(flat.tolerance, 6);
+}
+
+TEST(FieldBoundary, GreyColumnFollowsTheCarpetAndEndsAtARunOfDarkerSamples) {
+  const auto column = [](std::initializer_list<int> levels) {
+    std::vector<PixelColour> c;
+    for (int level : levels) {
+      PixelColour p;
+      p.luma = static_cast<std::uint8_t>(level);
+      c.push_back(p);
+    }
+    return c;
+  };
+  const robust::GreyCarpetBand band{100, 10};
+  // 105 moves the level to 101; 230 is a line; 98 is carpet; two darker samples are not a run of
+  // three; the carpet's last sample is index 6, before three darker ones.
+  const std::vector<PixelColour> a = column({100, 105, 230, 98, 60, 60, 100, 60, 60, 60, 100});
+  EXPECT_EQ(robust::column_boundary_grey(a.data(), static_cast<int>(a.size()), 3, band), 6);
+  // The level follows a slow gradient: moving a quarter of the way each sample, it lags a ramp
+  // of 2 per sample by at most 0.75 x (lag + 2), i.e. 6, within the tolerance. A ramp of 8 per
+  // sample (an edge, not lighting) leaves it behind: 108 is carpet (level 102), 116 is not.
+  const std::vector<PixelColour> slow = column({100, 102, 104, 106, 108, 110, 112, 114, 116, 118, 120, 122, 124});
+  EXPECT_EQ(robust::column_boundary_grey(slow.data(), static_cast<int>(slow.size()), 3, band), 12);
+  const std::vector<PixelColour> fast = column({100, 108, 116, 124, 132, 140, 148});
+  EXPECT_EQ(robust::column_boundary_grey(fast.data(), static_cast<int>(fast.size()), 3, band), 1);
+  // Brighter samples are lines, up to twice the run: six of them end the carpet, five do not.
+  const std::vector<PixelColour> six = column({100, 230, 230, 230, 230, 230, 230, 100});
+  EXPECT_EQ(robust::column_boundary_grey(six.data(), static_cast<int>(six.size()), 3, band), 0);
+  const std::vector<PixelColour> five = column({100, 230, 230, 230, 230, 230, 100});
+  EXPECT_EQ(robust::column_boundary_grey(five.data(), static_cast<int>(five.size()), 3, band), 6);
+}
+
+TEST(RobustDetector, GreyInputHasAFieldBoundaryToo) {
+  // Grey input: a carpet of level 90 with sensor noise (sd 4) and a lighting gradient (+24 from
+  // top to bottom), a line at row 110; above row 50 a hall of 20 px tiles of seeded grey levels
+  // and a white wall marking across it at rows 20..24. Every column of the boundary is within a
+  // few px of row 50, and the wall marking gives no segment; without boundary.grey it does.
+  const int width = 240, height = 160;
+  Image image(width, height, PixelFormat::grey8);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> noise(0.0, 4.0);
+  std::uniform_int_distribution<int> tile_level(20, 240);
+  std::vector<int> tiles(static_cast<std::size_t>((width / 20) * 3));
+  for (int& t : tiles) t = tile_level(rng);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      double v;
+      if (y < 50) {
+        v = y >= 20 && y <= 24 ? 235 : tiles[static_cast<std::size_t>((y / 20) * (width / 20) + x / 20)];
+      } else {
+        const double carpet = 90 + 24.0 * y / height;
+        v = carpet + coverage(y, 110, 2.5) * (225 - carpet) + noise(rng);
+      }
+      image.row(y)[x] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0L, 255L));
+    }
+  const RobustResult result = detect(image);
+  ASSERT_FALSE(result.field_boundary.empty());
+  for (const SubpixelPoint& p : result.field_boundary) EXPECT_NEAR(p.y, 50, 6) << p.x;
+  ASSERT_EQ(result.segments.size(), 1u);
+  EXPECT_NEAR(result.segments[0].start.y, 110, 1);
+  RobustParams no_grey_boundary;
+  no_grey_boundary.boundary.grey = false;
+  const RobustResult plain = detect(image, no_grey_boundary);
+  EXPECT_TRUE(plain.field_boundary.empty());
+  bool wall_marking = false;
+  for (const RobustSegment& s : plain.segments) wall_marking = wall_marking || std::abs(s.start.y - 22) < 4;
+  EXPECT_TRUE(wall_marking);  // the failure the grey boundary fixes
+}
+
 TEST(RobustDetector, RenderedScenesMeetPrecisionAndRecallFloors) {
   // Three fixed-seed scenes per look at 320x200 from the standard suite's camera.
   PinholeIntrinsics k;

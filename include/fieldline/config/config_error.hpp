@@ -2,6 +2,7 @@
 // The one exception every loader of fieldline::config throws.
 
 #include <stdexcept>
+#include <string>
 
 namespace fieldline::config {
 
@@ -9,7 +10,11 @@ namespace fieldline::config {
 /// (or the flag) and the key, e.g. "robust.yaml: stripes.noise_factor: must be in [0.5, 10], got 20".
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  /// Control characters in `message` are escaped (\n, \t, \r, \xHH): a file name read from an
+  /// input (a camera file's `mount: ...` reference) may hold any byte, and the message stays one
+  /// line whatever reached it.
+  explicit ConfigError(const std::string& message);
+  explicit ConfigError(const char* message) : ConfigError(std::string(message)) {}
 };
 
 }  // namespace fieldline::config
