@@ -207,6 +207,7 @@ if((FIELDLINE_BUILD_TOOLS OR FIELDLINE_BUILD_TESTS) AND FIELDLINE_BUILD_CLI AND 
   find_package(Threads REQUIRED)
   add_library(fieldline_cli_support STATIC
     tools/fieldline/batch.cpp
+    tools/fieldline/diagnostic.cpp
     tools/fieldline/table.cpp
     tools/fieldline/render_command.cpp
     tools/fieldline/eval_command.cpp

@@ -43,6 +43,8 @@ namespace fieldline::config {
 
 ConfigError::ConfigError(const std::string& message) : std::runtime_error(yaml::one_line(message, std::string::npos)) {}
 
+std::string without_control_characters(const std::string& text) { return yaml::one_line(text, std::string::npos); }
+
 }  // namespace fieldline::config
 
 namespace fieldline::config::yaml {

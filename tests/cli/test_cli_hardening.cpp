@@ -210,5 +210,31 @@ TEST_F(Hardening, RayOriginOutsideTheImageIsAUsageError) {
   EXPECT_EQ(inside.exit_code, 0) << inside.err;
 }
 
+// Defect 7, the command's own messages: a path given on the command line (or named in a file)
+// is echoed with its control characters escaped, so that a file name holding a newline cannot
+// split a message in two. Paths are passed in single quotes, which keep the newline.
+TEST_F(Hardening, PathsWithANewlineGiveOneLineMessages) {
+  const auto quoted = [this](const std::string& name) { return "'" + path(name) + "'"; };
+  // A missing image beside a good one: one line naming it, and the good image's result is kept.
+  CliRun r = run("detect " + quoted("no\nsuch.png") + " " + path("good.pgm"));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("no\\nsuch.png"), std::string::npos) << r.err;
+  EXPECT_EQ(count_lines(r.out), 1) << r.out;
+  // A damaged image whose name holds a newline and a tab.
+  write_bytes("bad\n\tname.pgm", {'P', '5', '\n', '9', ' ', '9', '\n'});
+  expect_one_line_error("detect " + quoted("bad\n\tname.pgm"), 3, "bad\\n\\tname.pgm");
+  // An output that cannot be written, in both commands that write one.
+  write_text("a_file", "x");
+  expect_one_line_error("detect " + path("good.pgm") + " --json " + quoted("a_file/x\ny.json"), 5, "x\\ny.json");
+  expect_one_line_error("render --camera " + camera_file() + " --out " + quoted("a_file/o\nut"), 5, "o\\nut");
+  // Inputs of eval and localize, and an unknown flag (CLI11's message echoes it).
+  ASSERT_EQ(run("detect " + path("good.pgm") + " --json " + path("d.json")).exit_code, 0);
+  expect_one_line_error("eval --mask " + quoted("m\nask.png") + " --detections " + path("d.json"), 3, "m\\nask.png");
+  expect_one_line_error("eval --mask " + path("good.pgm") + " --detections " + quoted("d\n.json"), 3, "d\\n.json");
+  expect_one_line_error("localize --points " + quoted("p\noints.json"), 2, "p\\noints.json");
+  expect_one_line_error("detect '--no\nsuch-flag' " + path("good.pgm"), 2, "no\\nsuch-flag");
+}
+
 }  // namespace
 }  // namespace fieldline

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "batch.hpp"
+#include "diagnostic.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
@@ -154,7 +155,7 @@ int run_config(const ParamFlags& flags, bool markdown, std::ostream& out, std::o
     out << (markdown ? params_markdown(config.mode) : params_to_yaml(config));
     return kExitOk;
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
 }
@@ -236,7 +237,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     config = effective_params(flags);
     start = parse_start(options.start);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
   const PaperParams& params = config.paper;
@@ -248,8 +249,8 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     std::error_code error;
     std::filesystem::create_directories(debug_dir, error);
     if (error || !std::filesystem::is_directory(debug_dir)) {
-      err << "fieldline: " << options.debug_dir << ": cannot create the debug folder"
-          << (error ? ": " + error.message() : std::string()) << "\n";
+      report(err) << options.debug_dir << ": cannot create the debug folder"
+                  << (error ? ": " + error.message() : std::string());
       return kExitOutput;
     }
   }
@@ -262,7 +263,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
     json_file.open(options.json_path, std::ios::trunc);
     if (!json_file) {
-      err << "fieldline: " << options.json_path << ": cannot write the JSON output: " << std::strerror(errno) << "\n";
+      report(err) << options.json_path << ": cannot write the JSON output: " << std::strerror(errno);
       return kExitOutput;
     }
     json = &json_file;
@@ -270,13 +271,13 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
   std::optional<PinholeCamera> camera;
   if (!options.camera.empty()) {
     if (config.mode == DetectorMode::paper) {
-      err << "fieldline: --camera applies to robust mode\n";
+      report(err) << "--camera applies to robust mode";
       return kExitUsage;
     }
     try {
       camera = load_pinhole_camera(options.camera);
     } catch (const ConfigError& error) {
-      err << "fieldline: " << error.what() << "\n";
+      report(err) << error.what();
       return kExitUsage;
     }
   }
@@ -285,16 +286,16 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
   try {
     inputs = expand_inputs(options.images);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
-  for (const std::string& note : inputs.notes) err << "fieldline: " << note << "\n";
+  for (const std::string& note : inputs.notes) report(err) << note;
   const std::vector<std::string>& files = inputs.files;
   std::vector<bool> is_video(files.size());
   std::size_t video_count = 0;
   for (std::size_t i = 0; i < files.size(); ++i) video_count += (is_video[i] = is_video_input(files[i]));
   if (options.video_flags_given && video_count == 0) {
-    err << "fieldline: --every, --start and --frames apply to video inputs, and none of the inputs is a video\n";
+    report(err) << "--every, --start and --frames apply to video inputs, and none of the inputs is a video";
     return kExitUsage;
   }
   const bool paper = config.mode == DetectorMode::paper;
@@ -325,8 +326,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
         try {
           ray_origin(image.width(), image.height(), params.detection_lines);
         } catch (const std::invalid_argument& error) {
-          outcome.messages =
-              "fieldline: " + path + ": --origin/detection_lines.origin does not fit: " + error.what() + "\n";
+          outcome.messages = diagnostic_line(path + ": --origin/detection_lines.origin does not fit: " + error.what());
           outcome.code = kExitUsage;
           return outcome;
         }
@@ -353,13 +353,13 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
         }
       }
     } catch (const std::invalid_argument& error) {
-      outcome.messages = "fieldline: " + path + ": " + error.what() + "\n";
+      outcome.messages = diagnostic_line(path + ": " + error.what());
       outcome.code = kExitInput;
     } catch (const OutputError& error) {
-      outcome.messages = std::string("fieldline: ") + error.what() + "\n";
+      outcome.messages = diagnostic_line(error.what());
       outcome.code = kExitOutput;
     } catch (const std::exception& error) {
-      outcome.messages = "fieldline: " + path + ": internal error: " + error.what() + "\n";
+      outcome.messages = diagnostic_line(path + ": internal error: " + error.what());
       outcome.code = kExitInternal;
     }
     return outcome;
@@ -383,7 +383,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     *json << outcome.line << "\n";
     json->flush();
     if (*json) return true;
-    err << "fieldline: " << options.json_path << ": cannot write the JSON output\n";
+    report(err) << options.json_path << ": cannot write the JSON output";
     note_failure(kExitOutput);
     output_failed = true;
     return false;
@@ -402,7 +402,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
           return detect_frame(*worker, image, files[index], stems[index], nullptr);
         } catch (const io::ImageFileError& error) {
           Outcome outcome;
-          outcome.messages = "fieldline: " + files[index] + ": " + error.what() + "\n";
+          outcome.messages = diagnostic_line(files[index] + ": " + error.what());
           outcome.code = kExitInput;
           return outcome;
         }
@@ -416,8 +416,8 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     const std::string& stem = stems[first];
     ++first;
 #ifndef FIELDLINE_HAS_VIDEO
-    err << "fieldline: " << path << ": a video file, and this fieldline was built without video support "
-        << "(FFmpeg's libraries; see the README's Video input)\n";
+    report(err) << path << ": a video file, and this fieldline was built without video support "
+                << "(FFmpeg's libraries; see the README's Video input)";
     note_failure(kExitInput);
 #else
     std::optional<video::VideoReader> reader;
@@ -430,7 +430,7 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
       reader_options.odd_width_as_rgb8 = true;
       reader.emplace(path, reader_options);
     } catch (const video::VideoError& error) {
-      err << "fieldline: " << path << ": " << error.what() << "\n";
+      report(err) << path << ": " << error.what();
       note_failure(kExitInput);
       continue;
     }
@@ -482,17 +482,16 @@ int run_detect(const DetectOptions& options, const ParamFlags& flags, std::ostre
     results += run_stream_in_order<Frame>(threads, next_frame, make_worker, detect_video_frame,
                                           [&](Outcome outcome) { return write_outcome(outcome); });
     if (!damage.empty() && !interrupted() && !output_failed) {
-      err << "fieldline: " << path << ": " << damage << "\n";
+      report(err) << path << ": " << damage;
       note_failure(kExitInput);
     }
 #endif
   }
   if (interrupted() && (video_count > 0 || results < files.size())) {
     if (video_count == 0) {
-      err << "fieldline: interrupted after " << results << " of " << files.size()
-          << " images; the output holds those\n";
+      report(err) << "interrupted after " << results << " of " << files.size() << " images; the output holds those";
     } else {
-      err << "fieldline: interrupted after " << results << " images and video frames; the output holds those\n";
+      report(err) << "interrupted after " << results << " images and video frames; the output holds those";
     }
     return kExitInterrupted;
   }

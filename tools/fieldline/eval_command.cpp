@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "batch.hpp"
+#include "diagnostic.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
@@ -152,8 +153,8 @@ class SuiteImageDir {
     std::error_code dir_error;
     std::filesystem::create_directories(path_, dir_error);
     if (dir_error || !std::filesystem::is_directory(path_)) {
-      err << "fieldline: " << path_.string() << ": cannot create the image folder"
-          << (dir_error ? ": " + dir_error.message() : std::string()) << "\n";
+      report(err) << path_.string() << ": cannot create the image folder"
+                  << (dir_error ? ": " + dir_error.message() : std::string());
       return false;
     }
     temporary_ = keep_dir.empty();
@@ -385,7 +386,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
         scores.features_by_size.push_back(score_features(truth, found.features));
         scores.by_size.emplace_back(score);
       } catch (const std::exception& error) {
-        scores.messages += "fieldline: " + options.suite + ": " + name + ": " + error.what() + "\n";
+        scores.messages += diagnostic_line(options.suite + ": " + name + ": " + error.what());
         scores.by_size.emplace_back();
         scores.features_by_size.emplace_back();
       }
@@ -426,8 +427,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
                         });
   }
   if (done < tasks.size() && interrupted()) {
-    err << "fieldline: interrupted after " << done << " of " << tasks.size()
-        << " scenes; no table (it would be partial)\n";
+    report(err) << "interrupted after " << done << " of " << tasks.size() << " scenes; no table (it would be partial)";
     return kExitInterrupted;
   }
   // Rows in a fixed order: presets, randomised, families (table order), overall.
@@ -466,14 +466,14 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
     field = load_field(suite.field);
     config = effective_params(flags);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
   PinholeCamera base(PinholeIntrinsics{}, CameraMount{});
   try {
     base = load_pinhole_camera(suite.camera);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
   if (!suite.splits.empty()) return run_split_suite(options, suite, field, base, config, out, err);
@@ -520,8 +520,8 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       try {
         found = detect_scene(options, config, *worker, image, image_dir.path(), name);
       } catch (const std::exception& error) {
-        scores.messages += "fieldline: " + options.suite + ": " + look_name(look) + " scene " + std::to_string(i) +
-                           ": " + error.what() + "\n";
+        scores.messages += diagnostic_line(options.suite + ": " + look_name(look) + " scene " + std::to_string(i) +
+                                           ": " + error.what());
         scores.by_size.emplace_back();
         scores.features_by_size.emplace_back();
         continue;
@@ -555,7 +555,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
                         });
   }
   if (done < scenes && interrupted()) {
-    err << "fieldline: interrupted after " << done << " of " << scenes << " scenes; no table (it would be partial)\n";
+    report(err) << "interrupted after " << done << " of " << scenes << " scenes; no table (it would be partial)";
     return kExitInterrupted;
   }
 
@@ -665,7 +665,7 @@ nlohmann::json finite_or_null(double value) {
 
 int run_localization(const EvalOptions& options, std::ostream& out, std::ostream& err) {
   if (options.localization.empty() || options.sequence.empty()) {
-    err << "fieldline: eval --localization needs both --localization RESULT.ndjson and --sequence DIR/sequence.json\n";
+    report(err) << "eval --localization needs both --localization RESULT.ndjson and --sequence DIR/sequence.json";
     return kExitUsage;
   }
   LocalizationScoreParams params;
@@ -675,7 +675,7 @@ int run_localization(const EvalOptions& options, std::ostream& out, std::ostream
     const auto estimates = load_localization_results(options.localization, sequence);
     score = score_localization(sequence.poses, estimates, sequence.kidnap_frames, params);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
   if (options.format == "json") {
@@ -809,19 +809,19 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
 int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
   if (!o.localization.empty() || !o.sequence.empty()) {
     if (!o.truth.empty() || !o.mask.empty() || !o.suite.empty()) {
-      err << "fieldline: eval needs exactly one of --truth, --mask, --suite or --localization\n";
+      report(err) << "eval needs exactly one of --truth, --mask, --suite or --localization";
       return kExitUsage;
     }
     return run_localization(o, out, err);
   }
   const int modes = !o.truth.empty() + !o.mask.empty() + !o.suite.empty();
   if (modes != 1) {
-    err << "fieldline: eval needs exactly one of --truth, --mask or --suite\n";
+    report(err) << "eval needs exactly one of --truth, --mask or --suite";
     return kExitUsage;
   }
   if (!o.suite.empty()) return run_suite(o, flags, out, err);
   if (o.detections.empty()) {
-    err << "fieldline: eval --truth/--mask needs --detections\n";
+    report(err) << "eval --truth/--mask needs --detections";
     return kExitUsage;
   }
   try {
@@ -834,7 +834,7 @@ int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, s
       try {
         mask = io::read_image(o.mask);
       } catch (const io::ImageFileError& error) {
-        err << "fieldline: " << o.mask << ": " << error.what() << "\n";
+        report(err) << o.mask << ": " << error.what();
         return kExitInput;
       }
       Image grey;
@@ -842,7 +842,7 @@ int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, s
       try {
         score = score_against_mask(mask_truth(grey.view(), o.line_value), segments);
       } catch (const std::invalid_argument& error) {
-        err << "fieldline: " << o.mask << ": " << error.what() << "\n";
+        report(err) << o.mask << ": " << error.what();
         return kExitInput;
       }
     }
@@ -857,7 +857,7 @@ int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, s
     }
     return kExitOk;
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitInput;
   }
 }

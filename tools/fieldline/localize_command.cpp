@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "batch.hpp"
+#include "diagnostic.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
@@ -118,10 +119,10 @@ int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& in
             : points.letters ? make_field(*points.letters, "mra model")
                              : field_preset("msl");
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   } catch (const std::invalid_argument& error) {
-    err << "fieldline: " << o.points << ": Params.model: " << error.what() << "\n";
+    report(err) << o.points << ": Params.model: " << error.what();
     return kExitUsage;
   }
   const auto start = Clock::now();
@@ -137,7 +138,7 @@ int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& in
   std::vector<PoseHypothesis> hypotheses;
   std::optional<RobotPose> from = initial ? initial : (o.global ? std::nullopt : points.guess);
   if (from && !on_carpet(field, *from)) {
-    err << "fieldline: " << o.points << ": the start pose is off the field\n";
+    report(err) << o.points << ": the start pose is off the field";
     return kExitUsage;
   }
   GlobalSearchTimings global_timing;
@@ -176,7 +177,7 @@ int localize_points(const LocalizeOptions& o, const std::optional<RobotPose>& in
     NdjsonOutput output(o.json_path, out);
     output.write(line);
   } catch (const std::exception& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitOutput;
   }
   return hypotheses.empty() ? kExitInput : kExitOk;
@@ -235,18 +236,18 @@ void add_localize_options(CLI::App& command, LocalizeOptions& o, ParamFlags& fla
 
 int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
   if (o.sequence.empty() == o.points.empty()) {
-    err << "fieldline: localize needs exactly one of --sequence DIR/sequence.json or --points FILE.json\n";
+    report(err) << "localize needs exactly one of --sequence DIR/sequence.json or --points FILE.json";
     return kExitUsage;
   }
   if (!o.initial.empty() && o.global) {
-    err << "fieldline: --initial and --global exclude each other\n";
+    report(err) << "--initial and --global exclude each other";
     return kExitUsage;
   }
   std::optional<RobotPose> initial;
   try {
     if (!o.initial.empty()) initial = parse_pose(o.initial);
   } catch (const ConfigError& error) {
-    err << "fieldline: --initial: " << error.what() << "\n";
+    report(err) << "--initial: " << error.what();
     return kExitUsage;
   }
   if (!o.points.empty()) return localize_points(o, initial, out, err);
@@ -262,18 +263,18 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
     if (!camera) throw ConfigError(o.sequence + ": has no 'camera'; give --camera CAM.yaml");
     config = effective_params(flags);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
   if (initial && !on_carpet(field, *initial)) {
-    err << "fieldline: --initial: the pose " << o.initial << " is off the field's carpet\n";
+    report(err) << "--initial: the pose " << o.initial << " is off the field's carpet";
     return kExitUsage;
   }
   std::unique_ptr<NdjsonOutput> output;
   try {
     output = std::make_unique<NdjsonOutput>(o.json_path, out);
   } catch (const std::exception& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitOutput;
   }
 
@@ -307,7 +308,7 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
     std::error_code error;
     std::filesystem::create_directories(o.debug_dir, error);
     if (error || !std::filesystem::is_directory(o.debug_dir)) {
-      err << "fieldline: " << o.debug_dir << ": cannot create the debug folder\n";
+      report(err) << o.debug_dir << ": cannot create the debug folder";
       return kExitOutput;
     }
   }
@@ -317,7 +318,7 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
       write_png(path, image);
       return true;
     } catch (const std::exception& error) {
-      err << "fieldline: " << error.what() << "\n";
+      report(err) << error.what();
       return false;
     }
   };
@@ -378,7 +379,7 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
       output->write(line);
       return true;
     } catch (const std::exception& error) {
-      err << "fieldline: " << error.what() << "\n";
+      report(err) << error.what();
       stop_code = kExitOutput;
       return false;
     }
@@ -390,7 +391,7 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
     nlohmann::json line = {{"frame", step.frame}, {"image", step.image}, {"time", round_to(step.time, 1e-6)}};
     if (!frame.error.empty()) {
       ++failures;
-      err << "fieldline: " << step.image << ": " << frame.error << "\n";
+      report(err) << step.image << ": " << frame.error;
       line["error"] = frame.error;
       tracker.add_observations(step.time, {});  // the motion still happened
       if (!write_line(line)) return false;
@@ -445,8 +446,8 @@ int run_localize(const LocalizeOptions& o, const ParamFlags& flags, std::ostream
                                            });
   if (stop_code != kExitOk) return stop_code;
   if (emitted < sequence.steps.size() && interrupted()) {
-    err << "fieldline: interrupted after " << emitted << " of " << sequence.steps.size()
-        << " frames; the output holds those (no trajectory plot)\n";
+    report(err) << "interrupted after " << emitted << " of " << sequence.steps.size()
+                << " frames; the output holds those (no trajectory plot)";
     return kExitInterrupted;
   }
   if (debug && plot.truth.size() == sequence.steps.size()) {

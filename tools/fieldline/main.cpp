@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "detect_command.hpp"
+#include "diagnostic.hpp"
 #include "eval_command.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/version.hpp"
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "fieldline: " << e.what() << " (see fieldline --help)\n";
+    report(std::cerr) << e.what() << " (see fieldline --help)";
     return kExitUsage;
   }
 
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
     if (*eval) return run_eval(eval_options, eval_flags, std::cout, std::cerr);
     if (*localize) return run_localize(localize_options, localize_flags, std::cout, std::cerr);
   } catch (const std::exception& e) {
-    std::cerr << "fieldline: internal error: " << e.what() << "\n";
+    report(std::cerr) << "internal error: " << e.what();
     return kExitInternal;
   }
   return kExitInternal;

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "batch.hpp"
+#include "diagnostic.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/config/camera_files.hpp"
 #include "fieldline/config/detector_config.hpp"
@@ -207,14 +208,14 @@ int render_randomised(const RenderCommandOptions& o, std::ostream& out, std::ost
     field = load_field(suite.field);
     size = o.size.empty() ? suite.sizes.front() : parse_size(o.size);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   }
   const std::filesystem::path dir = o.out_dir;
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error || !std::filesystem::is_directory(dir)) {
-    err << "fieldline: " << o.out_dir << ": cannot create the output folder\n";
+    report(err) << o.out_dir << ": cannot create the output folder";
     return kExitOutput;
   }
   try {
@@ -256,7 +257,7 @@ int render_randomised(const RenderCommandOptions& o, std::ostream& out, std::ost
     }
   } catch (const std::exception& e) {
     const std::string what = e.what();
-    err << "fieldline: " << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what) << "\n";
+    report(err) << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what);
     return kExitOutput;
   }
   return kExitOk;
@@ -267,7 +268,7 @@ int render_randomised(const RenderCommandOptions& o, std::ostream& out, std::ost
 int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& err) {
   if (!o.randomised.empty()) return render_randomised(o, out, err);
   if (o.camera.empty()) {
-    err << "fieldline: render needs --camera (or --randomised SUITE)\n";
+    report(err) << "render needs --camera (or --randomised SUITE)";
     return kExitUsage;
   }
   FieldModel field;
@@ -285,10 +286,10 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
     pose = parse_pose(o.pose);
     look = look_from_name(o.look);
   } catch (const ConfigError& error) {
-    err << "fieldline: " << error.what() << "\n";
+    report(err) << error.what();
     return kExitUsage;
   } catch (const std::invalid_argument& error) {
-    err << "fieldline: --look: " << error.what() << "\n";
+    report(err) << "--look: " << error.what();
     return kExitUsage;
   }
   std::vector<TrajectoryStep> trajectory;
@@ -296,7 +297,7 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
     try {
       trajectory = make_trajectory(field, trajectory_params(o), o.sequence, o.seed);
     } catch (const std::invalid_argument& e) {
-      err << "fieldline: " << trajectory_flag(e.what()) << ": " << e.what() << "\n";
+      report(err) << trajectory_flag(e.what()) << ": " << e.what();
       return kExitUsage;
     }
   }
@@ -304,7 +305,7 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error || !std::filesystem::is_directory(dir)) {
-    err << "fieldline: " << o.out_dir << ": cannot create the output folder\n";
+    report(err) << o.out_dir << ": cannot create the output folder";
     return kExitOutput;
   }
   install_interrupt_handlers();
@@ -339,12 +340,12 @@ int run_render(const RenderCommandOptions& o, std::ostream& out, std::ostream& e
   } catch (const std::exception& e) {
     // write_bytes' messages already name the file inside the folder: the folder is not repeated.
     const std::string what = e.what();
-    err << "fieldline: " << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what) << "\n";
+    report(err) << (what.rfind(o.out_dir, 0) == 0 ? what : o.out_dir + ": " + what);
     return kExitOutput;
   }
   if (written < wanted) {
-    err << "fieldline: interrupted after " << written << " of " << wanted << " images; those are complete"
-        << (o.sequence > 0 ? ", and no sequence.json was written" : "") << "\n";
+    report(err) << "interrupted after " << written << " of " << wanted << " images; those are complete"
+                << (o.sequence > 0 ? ", and no sequence.json was written" : "");
     return kExitInterrupted;
   }
   return kExitOk;

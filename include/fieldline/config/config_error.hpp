@@ -17,4 +17,8 @@ class ConfigError : public std::runtime_error {
   explicit ConfigError(const char* message) : ConfigError(std::string(message)) {}
 };
 
+/// `text` with its control characters escaped as in ConfigError's message (\n, \t, \r, \xHH), for
+/// callers that build one-line messages of their own (the command line tool's diagnostics).
+std::string without_control_characters(const std::string& text);
+
 }  // namespace fieldline::config
