@@ -168,6 +168,9 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"stripes", "white_chroma_ratio", 0, 10, "",
                   "colour: the centre's chroma at most this ratio of the sides' mean chroma, plus 8"},
         p.white_chroma_ratio);
+  visit(ParamInfo{"stripes", "white_greenness_ratio", 0, 10, "",
+                  "colour: the centre's greenness at most this ratio of its greener side's, plus 4"},
+        p.white_greenness_ratio);
   visit(ParamInfo{"stripes", "use_colour", 0, 0, "", "apply the colour tests to colour input"}, p.use_colour);
   visit(ParamInfo{"stripes", "max_candidates", 1, 1 << 20, "candidates", "cap per frame"}, p.max_candidates);
   visit(ParamInfo{"stripes", "record_rejected", 0, 0, "",

@@ -88,6 +88,12 @@ struct StripeParams {
   /// of the sides' mean chroma, plus 8.
   double green_side_fraction = 0.3;
   double white_chroma_ratio = 1.2;
+  /// And the centre at most this ratio of its greener side's greenness, plus 4: a band of the
+  /// carpet that is lit by the sun or mowed the other way is brighter and so greener than the
+  /// carpet beside it, while white paint mixed with grass is less green. (Saturation would not do:
+  /// cameras and JPEG subsample chroma, so a thin line's centre has the carpet's chroma at a
+  /// higher luma; an added luma leaves G - max(R, B) as it was.)
+  double white_greenness_ratio = 1.05;
   bool use_colour = true;
   int max_candidates = 4096;  ///< cap per frame
   /// Keep the rejected candidates with their reasons in RobustResult::rejected (debug figures,

@@ -56,6 +56,8 @@ namespace {
 // chroma of a grey-white line on a greyish carpet is a few levels of sensor noise).
 constexpr int kMinSideGreenness = 3;
 constexpr int kWhiteChromaSlack = 8;
+// The greenness test's slack, for sensor noise and JPEG's blocks on a line's centre.
+constexpr int kWhiteGreennessSlack = 4;
 
 // Sub-pixel offset of a peak from the parabola through three samples.
 double parabola_offset(int left, int centre, int right) {
@@ -340,8 +342,17 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
       }
       // Whitish: brighter than its sides without being more colourful (a white line's chroma is
       // at most the carpet's, mixed with grass at its edges; a sun patch is brighter and greener).
-      if (colour_at(middle).chroma >
+      const PixelColour middle_colour = colour_at(middle);
+      if (middle_colour.chroma >
           params.white_chroma_ratio * 0.5 * (side_a.chroma + side_b.chroma) + kWhiteChromaSlack) {
+        reject(centre, RejectReason::not_white);
+        continue;
+      }
+      // Not greener than the carpet beside it: a sunlit or mowed band is (its greenness grows
+      // with its brightness), white paint is not, and neither is a thin line whose chroma the
+      // camera subsampled (an added luma leaves G - max(R, B) unchanged).
+      if (middle_colour.greenness >
+          params.white_greenness_ratio * std::max(side_a.greenness, side_b.greenness) + kWhiteGreennessSlack) {
         reject(centre, RejectReason::not_white);
         continue;
       }

@@ -315,6 +315,42 @@ TEST(Stripes, StepsWideBandsAndGreenStripesAreNotLines) {
   EXPECT_TRUE(not_white);
 }
 
+TEST(Stripes, ABrighterBandOfTheCarpetIsNotALineButALineWithSubsampledChromaIs) {
+  // Carpet (60, 150, 60): greenness 90, chroma 90. Rows 40..45: a band mowed the other way, the
+  // carpet x 1.25 (75, 188, 75): greenness 113, chroma 113, which the chroma test lets through
+  // (at most 1.2 x 90 + 8 = 116) and the greenness test does not (at most 1.05 x 90 + 4 = 98.5).
+  // Rows 80..82: a thin line as a camera that subsamples chroma shows it, the carpet plus 70 in
+  // every channel (130, 220, 130): the carpet's chroma and greenness at a higher luma, a line.
+  Image image(200, 120, PixelFormat::rgb8);
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      const bool band = y >= 40 && y < 46, line = y >= 80 && y < 83;
+      p[0] = p[2] = band ? 75 : line ? 130 : 60;
+      p[1] = band ? 188 : line ? 220 : 150;
+    }
+  const auto rows_of = [](const RobustResult& result) {
+    std::vector<int> rows;
+    for (const RobustSegment& s : result.segments) {
+      EXPECT_NEAR(s.start.y, s.end.y, 1.0);
+      EXPECT_GT(std::abs(s.end.x - s.start.x), 150);
+      rows.push_back(static_cast<int>(std::lround(0.5 * (s.start.y + s.end.y))));
+    }
+    std::sort(rows.begin(), rows.end());
+    return rows;
+  };
+  const RobustResult result = detect(image);
+  EXPECT_EQ(rows_of(result), std::vector<int>{81});
+  bool not_white = false;
+  for (const RejectedCandidate& r : result.rejected)
+    not_white = not_white || (r.reason == RejectReason::not_white && std::abs(r.at.y - 42.5) < 1.5);
+  EXPECT_TRUE(not_white);
+  // Without the greenness test the band is a line too.
+  RobustParams without;
+  without.stripes.white_greenness_ratio = 10;
+  EXPECT_EQ(rows_of(detect(image, without)), (std::vector<int>{43, 81}));
+}
+
 TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
   const auto paint = [](int x, int y) {
     return std::max(coverage(y, 40.0, 2.0), coverage(x, 0.6 * y + 70, 2.0));  // two crossing lines

@@ -42,3 +42,4 @@ stripes:
   trigger_min: 10
   use_colour: true
   white_chroma_ratio: 1.2
+  white_greenness_ratio: 1.05
