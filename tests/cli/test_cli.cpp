@@ -665,6 +665,33 @@ TEST_F(Cli, SuiteRunsBuiltInAndExternalDetectorsAlike) {
   expect_one_line_error("eval --suite " + path("broken.yaml"), 2, "nowhere.yaml");
 }
 
+TEST_F(Cli, SuiteGreyGivesTheDetectorGreyScenes) {
+  // --grey converts each colour scene before the detector: an external detector's kept images
+  // are grey8 with it and rgb8 without, and the built-in detector's rows differ from colour's.
+  write_text("suite.yaml", "name: tiny\nfield: msl\ncamera: " + camera_file() +
+                               "\ncolour: true\nseed: 3\nscenes_per_look: 1\nlooks: [sun]\nsizes: [160x100]\n");
+  const std::string external = " --cmd '" + std::string(FIELDLINE_EXE) + " detect {image}' --keep-dir ";
+  for (const bool grey : {false, true}) {
+    const std::string kept = path(grey ? "grey" : "colour");
+    const CliRun r = run("eval --suite " + path("suite.yaml") + (grey ? " --grey" : "") + external + kept);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find(", on grey input") != std::string::npos, grey) << r.out;
+    int images = 0;
+    for (const auto& entry : fs::directory_iterator(kept)) {
+      EXPECT_EQ(io::read_image(entry.path().string()).format(), grey ? PixelFormat::grey8 : PixelFormat::rgb8);
+      ++images;
+    }
+    EXPECT_EQ(images, 1);
+  }
+  const auto rows = [&](const std::string& flags) {
+    const CliRun r = run("eval --suite " + path("suite.yaml") + " --format json" + flags);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out)["rows"][0];
+  };
+  const auto colour = rows(""), grey = rows(" --grey");
+  EXPECT_NE(colour["detected_length_px"], grey["detected_length_px"]);
+}
+
 // ---- fieldline localize ---------------------------------------------------------------------
 
 namespace localize {

@@ -168,8 +168,22 @@ class SuiteImageDir {
 };
 
 std::string detector_name(const EvalOptions& options, const DetectorConfig& config) {
-  return !options.command.empty() ? options.command
-                                  : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
+  const std::string name = !options.command.empty()
+                               ? options.command
+                               : std::string("fieldline ") + mode_name(config.mode) + " mode (built in)";
+  return options.grey ? name + ", on grey input" : name;
+}
+
+// The scene as the detector gets it: rendered (in colour if the suite says so) and, with --grey,
+// converted to grey8 by to_grey (BT.601 luma), which is what a grey camera's frame looks like.
+Image render_for_detector(const Scene& scene, bool colour, const EvalOptions& options) {
+  fieldline::RenderOptions render;
+  render.colour = colour;
+  Image image = render_scene(scene, render);
+  if (!options.grey || image.format() == PixelFormat::grey8) return image;
+  Image grey;
+  to_grey(image.view(), grey);
+  return grey;
 }
 
 nlohmann::json rounded_or_null(double value, double unit) {
@@ -375,9 +389,7 @@ int run_split_suite(const EvalOptions& options, const SuiteSpec& suite, const Fi
       Scene scene = chosen.scene;
       scene.camera = task.look >= 0 ? base.resized(w, h) : variation_camera(*scene.variation, w, h);
       const GroundTruth truth = s == 0 ? chosen.truth : ground_truth(scene);
-      fieldline::RenderOptions render;
-      render.colour = suite.colour;
-      const Image image = render_scene(scene, render);
+      const Image image = render_for_detector(scene, suite.colour, options);
       const std::string name = suite.splits[task.split].name + "_" + kind + "_" + std::to_string(w) + "x" +
                                std::to_string(h) + "_" + std::to_string(task.seed) + ".png";
       try {
@@ -511,9 +523,7 @@ int run_suite(const EvalOptions& options, const ParamFlags& flags, std::ostream&
       Scene scene = chosen.scene;
       scene.camera = base.resized(w, h);
       const GroundTruth truth = s == 0 ? chosen.truth : ground_truth(scene);
-      fieldline::RenderOptions render;
-      render.colour = suite.colour;
-      const Image image = render_scene(scene, render);
+      const Image image = render_for_detector(scene, suite.colour, options);
       const std::string name = std::string(look_name(look)) + "_" + std::to_string(w) + "x" + std::to_string(h) + "_" +
                                std::to_string(1000 + i).substr(1) + ".png";
       Detection found;
@@ -801,6 +811,8 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
                   "--suite: worker threads, one detector each (0 = every core, the default); the same table for any")
       ->check(CLI::Range(0, 256));
   command.add_flag("--quiet", o.quiet, "--suite: no progress line on stderr (none when stderr is not a terminal)");
+  command.add_flag("--grey", o.grey,
+                   "--suite: convert each rendered scene to grey (BT.601 luma) before the detector sees it");
   command.add_flag("--camera-widths", o.camera_widths,
                    "robust mode: take the expected line widths from the suite's camera model");
   add_param_flags(command, flags);

@@ -21,6 +21,7 @@ struct EvalOptions {
   std::string format = "table";
   std::string keep_dir;
   bool camera_widths = false;  ///< robust mode: expected line widths from the suite's camera
+  bool grey = false;           ///< --suite: each rendered scene converted to grey8 before detection
   int jobs = 0;                ///< --suite: worker threads (0 = every core); the table is the same for any
   bool quiet = false;          ///< no progress line
   std::string localization;    ///< NDJSON written by fieldline localize
