@@ -36,11 +36,9 @@ void expect_answer_or_refusal(const char* what, Load load) {
   }
 }
 
-void use_camera(const PinholeCamera& camera) {
-  if (static_cast<long long>(camera.intrinsics().width) * camera.intrinsics().height <= (1 << 22)) {
-    expected_stripe_widths(camera, 0.125);
-  }
-}
+// The camera's size is capped at kMaxImageSide a side, so this is bounded work for every camera a
+// loader accepts.
+void use_camera(const PinholeCamera& camera) { expected_stripe_widths(camera, 0.125); }
 
 }  // namespace
 

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "fieldline/image.hpp"
+
 namespace fieldline {
 
 namespace {
@@ -56,7 +58,12 @@ FieldPoint robot_to_field(const RobotPose& pose, const FieldPoint& p) {
 PinholeCamera::PinholeCamera(const PinholeIntrinsics& intrinsics, const CameraMount& mount)
     : intrinsics_(intrinsics), mount_(mount) {
   const PinholeIntrinsics& k = intrinsics_;
-  if (k.width < 1 || k.height < 1) throw std::invalid_argument("camera: width and height must be positive");
+  // A camera is for an image the library can hold: expected_stripe_widths and resized() do work and
+  // allocate per row, and a calibration claiming 2 billion rows must not cost 8 GB.
+  if (k.width < 1 || k.height < 1 || k.width > kMaxImageSide || k.height > kMaxImageSide) {
+    throw std::invalid_argument("camera: width and height must be in 1.." + std::to_string(kMaxImageSide) + ", got " +
+                                std::to_string(k.width) + "x" + std::to_string(k.height));
+  }
   for (const auto& [value, name] : {std::pair{k.fx, "fx"},
                                     {k.fy, "fy"},
                                     {k.cx, "cx"},

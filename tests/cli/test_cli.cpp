@@ -612,6 +612,9 @@ TEST_F(Cli, RenderAndEvalBadInputs) {
   expect_one_line_error("render --camera " + path("none.yaml") + " --out " + path("x"), 2, "none.yaml");
   write_text("cam.yaml", "type: pinhole\nfx: -3\n");
   expect_one_line_error("render --camera " + path("cam.yaml") + " --out " + path("x"), 2, "fx and fy must be positive");
+  write_text("tall.yaml", "type: pinhole\nwidth: 1\nheight: 2147483647\n");
+  expect_one_line_error("render --camera " + path("tall.yaml") + " --out " + path("x"), 2,
+                        "width and height must be in 1..16384, got 1x2147483647");
   write_text("cam2.yaml", "type: pinhole\nfocal: 3\n");
   expect_one_line_error("render --camera " + path("cam2.yaml") + " --out " + path("x"), 2, "focal: unknown key");
   write_text("det.json", "{\"segments\": []}");

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "fieldline/geometry/camera.hpp"
+#include "fieldline/image.hpp"
 
 namespace fieldline {
 namespace {
@@ -120,6 +121,18 @@ TEST(PinholeCamera, ResizedKeepsTheViewAndGuardsHold) {
   CameraMount below;
   below.height = -0.1;
   EXPECT_THROW(PinholeCamera(PinholeIntrinsics{}, below), std::invalid_argument);
+}
+
+TEST(PinholeCamera, ASizeOverTheImageCapIsRefused) {
+  PinholeIntrinsics k;
+  k.width = 1;
+  k.height = kMaxImageSide;
+  EXPECT_EQ(expected_stripe_widths(PinholeCamera(k, CameraMount{}), 0.125).size(), std::size_t(kMaxImageSide));
+  k.height = kMaxImageSide + 1;  // expected_stripe_widths would allocate and project per row
+  EXPECT_THROW(PinholeCamera(k, CameraMount{}), std::invalid_argument);
+  k.height = 480;
+  k.width = 2147483647;
+  EXPECT_THROW(PinholeCamera(k, CameraMount{}), std::invalid_argument);
 }
 
 TEST(PinholeCamera, ExpectedStripeWidthsPerRow) {

@@ -62,8 +62,8 @@ struct CameraMount {
 
 class PinholeCamera {
  public:
-  /// Throws std::invalid_argument for a non-positive size or focal length, a mount below the
-  /// ground, or non-finite values.
+  /// Throws std::invalid_argument for a size outside 1..kMaxImageSide (image.hpp), a non-positive
+  /// focal length, a mount below the ground, or non-finite values.
   PinholeCamera(const PinholeIntrinsics& intrinsics, const CameraMount& mount);
 
   /// The same camera for another image size: focal lengths and principal point scale with the
