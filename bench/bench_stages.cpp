@@ -7,10 +7,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <chrono>
 #include <cstring>
 #include <map>
 #include <random>
+#include <string>
 #include <type_traits>
 
 #include "bench_support.hpp"
@@ -84,12 +86,14 @@ void robust_frames(benchmark::State& state, bool cold_cache) {
   RobustResult result;
   double candidates = 0;
   std::vector<double> scan, stripes, grouping;
+  std::array<std::vector<double>, kRobustStageCount> by_stage;
   const auto frame = [&](std::size_t i) {
     detector.detect(inputs[i]->colour.view(), result);
     candidates += static_cast<double>(result.candidates.size());
     scan.push_back(result.timing.scan_us);
     stripes.push_back(result.timing.candidates_us);
     grouping.push_back(result.timing.grouping_us);
+    for (std::size_t s = 0; s < kRobustStageCount; ++s) by_stage[s].push_back(result.timing.stage_us[s]);
   };
   if (cold_cache) {
     std::vector<std::uint8_t> flush(64u << 20, 1);
@@ -105,6 +109,11 @@ void robust_frames(benchmark::State& state, bool cold_cache) {
   state.counters["scan_us"] = percentile(scan, 50);
   state.counters["stripes_us"] = percentile(stripes, 50);
   state.counters["grouping_us"] = percentile(grouping, 50);
+  // And per RobustStage (stage_read_columns_us, ..., stage_features_us): where a stage's growth comes from.
+  for (std::size_t s = 0; s < kRobustStageCount; ++s) {
+    state.counters["stage_" + std::string(robust_stage_name(static_cast<RobustStage>(s))) + "_us"] =
+        percentile(by_stage[s], 50);
+  }
 }
 
 void BM_RobustFrameColour(benchmark::State& state) { robust_frames(state, false); }
