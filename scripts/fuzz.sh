@@ -34,13 +34,14 @@ for target in "${targets[@]}"; do
   cp -n fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
   echo "== $target: ${seconds}s${FUZZ_RUNS:+ or $FUZZ_RUNS runs}"
   # -timeout: one input may take at most FUZZ_TIMEOUT (10) s; -malloc_limit_mb: one allocation at most
-  # 2 GB; -rss_limit_mb: 4 GB in all; -max_len: 64 KiB. The RSS limit is twice the allocation limit
-  # because libFuzzer purges ASan's allocator every second once RSS passes half the RSS limit: with
-  # 2 GB, a long run's RSS (about 1 GB: ASan's quarantine, the corpus) crossed it and the purge and
-  # its page faults took 80 % of the time, the YAML targets falling from 3,400 to 300 runs/s.
+  # 2 GB; -rss_limit_mb: the process at most 8 GB; -max_len: 64 KiB. The RSS limit is far above the
+  # allocation limit because libFuzzer purges ASan's allocator every second once RSS passes half the
+  # RSS limit, and a long run's RSS grows past 1 GB (ASan's quarantine and size-class caches, not
+  # live data): with the old 2 GB limit the purge and its page faults took most of the time, and
+  # the YAML targets fell from about 3,400 to 300 runs/s (docs/RELIABILITY.md, "The allocator purge").
   extra=()
   if [ -n "${FUZZ_RUNS:-}" ]; then extra+=(-runs="$FUZZ_RUNS"); fi
-  if ! "$build"/fuzz/"$target" "$corpus" "${extra[@]}" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=4096 \
+  if ! "$build"/fuzz/"$target" "$corpus" "${extra[@]}" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=8192 \
        -malloc_limit_mb=2048 -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 2> "$build/$target.log"; then
     status=1
     echo "   FINDING: see $build/$target.log and $findings/"

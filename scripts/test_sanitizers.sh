@@ -8,7 +8,7 @@
 # no behaviour and saves a second full build of the project for the fuzz targets.
 #   1. ctest in build-sanitize (the exclusions are listed below with their reasons);
 #   2. each fuzz target for FUZZ_SECONDS (default 20) on its seed corpus (scripts/fuzz.sh:
-#      -timeout=10 -rss_limit_mb=4096 -malloc_limit_mb=2048); any crash, sanitizer report, timeout or OOM fails.
+#      -timeout=10 -rss_limit_mb=8192 -malloc_limit_mb=2048); any crash, sanitizer report, timeout or OOM fails.
 # Runs after scripts/setup.sh (which installed the normal build dependencies); installs clang-14
 # and its runtimes with apt-get when they are missing (or always under CI=true).
 #   usage: scripts/test_sanitizers.sh            (FUZZ_SECONDS=30 scripts/test_sanitizers.sh)

@@ -236,5 +236,31 @@ TEST_F(Hardening, PathsWithANewlineGiveOneLineMessages) {
   expect_one_line_error("detect '--no\nsuch-flag' " + path("good.pgm"), 2, "no\\nsuch-flag");
 }
 
+// A path named inside a file (a sequence's step image), not on the command line: the command's
+// own message escapes it too, and the other frames' results are kept.
+TEST_F(Hardening, AStepImageWithANewlineInASequenceGivesAOneLineMessage) {
+  ASSERT_EQ(run("render --camera " + camera_file() + " --size 80x60 --sequence 2 --out " + path("seq")).exit_code, 0);
+  const std::string file = path("seq") + "/sequence.json";
+  nlohmann::json sequence = nlohmann::json::parse(slurp(file));
+  sequence["steps"][1]["image"] = "missing\nstep.png";
+  write_text("seq/sequence.json", sequence.dump());
+  const CliRun r = run("localize --sequence " + file);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("missing\\nstep.png"), std::string::npos) << r.err;
+  EXPECT_EQ(count_lines(r.out), 2) << r.out;  // both frames, the second without an estimate
+}
+
+// Flags that only eval --suite reads are refused elsewhere instead of being ignored.
+TEST_F(Hardening, SuiteOnlyFlagsWithoutASuiteAreUsageErrors) {
+  ASSERT_EQ(run("detect " + path("good.pgm") + " --json " + path("d.json")).exit_code, 0);
+  const std::string mask = "eval --mask " + path("good.pgm") + " --detections " + path("d.json");
+  ASSERT_NE(run(mask).exit_code, 2);  // the mask is the wrong kind of image (exit 3), not a usage error
+  expect_one_line_error(mask + " --grey", 2, "--grey is for eval --suite only");
+  expect_one_line_error(mask + " --camera-widths", 2, "--camera-widths is for eval --suite only");
+  expect_one_line_error(mask + " --keep-dir " + path("k"), 2, "--keep-dir is for eval --suite only");
+  expect_one_line_error(mask + " --cmd true", 2, "--cmd is for eval --suite only");
+}
+
 }  // namespace
 }  // namespace fieldline

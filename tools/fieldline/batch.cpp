@@ -123,7 +123,7 @@ int worker_count(int requested) {
 }
 
 Progress::Progress(std::string label, std::size_t total, bool quiet)
-    : label_(std::move(label)),
+    : label_(config::without_control_characters(label)),  // a suite or --cmd name must not break the redraw
       total_(total),
       enabled_(!quiet && ::isatty(STDERR_FILENO) == 1),
       start_(seconds_now()) {}

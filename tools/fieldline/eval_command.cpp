@@ -19,6 +19,7 @@
 #include "diagnostic.hpp"
 #include "exit_codes.hpp"
 #include "fieldline/config/camera_files.hpp"
+#include "fieldline/config/config_error.hpp"
 #include "fieldline/config/detector_config.hpp"
 #include "fieldline/config/result_json.hpp"
 #include "fieldline/config/scene_files.hpp"
@@ -289,7 +290,9 @@ class SuiteTables {
     } else if (format == "csv") {
       write_csv(csv_, out);
     } else {
-      out << "suite " << suite_ << ", detector: " << detector_ << "\n\n";
+      // One line whatever the names hold (JSON and CSV quote them themselves).
+      out << "suite " << config::without_control_characters(suite_)
+          << ", detector: " << config::without_control_characters(detector_) << "\n\n";
       write_markdown(lines_, out);
       out << "\nField features:\n\n";
       write_markdown(features_, out);
@@ -819,6 +822,16 @@ void add_eval_options(CLI::App& command, EvalOptions& o, ParamFlags& flags) {
 }
 
 int run_eval(const EvalOptions& o, const ParamFlags& flags, std::ostream& out, std::ostream& err) {
+  // A flag that only a suite reads is a mistake elsewhere, not something to ignore silently.
+  for (const auto& [given, flag] : {std::pair{o.grey, "--grey"},
+                                    {o.camera_widths, "--camera-widths"},
+                                    {!o.keep_dir.empty(), "--keep-dir"},
+                                    {!o.command.empty(), "--cmd"}}) {
+    if (given && o.suite.empty()) {
+      report(err) << flag << " is for eval --suite only";
+      return kExitUsage;
+    }
+  }
   if (!o.localization.empty() || !o.sequence.empty()) {
     if (!o.truth.empty() || !o.mask.empty() || !o.suite.empty()) {
       report(err) << "eval needs exactly one of --truth, --mask, --suite or --localization";
