@@ -693,6 +693,29 @@ TEST_F(Cli, SuiteGreyGivesTheDetectorGreyScenes) {
   };
   const auto colour = rows(""), grey = rows(" --grey");
   EXPECT_NE(colour["detected_length_px"], grey["detected_length_px"]);
+  // A suite with splits (the randomised suite's runner) converts its scenes too: one preset and
+  // one randomised scene per split, all kept grey8.
+  std::string text = slurp(std::string(FIELDLINE_DATA_DIR) + "/../bench/randomised_quick.yaml");
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("camera: ../data/cameras/msl_front.yaml", "camera: " + camera_file());
+  replace("scenes_per_look: 2", "scenes_per_look: 1");
+  replace("looks: [clean, noisy, hard, dim, sun]", "looks: [sun]");
+  replace("sizes: [320x200]", "sizes: [160x100]");
+  replace("tuning: [1000, 1011]", "tuning: [1000, 1000]");
+  replace("held_out: [5000, 5011]", "held_out: [5000, 5000]");
+  write_text("split.yaml", text);
+  const CliRun split = run("eval --suite " + path("split.yaml") + " --grey" + external + path("split_kept"));
+  ASSERT_EQ(split.exit_code, 0) << split.err;
+  EXPECT_NE(split.out.find(", on grey input"), std::string::npos) << split.out;
+  int images = 0;
+  for (const auto& entry : fs::directory_iterator(path("split_kept"))) {
+    EXPECT_EQ(io::read_image(entry.path().string()).format(), PixelFormat::grey8) << entry.path();
+    ++images;
+  }
+  EXPECT_EQ(images, 4);
 }
 
 // ---- fieldline localize ---------------------------------------------------------------------

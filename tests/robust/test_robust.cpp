@@ -351,6 +351,35 @@ TEST(Stripes, ABrighterBandOfTheCarpetIsNotALineButALineWithSubsampledChromaIs) 
   EXPECT_EQ(rows_of(detect(image, without)), (std::vector<int>{43, 81}));
 }
 
+TEST(Stripes, TheGreennessTestComparesWithTheGreenerSide) {
+  // A line on the edge of a sun band: the sunlit side below (70, 190, 70), greenness 120, the
+  // shaded side above (40, 110, 40), greenness 70, and paint mixed with sunlit grass between
+  // (120, 210, 120), greenness 90. It is a line: at most 1.05 x 120 + 4 = 130 against the greener
+  // side, although it is greener than the shaded side allows (1.05 x 70 + 4 = 77.5). With shade
+  // on both sides the same centre is a brighter band of the carpet, not a line.
+  const auto image_with = [](bool sunlit_below) {
+    Image image(200, 120, PixelFormat::rgb8);
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) {
+        std::uint8_t* p = image.row(y) + 3 * x;
+        const bool line = y >= 60 && y < 63, sunlit = sunlit_below && y >= 63;
+        p[0] = p[2] = line ? 120 : sunlit ? 70 : 40;
+        p[1] = line ? 210 : sunlit ? 190 : 110;
+      }
+    return image;
+  };
+  const RobustResult edge = detect(image_with(true));
+  ASSERT_EQ(edge.segments.size(), 1u);
+  EXPECT_NEAR(0.5 * (edge.segments[0].start.y + edge.segments[0].end.y), 61, 1.0);
+  EXPECT_GT(std::abs(edge.segments[0].end.x - edge.segments[0].start.x), 150);
+  const RobustResult shaded = detect(image_with(false));
+  EXPECT_TRUE(shaded.segments.empty());
+  bool not_white = false;
+  for (const RejectedCandidate& r : shaded.rejected)
+    not_white = not_white || (r.reason == RejectReason::not_white && std::abs(r.at.y - 61) < 1.5);
+  EXPECT_TRUE(not_white);
+}
+
 TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
   const auto paint = [](int x, int y) {
     return std::max(coverage(y, 40.0, 2.0), coverage(x, 0.6 * y + 70, 2.0));  // two crossing lines
