@@ -34,15 +34,21 @@ for target in "${targets[@]}"; do
   cp -n fuzz/corpus/"$target"/* "$corpus"/ 2>/dev/null || true
   echo "== $target: ${seconds}s${FUZZ_RUNS:+ or $FUZZ_RUNS runs}"
   # -timeout: one input may take at most FUZZ_TIMEOUT (10) s; -malloc_limit_mb: one allocation at most
-  # 2 GB; -rss_limit_mb: the process at most 8 GB; -max_len: 64 KiB. The RSS limit is far above the
+  # 2 GB; -rss_limit_mb: the process at most 8 GB; -max_len: 64 KiB (8 KiB for YAML, below). The RSS limit is far above the
   # allocation limit because libFuzzer purges ASan's allocator every second once RSS passes half the
   # RSS limit, and a long run's RSS grows past 1 GB (ASan's quarantine and size-class caches, not
   # live data): with the old 2 GB limit the purge and its page faults took most of the time, and
   # the YAML targets fell from about 3,400 to 300 runs/s (docs/RELIABILITY.md, "The allocator purge").
+  # The YAML targets' inputs are capped at 8 KiB: longer texts exercise yaml-cpp's scanner, not
+  # fieldline's readers (every key and value they read fits in far less; nesting is yaml-cpp's
+  # depth limit), and at 64 KiB their rate fell from about 4,000 to 850 runs/s as libFuzzer grew
+  # the inputs past 16 KiB, too slow for a 10-million run.
+  max_len=65536
+  case $target in fuzz_params_yaml | fuzz_camera_field_yaml) max_len=8192 ;; esac
   extra=()
   if [ -n "${FUZZ_RUNS:-}" ]; then extra+=(-runs="$FUZZ_RUNS"); fi
   if ! "$build"/fuzz/"$target" "$corpus" "${extra[@]}" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=8192 \
-       -malloc_limit_mb=2048 -max_len=65536 -artifact_prefix="$findings/" -print_final_stats=1 2> "$build/$target.log"; then
+       -malloc_limit_mb=2048 -max_len="$max_len" -artifact_prefix="$findings/" -print_final_stats=1 2> "$build/$target.log"; then
     status=1
     echo "   FINDING: see $build/$target.log and $findings/"
   fi
