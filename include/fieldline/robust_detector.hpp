@@ -94,6 +94,13 @@ struct StripeParams {
   /// cameras and JPEG subsample chroma, so a thin line's centre has the carpet's chroma at a
   /// higher luma; an added luma leaves G - max(R, B) as it was.)
   double white_greenness_ratio = 1.05;
+  /// And bands of light (colour input only): a stripe wider than light_band_width_fraction of the
+  /// width rule at its row whose contrast is below light_band_contrast_ratio of the frame's
+  /// upper-quartile stripe contrast. Sunlight through a window is a band of the carpet, brighter
+  /// and washed out to a light green as whitish as paint mixed with grass, but 0.3 m wide or more
+  /// and far fainter than paint; a line as wide as that is near and bright. 0: off.
+  double light_band_width_fraction = 0.6;
+  double light_band_contrast_ratio = 0.5;
   bool use_colour = true;
   int max_candidates = 4096;  ///< cap per frame
   /// Keep the rejected candidates with their reasons in RobustResult::rejected (debug figures,
@@ -163,6 +170,7 @@ enum class RejectReason : std::uint8_t {
   not_white,
   sides_not_green,
   not_on_a_line,  ///< a good stripe that no segment took
+  light_band,     ///< wide and faint for this frame: a band of light (StripeParams::light_band_*)
 };
 const char* reject_reason_name(RejectReason reason);
 
@@ -187,7 +195,8 @@ enum class RobustStage : std::uint8_t {
   carpet_statistics,  ///< the carpet's gradient noise (the adaptive trigger) and greenness
   read_rows,          ///< the other scan lines, those above the boundary skipped
   candidates,         ///< two-sided stripes and their tests
-  width_rule,         ///< without a camera model: stripes beyond the linear rule the frame's widths admit
+  width_rule,         ///< without a camera model: stripes beyond the linear rule the frame's widths admit;
+                      ///< then wide, faint stripes rejected as bands of light (colour input)
   directions,         ///< candidates' directions from their neighbours on the adjacent scan lines
   grouping,           ///< hypotheses, fits and splits at gaps: collinear pieces
   merging,            ///< pieces merged across gaps into the segments, by support

@@ -332,7 +332,7 @@ void bind_detectors(py::module_& m) {
       });
 
   py::list reasons;
-  for (int reason = 0; reason <= static_cast<int>(RejectReason::not_on_a_line); ++reason) {
+  for (int reason = 0; reason <= static_cast<int>(RejectReason::light_band); ++reason) {
     reasons.append(reject_reason_name(static_cast<RejectReason>(reason)));
   }
   m.attr("REJECT_REASONS") = py::tuple(reasons);

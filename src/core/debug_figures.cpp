@@ -117,6 +117,7 @@ Rgb reject_colour(RejectReason reason) {
     case RejectReason::not_white: return {255, 0, 255};
     case RejectReason::sides_not_green: return {0, 230, 230};
     case RejectReason::not_on_a_line: return {170, 170, 170};
+    case RejectReason::light_band: return {255, 230, 120};
   }
   return {0, 0, 0};
 }

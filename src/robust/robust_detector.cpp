@@ -22,6 +22,7 @@ const char* reject_reason_name(RejectReason reason) {
     case RejectReason::not_white: return "not_white";
     case RejectReason::sides_not_green: return "sides_not_green";
     case RejectReason::not_on_a_line: return "not_on_a_line";
+    case RejectReason::light_band: return "light_band";
   }
   return "unknown";
 }
@@ -310,6 +311,7 @@ struct RobustDetector::State {
   std::vector<RobustSegment> pieces_;
   robust::FieldFeatureStage features_;  // the features stage's buffers
   std::vector<LineCandidate> wide_;     // stripes beyond the width rule, for the frame's own rule
+  std::vector<int> contrast_scratch_;   // the candidates' contrasts, for the light-band test
   std::vector<robust::WidthSample> width_samples_;
   robust::NeighbourScratch neighbour_scratch_;
   robust::CarpetStats carpet_;
@@ -439,6 +441,7 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   // Bounded by max_candidates: reserved once, so that no frame allocates.
   wide_.reserve(static_cast<std::size_t>(params.stripes.max_candidates));
   width_samples_.reserve(2 * static_cast<std::size_t>(params.stripes.max_candidates));
+  contrast_scratch_.reserve(static_cast<std::size_t>(params.stripes.max_candidates));
   gradient_histogram_.resize(256);
   greenness_histogram_.resize(256);
 }
@@ -618,6 +621,12 @@ void RobustDetector::State::find_candidates(const ImageView& image, const Robust
 // Stage 6. The stripes wider than the linear rule that the frame's own widths admit.
 void RobustDetector::State::fit_width_rule(const ImageView& image, const RobustParams& params, RobustResult& result) {
   robust::admit_wide_stripes(wide_, image.height, params.stripes, width_samples_, result.candidates, result.rejected);
+  // Only with colour: the band's tell is its whitish colour between green sides, which grey input
+  // cannot check, and on grey omnidirectional frames the mirror's vignetting makes the outer
+  // lines as faint (two cnc-msl calibration images lose real rings to it).
+  if (carpet_.colour && params.stripes.use_colour) {
+    robust::reject_light_bands(image.height, params.stripes, contrast_scratch_, result.candidates, result.rejected);
+  }
 }
 
 // Stage 7. Candidates into collinear pieces (robust/line_grouping.cpp).

@@ -457,6 +457,30 @@ void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, cons
   }
 }
 
+void reject_light_bands(int height, const StripeParams& params, std::vector<int>& scratch,
+                        std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected) {
+  if (params.light_band_contrast_ratio <= 0 || candidates.size() < kLightBandMinCandidates) return;
+  // The frame's paint: its upper-quartile contrast (lines give many candidates each, a band of
+  // light or the carpet's texture give faint ones).
+  scratch.clear();
+  for (const LineCandidate& c : candidates) scratch.push_back(c.contrast);
+  const auto quartile = scratch.begin() + static_cast<std::ptrdiff_t>(3 * (scratch.size() - 1) / 4);
+  std::nth_element(scratch.begin(), quartile, scratch.end());
+  const double faint = params.light_band_contrast_ratio * *quartile;
+  const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
+  std::size_t kept = 0;
+  for (const LineCandidate& c : candidates) {
+    const int row = std::clamp(static_cast<int>(c.at.y), 0, height - 1);
+    const bool wide = c.width > params.light_band_width_fraction * max_stripe_width(params, row, height);
+    if (wide && c.contrast < faint) {
+      if (params.record_rejected && rejected.size() < cap) rejected.push_back({c.at, RejectReason::light_band});
+    } else {
+      candidates[kept++] = c;
+    }
+  }
+  candidates.resize(kept);
+}
+
 }  // namespace fieldline::robust
 
 namespace fieldline::robust {

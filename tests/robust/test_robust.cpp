@@ -380,6 +380,84 @@ TEST(Stripes, TheGreennessTestComparesWithTheGreenerSide) {
   EXPECT_TRUE(not_white);
 }
 
+TEST(Stripes, RejectLightBandsByHand) {
+  // Height 100, the linear rule 8 px at the top to 12 at the bottom: at row 50, 8 + 4 x 50 / 99 =
+  // 10.02 px, so "wide" is over 0.6 x 10.02 = 6.01 px. Contrasts: eight lines of 100 and four
+  // others; the upper quartile (index 3 x 11 / 4 = 8 of the twelve, sorted) is 100, so "faint" is
+  // under 0.5 x 100 = 50.
+  StripeParams params;
+  params.record_rejected = true;
+  std::vector<LineCandidate> candidates;
+  const auto add = [&](double width, int contrast) {
+    LineCandidate c;
+    c.at = {static_cast<double>(candidates.size()), 50.0};
+    c.width = width;
+    c.contrast = contrast;
+    candidates.push_back(c);
+  };
+  for (int i = 0; i < 4; ++i) add(3, 100);
+  add(8, 30);    // wide and faint: a band of light
+  add(8, 90);    // wide and bright: a near line
+  add(3, 20);    // narrow and faint: a far line
+  add(6.0, 49);  // faint, just under "wide"
+  add(8, 49);    // wide, just under "faint"
+  for (int i = 0; i < 3; ++i) add(3, 100);
+  std::vector<int> scratch;
+  scratch.reserve(candidates.size());
+  std::vector<RejectedCandidate> rejected;
+  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  std::vector<double> kept;
+  for (const LineCandidate& c : candidates) kept.push_back(c.at.x);
+  EXPECT_EQ(kept, (std::vector<double>{0, 1, 2, 3, 5, 6, 7, 9, 10, 11}));  // in their order
+  ASSERT_EQ(rejected.size(), 2u);
+  EXPECT_EQ(rejected[0].at.x, 4);
+  EXPECT_EQ(rejected[1].at.x, 8);
+  for (const RejectedCandidate& r : rejected) EXPECT_EQ(r.reason, RejectReason::light_band);
+  // Off, and with too few candidates for a quartile: nothing is rejected.
+  params.light_band_contrast_ratio = 0;
+  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  EXPECT_EQ(candidates.size(), 10u);
+  params.light_band_contrast_ratio = 0.5;
+  candidates.resize(robust::kLightBandMinCandidates - 1);
+  candidates[0].width = 8, candidates[0].contrast = 1;
+  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  EXPECT_EQ(candidates.size(), robust::kLightBandMinCandidates - 1);
+}
+
+TEST(Stripes, AWideFaintBandOfLightIsNotALineButABrightLineIs) {
+  // The carpet (40, 130, 45); rows 30..32 a line (230, 232, 228); rows 80..87 a band of sunlight,
+  // the carpet brighter and washed out (90, 150, 95): less green and less colourful than the
+  // carpet, so the colour tests take it for paint mixed with grass. The linear rule allows 12.5 px
+  // at row 84 (8 + 6.4 x 84 / 119), so 8 px is wide (over 7.5), and its contrast (about 50) is
+  // faint beside the line's (about 190).
+  Image image = field_image(200, 120, [](int, int y) { return y >= 30 && y < 33 ? 1.0 : 0.0; });
+  for (int y = 80; y < 88; ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      p[0] = 90, p[1] = 150, p[2] = 95;
+    }
+  const auto rows_of = [](const RobustResult& result) {
+    std::vector<int> rows;
+    for (const RobustSegment& s : result.segments)
+      rows.push_back(static_cast<int>(std::lround(0.5 * (s.start.y + s.end.y))));
+    std::sort(rows.begin(), rows.end());
+    return rows;
+  };
+  const RobustResult result = detect(image);
+  EXPECT_EQ(rows_of(result), std::vector<int>{31});
+  bool light_band = false;
+  for (const RejectedCandidate& r : result.rejected)
+    light_band = light_band || (r.reason == RejectReason::light_band && std::abs(r.at.y - 83.5) < 1.5);
+  EXPECT_TRUE(light_band);
+  RobustParams off;
+  off.stripes.light_band_contrast_ratio = 0;
+  EXPECT_EQ(rows_of(detect(image, off)), (std::vector<int>{31, 84}));
+  // Grey input has no test for it (its sides cannot be checked for green): the band stays.
+  Image grey;
+  to_grey(image.view(), grey);
+  EXPECT_EQ(rows_of(detect(grey)).size(), 2u);
+}
+
 TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
   const auto paint = [](int x, int y) {
     return std::max(coverage(y, 40.0, 2.0), coverage(x, 0.6 * y + 70, 2.0));  // two crossing lines
