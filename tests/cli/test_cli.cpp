@@ -39,6 +39,22 @@ class Cli : public test::CliTest {
   void write_truncated(const std::string& name, const std::vector<std::uint8_t>& bytes, std::size_t keep) const {
     write_bytes(name, std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(keep)));
   }
+  // bench/randomised_quick.yaml's distribution, made small: one scene per look of `looks`, 160x100,
+  // the test's camera, seeds 1000..1000 + last and 5000..5000 + last; written to `name`.
+  void write_small_randomised_suite(const std::string& name, const std::string& looks, int last) const {
+    std::string text = slurp(std::string(FIELDLINE_DATA_DIR) + "/../bench/randomised_quick.yaml");
+    const auto replace = [&](const std::string& from, const std::string& to) {
+      ASSERT_NE(text.find(from), std::string::npos) << from;
+      text.replace(text.find(from), from.size(), to);
+    };
+    replace("camera: ../data/cameras/msl_front.yaml", "camera: " + camera_file());
+    replace("scenes_per_look: 2", "scenes_per_look: 1");
+    replace("looks: [clean, noisy, hard, dim, sun]", "looks: [" + looks + "]");
+    replace("sizes: [320x200]", "sizes: [160x100]");
+    replace("tuning: [1000, 1011]", "tuning: [1000, " + std::to_string(1000 + last) + "]");
+    replace("held_out: [5000, 5011]", "held_out: [5000, " + std::to_string(5000 + last) + "]");
+    write_text(name, text);
+  }
 };
 
 TEST_F(Cli, JsonShapeForOneImage) {
@@ -695,18 +711,7 @@ TEST_F(Cli, SuiteGreyGivesTheDetectorGreyScenes) {
   EXPECT_NE(colour["detected_length_px"], grey["detected_length_px"]);
   // A suite with splits (the randomised suite's runner) converts its scenes too: one preset and
   // one randomised scene per split, all kept grey8.
-  std::string text = slurp(std::string(FIELDLINE_DATA_DIR) + "/../bench/randomised_quick.yaml");
-  const auto replace = [&](const std::string& from, const std::string& to) {
-    ASSERT_NE(text.find(from), std::string::npos) << from;
-    text.replace(text.find(from), from.size(), to);
-  };
-  replace("camera: ../data/cameras/msl_front.yaml", "camera: " + camera_file());
-  replace("scenes_per_look: 2", "scenes_per_look: 1");
-  replace("looks: [clean, noisy, hard, dim, sun]", "looks: [sun]");
-  replace("sizes: [320x200]", "sizes: [160x100]");
-  replace("tuning: [1000, 1011]", "tuning: [1000, 1000]");
-  replace("held_out: [5000, 5011]", "held_out: [5000, 5000]");
-  write_text("split.yaml", text);
+  write_small_randomised_suite("split.yaml", "sun", 0);
   const CliRun split = run("eval --suite " + path("split.yaml") + " --grey" + external + path("split_kept"));
   ASSERT_EQ(split.exit_code, 0) << split.err;
   EXPECT_NE(split.out.find(", on grey input"), std::string::npos) << split.out;
@@ -876,18 +881,7 @@ TEST_F(Cli, LocalizeBadInputsAreOneLineErrors) {
 // naming the detector, and the field features' table, CSV columns and JSON beside it; the same
 // table for any thread count.
 TEST_F(Cli, RandomisedSuiteReportsPerSplitAndIsTheSameForAnyThreadCount) {
-  std::string text = slurp(std::string(FIELDLINE_DATA_DIR) + "/../bench/randomised_quick.yaml");
-  const auto replace = [&](const std::string& from, const std::string& to) {
-    ASSERT_NE(text.find(from), std::string::npos) << from;
-    text.replace(text.find(from), from.size(), to);
-  };
-  replace("camera: ../data/cameras/msl_front.yaml", "camera: " + camera_file());
-  replace("scenes_per_look: 2", "scenes_per_look: 1");
-  replace("looks: [clean, noisy, hard, dim, sun]", "looks: [clean, hard]");
-  replace("sizes: [320x200]", "sizes: [160x100]");
-  replace("tuning: [1000, 1011]", "tuning: [1000, 1003]");
-  replace("held_out: [5000, 5011]", "held_out: [5000, 5003]");
-  write_text("random.yaml", text);
+  write_small_randomised_suite("random.yaml", "clean, hard", 3);
   const CliRun one = run("eval --suite " + path("random.yaml") + " -j 1 --quiet");
   const CliRun two = run("eval --suite " + path("random.yaml") + " -j 2 --quiet");
   ASSERT_EQ(one.exit_code, 0) << one.err;
@@ -935,8 +929,8 @@ TEST_F(Cli, RandomisedSuiteReportsPerSplitAndIsTheSameForAnyThreadCount) {
             "intersection_error_px,wrong_type,true_ellipses,detected_ellipses,ellipse_precision,ellipse_recall,"
             "centre_error_px,axis_error_px");
   // A split suite without its distribution is refused, naming the key.
-  replace("randomised:", "not_randomised:");
-  write_text("broken.yaml", text.substr(0, text.find("not_randomised:")));
+  const std::string text = slurp(path("random.yaml"));
+  write_text("broken.yaml", text.substr(0, text.find("\nrandomised:") + 1));
   expect_one_line_error("eval --suite " + path("broken.yaml"), 2, "randomised");
 }
 
