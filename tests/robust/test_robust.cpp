@@ -57,6 +57,22 @@ RobustResult detect(const Image& image, RobustParams params = {}) {
   return result;
 }
 
+// The rows of a result's segments (their midpoints' y, rounded), sorted.
+std::vector<int> segment_rows(const RobustResult& result) {
+  std::vector<int> rows;
+  for (const RobustSegment& s : result.segments)
+    rows.push_back(static_cast<int>(std::lround(0.5 * (s.start.y + s.end.y))));
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+// Whether a candidate within 1.5 px of row `y` was rejected for `reason`.
+bool rejected_near_row(const RobustResult& result, RejectReason reason, double y) {
+  for (const RejectedCandidate& r : result.rejected)
+    if (r.reason == reason && std::abs(r.at.y - y) < 1.5) return true;
+  return false;
+}
+
 TEST(Stripes, WidthAndSubPixelCentreOfAHorizontalLine) {
   // A 5 px line with its centre at y = 32.3, anti-aliased: the stripe's edges are the gradient
   // peaks, and its centre their midpoint.
@@ -330,21 +346,15 @@ TEST(Stripes, ABrighterBandOfTheCarpetIsNotALineButALineWithSubsampledChromaIs) 
       p[1] = band ? 188 : line ? 220 : 150;
     }
   const auto rows_of = [](const RobustResult& result) {
-    std::vector<int> rows;
     for (const RobustSegment& s : result.segments) {
       EXPECT_NEAR(s.start.y, s.end.y, 1.0);
       EXPECT_GT(std::abs(s.end.x - s.start.x), 150);
-      rows.push_back(static_cast<int>(std::lround(0.5 * (s.start.y + s.end.y))));
     }
-    std::sort(rows.begin(), rows.end());
-    return rows;
+    return segment_rows(result);
   };
   const RobustResult result = detect(image);
   EXPECT_EQ(rows_of(result), std::vector<int>{81});
-  bool not_white = false;
-  for (const RejectedCandidate& r : result.rejected)
-    not_white = not_white || (r.reason == RejectReason::not_white && std::abs(r.at.y - 42.5) < 1.5);
-  EXPECT_TRUE(not_white);
+  EXPECT_TRUE(rejected_near_row(result, RejectReason::not_white, 42.5));
   // Without the greenness test the band is a line too.
   RobustParams without;
   without.stripes.white_greenness_ratio = 10;
@@ -374,10 +384,7 @@ TEST(Stripes, TheGreennessTestComparesWithTheGreenerSide) {
   EXPECT_GT(std::abs(edge.segments[0].end.x - edge.segments[0].start.x), 150);
   const RobustResult shaded = detect(image_with(false));
   EXPECT_TRUE(shaded.segments.empty());
-  bool not_white = false;
-  for (const RejectedCandidate& r : shaded.rejected)
-    not_white = not_white || (r.reason == RejectReason::not_white && std::abs(r.at.y - 61) < 1.5);
-  EXPECT_TRUE(not_white);
+  EXPECT_TRUE(rejected_near_row(shaded, RejectReason::not_white, 61));
 }
 
 TEST(Stripes, RejectLightBandsByHand) {
@@ -436,26 +443,16 @@ TEST(Stripes, AWideFaintBandOfLightIsNotALineButABrightLineIs) {
       std::uint8_t* p = image.row(y) + 3 * x;
       p[0] = 90, p[1] = 150, p[2] = 95;
     }
-  const auto rows_of = [](const RobustResult& result) {
-    std::vector<int> rows;
-    for (const RobustSegment& s : result.segments)
-      rows.push_back(static_cast<int>(std::lround(0.5 * (s.start.y + s.end.y))));
-    std::sort(rows.begin(), rows.end());
-    return rows;
-  };
   const RobustResult result = detect(image);
-  EXPECT_EQ(rows_of(result), std::vector<int>{31});
-  bool light_band = false;
-  for (const RejectedCandidate& r : result.rejected)
-    light_band = light_band || (r.reason == RejectReason::light_band && std::abs(r.at.y - 83.5) < 1.5);
-  EXPECT_TRUE(light_band);
+  EXPECT_EQ(segment_rows(result), std::vector<int>{31});
+  EXPECT_TRUE(rejected_near_row(result, RejectReason::light_band, 83.5));
   RobustParams off;
   off.stripes.light_band_contrast_ratio = 0;
-  EXPECT_EQ(rows_of(detect(image, off)), (std::vector<int>{31, 84}));
+  EXPECT_EQ(segment_rows(detect(image, off)), (std::vector<int>{31, 84}));
   // Grey input has no test for it (its sides cannot be checked for green): the band stays.
   Image grey;
   to_grey(image.view(), grey);
-  EXPECT_EQ(rows_of(detect(grey)).size(), 2u);
+  EXPECT_EQ(segment_rows(detect(grey)).size(), 2u);
 }
 
 TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
