@@ -59,6 +59,7 @@ endif()
 if(TARGET fieldline_config)
 fieldline_test(test_config config/test_config.cpp)
 target_link_libraries(test_config PRIVATE fieldline_config)
+target_include_directories(test_config PRIVATE ${PROJECT_SOURCE_DIR}/src/config)  # yaml::one_line's cut
 target_compile_definitions(test_config PRIVATE FIELDLINE_CONFIG_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/config/data")
 fieldline_test(test_params_table config/test_params_table.cpp)
 target_link_libraries(test_params_table PRIVATE fieldline_config)

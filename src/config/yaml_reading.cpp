@@ -10,15 +10,23 @@
 namespace fieldline::config::yaml {
 
 std::string one_line(const std::string& value, std::size_t max_length) {
+  static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
   std::size_t kept = 0;
-  for (const char c : value) {
-    if (kept == max_length) {
-      out += "...";
-      break;
-    }
-    ++kept;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const char c = value[i];
     const auto byte = static_cast<unsigned char>(c);
+    // Characters are counted, not bytes: a cut never splits a UTF-8 sequence.
+    if ((byte & 0xC0) != 0x80) {
+      if (kept == max_length) {
+        out += "...";
+        break;
+      }
+      ++kept;
+    }
+    const auto next = [&](std::size_t k) {
+      return i + k < value.size() ? static_cast<unsigned char>(value[i + k]) : 0;
+    };
     if (c == '\n') {
       out += "\\n";
     } else if (c == '\t') {
@@ -26,10 +34,18 @@ std::string one_line(const std::string& value, std::size_t max_length) {
     } else if (c == '\r') {
       out += "\\r";
     } else if (byte < 0x20 || byte == 0x7F) {
-      static constexpr char kHex[] = "0123456789abcdef";
       out += "\\x";
       out += kHex[byte >> 4];
       out += kHex[byte & 0xF];
+    } else if (byte == 0xC2 && next(1) >= 0x80 && next(1) <= 0x9F) {
+      // UTF-8's C1 controls, NEL (U+0085) among them, which some viewers break lines at.
+      out += "\\u00";
+      out += kHex[next(1) >> 4];
+      out += kHex[next(1) & 0xF];
+      ++i;
+    } else if (byte == 0xE2 && next(1) == 0x80 && (next(2) == 0xA8 || next(2) == 0xA9)) {
+      out += next(2) == 0xA8 ? "\\u2028" : "\\u2029";  // Unicode's line and paragraph separators
+      i += 2;
     } else {
       out += c;
     }

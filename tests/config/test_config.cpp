@@ -15,6 +15,7 @@
 #include "fieldline/config/sequence_files.hpp"
 #include "fieldline/config/truth_json.hpp"
 #include "fieldline/truth/renderer.hpp"
+#include "yaml_reading.hpp"  // src/config: yaml::one_line
 
 namespace fieldline {
 namespace {
@@ -144,6 +145,26 @@ TEST_F(ConfigFiles, AReferencedFileNameWithANewlineGivesAOneLineMessage) {
   EXPECT_NE(message.find("bad\\nname.yaml"), std::string::npos) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   EXPECT_EQ(std::string(config::ConfigError("a\tb\x01").what()), "a\\tb\\x01");
+}
+
+TEST(ConfigError, UnicodeLineBreaksAreEscapedAndACutKeepsWholeCharacters) {
+  // NEL (U+0085) and the line and paragraph separators (U+2028, U+2029) end a line in some log
+  // viewers; the other C1 controls are escaped with them. A backslash is kept, so escaping an
+  // escaped message again changes nothing.
+  const std::string breaks =
+      "a\xC2\x85"
+      "b\xE2\x80\xA8"
+      "c\xE2\x80\xA9"
+      "d\xC2\x9B"
+      "e";
+  const std::string escaped = config::ConfigError(breaks).what();
+  EXPECT_EQ(escaped, "a\\u0085b\\u2028c\\u2029d\\u009be");
+  EXPECT_EQ(std::string(config::ConfigError(escaped).what()), escaped);
+  // Other multi-byte characters pass: a no-break space (C2 A0), an en dash (E2 80 93).
+  EXPECT_EQ(std::string(config::ConfigError("x\xC2\xA0y\xE2\x80\x93z").what()), "x\xC2\xA0y\xE2\x80\x93z");
+  // A cut at three characters counts "\xC3\xA9" (e acute) as one and never splits it.
+  EXPECT_EQ(config::yaml::one_line("\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9", 3), "\xC3\xA9\xC3\xA9\xC3\xA9...");
+  EXPECT_EQ(config::without_control_characters("C:\\dir\\n.yaml"), "C:\\dir\\n.yaml");
 }
 
 TEST_F(ConfigFiles, TunedParamsYamlRoundTripsThroughTheLibrary) {
