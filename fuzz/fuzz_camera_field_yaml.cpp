@@ -21,7 +21,7 @@ namespace {
 using namespace fieldline;
 
 void refused(const config::ConfigError& error) {
-  if (std::string(error.what()).find('\n') != std::string::npos) std::abort();  // one line
+  fuzz::expect_one_line_message("camera or field loader", error.what());
 }
 
 // `load(...)`, where a ConfigError is a refusal (one line) and any other exception a finding.

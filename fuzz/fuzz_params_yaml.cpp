@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     config::apply_yaml_config(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml", config);
   } catch (const config::ConfigError& error) {
     // Exit 2 in the command; its message must be one line.
-    if (std::string(error.what()).find('\n') != std::string::npos) std::abort();
+    fuzz::expect_one_line_message("apply_yaml_config", error.what());
     return 0;
   } catch (const std::exception& error) {
     fuzz::unexpected("apply_yaml_config", error);

@@ -20,6 +20,26 @@ namespace fieldline::fuzz {
   std::abort();
 }
 
+// A ConfigError's message must be one line whatever the input held: no control byte, none of
+// UTF-8's C1 controls or line and paragraph separators (U+0085, U+2028, U+2029), and, since every
+// value in it was cut to a few hundred characters, no more than kMaxMessageBytes.
+constexpr std::size_t kMaxMessageBytes = 4096;
+inline void expect_one_line_message(const char* target, const char* message) {
+  const std::string text(message);
+  bool one_line = text.size() <= kMaxMessageBytes;
+  for (std::size_t i = 0; one_line && i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const auto next = [&](std::size_t k) { return i + k < text.size() ? static_cast<unsigned char>(text[i + k]) : 0; };
+    if (byte < 0x20 || byte == 0x7F) one_line = false;
+    if (byte == 0xC2 && next(1) >= 0x80 && next(1) <= 0x9F) one_line = false;
+    if (byte == 0xE2 && next(1) == 0x80 && (next(2) == 0xA8 || next(2) == 0xA9)) one_line = false;
+  }
+  if (!one_line) {
+    std::fprintf(stderr, "%s: a refusal's message is not one line (%zu bytes)\n", target, text.size());
+    std::abort();
+  }
+}
+
 // FNV-1a of the input: a deterministic choice per input (the same input takes the same path).
 inline std::uint64_t hash(const std::uint8_t* data, std::size_t size) {
   std::uint64_t h = 1469598103934665603ull;

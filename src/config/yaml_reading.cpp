@@ -9,24 +9,48 @@
 
 namespace fieldline::config::yaml {
 
+namespace {
+
+// The length of the well-formed UTF-8 sequence at value[i] (RFC 3629: no overlong forms, no
+// surrogates, nothing past U+10FFFF), or 0 if the byte there does not start one.
+std::size_t utf8_sequence_length(const std::string& value, std::size_t i) {
+  const auto at = [&](std::size_t k) {
+    return i + k < value.size() ? int{static_cast<unsigned char>(value[i + k])} : 0;
+  };
+  const auto continues = [&](std::size_t k, int low = 0x80, int high = 0xBF) { return at(k) >= low && at(k) <= high; };
+  const int lead = at(0);
+  if (lead >= 0xC2 && lead <= 0xDF) return continues(1) ? 2 : 0;
+  if (lead >= 0xE0 && lead <= 0xEF) {
+    const bool second = lead == 0xE0 ? continues(1, 0xA0) : lead == 0xED ? continues(1, 0x80, 0x9F) : continues(1);
+    return second && continues(2) ? 3 : 0;
+  }
+  if (lead >= 0xF0 && lead <= 0xF4) {
+    const bool second = lead == 0xF0 ? continues(1, 0x90) : lead == 0xF4 ? continues(1, 0x80, 0x8F) : continues(1);
+    return second && continues(2) && continues(3) ? 4 : 0;
+  }
+  return 0;
+}
+
+}  // namespace
+
 std::string one_line(const std::string& value, std::size_t max_length) {
   static constexpr char kHex[] = "0123456789abcdef";
+  const auto escape = [&](std::string& out, const char* prefix, unsigned char byte) {
+    out += prefix;
+    out += kHex[byte >> 4];
+    out += kHex[byte & 0xF];
+  };
   std::string out;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < value.size(); ++i) {
+    // Characters are counted, not bytes: a cut never splits a UTF-8 sequence.
+    if (kept == max_length) {
+      out += "...";
+      break;
+    }
+    ++kept;
     const char c = value[i];
     const auto byte = static_cast<unsigned char>(c);
-    // Characters are counted, not bytes: a cut never splits a UTF-8 sequence.
-    if ((byte & 0xC0) != 0x80) {
-      if (kept == max_length) {
-        out += "...";
-        break;
-      }
-      ++kept;
-    }
-    const auto next = [&](std::size_t k) {
-      return i + k < value.size() ? static_cast<unsigned char>(value[i + k]) : 0;
-    };
     if (c == '\n') {
       out += "\\n";
     } else if (c == '\t') {
@@ -34,20 +58,21 @@ std::string one_line(const std::string& value, std::size_t max_length) {
     } else if (c == '\r') {
       out += "\\r";
     } else if (byte < 0x20 || byte == 0x7F) {
-      out += "\\x";
-      out += kHex[byte >> 4];
-      out += kHex[byte & 0xF];
-    } else if (byte == 0xC2 && next(1) >= 0x80 && next(1) <= 0x9F) {
-      // UTF-8's C1 controls, NEL (U+0085) among them, which some viewers break lines at.
-      out += "\\u00";
-      out += kHex[next(1) >> 4];
-      out += kHex[next(1) & 0xF];
-      ++i;
-    } else if (byte == 0xE2 && next(1) == 0x80 && (next(2) == 0xA8 || next(2) == 0xA9)) {
-      out += next(2) == 0xA8 ? "\\u2028" : "\\u2029";  // Unicode's line and paragraph separators
-      i += 2;
-    } else {
+      escape(out, "\\x", byte);
+    } else if (byte < 0x80) {
       out += c;
+    } else if (const std::size_t length = utf8_sequence_length(value, i); length == 0) {
+      escape(out, "\\x", byte);  // not UTF-8 (a Latin-1 file name's NEL, 0x85, among others)
+    } else {
+      const auto second = static_cast<unsigned char>(value[i + 1]);
+      if (byte == 0xC2 && second <= 0x9F) {
+        escape(out, "\\u00", second);  // UTF-8's C1 controls, NEL (U+0085) among them
+      } else if (byte == 0xE2 && second == 0x80 && (value[i + 2] == '\xA8' || value[i + 2] == '\xA9')) {
+        out += value[i + 2] == '\xA8' ? "\\u2028" : "\\u2029";  // Unicode's line and paragraph separators
+      } else {
+        out.append(value, i, length);
+      }
+      i += length - 1;
     }
   }
   return out;

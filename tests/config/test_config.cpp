@@ -147,7 +147,7 @@ TEST_F(ConfigFiles, AReferencedFileNameWithANewlineGivesAOneLineMessage) {
   EXPECT_EQ(std::string(config::ConfigError("a\tb\x01").what()), "a\\tb\\x01");
 }
 
-TEST(ConfigError, UnicodeLineBreaksAreEscapedAndACutKeepsWholeCharacters) {
+TEST(ConfigError, UnicodeLineBreaksAndBytesThatAreNotUtf8AreEscapedAndACutKeepsWholeCharacters) {
   // NEL (U+0085) and the line and paragraph separators (U+2028, U+2029) end a line in some log
   // viewers; the other C1 controls are escaped with them. A backslash is kept, so escaping an
   // escaped message again changes nothing.
@@ -165,6 +165,17 @@ TEST(ConfigError, UnicodeLineBreaksAreEscapedAndACutKeepsWholeCharacters) {
   // A cut at three characters counts "\xC3\xA9" (e acute) as one and never splits it.
   EXPECT_EQ(config::yaml::one_line("\xC3\xA9\xC3\xA9\xC3\xA9\xC3\xA9", 3), "\xC3\xA9\xC3\xA9\xC3\xA9...");
   EXPECT_EQ(config::without_control_characters("C:\\dir\\n.yaml"), "C:\\dir\\n.yaml");
+  // Bytes that are not UTF-8 are escaped and counted one by one: a Latin-1 NEL, a lone
+  // continuation byte, a cut sequence, an overlong form, a surrogate. So a cap holds for any bytes.
+  EXPECT_EQ(std::string(config::ConfigError("a\x85"
+                                            "b\x80"
+                                            "c\xC3"
+                                            "d\xC0\xAF"
+                                            "e\xED\xA0\x80")
+                            .what()),
+            "a\\x85b\\x80c\\xc3d\\xc0\\xafe\\xed\\xa0\\x80");
+  EXPECT_EQ(config::yaml::one_line(std::string(8192, '\x80'), 3), "\\x80\\x80\\x80...");
+  EXPECT_EQ(config::yaml::one_line("\xF0\x9F\x99\x82!", 1), "\xF0\x9F\x99\x82...");  // a four-byte character
 }
 
 TEST_F(ConfigFiles, TunedParamsYamlRoundTripsThroughTheLibrary) {
