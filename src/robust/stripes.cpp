@@ -398,6 +398,8 @@ namespace {
 // (narrower), and the rule must admit the wider.
 constexpr std::size_t kWidthFitMinSamples = 3;
 constexpr double kWidthFitQuantile = 0.75;
+// The quantile of the stripes' contrasts that the light-band test takes for the frame's paint.
+constexpr double kLightBandPaintQuantile = 0.75;
 
 template <std::size_t N>
 double median_of(std::array<double, N>& values, std::size_t count) {
@@ -464,7 +466,8 @@ void reject_light_bands(int height, const StripeParams& params, std::vector<int>
   // light or the carpet's texture give faint ones).
   scratch.clear();
   for (const LineCandidate& c : candidates) scratch.push_back(c.contrast);
-  const auto quartile = scratch.begin() + static_cast<std::ptrdiff_t>(3 * (scratch.size() - 1) / 4);
+  const auto quartile =
+      scratch.begin() + static_cast<std::ptrdiff_t>(kLightBandPaintQuantile * static_cast<double>(scratch.size() - 1));
   std::nth_element(scratch.begin(), quartile, scratch.end());
   const double faint = params.light_band_contrast_ratio * *quartile;
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);

@@ -420,10 +420,14 @@ TEST(Stripes, RejectLightBandsByHand) {
   EXPECT_EQ(rejected[0].at.x, 4);
   EXPECT_EQ(rejected[1].at.x, 8);
   for (const RejectedCandidate& r : rejected) EXPECT_EQ(r.reason, RejectReason::light_band);
-  // Off, and with too few candidates for a quartile: nothing is rejected.
+  // Off, and with too few candidates for a quartile: nothing is rejected. The band of light goes
+  // back in first, so that "off" has something to keep.
+  candidates.push_back(candidates[0]);
+  candidates.back().at.x = 4, candidates.back().width = 8, candidates.back().contrast = 30;
   params.light_band_contrast_ratio = 0;
   robust::reject_light_bands(100, params, scratch, candidates, rejected);
-  EXPECT_EQ(candidates.size(), 10u);
+  EXPECT_EQ(candidates.size(), 11u);
+  EXPECT_EQ(rejected.size(), 2u);
   params.light_band_contrast_ratio = 0.5;
   candidates.resize(robust::kLightBandMinCandidates - 1);
   candidates[0].width = 8, candidates[0].contrast = 1;
