@@ -119,6 +119,33 @@ void robust_frames(benchmark::State& state, bool cold_cache) {
 void BM_RobustFrameColour(benchmark::State& state) { robust_frames(state, false); }
 void BM_RobustFrameColourColdCache(benchmark::State& state) { robust_frames(state, true); }
 
+// The memory floor of a cold frame: one byte of every cache line of the colour frame read, rows
+// bottom to top with the rows four ahead prefetched, as robust mode's column read does (it touches
+// every line of a row: 64 columns of 3 bytes over 640 px). After the same flush as
+// BM_RobustFrameColourColdCache, so `stage_read_columns_us` there compares with `median_us` here.
+void BM_TouchFrameColdCache(benchmark::State& state) {
+  const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  std::vector<std::uint8_t> flush(64u << 20, 1);
+  unsigned sum = 0;
+  run_frames(
+      state, inputs.size(),
+      [&](std::size_t i) {
+        const ImageView view = inputs[i]->colour.view();
+        const std::ptrdiff_t row_bytes = static_cast<std::ptrdiff_t>(view.width) * 3;
+        for (int y = view.height - 1; y >= 0; --y) {
+          if (y >= 4) {
+            for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(view.row(y - 4) + b);
+          }
+          for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) sum += view.row(y)[b];
+        }
+        benchmark::DoNotOptimize(sum);
+      },
+      [&](std::size_t) {
+        for (std::size_t b = 0; b < flush.size(); b += 64) ++flush[b];
+        benchmark::DoNotOptimize(flush.data());
+      });
+}
+
 // Robust mode on the same frames as NAO robots deliver them: YUYV (converted before timing).
 void BM_RobustFrameYuyv(benchmark::State& state) {
   const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
@@ -401,6 +428,7 @@ BENCHMARK(BM_PaperFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColourColdCache)->Apply(sizes)->Unit(benchmark::kMicrosecond)->Iterations(600);
+BENCHMARK(BM_TouchFrameColdCache)->Apply(sizes)->Unit(benchmark::kMicrosecond)->Iterations(600);
 BENCHMARK(BM_RobustFrameYuyv)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFormat_rgb8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFormat_bgr8)->Apply(sizes)->Unit(benchmark::kMicrosecond);
