@@ -53,12 +53,11 @@ grouping: {distance_px: 100, width_factor: 10, angle_deg: 90, min_support: 2, ma
            merge_angle_deg: 90, merge_distance_px: 1e5, merge_gap_px: 1e5}
 YAML
 
-# The caps as the library states them (the top of each validated range).
 # The caps as the library states them: the top of each validated range, read from the message
 # that an out-of-range value (0) gives.
 cap() {  # mode, section, key
   printf 'mode: %s\n%s: {%s: 0}\n' "$1" "$2" "$3" > "$work/probe.yaml"
-  "$exe" config --config "$work/probe.yaml" 2>&1 | grep -o "$3 must be in [0-9]*\.\.[0-9]*" | grep -o '[0-9]*$' || true
+  "$exe" config --config "$work/probe.yaml" 2>&1 | grep -o "$3 must be in [0-9]*\.\.[0-9]*," | grep -o '[0-9]*,$' | tr -d , || true
 }
 maxc=$(cap robust stripes max_candidates)
 maxh=$(cap robust grouping max_hypotheses)
@@ -66,6 +65,13 @@ maxs=$(cap robust grouping max_segments)
 maxr=$(cap paper detection_lines ray_count)
 maxp=$(cap paper collinearity max_search_points)
 minc=$(printf 'mode: paper\nselection_grid: {cell_size: 0}\n' > "$work/probe.yaml"; "$exe" config --config "$work/probe.yaml" 2>&1 | grep -o 'cell_size must be in [0-9]*' | grep -o '[0-9]*$' || true)
+# A cap that cannot be read (a changed message) must stop the run, not measure a smaller one.
+for value in "$maxc" "$maxh" "$maxs" "$maxr" "$maxp" "$minc"; do
+  if ! [[ "$value" =~ ^[0-9]+$ ]]; then
+    echo "worst_case: cannot read a cap from fieldline config's range messages (got '$value')" >&2
+    exit 1
+  fi
+done
 for f in robust_caps.yaml robust_caps_radial.yaml; do
   sed -i "s/MAXC/$maxc/; s/MAXS/$maxs/; s/MAXH/$maxh/; s/RAYS/$maxr/" "$work/$f"
 done

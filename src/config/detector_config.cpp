@@ -1,5 +1,6 @@
 #include "fieldline/config/detector_config.hpp"
 
+#include "../core/param_ranges.hpp"
 #include "fieldline/params_table.hpp"
 #include "yaml_reading.hpp"
 
@@ -18,19 +19,9 @@ namespace {
 using yaml::fail;
 using yaml::for_each_key;
 
-// A number in the fewest digits that read back to exactly the same double: 20, 0.5, 1e+09,
-// 500000002.5 (the printed configuration must reproduce the run).
-std::string number_text(double value) {
-  std::string text;
-  for (int precision = 6; precision <= 17; ++precision) {
-    std::ostringstream out;
-    out.precision(precision);
-    out << value;
-    text = out.str();
-    if (std::strtod(text.c_str(), nullptr) == value) break;
-  }
-  return text;
-}
+// A number in the fewest digits that read back to exactly the same double (the printed
+// configuration must reproduce the run): the one text of numbers in every range message.
+std::string number_text(double value) { return detail::param_number_text(value); }
 
 // Reads `value` into the table's field `section.key` of `params`; false when there is no such field.
 template <typename Params>

@@ -3,6 +3,7 @@
 // with one message shape for all of them.
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -12,11 +13,18 @@
 
 namespace fieldline::detail {
 
-/// A number as a user would write it: 20, 0.5, 1e+09, nan.
+/// A number as a user would write it, in the fewest digits that read back to exactly the same
+/// double: 20, 0.5, 1e+09, 1048576 (not 1.04858e+06: a range's end must be the real one), nan.
 inline std::string param_number_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
+  std::string text;
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::ostringstream out;
+    out.precision(precision);
+    out << value;
+    text = out.str();
+    if (std::strtod(text.c_str(), nullptr) == value) break;
+  }
+  return text;
 }
 
 /// "0..255", or "(0, 1]" for a range open at its lower end.

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -179,13 +178,6 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 
-// A value as a user wrote it: 20, 0.5, nan (not 20.000000).
-std::string num(double v) {
-  std::ostringstream text;
-  text << v;
-  return text.str();
-}
-
 using Clock = detail::StageClock;
 using detail::microseconds;
 
@@ -235,8 +227,9 @@ void validate(const RobustParams& p) {
   detail::check_param_ranges(p.features);
   // What a range cannot say.
   const StripeParams& s = p.stripes;
-  require(s.trigger_max >= s.trigger_min,
-          "stripes.trigger_max must be at least trigger_min (" + num(s.trigger_min) + "), got " + num(s.trigger_max));
+  require(s.trigger_max >= s.trigger_min, "stripes.trigger_max must be at least trigger_min (" +
+                                              detail::param_number_text(s.trigger_min) + "), got " +
+                                              detail::param_number_text(s.trigger_max));
   for (float w : s.max_width_by_row) {
     require(std::isfinite(w) && w >= 1 && w <= 4096, "stripes.max_width_by_row entries must be in 1..4096 px");
   }

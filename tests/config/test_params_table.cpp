@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -89,7 +92,20 @@ void expect_every_range_checked() {
       }
     });
     if (!numeric) continue;
-    EXPECT_NE(message_of(params).find(name + " must be in"), std::string::npos) << name << ": " << message_of(params);
+    const std::string message = message_of(params);
+    EXPECT_NE(message.find(name + " must be in"), std::string::npos) << name << ": " << message;
+    // The message's range reads back to the table's ends exactly (1048576, not 1.04858e+06).
+    double min = std::nan(""), max = std::nan("");
+    with_row(params, row, [&](const ParamInfo& info, auto&) { min = info.min, max = info.max; });
+    const std::size_t in = message.find(" must be in ");
+    if (in != std::string::npos) {
+      const char* text = message.c_str() + in + std::strlen(" must be in ");
+      if (*text == '(') ++text;  // "(min, max]"
+      char* end = nullptr;
+      EXPECT_EQ(std::strtod(text, &end), min) << message;
+      while (*end == '.' || *end == ',' || *end == ' ') ++end;
+      EXPECT_EQ(std::strtod(end, nullptr), max) << message;
+    }
     // Both ends of the range are accepted (trigger_max may not be below trigger_min).
     for (const bool at_max : {false, true}) {
       Params edge;
@@ -121,6 +137,17 @@ void for_each_param(P& p, Visit&& visit) {
 
 TEST(ParamsTable, ValidateChecksEveryRobustRowAgainstItsRange) { expect_every_range_checked<RobustParams>(); }
 TEST(ParamsTable, ValidateChecksEveryPaperRowAgainstItsRange) { expect_every_range_checked<PaperWithStripes>(); }
+
+TEST(ParamsTable, ALargeCapIsPrintedInFull) {
+  // Six significant digits made it "1..1.04858e+06", and scripts/worst_case.sh, which reads the
+  // caps from this message, ran robust mode with max_candidates 1.
+  RobustParams params;
+  params.stripes.max_candidates = 0;
+  EXPECT_EQ(message_of(params), "stripes.max_candidates must be in 1..1048576, got 0");
+  params = RobustParams{};
+  params.stripes.max_width_top = 0.1234567;
+  EXPECT_EQ(message_of(params), "stripes.max_width_top must be in 1..4096, got 0.1234567");
+}
 
 TEST(ParamsTable, TheBoxRadiusCapInTheMessageIsTheOneChecked) {
   RobustParams params;
