@@ -82,7 +82,9 @@ run() {  # label, then detect's arguments
   for image in "${images[@]}"; do
     local list=()
     for ((i = 0; i < frames + 1; ++i)); do list+=("$image"); done
-    /usr/bin/time -f "%M" -o "$work/rss" "$exe" detect "$@" "${list[@]}" > "$work/out.jsonl"
+    # One worker (-j 1): one detector, so only the first frame builds the tables (with a detector
+    # per core, each worker's first frame would count as steady).
+    /usr/bin/time -f "%M" -o "$work/rss" "$exe" detect -j 1 "$@" "${list[@]}" > "$work/out.jsonl"
     python3 - "$label" "$(basename "$image")" "$(cat "$work/rss")" "$work/out.jsonl" <<'PY'
 import json, sys
 label, image, rss_kb, path = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
