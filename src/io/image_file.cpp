@@ -5,7 +5,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 
 namespace fieldline::io {
 
@@ -43,8 +42,12 @@ std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
   if (static_cast<long long>(info.st_size) > kMaxFileBytes) throw ImageFileError("file is larger than 512 MiB");
   std::ifstream file(path, std::ios::binary);
   if (!file) throw ImageFileError(std::string("cannot open: ") + std::strerror(errno));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  // Read into a buffer of the file's size: growing a vector as the bytes come would hold up to
+  // twice the file at once. A file that shrank since stat() gives what it still holds.
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(info.st_size));
+  file.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (file.bad()) throw ImageFileError("read error");
+  bytes.resize(static_cast<std::size_t>(file.gcount()));
   return bytes;
 }
 

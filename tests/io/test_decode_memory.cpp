@@ -1,0 +1,202 @@
+// Issue 13's memory bound: decoding an image file allocates at most 4x its decoded size, and
+// reading it from a path at most its own size on top (the file is held once). Every
+// allocation of the process is counted here, libpng's and TurboJPEG's own (C malloc) included: the
+// test binary interposes malloc and its relatives over glibc's (__libc_malloc and the like), which
+// the shared libraries' calls resolve to, and keeps the live and peak bytes.
+
+#include <gtest/gtest.h>
+
+#include <malloc.h>
+#include <turbojpeg.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "fieldline/io/image_file.hpp"
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FIELDLINE_TEST_SANITIZED 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define FIELDLINE_TEST_SANITIZED 1
+#endif
+
+#ifdef FIELDLINE_TEST_SANITIZED
+// AddressSanitizer replaces malloc itself, so the sanitizer build has nothing to count.
+TEST(DecodeMemory, EveryReaderAllocatesAtMostFourTimesTheDecodedSize) {
+  GTEST_SKIP() << "AddressSanitizer replaces malloc; the allocation count needs glibc's";
+}
+#else
+
+namespace {
+std::atomic<long long> live_bytes{0}, peak_bytes{0};
+
+void noted(void* p) {
+  if (p == nullptr) return;
+  const long long now = live_bytes += static_cast<long long>(malloc_usable_size(p));
+  long long peak = peak_bytes.load();
+  while (now > peak && !peak_bytes.compare_exchange_weak(peak, now)) {
+  }
+}
+void forgotten(void* p) {
+  if (p != nullptr) live_bytes -= static_cast<long long>(malloc_usable_size(p));
+}
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) noexcept {
+  void* p = __libc_malloc(size);
+  noted(p);
+  return p;
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  void* p = __libc_calloc(count, size);
+  noted(p);
+  return p;
+}
+void* realloc(void* old, std::size_t size) noexcept {
+  const long long before = old ? static_cast<long long>(malloc_usable_size(old)) : 0;
+  void* p = __libc_realloc(old, size);
+  if (p != nullptr || size == 0) live_bytes -= before;  // moved or freed; on failure the old block stays
+  noted(p);
+  return p;
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  void* p = __libc_memalign(alignment, size);
+  noted(p);
+  return p;
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept { return memalign(alignment, size); }
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  noted(p);
+  *out = p;
+  return 0;
+}
+void free(void* p) noexcept {
+  forgotten(p);
+  __libc_free(p);
+}
+}  // extern "C"
+
+namespace fieldline::io {
+namespace {
+
+constexpr double kMaxAllocationPerDecodedByte = 4.0;  // issue 13's bound
+
+// Pixels that do not compress to nothing (PNG and JPEG work as on a real frame).
+Image pattern(int width, int height, PixelFormat format) {
+  Image image(width, height, format);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width * bytes_per_pixel(format); ++x)
+      image.row(y)[x] = static_cast<std::uint8_t>(x * 7 + y * 13 + (x * y) % 11);
+  return image;
+}
+
+// The most bytes live at once while `read` runs, above those live before it.
+template <typename Read>
+long long peak_allocation(Read read) {
+  const long long before = live_bytes.load();
+  peak_bytes = before;
+  read();
+  return peak_bytes.load() - before;
+}
+
+std::string write_file(const std::string& name, const std::vector<std::uint8_t>& bytes) {
+  const std::string path = (std::filesystem::temp_directory_path() / ("fieldline_decode_memory_" + name)).string();
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+std::vector<std::uint8_t> ascii_pnm(const Image& image) {
+  // Every sample as "255 ": the longest an 8-bit ASCII PNM can be, four bytes per sample.
+  const int channels = image.format() == PixelFormat::grey8 ? 1 : 3;
+  std::string text = std::string(channels == 1 ? "P2" : "P3") + "\n" + std::to_string(image.width()) + " " +
+                     std::to_string(image.height()) + "\n255\n";
+  for (int y = 0; y < image.height(); ++y)
+    for (int i = 0; i < image.width() * channels; ++i) text += "255 ";
+  return {text.begin(), text.end()};
+}
+
+std::vector<std::uint8_t> progressive_jpeg(const Image& image) {
+  tjhandle handle = tjInitCompress();
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  const int status = tjCompress2(handle, image.data(), image.width(), static_cast<int>(image.stride()), image.height(),
+                                 TJPF_RGB, &out, &size, TJSAMP_420, 90, TJFLAG_PROGRESSIVE);
+  std::vector<std::uint8_t> bytes;
+  if (status == 0) bytes.assign(out, out + size);
+  tjFree(out);
+  tjDestroy(handle);
+  return bytes;
+}
+
+TEST(DecodeMemory, EveryReaderAllocatesAtMostFourTimesTheDecodedSize) {
+  const Image grey = pattern(1024, 768, PixelFormat::grey8);
+  const Image colour = pattern(1024, 768, PixelFormat::rgb8);
+  struct Case {
+    const char* name;
+    std::vector<std::uint8_t> bytes;
+    std::size_t decoded;
+  };
+  const std::size_t grey_bytes = 1024u * 768u, colour_bytes = 3u * grey_bytes;
+  const std::vector<Case> cases = {
+      {"grey.png", encode_png(grey.view()), grey_bytes},
+      {"colour.png", encode_png(colour.view()), colour_bytes},
+      {"colour.jpg", encode_jpeg(colour.view(), 90), colour_bytes},
+      {"progressive.jpg", progressive_jpeg(colour), colour_bytes},
+      {"grey.pgm", encode_pnm(grey.view()), grey_bytes},
+      {"colour.ppm", encode_pnm(colour.view()), colour_bytes},
+      {"grey_ascii.pgm", ascii_pnm(grey), grey_bytes},
+      {"colour_ascii.ppm", ascii_pnm(colour), colour_bytes},
+  };
+  // The counter sees allocations at all (a malloc that bypassed it would make every bound pass).
+  EXPECT_GE(peak_allocation([] {
+              std::vector<std::uint8_t> buffer(1 << 20);
+              asm volatile("" : : "r"(buffer.data()) : "memory");
+            }),
+            1 << 20);
+  for (const Case& c : cases) {
+    ASSERT_FALSE(c.bytes.empty()) << c.name;
+    const std::string path = write_file(c.name, c.bytes);
+    // From memory (the file's bytes are the caller's) and from the file (its bytes are read first).
+    int width = 0;
+    const long long from_memory =
+        peak_allocation([&] { width = decode_image(c.bytes.data(), c.bytes.size()).width(); });
+    const long long from_file = peak_allocation([&] { width += read_image(path).width(); });
+    std::filesystem::remove(path);
+    EXPECT_EQ(width, 2048) << c.name;
+    const double memory_ratio = static_cast<double>(from_memory) / static_cast<double>(c.decoded);
+    const double file_ratio = static_cast<double>(from_file) / static_cast<double>(c.decoded);
+    std::printf("%-18s file %8zu B: decode_image %.2f x, read_image %.2f x the decoded size\n", c.name, c.bytes.size(),
+                memory_ratio, file_ratio);
+    EXPECT_GE(memory_ratio, 1.0) << c.name;  // the image itself is counted
+    EXPECT_LE(memory_ratio, kMaxAllocationPerDecodedByte) << c.name;
+    // From a file, its bytes come on top: an ASCII PNM holds up to four bytes per sample (and any
+    // amount of whitespace), so the file's own size is the part no reader that holds it can avoid.
+    const double file_share = static_cast<double>(c.bytes.size()) / static_cast<double>(c.decoded);
+    EXPECT_LE(file_ratio, file_share + kMaxAllocationPerDecodedByte) << c.name;
+    // Held once: the file's bytes, then the decode as from memory (64 KiB for the stream's buffer).
+    EXPECT_LE(from_file, from_memory + static_cast<long long>(c.bytes.size()) + (64 << 10)) << c.name;
+  }
+}
+
+}  // namespace
+}  // namespace fieldline::io
+
+#endif  // FIELDLINE_TEST_SANITIZED
