@@ -38,12 +38,14 @@ TEST(DecodeMemory, EveryReaderAllocatesAtMostFourTimesTheDecodedSize) {
 namespace {
 std::atomic<long long> live_bytes{0}, peak_bytes{0};
 
-void noted(void* p) {
-  if (p == nullptr) return;
+// Counts a new block; returns it.
+void* noted(void* p) {
+  if (p == nullptr) return p;
   const long long now = live_bytes += static_cast<long long>(malloc_usable_size(p));
   long long peak = peak_bytes.load();
   while (now > peak && !peak_bytes.compare_exchange_weak(peak, now)) {
   }
+  return p;
 }
 void forgotten(void* p) {
   if (p != nullptr) live_bytes -= static_cast<long long>(malloc_usable_size(p));
@@ -57,33 +59,19 @@ void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 void __libc_free(void* p);
 
-void* malloc(std::size_t size) noexcept {
-  void* p = __libc_malloc(size);
-  noted(p);
-  return p;
-}
-void* calloc(std::size_t count, std::size_t size) noexcept {
-  void* p = __libc_calloc(count, size);
-  noted(p);
-  return p;
-}
+void* malloc(std::size_t size) noexcept { return noted(__libc_malloc(size)); }
+void* calloc(std::size_t count, std::size_t size) noexcept { return noted(__libc_calloc(count, size)); }
 void* realloc(void* old, std::size_t size) noexcept {
   const long long before = old ? static_cast<long long>(malloc_usable_size(old)) : 0;
   void* p = __libc_realloc(old, size);
   if (p != nullptr || size == 0) live_bytes -= before;  // moved or freed; on failure the old block stays
-  noted(p);
-  return p;
+  return noted(p);
 }
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  void* p = __libc_memalign(alignment, size);
-  noted(p);
-  return p;
-}
+void* memalign(std::size_t alignment, std::size_t size) noexcept { return noted(__libc_memalign(alignment, size)); }
 void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept { return memalign(alignment, size); }
 int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  void* p = __libc_memalign(alignment, size);
+  void* p = noted(__libc_memalign(alignment, size));
   if (p == nullptr) return ENOMEM;
-  noted(p);
   *out = p;
   return 0;
 }
