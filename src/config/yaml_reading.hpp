@@ -15,8 +15,9 @@ namespace fieldline::config::yaml {
 /// A value from a file made fit for a one-line message: control characters (a block scalar's
 /// newlines) escaped as \n, \t or \xHH, UTF-8's C1 controls and line and paragraph separators as
 /// \u0085, \u2028 and the like, every byte that is not part of well-formed UTF-8 as \xHH, and at
-/// most `max_length` characters kept ("..." after; a cut never splits a UTF-8 sequence). A backslash stays as it is, so
-/// that escaping twice (a message built from escaped values, then escaped whole by ConfigError) changes nothing.
+/// most `max_length` characters kept ("..." after; a cut never splits a UTF-8 sequence). A
+/// backslash stays as it is, so that escaping twice (a message built from escaped values, then
+/// escaped whole by ConfigError) changes nothing.
 std::string one_line(const std::string& value, std::size_t max_length = 60);
 
 [[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem);

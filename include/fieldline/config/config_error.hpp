@@ -10,10 +10,10 @@ namespace fieldline::config {
 /// (or the flag) and the key, e.g. "robust.yaml: stripes.noise_factor: must be in [0.5, 10], got 20".
 class ConfigError : public std::runtime_error {
  public:
-  /// Control characters in `message` are escaped (\n, \t, \r, \xHH, \u0085, \u2028, \u2029 and the
-  /// other C1 controls, and bytes that are not UTF-8 as \xHH; see yaml::one_line): a file name read from an
-  /// input (a camera file's `mount: ...` reference) may hold any byte, and the message stays one
-  /// line whatever reached it.
+  /// Control characters in `message` are escaped (\n, \t, \r, \xHH; \u0085, \u2028, \u2029 and
+  /// the other C1 controls; bytes that are not UTF-8 as \xHH): a file name read from an input (a
+  /// camera file's `mount: ...` reference) may hold any byte, and the message stays one line
+  /// whatever reached it.
   explicit ConfigError(const std::string& message);
   explicit ConfigError(const char* message) : ConfigError(std::string(message)) {}
 };
