@@ -36,6 +36,20 @@ std::vector<const BenchImage*> of_size(int width, int height) {
   return out;
 }
 
+// Evicts the caches before a cold frame: writes one byte of every line of 64 MiB, far more than
+// the last-level cache of any machine this runs on. One for every cold benchmark, so that their
+// figures compare.
+class CacheFlush {
+ public:
+  void operator()(std::size_t) {
+    for (std::size_t b = 0; b < buffer_.size(); b += 64) ++buffer_[b];
+    benchmark::DoNotOptimize(buffer_.data());
+  }
+
+ private:
+  std::vector<std::uint8_t> buffer_ = std::vector<std::uint8_t>(64u << 20, 1);
+};
+
 // Times `frame(i)` once per iteration, cycling i over `count` inputs; adds median/p99 counters.
 // `before(i)`, if given, runs untimed before each frame.
 template <typename Frame, typename Before = void (*)(std::size_t)>
@@ -96,11 +110,7 @@ void robust_frames(benchmark::State& state, bool cold_cache) {
     for (std::size_t s = 0; s < kRobustStageCount; ++s) by_stage[s].push_back(result.timing.stage_us[s]);
   };
   if (cold_cache) {
-    std::vector<std::uint8_t> flush(64u << 20, 1);
-    run_frames(state, inputs.size(), frame, [&](std::size_t) {
-      for (std::size_t b = 0; b < flush.size(); b += 64) ++flush[b];
-      benchmark::DoNotOptimize(flush.data());
-    });
+    run_frames(state, inputs.size(), frame, CacheFlush());
   } else {
     run_frames(state, inputs.size(), frame);
   }
@@ -121,11 +131,10 @@ void BM_RobustFrameColourColdCache(benchmark::State& state) { robust_frames(stat
 
 // The memory floor of a cold frame: one byte of every cache line of the colour frame read, rows
 // bottom to top with the rows four ahead prefetched, as robust mode's column read does (it touches
-// every line of a row: 64 columns of 3 bytes over 640 px). After the same flush as
+// every line of a row: 64 columns of 3 bytes over 640 px). After the same CacheFlush as
 // BM_RobustFrameColourColdCache, so `stage_read_columns_us` there compares with `median_us` here.
 void BM_TouchFrameColdCache(benchmark::State& state) {
   const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  std::vector<std::uint8_t> flush(64u << 20, 1);
   unsigned sum = 0;
   run_frames(
       state, inputs.size(),
@@ -140,10 +149,7 @@ void BM_TouchFrameColdCache(benchmark::State& state) {
         }
         benchmark::DoNotOptimize(sum);
       },
-      [&](std::size_t) {
-        for (std::size_t b = 0; b < flush.size(); b += 64) ++flush[b];
-        benchmark::DoNotOptimize(flush.data());
-      });
+      CacheFlush());
 }
 
 // Robust mode on the same frames as NAO robots deliver them: YUYV (converted before timing).

@@ -51,11 +51,16 @@ def main():
     if run.returncode != 0:
         sys.exit(f"segment_crossings: fieldline detect failed ({run.returncode}): {run.stderr.strip()}")
     by_count = collections.defaultdict(lambda: [0.0, 0.0, 0])  # false px, true px, segments
+    scenes = with_nets = 0
+    crossed_most = collections.Counter()  # scene -> its segments with 4 or more crossings
     for line in run.stdout.splitlines():
         result = json.loads(line)
         base = os.path.splitext(os.path.basename(result["image"]))[0]
         with open(os.path.join(args.scenes, base + ".truth.json")) as f:
-            near = truth_pixels(json.load(f))
+            truth = json.load(f)
+        near = truth_pixels(truth)
+        scenes += 1
+        with_nets += bool(truth.get("variation", {}).get("goal_nets", {}).get("applied"))
         crossings = collections.Counter()
         for x in result["features"]["intersections"]:
             first, second = x["segments"]
@@ -69,11 +74,15 @@ def main():
             row = by_count[min(crossings[k], 5)]
             row[0 if true_share(segment, near) < 0.5 else 1] += length
             row[2] += 1
+            if crossings[k] >= 4:
+                crossed_most[base] += 1
     print("| crossings | false length (px) | true length (px) | segments |")
     print("|---|---|---|---|")
     for count in sorted(by_count):
         false, true, segments = by_count[count]
         print(f"| {count}{'+' if count == 5 else ''} | {false:.0f} | {true:.0f} | {segments} |")
+    print(f"\n{with_nets} of {scenes} scenes have goal nets; segments with 4 or more crossings, by scene: "
+          + (", ".join(f"{scene} {n}" for scene, n in sorted(crossed_most.items())) or "none"))
 
 
 if __name__ == "__main__":

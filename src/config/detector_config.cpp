@@ -19,10 +19,6 @@ namespace {
 using yaml::fail;
 using yaml::for_each_key;
 
-// A number in the fewest digits that read back to exactly the same double (the printed
-// configuration must reproduce the run): the one text of numbers in every range message.
-std::string number_text(double value) { return detail::param_number_text(value); }
-
 // Reads `value` into the table's field `section.key` of `params`; false when there is no such field.
 template <typename Params>
 bool read_param(Params& params, const std::string& section, const std::string& key, const YAML::Node& value,
@@ -222,8 +218,7 @@ std::string range_comment(const ParamInfo& info) {
   } else if constexpr (std::is_same_v<Field, bool>) {
     return "true | false";
   } else {
-    std::string text = info.min_exclusive ? "(" + number_text(info.min) + ", " + number_text(info.max) + "]"
-                                          : number_text(info.min) + ".." + number_text(info.max);
+    std::string text = detail::param_range_text(info);
     if (info.unit[0] != '\0') text += std::string(" ") + info.unit;
     return text;
   }
@@ -236,7 +231,9 @@ std::string value_text(const ParamInfo& info, const Field& field) {
   } else if constexpr (std::is_same_v<Field, bool>) {
     return field ? "true" : "false";
   } else {
-    return number_text(static_cast<double>(field));
+    // The fewest digits that read back to the same double: the printed configuration must
+    // reproduce the run.
+    return detail::param_number_text(static_cast<double>(field));
   }
 }
 

@@ -462,14 +462,14 @@ void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, cons
 void reject_light_bands(int height, const StripeParams& params, std::vector<int>& scratch,
                         std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected) {
   if (params.light_band_contrast_ratio <= 0 || candidates.size() < kLightBandMinCandidates) return;
-  // The frame's paint: its upper-quartile contrast (lines give many candidates each, a band of
-  // light or the carpet's texture give faint ones).
+  // The frame's paint: the contrast at kLightBandPaintQuantile (lines give many candidates each, a
+  // band of light or the carpet's texture give faint ones).
   scratch.clear();
   for (const LineCandidate& c : candidates) scratch.push_back(c.contrast);
-  const auto quartile =
+  const auto paint =
       scratch.begin() + static_cast<std::ptrdiff_t>(kLightBandPaintQuantile * static_cast<double>(scratch.size() - 1));
-  std::nth_element(scratch.begin(), quartile, scratch.end());
-  const double faint = params.light_band_contrast_ratio * *quartile;
+  std::nth_element(scratch.begin(), paint, scratch.end());
+  const double faint = params.light_band_contrast_ratio * *paint;
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
   std::size_t kept = 0;
   for (const LineCandidate& c : candidates) {

@@ -86,12 +86,17 @@ namespace {
 
 constexpr double kMaxAllocationPerDecodedByte = 4.0;  // issue 13's bound
 
-// Pixels that do not compress to nothing (PNG and JPEG work as on a real frame).
+// A gradient with six bits of noise (fixed seed): PNG compresses it about as little as a noisy
+// camera frame, so a file read from a path is close to its decoded size, the case where holding
+// the file costs most.
 Image pattern(int width, int height, PixelFormat format) {
   Image image(width, height, format);
+  std::uint32_t state = 12345;
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width * bytes_per_pixel(format); ++x)
-      image.row(y)[x] = static_cast<std::uint8_t>(x * 7 + y * 13 + (x * y) % 11);
+    for (int x = 0; x < width * bytes_per_pixel(format); ++x) {
+      state = state * 1664525u + 1013904223u;
+      image.row(y)[x] = static_cast<std::uint8_t>(x * 7 + y * 13 + static_cast<int>((state >> 24) & 0x3F));
+    }
   return image;
 }
 

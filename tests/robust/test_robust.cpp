@@ -390,8 +390,8 @@ TEST(Stripes, TheGreennessTestComparesWithTheGreenerSide) {
 TEST(Stripes, RejectLightBandsByHand) {
   // Height 100, the linear rule 8 px at the top to 12 at the bottom: at row 50, 8 + 4 x 50 / 99 =
   // 10.02 px, so "wide" is over 0.6 x 10.02 = 6.01 px. Contrasts: eight lines of 100 and four
-  // others; the upper quartile (index 3 x 11 / 4 = 8 of the twelve, sorted) is 100, so "faint" is
-  // under 0.5 x 100 = 50.
+  // others; the paint's contrast (kLightBandPaintQuantile 0.75: index 0.75 x 11 = 8 of the twelve,
+  // sorted) is 100, so "faint" is under 0.5 x 100 = 50.
   StripeParams params;
   params.record_rejected = true;
   std::vector<LineCandidate> candidates;
@@ -433,6 +433,32 @@ TEST(Stripes, RejectLightBandsByHand) {
   candidates[0].width = 8, candidates[0].contrast = 1;
   robust::reject_light_bands(100, params, scratch, candidates, rejected);
   EXPECT_EQ(candidates.size(), robust::kLightBandMinCandidates - 1);
+}
+
+TEST(Stripes, RejectLightBandsTakesThePaintAtTheUpperQuartile) {
+  // Sorted contrasts 20 20 20 40 60 60 100 100 100 140 140 140: the median (index 5) is 60, the
+  // upper quartile (index 8) 100, the maximum 140, so "faint" is under 30, 50 or 70. Only at the
+  // upper quartile is the wide 40 faint and the wide 60 not.
+  StripeParams params;
+  params.record_rejected = true;
+  std::vector<LineCandidate> candidates;
+  const auto add = [&](double width, int contrast) {
+    LineCandidate c;
+    c.at = {static_cast<double>(candidates.size()), 50.0};
+    c.width = width;
+    c.contrast = contrast;
+    candidates.push_back(c);
+  };
+  add(8, 40);
+  add(8, 60);
+  for (const int contrast : {20, 20, 20, 60, 100, 100, 100, 140, 140, 140}) add(3, contrast);
+  std::vector<int> scratch;
+  std::vector<RejectedCandidate> rejected;
+  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  ASSERT_EQ(rejected.size(), 1u);
+  EXPECT_EQ(rejected[0].at.x, 0);
+  EXPECT_EQ(candidates.size(), 11u);
+  EXPECT_EQ(candidates[0].at.x, 1);
 }
 
 TEST(Stripes, AWideFaintBandOfLightIsNotALineButABrightLineIs) {
