@@ -387,6 +387,15 @@ TEST(Stripes, TheGreennessTestComparesWithTheGreenerSide) {
   EXPECT_TRUE(rejected_near_row(shaded, RejectReason::not_white, 61));
 }
 
+// A light-band test's candidate on row 50, numbered by its x (its index when added).
+void add_band_test_candidate(std::vector<LineCandidate>& candidates, double width, int contrast) {
+  LineCandidate c;
+  c.at = {static_cast<double>(candidates.size()), 50.0};
+  c.width = width;
+  c.contrast = contrast;
+  candidates.push_back(c);
+}
+
 TEST(Stripes, RejectLightBandsByHand) {
   // Height 100, the linear rule 8 px at the top to 12 at the bottom: at row 50, 8 + 4 x 50 / 99 =
   // 10.02 px, so "wide" is over 0.6 x 10.02 = 6.01 px. Contrasts: eight lines of 100 and four
@@ -395,13 +404,7 @@ TEST(Stripes, RejectLightBandsByHand) {
   StripeParams params;
   params.record_rejected = true;
   std::vector<LineCandidate> candidates;
-  const auto add = [&](double width, int contrast) {
-    LineCandidate c;
-    c.at = {static_cast<double>(candidates.size()), 50.0};
-    c.width = width;
-    c.contrast = contrast;
-    candidates.push_back(c);
-  };
+  const auto add = [&](double width, int contrast) { add_band_test_candidate(candidates, width, contrast); };
   for (int i = 0; i < 4; ++i) add(3, 100);
   add(8, 30);    // wide and faint: a band of light
   add(8, 90);    // wide and bright: a near line
@@ -442,13 +445,7 @@ TEST(Stripes, RejectLightBandsTakesThePaintAtTheUpperQuartile) {
   StripeParams params;
   params.record_rejected = true;
   std::vector<LineCandidate> candidates;
-  const auto add = [&](double width, int contrast) {
-    LineCandidate c;
-    c.at = {static_cast<double>(candidates.size()), 50.0};
-    c.width = width;
-    c.contrast = contrast;
-    candidates.push_back(c);
-  };
+  const auto add = [&](double width, int contrast) { add_band_test_candidate(candidates, width, contrast); };
   add(8, 40);
   add(8, 60);
   for (const int contrast : {20, 20, 20, 60, 100, 100, 100, 140, 140, 140}) add(3, contrast);
