@@ -197,6 +197,8 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"boundary", "grey_band", 0.5, 20, "sigmas",
                   "grey input: carpet within this many sigmas of its step noise from the level its column reached"},
         p.grey_band);
+  visit(ParamInfo{"boundary", "grey_run_fraction", 0, 1, "of the height", "grey input: run_fraction for it", true},
+        p.grey_run_fraction);
   visit(ParamInfo{"boundary", "grey_outlier_columns", 0, 8, "columns",
                   "grey input: outlier_columns for it (a grey level is a weaker cue than green; 0: off)"},
         p.grey_outlier_columns);

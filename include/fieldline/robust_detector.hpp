@@ -110,13 +110,21 @@ struct StripeParams {
 
 struct BoundaryParams {
   bool enabled = true;
-  double run_fraction = 0.08;  ///< non-carpet run (fraction of the height) that ends the carpet
+  /// A run of samples that are neither carpet nor line, this fraction of the height long, ends
+  /// the carpet (colour input). Long: a shadowed or vignetted strip of carpet, a dim corner or a
+  /// near line in a colour the white test misses (white balance) are shorter runs, and the
+  /// background above the field is longer; a green patch in the background still has to follow
+  /// such a run to lift the boundary.
+  double run_fraction = 0.25;
   /// Grey input has no green: its carpet starts at the median grey level of the columns' lower
   /// halves and each column follows it up (lighting changes it slowly); a sample is carpet within
   /// grey_band robust sigmas of the carpet's step noise from that level, a brighter one is a line
   /// (false: grey input has no boundary).
   bool grey = true;
   double grey_band = 3;
+  /// run_fraction for grey input, shorter: with no colour, the background's grey levels pass for
+  /// carpet far more often, and only a short run of them may end it.
+  double grey_run_fraction = 0.08;
   /// Grey input's outlier test (outlier_columns for grey input, with outlier_fraction): a grey
   /// level is a weaker cue than green, and more columns climb into the stands.
   int grey_outlier_columns = 8;

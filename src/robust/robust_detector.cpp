@@ -500,7 +500,8 @@ void RobustDetector::State::find_field_boundary(const ImageView& image, const Ro
   boundary_by_x_.clear();
   if (!use_boundary_) return;
   const int n = column_samples_;
-  const int run_limit = std::max(3, static_cast<int>(params.boundary.run_fraction * image.height));
+  const double run_fraction = carpet_.colour ? params.boundary.run_fraction : params.boundary.grey_run_fraction;
+  const int run_limit = std::max(3, static_cast<int>(run_fraction * image.height));
   const int run_samples = std::max(2, run_limit / (colour_every_ * lines_.column_step));
   robust::GreyCarpetBand grey_band;
   if (!carpet_.colour) {

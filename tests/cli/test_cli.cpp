@@ -239,7 +239,7 @@ TEST_F(Cli, ConfigPrecedenceDefaultsThenFileThenFlags) {
   EXPECT_NE(robust.out.find("min_support: 4"), std::string::npos) << robust.out;
   // Each value with its range, unit and meaning from the parameter table, in the table's order.
   EXPECT_NE(
-      robust.out.find("  run_fraction: 0.08  # (0, 1] of the height: a non-carpet run this long ends the carpet\n"),
+      robust.out.find("  run_fraction: 0.25  # (0, 1] of the height: a non-carpet run this long ends the carpet\n"),
       std::string::npos)
       << robust.out;
   EXPECT_LT(robust.out.find("scan:"), robust.out.find("stripes:"));

@@ -791,6 +791,37 @@ TEST(RobustDetector, FieldBoundaryIgnoresWhatIsAboveTheCarpet) {
   EXPECT_TRUE(above);
 }
 
+TEST(RobustDetector, AShadowedStripOfCarpetDoesNotEndTheFieldInColour) {
+  // A line at row 30 beyond a shadowed strip of carpet at rows 70..89 (dark and colourless: not
+  // green, not white). 20 rows are 0.17 of the height: longer than grey input's run
+  // (grey_run_fraction 0.08, 9 rows) and shorter than colour's (run_fraction 0.25, 30 rows). In
+  // colour the boundary goes past the strip and the line is found; with colour's run at 0.08
+  // the strip ends the carpet and the line is above the boundary. Grey input keeps the
+  // short run: its carpet ends at the strip.
+  Image image = field_image(200, 120, [](int, int y) { return std::abs(y - 30) <= 2 ? 1.0 : 0.0; });
+  for (int y = 70; y < 90; ++y)
+    for (int x = 0; x < 200; ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      p[0] = p[1] = p[2] = 30;
+    }
+  const RobustResult colour = detect(image);
+  ASSERT_EQ(colour.segments.size(), 1u);
+  EXPECT_NEAR(colour.segments[0].start.y, 30, 1);
+  for (const SubpixelPoint& p : colour.field_boundary) EXPECT_LT(p.y, 20) << p.x;
+  RobustParams short_run;
+  short_run.boundary.run_fraction = 0.08;
+  const RobustResult cut = detect(image, short_run);
+  EXPECT_TRUE(cut.segments.empty());
+  ASSERT_FALSE(cut.field_boundary.empty());
+  for (const SubpixelPoint& p : cut.field_boundary) EXPECT_GT(p.y, 85) << p.x;
+  Image grey;
+  to_grey(image.view(), grey);
+  const RobustResult grey_result = detect(grey);
+  ASSERT_FALSE(grey_result.field_boundary.empty());
+  for (const SubpixelPoint& p : grey_result.field_boundary) EXPECT_GT(p.y, 85) << p.x;
+  EXPECT_TRUE(grey_result.segments.empty());
+}
+
 TEST(RobustDetector, AFewColumnsGreenToTheTopDoNotLiftTheBoundary) {
   // A grey hall above row 30 and, at x 100..107, a green goal net up to the top of the image: one
   // or two columns see green to the top. With boundary.outlier_columns their tops take their
@@ -940,6 +971,7 @@ TEST(RobustParams, Guards) {
       {"stripes.noise_factor", [](RobustParams& q) { q.stripes.noise_factor = std::nan(""); }},
       {"scan.column_spacing", [](RobustParams& q) { q.scan.column_spacing = -1; }},
       {"boundary.run_fraction", [](RobustParams& q) { q.boundary.run_fraction = 0; }},
+      {"boundary.grey_run_fraction", [](RobustParams& q) { q.boundary.grey_run_fraction = 0; }},
       {"grouping.angle_deg", [](RobustParams& q) { q.grouping.angle_deg = 0; }},
       {"stripes.fall_fraction", [](RobustParams& q) { q.stripes.fall_fraction = 1.5; }},
       {"stripes.direction_scale_max", [](RobustParams& q) { q.stripes.direction_scale_max = 0; }},

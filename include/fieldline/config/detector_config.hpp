@@ -10,7 +10,7 @@
 //   # robust mode (RobustParams)
 //   scan:     {pattern: grid, column_spacing: 0, row_spacing: 0, ...}
 //   stripes:  {signal: min_channel, box_radius_fraction: 0.1, noise_factor: 2.5, fall_fraction: 0.5, ...}
-//   boundary: {enabled: true, run_fraction: 0.08, margin_px: 4}
+//   boundary: {enabled: true, run_fraction: 0.25, margin_px: 4}
 //   grouping: {distance_px: 1.5, angle_deg: 15, min_support: 4, ...}
 //
 // Unknown keys are rejected with their full path. Precedence: defaults < file < flags.
