@@ -45,9 +45,9 @@ inline std::size_t well_formed_utf8_length(const std::string& text, std::size_t 
 
 // A ConfigError's message must be one line whatever the input held: well-formed UTF-8 (a byte that
 // is not, such as a Latin-1 NEL 0x85, is a line break to some viewers), no control byte, none of
-// UTF-8's C1 controls or line and paragraph separators (U+0085, U+2028, U+2029), and, since every
-// value in it was cut to a few hundred characters, no more than kMaxMessageBytes.
-constexpr std::size_t kMaxMessageBytes = 4096;
+// UTF-8's C1 controls or line and paragraph separators (U+0085, U+2028, U+2029), and no more than
+// kMaxMessageBytes: ConfigError keeps 1200 characters, an escape at most 6 bytes each.
+constexpr std::size_t kMaxMessageBytes = 8192;
 inline void expect_one_line_message(const char* target, const char* message) {
   const std::string text(message);
   bool one_line = text.size() <= kMaxMessageBytes;

@@ -82,7 +82,8 @@ std::string one_line(const std::string& value, std::size_t max_length) {
 
 namespace fieldline::config {
 
-ConfigError::ConfigError(const std::string& message) : std::runtime_error(yaml::one_line(message, std::string::npos)) {}
+ConfigError::ConfigError(const std::string& message)
+    : std::runtime_error(yaml::one_line(message, kMaxMessageCharacters)) {}
 
 std::string without_control_characters(const std::string& text) { return yaml::one_line(text, std::string::npos); }
 
@@ -92,7 +93,7 @@ namespace fieldline::config::yaml {
 
 [[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem) {
   // Whatever reached the message (a key, a value, a library's text) is kept on one line.
-  throw ConfigError(source + ": " + one_line(path, 200) + ": " + one_line(problem, 300));
+  throw ConfigError(one_line(source, kMaxPathCharacters) + ": " + one_line(path, 200) + ": " + one_line(problem, 300));
 }
 
 std::string text(const YAML::Node& node, const std::string& source, const std::string& path) {
@@ -151,13 +152,14 @@ YAML::Node parse(const std::string& yaml_text, const std::string& source) {
     std::string what = error.what();
     for (char& c : what)
       if (c == '\n') c = ' ';
-    throw ConfigError(source + ": malformed YAML: " + what);
+    throw ConfigError(one_line(source, kMaxPathCharacters) + ": malformed YAML: " + what);
   }
 }
 
 YAML::Node load_file(const std::string& path) {
   std::ifstream file(path);
-  if (!file) throw ConfigError(path + ": cannot open the file");
+  // The path may come from inside another file (a camera's `mount: PATH`), of any length.
+  if (!file) throw ConfigError(one_line(path, kMaxPathCharacters) + ": cannot open the file");
   std::ostringstream content;
   content << file.rdbuf();
   return parse(content.str(), path);

@@ -19,6 +19,9 @@ namespace fieldline::config::yaml {
 /// backslash stays as it is, so that escaping twice (a message built from escaped values, then
 /// escaped whole by ConfigError) changes nothing.
 std::string one_line(const std::string& value, std::size_t max_length = 60);
+/// A file's path in a message is cut here: it may come from inside another file, of any length, and
+/// what follows it (the problem) must stay within ConfigError::kMaxMessageCharacters.
+constexpr std::size_t kMaxPathCharacters = 400;
 
 [[noreturn]] void fail(const std::string& source, const std::string& path, const std::string& problem);
 std::string text(const YAML::Node& node, const std::string& source, const std::string& path);

@@ -178,6 +178,27 @@ TEST(ConfigError, UnicodeLineBreaksAndBytesThatAreNotUtf8AreEscapedAndACutKeepsW
   EXPECT_EQ(config::yaml::one_line("\xF0\x9F\x99\x82!", 1), "\xF0\x9F\x99\x82...");  // a four-byte character
 }
 
+TEST_F(ConfigFiles, AMountPathOfAnyLengthGivesAMessageOfBoundedLength) {
+  // Found by fuzz_camera_field_yaml: a camera file's `mount:` names a file beside it, and a 6,000
+  // character name that does not exist was echoed whole ("PATH: cannot open the file", 6.7 KB).
+  // The path is cut at kMaxPathCharacters and the problem still shows; every message is cut at
+  // kMaxMessageCharacters, an escape counting as one.
+  const std::string camera = write("camera.yaml",
+                                   "type: pinhole\nwidth: 640\nheight: 480\nfx: 500\nfy: 500\ncx: 320\n"
+                                   "cy: 240\nmount: \"" +
+                                       std::string(6000, 'm') + "\"\n");
+  const std::string message = error_of([&] { config::load_pinhole_camera(camera); });
+  EXPECT_NE(message.find(": cannot open the file"), std::string::npos) << message.substr(0, 200);
+  EXPECT_NE(message.find("mmm..."), std::string::npos) << message.substr(0, 200);
+  EXPECT_LT(message.size(), dir_.string().size() + config::yaml::kMaxPathCharacters + 100);
+  const std::string long_message = config::ConfigError(std::string(5000, '\x85')).what();
+  EXPECT_EQ(long_message, [] {
+    std::string cut;
+    for (std::size_t i = 0; i < config::ConfigError::kMaxMessageCharacters; ++i) cut += "\\x85";
+    return cut + "...";
+  }());
+}
+
 TEST_F(ConfigFiles, TunedParamsYamlRoundTripsThroughTheLibrary) {
   config::DetectorConfig tuned;
   tuned.robust.stripes.noise_factor = 3.25;

@@ -1,6 +1,7 @@
 #pragma once
 // The one exception every loader of fieldline::config throws.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -13,8 +14,10 @@ class ConfigError : public std::runtime_error {
   /// Control characters in `message` are escaped (\n, \t, \r, \xHH; \u0085, \u2028, \u2029 and
   /// the other C1 controls; bytes that are not UTF-8 as \xHH): a file name read from an input (a
   /// camera file's `mount: ...` reference) may hold any byte, and the message stays one line
-  /// whatever reached it.
+  /// whatever reached it. It keeps at most kMaxMessageCharacters characters ("..." after; an
+  /// escape counts as one, so at most 6 bytes each).
   explicit ConfigError(const std::string& message);
+  static constexpr std::size_t kMaxMessageCharacters = 1200;
   explicit ConfigError(const char* message) : ConfigError(std::string(message)) {}
 };
 
