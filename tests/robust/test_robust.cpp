@@ -67,6 +67,15 @@ std::vector<int> segment_rows(const RobustResult& result) {
 }
 
 // Whether a candidate within 1.5 px of row `y` was rejected for `reason`.
+// Paints the colour image's rectangle [x0, x1) x [y0, y1) one grey level (a robot, a shadow).
+void paint_grey(Image& image, int x0, int x1, int y0, int y1, std::uint8_t level) {
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      std::uint8_t* p = image.row(y) + 3 * x;
+      p[0] = p[1] = p[2] = level;
+    }
+}
+
 bool rejected_near_row(const RobustResult& result, RejectReason reason, double y) {
   for (const RejectedCandidate& r : result.rejected)
     if (r.reason == reason && std::abs(r.at.y - y) < 1.5) return true;
@@ -728,11 +737,7 @@ TEST(Grouping, TJunction) {
 TEST(Grouping, LineInterruptedByARobotIsMergedAcrossTheGap) {
   // A horizontal line with a dark robot (50 px wide, wider than grouping.max_gap_px) on it.
   Image image = field_image(240, 100, [](int, int y) { return std::abs(y - 50) <= 2 ? 1.0 : 0.0; });
-  for (int y = 20; y < 60; ++y)
-    for (int x = 95; x < 145; ++x) {
-      std::uint8_t* p = image.row(y) + 3 * x;
-      p[0] = p[1] = p[2] = 25;
-    }
+  paint_grey(image, 95, 145, 20, 60, 25);
   const RobustResult merged = detect(image);
   ASSERT_EQ(merged.segments.size(), 1u);
   EXPECT_LT(std::min(merged.segments[0].start.x, merged.segments[0].end.x), 20);
@@ -799,11 +804,7 @@ TEST(RobustDetector, AShadowedStripOfCarpetDoesNotEndTheFieldInColour) {
   // the strip ends the carpet and the line is above the boundary. Grey input keeps the
   // short run: its carpet ends at the strip.
   Image image = field_image(200, 120, [](int, int y) { return std::abs(y - 30) <= 2 ? 1.0 : 0.0; });
-  for (int y = 70; y < 90; ++y)
-    for (int x = 0; x < 200; ++x) {
-      std::uint8_t* p = image.row(y) + 3 * x;
-      p[0] = p[1] = p[2] = 30;
-    }
+  paint_grey(image, 0, 200, 70, 90, 30);
   const RobustResult colour = detect(image);
   ASSERT_EQ(colour.segments.size(), 1u);
   EXPECT_NEAR(colour.segments[0].start.y, 30, 1);
