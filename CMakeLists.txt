@@ -132,12 +132,16 @@ set_target_properties(fieldline_localization PROPERTIES EXPORT_NAME localization
 target_link_libraries(fieldline_localization PUBLIC fieldline_geometry PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 fieldline_warnings(fieldline_localization)
 
-# ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via TurboJPEG); field views. --
+# ---- fieldline::io: image files (PNM by hand, PNG via libpng, JPEG via libjpeg-turbo); field views.
 if(FIELDLINE_BUILD_IO)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
+# libjpeg-turbo's libjpeg API decodes (it reads from a source a buffer at a time), its TurboJPEG
+# API encodes.
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(LIBJPEG REQUIRED IMPORTED_TARGET libjpeg)
 add_library(fieldline_io
+  src/io/byte_source.cpp
   src/io/image_file.cpp
   src/io/pnm.cpp
   src/io/png.cpp
@@ -146,7 +150,7 @@ add_library(fieldline_io
 add_library(fieldline::io ALIAS fieldline_io)
 set_target_properties(fieldline_io PROPERTIES EXPORT_NAME io OUTPUT_NAME fieldline_io
                                               POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(fieldline_io PUBLIC fieldline_core fieldline_geometry PRIVATE PNG::PNG PkgConfig::TURBOJPEG)
+target_link_libraries(fieldline_io PUBLIC fieldline_core fieldline_geometry PRIVATE PNG::PNG PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
 fieldline_warnings(fieldline_io)
 endif()
 
@@ -240,10 +244,11 @@ fieldline_component(truth TARGETS fieldline_truth REQUIRES geometry)
 # Eigen is header-only and private (build interface only): no dependency for consumers.
 fieldline_component(localization TARGETS fieldline_localization REQUIRES geometry)
 if(TARGET fieldline_io)
-  # libpng and TurboJPEG are private: a consumer needs them only to link the static archives.
+  # libpng and libjpeg-turbo are private: a consumer needs them only to link the static archives.
   fieldline_component(io TARGETS fieldline_io REQUIRES core geometry
                       FIND_STATIC "find_dependency(PNG)" "fieldline_find_pkg_config(TURBOJPEG libturbojpeg)"
-                      PKG_CONFIG_PRIVATE libpng libturbojpeg)
+                                  "fieldline_find_pkg_config(LIBJPEG libjpeg)"
+                      PKG_CONFIG_PRIVATE libpng libturbojpeg libjpeg)
 endif()
 if(TARGET fieldline_video)
   # FFmpeg's libraries are private: a consumer needs them only to link the static archive. In

@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config     # toolchain
-  libpng-dev libturbojpeg0-dev         # fieldline::io: PNG and JPEG files
+  libpng-dev libturbojpeg0-dev libjpeg62-turbo-dev   # fieldline::io: PNG and JPEG files
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev   # fieldline::video: video files (FFmpeg; libavcodec brings libx264 for the tests' H.264 clips)
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev   # the fieldline command
   libeigen3-dev                        # fieldline::localization: small matrices

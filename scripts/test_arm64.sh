@@ -30,7 +30,7 @@ host_packages=(
   cmake pkg-config googletest         # googletest: the source, for the fallback below
   libeigen3-dev                       # header-only (any architecture), for fieldline::localization
 )
-target_packages=(libgtest-dev:arm64 libpng-dev:arm64 libturbojpeg0-dev:arm64)
+target_packages=(libgtest-dev:arm64 libpng-dev:arm64 libturbojpeg0-dev:arm64 libjpeg62-turbo-dev:arm64)
 
 missing=()
 for package in "${host_packages[@]}"; do installed "$package" || missing+=("$package"); done

@@ -3,8 +3,11 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <memory>
+
+#include "byte_source.hpp"
 
 namespace fieldline::io {
 
@@ -19,44 +22,80 @@ FileFormat sniff_format(const std::uint8_t* bytes, std::size_t size) {
   return FileFormat::unknown;
 }
 
-Image decode_image(const std::uint8_t* bytes, std::size_t size) {
-  if (size == 0) throw ImageFileError("file is empty");
-  switch (sniff_format(bytes, size)) {
-    case FileFormat::pnm: return detail::decode_pnm(bytes, size);
-    case FileFormat::png: return detail::decode_png(bytes, size);
-    case FileFormat::jpeg: return detail::decode_jpeg(bytes, size);
+namespace {
+Image decode(detail::ByteSource& source) {
+  if (source.size() == 0) throw ImageFileError("file is empty");
+  std::size_t count = 0;
+  const std::uint8_t* start = source.look_ahead(count);
+  switch (sniff_format(start, count)) {
+    case FileFormat::pnm: return detail::decode_pnm(source);
+    case FileFormat::png: return detail::decode_png(source);
+    case FileFormat::jpeg: return detail::decode_jpeg(source);
     case FileFormat::unknown: break;
   }
   throw ImageFileError("unknown image format (not PGM/PPM, PNG or JPEG by its first bytes)");
 }
 
-std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
+// Far above any valid image: 64 Mpx of 16-bit RGB PPM is 384 MiB.
+constexpr long long kMaxFileBytes = 512LL << 20;
+
+struct FileClose {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+using FileHandle = std::unique_ptr<std::FILE, FileClose>;
+
+// Opens a regular file for reading and gives its size; throws ImageFileError.
+FileHandle open_regular_file(const std::string& path, std::size_t& size) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) {
     throw ImageFileError(errno == ENOENT ? "no such file" : std::string("cannot open: ") + std::strerror(errno));
   }
   if (S_ISDIR(info.st_mode)) throw ImageFileError("is a directory, not an image file");
   if (!S_ISREG(info.st_mode)) throw ImageFileError("is not a regular file");
-  // Far above any valid image: 64 Mpx of 16-bit RGB PPM is 384 MiB.
-  constexpr long long kMaxFileBytes = 512LL << 20;
   if (static_cast<long long>(info.st_size) > kMaxFileBytes) throw ImageFileError("file is larger than 512 MiB");
-  std::ifstream file(path, std::ios::binary);
+  FileHandle file(std::fopen(path.c_str(), "rb"));
   if (!file) throw ImageFileError(std::string("cannot open: ") + std::strerror(errno));
+  size = static_cast<std::size_t>(info.st_size);
+  return file;
+}
+}  // namespace
+
+Image decode_image(const std::uint8_t* bytes, std::size_t size) {
+  detail::ByteSource source(bytes, size);
+  return decode(source);
+}
+
+std::vector<std::uint8_t> read_file_bytes(const std::string& path) {
+  std::size_t size = 0;
+  const FileHandle file = open_regular_file(path, size);
   // Read into a buffer of the file's size: growing a vector as the bytes come would hold up to
   // twice the file at once. A file that shrank since stat() gives what it still holds.
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(info.st_size));
-  file.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (file.bad()) throw ImageFileError("read error");
-  bytes.resize(static_cast<std::size_t>(file.gcount()));
+  std::vector<std::uint8_t> bytes(size);
+  const std::size_t got = std::fread(bytes.data(), 1, size, file.get());
+  if (std::ferror(file.get())) throw ImageFileError("read error");
+  bytes.resize(got);
   return bytes;
 }
 
 Image read_image(const std::string& path) {
-  const std::vector<std::uint8_t> bytes = read_file_bytes(path);
-  return decode_image(bytes.data(), bytes.size());
+  std::size_t size = 0;
+  const FileHandle file = open_regular_file(path, size);
+  // ByteSource has its own buffer: the stream's would be a second copy of each byte.
+  std::setvbuf(file.get(), nullptr, _IONBF, 0);
+  return detail::decode_image_stream(file.get(), size, detail::ByteSource::kFileBufferBytes);
 }
 
 namespace detail {
+
+Image decode_image_stream(std::FILE* file, std::size_t size, std::size_t buffer_bytes) {
+  ByteSource source(file, size, buffer_bytes);
+  try {
+    return decode(source);
+  } catch (const ImageFileError&) {
+    if (source.read_failed()) throw ImageFileError("read error");
+    throw;
+  }
+}
 
 void check_decoded_size(long long width, long long height) {
   if (width <= 0 || height <= 0) {

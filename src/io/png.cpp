@@ -1,14 +1,19 @@
 // PNG through libpng's simplified API (png_image, libpng >= 1.6): no setjmp/longjmp crosses
 // C++ frames, and every colour type, bit depth, palette and interlace is converted by libpng.
+// The file reaches libpng through a stdio stream of glibc's fopencookie (musl has it too), the
+// simplified API's only way to read from something other than one buffer.
 
 #include <png.h>
+#include <stdio.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <memory>
 #include <string>
 
+#include "byte_source.hpp"
 #include "fieldline/io/image_file.hpp"
 
 namespace fieldline::io {
@@ -21,23 +26,119 @@ struct PngImageFree {
 }  // namespace
 
 namespace {
-// libpng's simplified reader stops after the last image row and does not miss a lost IEND
-// chunk; a file without one was cut short, so it is refused like any other truncation. The
-// chunks are walked by their lengths (length, type, data, CRC), so that IEND's bytes inside
+// libpng's simplified reader is given the file through a stdio stream (fopencookie) that
+// reads from the ByteSource and passes on only what decoding needs: the signature, the critical
+// chunks (IHDR, PLTE, IDAT, IEND and any unknown critical one, which libpng refuses) and the small
+// ancillary chunks that change the pixels (transparency, gamma, chromaticities, sRGB, significant
+// bits). Every other ancillary chunk (text, ICC profiles, Exif, unknown ones) is skipped unread.
+// libpng would otherwise hold each text chunk whole, twice while it reads one (a 16x16 image with
+// a 50 MB tEXt chunk allocated 100 MB), against issue 13's bound of 4x the decoded size. Skipping
+// ancillary chunks is what the PNG specification allows any decoder (they are "not strictly
+// necessary" to display the image).
+//
+// The walk goes by the chunk lengths, so it also tells whether the file has its IEND chunk:
+// libpng's simplified reader stops after the last image row and does not miss a lost one, and a
+// file without one was cut short, so it is refused like any other truncation. IEND's bytes inside
 // another chunk's data do not count.
-bool has_iend_chunk(const std::uint8_t* bytes, std::size_t size) {
-  std::size_t at = 8;  // after the signature
-  while (size - at >= 12) {
-    const std::uint32_t length = static_cast<std::uint32_t>(bytes[at]) << 24 |
-                                 static_cast<std::uint32_t>(bytes[at + 1]) << 16 |
-                                 static_cast<std::uint32_t>(bytes[at + 2]) << 8 | bytes[at + 3];
-    if (length > 0x7FFFFFFFu) return false;  // PNG's limit on a chunk length
-    if (std::memcmp(bytes + at + 4, "IEND", 4) == 0) return true;
-    if (length > size - at - 12) return false;  // the chunk runs past the end of the data
-    at += 12 + static_cast<std::size_t>(length);
+class PngChunkFilter {
+ public:
+  explicit PngChunkFilter(ByteSource& source) : source_(source) {}
+
+  bool saw_iend() const { return saw_iend_; }
+
+  // Fills `out` with up to `count` bytes of the filtered stream; 0 at its end.
+  std::size_t produce(std::uint8_t* out, std::size_t count) {
+    std::size_t done = 0;
+    while (done < count) {
+      if (pass_through_ == 0 && !next_chunk()) break;
+      const std::size_t wanted = std::min(count - done, pass_through_);
+      std::size_t got = 0;
+      if (pending_at_ < pending_size_) {  // a header already read, still to pass on
+        got = std::min(wanted, pending_size_ - pending_at_);
+        std::memcpy(out + done, pending_ + pending_at_, got);
+        pending_at_ += got;
+      } else {
+        got = source_.read(out + done, wanted);
+        if (got == 0) {  // the file ends inside a chunk
+          pass_through_ = 0;
+          ended_ = true;
+          break;
+        }
+      }
+      pass_through_ -= got;
+      done += got;
+      if (pass_through_ == 0 && in_iend_) {
+        saw_iend_ = true;
+        ended_ = true;
+      }
+    }
+    return done;
   }
-  return false;
+
+ private:
+  static constexpr std::uint32_t kMaxKeptAncillaryBytes = 1024;  // tRNS, the largest, has 256
+
+  static bool kept(const std::uint8_t* type, std::uint32_t length) {
+    if ((type[0] & 0x20) == 0) return true;  // critical
+    for (const char* name : {"tRNS", "gAMA", "cHRM", "sRGB", "sBIT"}) {
+      if (std::memcmp(type, name, 4) == 0) return length <= kMaxKeptAncillaryBytes;
+    }
+    return false;
+  }
+
+  // Reads chunk headers until one is to be passed on (or the stream ends); sets it pending.
+  bool next_chunk() {
+    if (ended_) return false;
+    if (!signature_done_) {
+      signature_done_ = true;
+      pending_size_ = source_.read(pending_, 8);
+      pending_at_ = 0;
+      pass_through_ = pending_size_;
+      return pass_through_ > 0;
+    }
+    for (;;) {
+      pending_size_ = source_.read(pending_, 8);
+      pending_at_ = 0;
+      if (pending_size_ < 8) {  // a partial header: passed on for libpng to refuse
+        ended_ = true;
+        pass_through_ = pending_size_;
+        return pass_through_ > 0;
+      }
+      const std::uint32_t length = static_cast<std::uint32_t>(pending_[0]) << 24 |
+                                   static_cast<std::uint32_t>(pending_[1]) << 16 |
+                                   static_cast<std::uint32_t>(pending_[2]) << 8 | pending_[3];
+      if (length > 0x7FFFFFFFu) {  // PNG's limit on a chunk length: libpng refuses the header
+        ended_ = true;
+        pass_through_ = 8;
+        return true;
+      }
+      if (kept(pending_ + 4, length)) {
+        in_iend_ = std::memcmp(pending_ + 4, "IEND", 4) == 0;
+        pass_through_ = 8 + static_cast<std::size_t>(length) + 4;  // header, data, CRC
+        return true;
+      }
+      if (source_.skip(static_cast<std::size_t>(length) + 4) < static_cast<std::size_t>(length) + 4) {
+        ended_ = true;
+        return false;
+      }
+    }
+  }
+
+  ByteSource& source_;
+  std::uint8_t pending_[8] = {};
+  std::size_t pending_size_ = 0, pending_at_ = 0;
+  std::size_t pass_through_ = 0;  // bytes of the current chunk still to pass on, header included
+  bool signature_done_ = false, in_iend_ = false, saw_iend_ = false, ended_ = false;
+};
+
+ssize_t read_filtered(void* cookie, char* out, std::size_t count) {
+  return static_cast<ssize_t>(
+      static_cast<PngChunkFilter*>(cookie)->produce(reinterpret_cast<std::uint8_t*>(out), count));
 }
+
+struct FileClose {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
 
 // Deflate cannot expand data by more than 1032:1 (RFC 1951: a 258-byte match costs at least
 // two bits), and each PNG row holds a filter byte plus at least one bit per pixel. A header
@@ -50,18 +151,24 @@ bool data_can_hold(std::uint32_t width, std::uint32_t height, std::size_t size) 
 }
 }  // namespace
 
-Image decode_png(const std::uint8_t* bytes, std::size_t size) {
+Image decode_png(ByteSource& source) {
+  PngChunkFilter filter(source);
+  cookie_io_functions_t functions{};
+  functions.read = read_filtered;
+  const std::unique_ptr<std::FILE, FileClose> stream(fopencookie(&filter, "r", functions));
+  if (!stream) throw ImageFileError("cannot start the PNG decoder");
   png_image png;
   std::memset(&png, 0, sizeof png);
   png.version = PNG_IMAGE_VERSION;
   const std::unique_ptr<png_image, PngImageFree> guard(&png);
-  if (!png_image_begin_read_from_memory(&png, bytes, size)) {
+  if (!png_image_begin_read_from_stdio(&png, stream.get())) {
     throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
   }
   check_decoded_size(png.width, png.height);
-  if (!data_can_hold(png.width, png.height, size)) {
+  if (!data_can_hold(png.width, png.height, source.size())) {
     throw ImageFileError("truncated PNG: header says " + std::to_string(png.width) + "x" + std::to_string(png.height) +
-                         ", more than " + std::to_string(size) + " bytes can hold at deflate's largest ratio (1032:1)");
+                         ", more than " + std::to_string(source.size()) +
+                         " bytes can hold at deflate's largest ratio (1032:1)");
   }
   const bool colour = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
   // A 16-bit file is read as 16-bit linear samples (libpng's assumption for 16-bit data without
@@ -86,7 +193,11 @@ Image decode_png(const std::uint8_t* bytes, std::size_t size) {
   }
   if (!ok) throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
   if (PNG_IMAGE_FAILED(png)) throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
-  if (!has_iend_chunk(bytes, size)) throw ImageFileError("malformed or truncated PNG: the IEND chunk is missing");
+  // The rest of the file, walked to its IEND chunk (the stream's own buffer is bypassed).
+  std::uint8_t rest[4096];
+  while (filter.produce(rest, sizeof rest) > 0) {
+  }
+  if (!filter.saw_iend()) throw ImageFileError("malformed or truncated PNG: the IEND chunk is missing");
   return image;
 }
 

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "byte_source.hpp"
 #include "fieldline/io/image_file.hpp"
 
 namespace fieldline::io {
@@ -11,20 +12,23 @@ namespace detail {
 
 namespace {
 
+// Reads the header fields and ASCII samples from a ByteSource, after the two-byte magic number.
 class PnmReader {
  public:
-  PnmReader(const std::uint8_t* bytes, std::size_t size) : bytes_(bytes), size_(size) {}
+  explicit PnmReader(ByteSource& source) : source_(source) {}
 
   // Skips whitespace and comments, then reads an unsigned decimal number.
   long long header_number(const char* what) {
     skip_space_and_comments();
-    if (pos_ >= size_) throw ImageFileError(std::string("truncated PNM header: missing ") + what);
-    if (bytes_[pos_] < '0' || bytes_[pos_] > '9') {
+    const int first = source_.peek();
+    if (first < 0) throw ImageFileError(std::string("truncated PNM header: missing ") + what);
+    if (first < '0' || first > '9') {
       throw ImageFileError(std::string("malformed PNM header: ") + what + " is not a number");
     }
     long long value = 0;
-    while (pos_ < size_ && bytes_[pos_] >= '0' && bytes_[pos_] <= '9') {
-      value = value * 10 + (bytes_[pos_++] - '0');
+    for (int c = source_.peek(); c >= '0' && c <= '9'; c = source_.peek()) {
+      source_.next();
+      value = value * 10 + (c - '0');
       if (value > (1LL << 40)) throw ImageFileError(std::string("malformed PNM header: ") + what + " is too large");
     }
     return value;
@@ -32,34 +36,26 @@ class PnmReader {
 
   // The single whitespace byte between maxval and binary data.
   void end_of_header() {
-    if (pos_ >= size_) throw ImageFileError("truncated PNM: no pixel data");
-    if (!is_space(bytes_[pos_])) throw ImageFileError("malformed PNM header: no whitespace after maxval");
-    ++pos_;
+    const int c = source_.next();
+    if (c < 0) throw ImageFileError("truncated PNM: no pixel data");
+    if (!is_space(c)) throw ImageFileError("malformed PNM header: no whitespace after maxval");
   }
-
-  std::size_t remaining() const { return size_ - pos_; }
-  const std::uint8_t* here() const { return bytes_ + pos_; }
-  void skip(std::size_t n) { pos_ += n; }
 
  private:
-  static bool is_space(std::uint8_t c) {
-    return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
-  }
+  static bool is_space(int c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
   void skip_space_and_comments() {
-    while (pos_ < size_) {
-      if (is_space(bytes_[pos_])) {
-        ++pos_;
-      } else if (bytes_[pos_] == '#') {
-        while (pos_ < size_ && bytes_[pos_] != '\n') ++pos_;
+    for (int c = source_.peek(); c >= 0; c = source_.peek()) {
+      if (is_space(c)) {
+        source_.next();
+      } else if (c == '#') {
+        while (c >= 0 && c != '\n') c = source_.next();
       } else {
         break;
       }
     }
   }
 
-  const std::uint8_t* bytes_;
-  std::size_t size_;
-  std::size_t pos_ = 2;  // after the magic number
+  ByteSource& source_;
 };
 
 std::uint8_t scale_to_8bit(long long sample, long long maxval) {
@@ -68,11 +64,13 @@ std::uint8_t scale_to_8bit(long long sample, long long maxval) {
 
 }  // namespace
 
-Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
-  const char kind = static_cast<char>(bytes[1]);
+Image decode_pnm(ByteSource& source) {
+  std::uint8_t magic[2] = {0, 0};
+  source.read(magic, 2);
+  const char kind = static_cast<char>(magic[1]);
   const bool ascii = kind == '2' || kind == '3';
   const int channels = (kind == '3' || kind == '6') ? 3 : 1;
-  PnmReader reader(bytes, size);
+  PnmReader reader(source);
   const long long width = reader.header_number("width");
   const long long height = reader.header_number("height");
   const long long maxval = reader.header_number("maxval");
@@ -85,18 +83,18 @@ Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
   // The data must be able to hold what the header claims before anything is allocated for it.
   if (ascii) {
     // Each ASCII sample takes at least one digit and one separator (the last one no separator).
-    if (reader.remaining() < 2 * samples - 1) {
+    if (source.remaining() < 2 * samples - 1) {
       throw ImageFileError("truncated PNM: " + claimed + ", needing at least " + std::to_string(2 * samples - 1) +
-                           " bytes of ASCII pixel samples, but the file has " + std::to_string(reader.remaining()));
+                           " bytes of ASCII pixel samples, but the file has " + std::to_string(source.remaining()));
     }
   } else {
     reader.end_of_header();
   }
   const std::size_t bytes_per_sample = maxval > 255 ? 2 : 1;
   const std::size_t needed = samples * bytes_per_sample;
-  if (!ascii && reader.remaining() < needed) {
+  if (!ascii && source.remaining() < needed) {
     throw ImageFileError("truncated PNM: " + claimed + ", needing " + std::to_string(needed) +
-                         " bytes of pixel data, but the file has " + std::to_string(reader.remaining()));
+                         " bytes of pixel data, but the file has " + std::to_string(source.remaining()));
   }
   Image image(static_cast<int>(width), static_cast<int>(height),
               channels == 3 ? PixelFormat::rgb8 : PixelFormat::grey8);
@@ -112,9 +110,15 @@ Image decode_pnm(const std::uint8_t* bytes, std::size_t size) {
     return image;
   }
 
-  const std::uint8_t* in = reader.here();
+  // Binary samples: the data was checked to be long enough, so an early end is a file that
+  // shrank while it was read.
   for (std::size_t s = 0; s < samples; ++s) {
-    const long long value = bytes_per_sample == 2 ? (in[2 * s] << 8 | in[2 * s + 1]) : in[s];
+    int value = source.next();
+    if (bytes_per_sample == 2 && value >= 0) {
+      const int low = source.next();
+      value = low < 0 ? -1 : (value << 8 | low);
+    }
+    if (value < 0) throw ImageFileError("truncated PNM: " + claimed + ", the pixel data ends early");
     if (value > maxval)
       throw ImageFileError("PNM sample " + std::to_string(value) + " exceeds maxval " + std::to_string(maxval));
     out[s] = maxval == 255 ? static_cast<std::uint8_t>(value) : scale_to_8bit(value, maxval);

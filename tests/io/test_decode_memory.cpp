@@ -1,8 +1,8 @@
-// Issue 13's memory bound: decoding an image file allocates at most 4x its decoded size, and
-// reading it from a path at most its own size on top (the file is held once). Every
-// allocation of the process is counted here, libpng's and TurboJPEG's own (C malloc) included: the
-// test binary interposes malloc and its relatives over glibc's (__libc_malloc and the like), which
-// the shared libraries' calls resolve to, and keeps the live and peak bytes.
+// Issue 13's memory bound: decoding an image file allocates at most 4x its decoded size, from
+// memory or from a path (the file is read a buffer at a time, never held whole), whatever the
+// file holds besides its pixels. Every allocation of the process is counted here, libpng's and
+// libjpeg's own (C malloc) included: the test binary interposes malloc and its relatives over glibc's (__libc_malloc
+// and the like), which the shared libraries' calls resolve to, and keeps the live and peak bytes.
 
 #include <gtest/gtest.h>
 
@@ -126,16 +126,54 @@ std::vector<std::uint8_t> ascii_pnm(const Image& image) {
   return {text.begin(), text.end()};
 }
 
-std::vector<std::uint8_t> progressive_jpeg(const Image& image) {
+std::vector<std::uint8_t> turbojpeg(const Image& image, int subsampling, int quality, int flags) {
   tjhandle handle = tjInitCompress();
   unsigned char* out = nullptr;
   unsigned long size = 0;
+  const bool grey = image.format() == PixelFormat::grey8;
   const int status = tjCompress2(handle, image.data(), image.width(), static_cast<int>(image.stride()), image.height(),
-                                 TJPF_RGB, &out, &size, TJSAMP_420, 90, TJFLAG_PROGRESSIVE);
+                                 grey ? TJPF_GRAY : TJPF_RGB, &out, &size, subsampling, quality, flags);
   std::vector<std::uint8_t> bytes;
   if (status == 0) bytes.assign(out, out + size);
   tjFree(out);
   tjDestroy(handle);
+  return bytes;
+}
+
+// Every sample random: the largest a JPEG gets at quality 100 (about 1 byte per sample).
+Image noise(int width, int height, PixelFormat format) {
+  Image image(width, height, format);
+  std::uint32_t state = 777;
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width * bytes_per_pixel(format); ++x)
+      image.row(y)[x] = static_cast<std::uint8_t>((state = state * 1664525u + 1013904223u) >> 24);
+  return image;
+}
+
+void put_be32(std::vector<std::uint8_t>& bytes, std::uint32_t value) {
+  for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<std::uint8_t>(value >> (24 - 8 * i)));
+}
+
+// `png` with a tEXt chunk of `text_bytes` after its IHDR (the CRC is not checked for a chunk that
+// is skipped, and libpng would check it only after reading the chunk).
+std::vector<std::uint8_t> with_text_chunk(const std::vector<std::uint8_t>& png, std::uint32_t text_bytes) {
+  std::vector<std::uint8_t> bytes(png.begin(), png.begin() + 33);  // signature and IHDR
+  put_be32(bytes, text_bytes);
+  for (const char c : {'t', 'E', 'X', 't', 'k', '\0'}) bytes.push_back(static_cast<std::uint8_t>(c));
+  bytes.resize(bytes.size() + text_bytes - 2, 'a');
+  put_be32(bytes, 0);  // CRC
+  bytes.insert(bytes.end(), png.begin() + 33, png.end());
+  return bytes;
+}
+
+// `jpeg` with APP1 segments (Exif's marker) of `total` bytes after its SOI marker.
+std::vector<std::uint8_t> with_app_segments(const std::vector<std::uint8_t>& jpeg, std::size_t total) {
+  std::vector<std::uint8_t> bytes(jpeg.begin(), jpeg.begin() + 2);
+  for (std::size_t done = 0; done < total; done += 65537) {
+    bytes.insert(bytes.end(), {0xFF, 0xE1, 0xFF, 0xFF});
+    bytes.resize(bytes.size() + 65533, 'x');
+  }
+  bytes.insert(bytes.end(), jpeg.begin() + 2, jpeg.end());
   return bytes;
 }
 
@@ -152,7 +190,16 @@ TEST(DecodeMemory, EveryReaderAllocatesAtMostFourTimesTheDecodedSize) {
       {"grey.png", encode_png(grey.view()), grey_bytes},
       {"colour.png", encode_png(colour.view()), colour_bytes},
       {"colour.jpg", encode_jpeg(colour.view(), 90), colour_bytes},
-      {"progressive.jpg", progressive_jpeg(colour), colour_bytes},
+      {"progressive.jpg", turbojpeg(colour, TJSAMP_420, 90, TJFLAG_PROGRESSIVE), colour_bytes},
+      // Progressive 4:4:4 at quality 100 of noise: libjpeg keeps every coefficient (2 bytes per
+      // sample) and the file is about 1 byte per sample, so holding the file would pass 4x.
+      {"noise_progressive.jpg", turbojpeg(noise(1024, 768, PixelFormat::grey8), TJSAMP_GRAY, 100, TJFLAG_PROGRESSIVE),
+       grey_bytes},
+      {"noise_progressive_colour.jpg",
+       turbojpeg(noise(1024, 768, PixelFormat::rgb8), TJSAMP_444, 100, TJFLAG_PROGRESSIVE), colour_bytes},
+      // Metadata many times the pixels: skipped (PNG) or passed over (JPEG), never held.
+      {"text.png", with_text_chunk(encode_png(grey.view()), 20u << 20), grey_bytes},
+      {"exif.jpg", with_app_segments(encode_jpeg(grey.view(), 90), 20u << 20), grey_bytes},
       {"grey.pgm", encode_pnm(grey.view()), grey_bytes},
       {"colour.ppm", encode_pnm(colour.view()), colour_bytes},
       {"grey_ascii.pgm", ascii_pnm(grey), grey_bytes},
@@ -180,12 +227,10 @@ TEST(DecodeMemory, EveryReaderAllocatesAtMostFourTimesTheDecodedSize) {
                 memory_ratio, file_ratio);
     EXPECT_GE(memory_ratio, 1.0) << c.name;  // the image itself is counted
     EXPECT_LE(memory_ratio, kMaxAllocationPerDecodedByte) << c.name;
-    // From a file, its bytes come on top: an ASCII PNM holds up to four bytes per sample (and any
-    // amount of whitespace), so the file's own size is the part no reader that holds it can avoid.
-    const double file_share = static_cast<double>(c.bytes.size()) / static_cast<double>(c.decoded);
-    EXPECT_LE(file_ratio, file_share + kMaxAllocationPerDecodedByte) << c.name;
-    // Held once: the file's bytes, then the decode as from memory (64 KiB for the stream's buffer).
-    EXPECT_LE(from_file, from_memory + static_cast<long long>(c.bytes.size()) + (64 << 10)) << c.name;
+    EXPECT_LE(file_ratio, kMaxAllocationPerDecodedByte) << c.name;
+    // Never held: from a path, the decode as from memory plus the 64 KiB file buffer (and the
+    // FILE streams' own small state).
+    EXPECT_LE(from_file, from_memory + (64 << 10) + (16 << 10)) << c.name;
   }
 }
 

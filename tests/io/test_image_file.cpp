@@ -1,5 +1,10 @@
 #include <gtest/gtest.h>
 
+// clang-format off
+#include <cstddef>
+#include <cstdio>
+#include <jpeglib.h>  // a test file of many progressive scans, written with a scan script
+// clang-format on
 #include <turbojpeg.h>
 
 #include <atomic>
@@ -309,6 +314,191 @@ TEST(Hardening, CmykJpegIsUnsupportedNotMalformed) {
   const std::string message = decode_error(jpeg);
   EXPECT_NE(message.find("unsupported"), std::string::npos) << message;
   EXPECT_EQ(message.find("malformed"), std::string::npos) << message;
+}
+
+// ---- Reading from a path: a buffer at a time (issue 13's memory bound) --------------------
+
+std::string write_temp(const std::string& name, const std::vector<std::uint8_t>& bytes) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "fieldline_io_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  return path;
+}
+
+std::string read_error(const std::string& path) {
+  try {
+    read_image(path);
+  } catch (const ImageFileError& error) {
+    return error.what();
+  }
+  return "(no error)";
+}
+
+std::vector<std::uint8_t> ascii_pgm(const Image& grey, const std::string& between) {
+  std::string text =
+      "P2\n# a comment\n" + std::to_string(grey.width()) + " " + std::to_string(grey.height()) + "\n255\n";
+  for (int y = 0; y < grey.height(); ++y)
+    for (int x = 0; x < grey.width(); ++x) text += std::to_string(grey.row(y)[x]) + between;
+  return bytes_of(text);
+}
+
+// A 16-bit binary PGM whose header has an odd length, so that samples straddle the 64 KiB
+// boundaries of the file buffer.
+std::vector<std::uint8_t> sixteen_bit_pgm(int width, int height) {
+  std::vector<std::uint8_t> bytes = bytes_of("P5 " + std::to_string(width) + " " + std::to_string(height) + " 65535\n");
+  if (bytes.size() % 2 == 0) bytes.insert(bytes.begin() + 2, ' ');
+  for (int i = 0; i < width * height; ++i) {
+    const int value = (i * 2654435761u) >> 16;
+    bytes.push_back(static_cast<std::uint8_t>(value >> 8));
+    bytes.push_back(static_cast<std::uint8_t>(value));
+  }
+  return bytes;
+}
+
+// The reader from a path must give what decoding the same bytes in memory gives: the same
+// pixels, or the same refusal. Files of several 64 KiB buffers, and cut at many places.
+TEST(ReadImage, AFileDecodesAsItsBytesDoInMemory) {
+  const Image grey = test::noise_image(640, 480, 5);
+  Image colour(401, 303, PixelFormat::rgb8);  // odd sizes; noise, so that no file compresses much
+  std::uint32_t state = 99;
+  for (int y = 0; y < colour.height(); ++y)
+    for (int x = 0; x < 3 * colour.width(); ++x)
+      colour.row(y)[x] = static_cast<std::uint8_t>((state = state * 1664525u + 1013904223u) >> 24);
+  tjhandle handle = tjInitCompress();
+  unsigned char* buffer = nullptr;
+  unsigned long size = 0;
+  ASSERT_EQ(tjCompress2(handle, colour.data(), colour.width(), static_cast<int>(colour.stride()), colour.height(),
+                        TJPF_RGB, &buffer, &size, TJSAMP_444, 95, TJFLAG_PROGRESSIVE),
+            0);
+  const std::vector<std::uint8_t> progressive(buffer, buffer + size);
+  tjFree(buffer);
+  tjDestroy(handle);
+  const std::vector<std::pair<std::string, std::vector<std::uint8_t>>> files = {
+      {"grey.png", encode_png(grey.view())},
+      {"colour.png", encode_png(colour.view())},
+      {"grey.jpg", encode_jpeg(grey.view(), 80)},
+      {"progressive.jpg", progressive},
+      {"grey.pgm", encode_pnm(grey.view())},
+      {"colour.ppm", encode_pnm(colour.view())},
+      {"ascii.pgm", ascii_pgm(grey, " ")},
+      {"ascii_lines.pgm", ascii_pgm(grey, "\n#x\n")},
+      {"sixteen_bit.pgm", sixteen_bit_pgm(401, 303)},
+  };
+  for (const auto& [name, bytes] : files) {
+    EXPECT_GT(bytes.size(), 2u * (64u << 10)) << name << " spans one buffer only";
+    const Image in_memory = decode(bytes);
+    EXPECT_TRUE(same_pixels(read_image(write_temp(name, bytes)), in_memory)) << name;
+    for (const double fraction : {0.0001, 0.001, 0.3, 0.7, 0.99999}) {
+      const std::vector<std::uint8_t> cut(
+          bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(fraction * static_cast<double>(bytes.size())));
+      const std::string message = read_error(write_temp("cut_" + name, cut));
+      if (name != "ascii_lines.pgm" || fraction < 0.9) {  // that one's last bytes are a comment
+        EXPECT_NE(message, "(no error)") << name << " cut at " << fraction;
+      }
+      EXPECT_EQ(message, decode_error(cut)) << name << " cut at " << fraction;
+    }
+  }
+}
+
+// The libjpeg decoder that reads a buffer at a time gives TurboJPEG's pixels exactly (the same
+// DCT and upsampling), for every subsampling, grey, progressive, and sizes that are not whole
+// blocks.
+TEST(Jpeg, DecodesExactlyAsTurboJpegDoes) {
+  tjhandle decompress = tjInitDecompress();
+  for (const int subsampling : {TJSAMP_444, TJSAMP_422, TJSAMP_420, TJSAMP_GRAY}) {
+    for (const int flags : {0, TJFLAG_PROGRESSIVE}) {
+      // A handle of its own for each file: TurboJPEG 2.1 writes a corrupt baseline file (bad
+      // Huffman codes) with a handle that wrote a progressive one before.
+      tjhandle compress = tjInitCompress();
+      const bool grey = subsampling == TJSAMP_GRAY;
+      const Image image =
+          grey ? test::noise_image(37, 23, 7) : decode(encode_png(gradient(37, 23, PixelFormat::rgb8).view()));
+      unsigned char* buffer = nullptr;
+      unsigned long size = 0;
+      ASSERT_EQ(tjCompress2(compress, image.data(), 37, static_cast<int>(image.stride()), 23,
+                            grey ? TJPF_GRAY : TJPF_RGB, &buffer, &size, subsampling, 85, flags),
+                0);
+      Image expected(37, 23, grey ? PixelFormat::grey8 : PixelFormat::rgb8);
+      ASSERT_EQ(tjDecompress2(decompress, buffer, size, expected.data(), 37, static_cast<int>(expected.stride()), 23,
+                              grey ? TJPF_GRAY : TJPF_RGB, 0),
+                0)
+          << tjGetErrorStr2(decompress);
+      const Image decoded = decode_image(buffer, size);
+      tjFree(buffer);
+      tjDestroy(compress);
+      EXPECT_TRUE(same_pixels(decoded, expected)) << "subsampling " << subsampling << " flags " << flags;
+    }
+  }
+  tjDestroy(decompress);
+}
+
+// A grey progressive JPEG with `refinements` successive-approximation scans for each of the 63
+// AC coefficients, each coefficient in its own scans (a valid progression): 1 + 63 * (1 +
+// refinements) scans. Written with libjpeg's own scan script.
+std::vector<std::uint8_t> many_scan_jpeg(int refinements) {
+  const Image grey = test::noise_image(16, 16, 3);
+  jpeg_compress_struct info{};
+  jpeg_error_mgr errors{};
+  info.err = jpeg_std_error(&errors);
+  jpeg_create_compress(&info);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  jpeg_mem_dest(&info, &out, &size);
+  info.image_width = 16;
+  info.image_height = 16;
+  info.input_components = 1;
+  info.in_color_space = JCS_GRAYSCALE;
+  jpeg_set_defaults(&info);
+  std::vector<jpeg_scan_info> scans;
+  scans.push_back({1, {0}, 0, 0, 0, 0});
+  for (int k = 1; k < 64; ++k) {
+    scans.push_back({1, {0}, k, k, 0, refinements});
+    for (int a = refinements; a > 0; --a) scans.push_back({1, {0}, k, k, a, a - 1});
+  }
+  info.scan_info = scans.data();
+  info.num_scans = static_cast<int>(scans.size());
+  jpeg_start_compress(&info, TRUE);
+  for (int y = 0; y < 16; ++y) {
+    JSAMPROW row = const_cast<JSAMPROW>(grey.row(y));
+    jpeg_write_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_compress(&info);
+  std::vector<std::uint8_t> bytes(out, out + size);
+  jpeg_destroy_compress(&info);
+  std::free(out);
+  return bytes;
+}
+
+// TurboJPEG's TJFLAG_LIMITSCANS, kept: a progressive file of more than 500 scans is refused (each
+// scan is a pass over the image's coefficients, so their number bounds the time).
+TEST(Jpeg, MoreThanFiveHundredProgressiveScansAreRefused) {
+  const std::vector<std::uint8_t> within = many_scan_jpeg(6);  // 1 + 63 * 7 = 442 scans
+  EXPECT_EQ(decode(within).width(), 16);
+  const std::vector<std::uint8_t> beyond = many_scan_jpeg(7);  // 1 + 63 * 8 = 505 scans
+  EXPECT_NE(decode_error(beyond).find("more than 500 scans"), std::string::npos) << decode_error(beyond);
+}
+
+// The ancillary chunks that change the pixels reach libpng (tRNS here: a transparent grey value,
+// composited onto black); those that do not are skipped unread, whatever their size.
+TEST(Png, PixelChunksAreKeptAndLargeMetadataIsSkipped) {
+  const std::vector<std::uint8_t> png = encode_png(Image(8, 8, PixelFormat::grey8, 200).view());
+  std::vector<std::uint8_t> transparent(png.begin(), png.begin() + 33);  // signature and IHDR
+  const std::vector<std::uint8_t> trns = png_chunk("tRNS", {0, 200});    // grey 200 is transparent
+  transparent.insert(transparent.end(), trns.begin(), trns.end());
+  transparent.insert(transparent.end(), png.begin() + 33, png.end());
+  const Image composited = decode(transparent);
+  EXPECT_EQ(composited.row(4)[4], 0) << "tRNS was dropped";
+  std::vector<std::uint8_t> text = {'k', 0};
+  text.resize(3 << 20, 'a');
+  const std::vector<std::uint8_t> big = png_chunk("tEXt", text);
+  std::vector<std::uint8_t> with_text(transparent.begin(), transparent.begin() + 33);
+  with_text.insert(with_text.end(), big.begin(), big.end());
+  with_text.insert(with_text.end(), transparent.begin() + 33, transparent.end());
+  EXPECT_TRUE(same_pixels(decode(with_text), composited));
+  // (That the text is not read, so costs no memory, is DecodeMemory's test: libpng allocates
+  // with malloc, which this binary does not count.)
 }
 
 // Defect 6: the encoders refuse a 0x0 image cleanly (no memset on a null pointer under UBSan).

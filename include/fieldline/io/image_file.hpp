@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,10 +35,11 @@ FileFormat sniff_format(const std::uint8_t* bytes, std::size_t size);
 Image decode_image(const std::uint8_t* bytes, std::size_t size);
 
 /// Reads and decodes `path`. Throws ImageFileError for a missing file, a directory, an
-/// unreadable file, or any decode error.
+/// unreadable file, or any decode error. The file is read through a buffer of 64 KiB and never
+/// held whole, so decoding from a path allocates what decoding from memory does, plus the buffer.
 Image read_image(const std::string& path);
 
-/// Reads a whole file into memory (used by read_image). Throws ImageFileError.
+/// Reads a whole regular file (at most 512 MiB) into memory. Throws ImageFileError.
 std::vector<std::uint8_t> read_file_bytes(const std::string& path);
 
 /// Encoders, for figures and test data. Colour is stored as RGB; bgr8, rgba8 and bgra8 are
@@ -52,9 +54,14 @@ std::vector<std::uint8_t> encode_jpeg(const ImageView& image, int quality = 90);
 std::vector<std::uint8_t> encode_pnm(const ImageView& image);
 
 namespace detail {
-Image decode_pnm(const std::uint8_t* bytes, std::size_t size);
-Image decode_png(const std::uint8_t* bytes, std::size_t size);
-Image decode_jpeg(const std::uint8_t* bytes, std::size_t size);
+class ByteSource;  // src/io/byte_source.hpp
+Image decode_pnm(ByteSource& source);
+Image decode_png(ByteSource& source);
+Image decode_jpeg(ByteSource& source);
+/// read_image's decoding: `size` bytes of `file` from its position, read `buffer_bytes` at a time
+/// (64 KiB for read_image; the fuzz target reads its inputs so too, through fmemopen, with small
+/// buffers).
+Image decode_image_stream(std::FILE* file, std::size_t size, std::size_t buffer_bytes = 64 << 10);
 /// Throws ImageFileError if width x height is zero or over the caps.
 void check_decoded_size(long long width, long long height);
 /// A packed copy for the encoders: grey8 stays grey8, every other format becomes rgb8 (alpha
