@@ -7,7 +7,8 @@ foreach(target fuzz_decode_detect fuzz_image_view fuzz_params_yaml fuzz_camera_f
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
-target_link_libraries(fuzz_decode_detect PRIVATE fieldline_io)
+# libpng and TurboJPEG read each decoded file again, as references for the pixels.
+target_link_libraries(fuzz_decode_detect PRIVATE fieldline_io PNG::PNG PkgConfig::TURBOJPEG)
 target_link_libraries(fuzz_image_view PRIVATE fieldline_core)
 target_link_libraries(fuzz_params_yaml PRIVATE fieldline_config)
 target_link_libraries(fuzz_camera_field_yaml PRIVATE fieldline_config)

@@ -51,7 +51,7 @@ endif()
 
 if(TARGET fieldline_io)
 fieldline_test(test_image_file io/test_image_file.cpp)
-target_link_libraries(test_image_file PRIVATE fieldline_io PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
+target_link_libraries(test_image_file PRIVATE fieldline_io PNG::PNG PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
 fieldline_test(test_decode_memory io/test_decode_memory.cpp)
 target_link_libraries(test_decode_memory PRIVATE fieldline_io PkgConfig::TURBOJPEG)
 fieldline_test(test_field_view io/test_field_view.cpp)

@@ -1,6 +1,8 @@
 #include "fieldline/io/image_file.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -24,9 +26,9 @@ FileFormat sniff_format(const std::uint8_t* bytes, std::size_t size) {
 
 namespace {
 Image decode(detail::ByteSource& source) {
-  if (source.size() == 0) throw ImageFileError("file is empty");
   std::size_t count = 0;
   const std::uint8_t* start = source.look_ahead(count);
+  if (count == 0) throw ImageFileError("file is empty");  // (or became so since its size was read)
   switch (sniff_format(start, count)) {
     case FileFormat::pnm: return detail::decode_pnm(source);
     case FileFormat::png: return detail::decode_png(source);
@@ -44,17 +46,31 @@ struct FileClose {
 };
 using FileHandle = std::unique_ptr<std::FILE, FileClose>;
 
-// Opens a regular file for reading and gives its size; throws ImageFileError.
+// Opens a regular file for reading and gives its size; throws ImageFileError. The file is
+// opened first and then examined (fstat), so that what is read is what was checked; without
+// blocking, so that a FIFO put in its place cannot stall the open.
 FileHandle open_regular_file(const std::string& path, std::size_t& size) {
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) {
-    throw ImageFileError(errno == ENOENT ? "no such file" : std::string("cannot open: ") + std::strerror(errno));
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) throw ImageFileError("no such file");
+    struct stat info {};
+    if (errno == EISDIR || (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode))) {
+      throw ImageFileError("is a directory, not an image file");
+    }
+    throw ImageFileError(std::string("cannot open: ") + std::strerror(errno));
   }
+  FileHandle file(::fdopen(fd, "rb"));
+  if (!file) {
+    const int error = errno;
+    ::close(fd);
+    throw ImageFileError(std::string("cannot open: ") + std::strerror(error));
+  }
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw ImageFileError(std::string("cannot open: ") + std::strerror(errno));
   if (S_ISDIR(info.st_mode)) throw ImageFileError("is a directory, not an image file");
   if (!S_ISREG(info.st_mode)) throw ImageFileError("is not a regular file");
   if (static_cast<long long>(info.st_size) > kMaxFileBytes) throw ImageFileError("file is larger than 512 MiB");
-  FileHandle file(std::fopen(path.c_str(), "rb"));
-  if (!file) throw ImageFileError(std::string("cannot open: ") + std::strerror(errno));
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);  // a regular file's reads never block anyway
   size = static_cast<std::size_t>(info.st_size);
   return file;
 }

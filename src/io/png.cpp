@@ -31,6 +31,10 @@ namespace {
 // chunks (IHDR, PLTE, IDAT, IEND and any unknown critical one, which libpng refuses) and the small
 // ancillary chunks that change the pixels (transparency, gamma, chromaticities, sRGB, significant
 // bits). Every other ancillary chunk (text, ICC profiles, Exif, unknown ones) is skipped unread.
+// Skipping iCCP is the one difference in pixels: fieldline does not colour-manage, and libpng
+// reads a profile whole (up to 8 MB) only to decide whether to trust the file's gamma. So an
+// invalid profile no longer makes libpng ignore a gAMA chunk after it, and a 16-bit file whose
+// only colour information is a known sRGB profile keeps its stored values (as one without any).
 // libpng would otherwise hold each text chunk whole, twice while it reads one (a 16x16 image with
 // a 50 MB tEXt chunk allocated 100 MB), against issue 13's bound of 4x the decoded size. Skipping
 // ancillary chunks is what the PNG specification allows any decoder (they are "not strictly
@@ -78,7 +82,13 @@ class PngChunkFilter {
  private:
   static constexpr std::uint32_t kMaxKeptAncillaryBytes = 1024;  // tRNS, the largest, has 256
 
-  static bool kept(const std::uint8_t* type, std::uint32_t length) {
+  static bool is_letter(std::uint8_t c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+
+  bool kept(const std::uint8_t* type, std::uint32_t length) const {
+    // What libpng refuses reaches it, so that it still refuses it: a chunk before IHDR, a chunk
+    // name that is not four letters.
+    if (!seen_ihdr_) return true;
+    if (!is_letter(type[0]) || !is_letter(type[1]) || !is_letter(type[2]) || !is_letter(type[3])) return true;
     if ((type[0] & 0x20) == 0) return true;  // critical
     for (const char* name : {"tRNS", "gAMA", "cHRM", "sRGB", "sBIT"}) {
       if (std::memcmp(type, name, 4) == 0) return length <= kMaxKeptAncillaryBytes;
@@ -114,6 +124,7 @@ class PngChunkFilter {
       }
       if (kept(pending_ + 4, length)) {
         in_iend_ = std::memcmp(pending_ + 4, "IEND", 4) == 0;
+        seen_ihdr_ = true;  // the first chunk is IHDR, or libpng refuses the file at it
         pass_through_ = 8 + static_cast<std::size_t>(length) + 4;  // header, data, CRC
         return true;
       }
@@ -128,7 +139,7 @@ class PngChunkFilter {
   std::uint8_t pending_[8] = {};
   std::size_t pending_size_ = 0, pending_at_ = 0;
   std::size_t pass_through_ = 0;  // bytes of the current chunk still to pass on, header included
-  bool signature_done_ = false, in_iend_ = false, saw_iend_ = false, ended_ = false;
+  bool signature_done_ = false, seen_ihdr_ = false, in_iend_ = false, saw_iend_ = false, ended_ = false;
 };
 
 ssize_t read_filtered(void* cookie, char* out, std::size_t count) {

@@ -236,10 +236,10 @@ TEST(DecodeMemory, EveryReaderAllocatesAtMostFourTimesTheDecodedSize) {
 
 // Small and thin images: what a decoder allocates whatever the size (libpng's and zlib's state
 // and 32 KiB window, libjpeg's tables, the file buffer) and what is padded to whole blocks is not
-// proportional to the pixels. A JPEG is coded in blocks of up to 16x16 pixels (4:2:0 colour), and
-// libjpeg's coefficients (progressive) and row buffers cover whole blocks, so a 1-pixel-high image
-// costs as much as a 16-pixel-high one. The bound is 4x the size decoded with width and height
-// rounded up to whole 16s, plus kFixedBytes.
+// proportional to the pixels. A JPEG is coded in units of up to 32x32 pixels (sampling factors up
+// to 4; 16x16 for 4:2:0, 32x8 for 4:1:1), and libjpeg's coefficients (progressive) and row buffers
+// cover whole units, so a 1-pixel-high image costs as much as one a unit high. The bound is 4x the
+// size decoded with width and height rounded up to whole 32s, plus kFixedBytes.
 TEST(DecodeMemory, SmallAndThinImagesAllocateAtMostAFixedAmountMore) {
   constexpr long long kFixedBytes = 64 << 10;
   struct Case {
@@ -258,6 +258,8 @@ TEST(DecodeMemory, SmallAndThinImagesAllocateAtMostAFixedAmountMore) {
       {"column.jpg", turbojpeg(rgb(1, 16384), TJSAMP_420, 100, TJFLAG_PROGRESSIVE), 1, 16384, 3},
       {"grey_row.jpg", turbojpeg(grey(16384, 1), TJSAMP_GRAY, 100, TJFLAG_PROGRESSIVE), 16384, 1, 1},
       {"grey_row.png", encode_png(grey(16384, 1).view()), 16384, 1, 1},
+      {"row_411.jpg", turbojpeg(rgb(16384, 1), TJSAMP_411, 100, TJFLAG_PROGRESSIVE), 16384, 1, 3},
+      {"column_440.jpg", turbojpeg(rgb(1, 16384), TJSAMP_440, 100, TJFLAG_PROGRESSIVE), 1, 16384, 3},
   };
   for (const Case& c : cases) {
     ASSERT_FALSE(c.bytes.empty()) << c.name;
@@ -265,8 +267,8 @@ TEST(DecodeMemory, SmallAndThinImagesAllocateAtMostAFixedAmountMore) {
     const long long from_memory = peak_allocation([&] { decode_image(c.bytes.data(), c.bytes.size()); });
     const long long from_file = peak_allocation([&] { read_image(path); });
     std::filesystem::remove(path);
-    const auto whole_16s = [](int side) { return (side + 15LL) / 16 * 16; };
-    const long long padded = whole_16s(c.width) * whole_16s(c.height) * c.channels;
+    const auto whole_32s = [](int side) { return (side + 31LL) / 32 * 32; };
+    const long long padded = whole_32s(c.width) * whole_32s(c.height) * c.channels;
     std::printf("%-14s padded %7lld B: decode_image %7lld B, read_image %7lld B, bound %7lld B\n", c.name, padded,
                 from_memory, from_file, 4 * padded + kFixedBytes);
     EXPECT_LE(from_memory, 4 * padded + kFixedBytes) << c.name;

@@ -5,11 +5,15 @@
 #include <cstdio>
 #include <jpeglib.h>  // a test file of many progressive scans, written with a scan script
 // clang-format on
+#include <png.h>
 #include <turbojpeg.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <new>
@@ -403,11 +407,11 @@ TEST(ReadImage, AFileDecodesAsItsBytesDoInMemory) {
 }
 
 // The libjpeg decoder that reads a buffer at a time gives TurboJPEG's pixels exactly (the same
-// DCT and upsampling), for every subsampling, grey, progressive, and sizes that are not whole
-// blocks.
+// DCT and upsampling), for every subsampling TurboJPEG names, grey, progressive, restart markers,
+// and sizes that are not whole blocks.
 TEST(Jpeg, DecodesExactlyAsTurboJpegDoes) {
   tjhandle decompress = tjInitDecompress();
-  for (const int subsampling : {TJSAMP_444, TJSAMP_422, TJSAMP_420, TJSAMP_GRAY}) {
+  for (const int subsampling : {TJSAMP_444, TJSAMP_422, TJSAMP_420, TJSAMP_GRAY, TJSAMP_440, TJSAMP_411}) {
     for (const int flags : {0, TJFLAG_PROGRESSIVE}) {
       // A handle of its own for each file: TurboJPEG 2.1 writes a corrupt baseline file (bad
       // Huffman codes) with a handle that wrote a progressive one before.
@@ -431,6 +435,36 @@ TEST(Jpeg, DecodesExactlyAsTurboJpegDoes) {
       EXPECT_TRUE(same_pixels(decoded, expected)) << "subsampling " << subsampling << " flags " << flags;
     }
   }
+  // Restart markers every MCU (libjpeg's own encoder: TurboJPEG 2.1 cannot write them), 129x67.
+  const Image grey = test::noise_image(129, 67, 11);
+  jpeg_compress_struct info{};
+  jpeg_error_mgr errors{};
+  info.err = jpeg_std_error(&errors);
+  jpeg_create_compress(&info);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  jpeg_mem_dest(&info, &out, &size);
+  info.image_width = 129;
+  info.image_height = 67;
+  info.input_components = 1;
+  info.in_color_space = JCS_GRAYSCALE;
+  jpeg_set_defaults(&info);
+  info.restart_interval = 1;
+  jpeg_start_compress(&info, TRUE);
+  for (int y = 0; y < 67; ++y) {
+    JSAMPROW row = const_cast<JSAMPROW>(grey.row(y));
+    jpeg_write_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_compress(&info);
+  const std::vector<std::uint8_t> restarts(out, out + size);
+  jpeg_destroy_compress(&info);
+  std::free(out);
+  const std::uint8_t first_restart[2] = {0xFF, 0xD0};
+  ASSERT_NE(std::search(restarts.begin(), restarts.end(), first_restart, first_restart + 2), restarts.end());
+  Image expected(129, 67, PixelFormat::grey8);
+  ASSERT_EQ(tjDecompress2(decompress, restarts.data(), restarts.size(), expected.data(), 129, 129, 67, TJPF_GRAY, 0),
+            0);
+  EXPECT_TRUE(same_pixels(decode(restarts), expected)) << "restart markers";
   tjDestroy(decompress);
 }
 
@@ -499,6 +533,152 @@ TEST(Png, PixelChunksAreKeptAndLargeMetadataIsSkipped) {
   EXPECT_TRUE(same_pixels(decode(with_text), composited));
   // (That the text is not read, so costs no memory, is DecodeMemory's test: libpng allocates
   // with malloc, which this binary does not count.)
+}
+
+// `png` (as encode_png writes it: signature, IHDR, sRGB, IDAT..., IEND) with its sRGB chunk
+// replaced by `chunks`.
+std::vector<std::uint8_t> with_chunks(const std::vector<std::uint8_t>& png,
+                                      const std::vector<std::vector<std::uint8_t>>& chunks) {
+  EXPECT_EQ(std::string(png.begin() + 37, png.begin() + 41), "sRGB");
+  std::vector<std::uint8_t> bytes(png.begin(), png.begin() + 33);  // signature and IHDR
+  for (const auto& chunk : chunks) bytes.insert(bytes.end(), chunk.begin(), chunk.end());
+  bytes.insert(bytes.end(), png.begin() + 33 + 13, png.end());  // after sRGB's 13 bytes
+  return bytes;
+}
+
+std::vector<std::uint8_t> be32(std::uint32_t value) {
+  std::vector<std::uint8_t> bytes(4);
+  put_be32(bytes, 0, value);
+  return bytes;
+}
+
+// libpng's simplified reader on the whole file (no chunk filter), 8-bit grey or RGB as fieldline
+// reads 8-bit files.
+Image libpng_reference(const std::vector<std::uint8_t>& bytes) {
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) return {};
+  const bool colour = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
+  png.format = colour ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY;
+  Image image(static_cast<int>(png.width), static_cast<int>(png.height),
+              colour ? PixelFormat::rgb8 : PixelFormat::grey8);
+  const png_color black{0, 0, 0};
+  if (png_image_finish_read(&png, &black, image.data(), 0, nullptr) == 0) return {};
+  return image;
+}
+
+// The chunks that change pixels are libpng's to apply, as if nothing were filtered: gamma,
+// sRGB, chromaticities, significant bits, and a background chunk (which the simplified reader
+// ignores: the background is the caller's). What libpng refuses, it still refuses.
+TEST(Png, DecodesAsLibpngOnTheWholeFile) {
+  const std::vector<std::uint8_t> colour = encode_png(gradient(24, 8, PixelFormat::rgb8).view());
+  const std::vector<std::vector<std::vector<std::uint8_t>>> variants = {
+      {png_chunk("gAMA", be32(100000))},  // gamma 1.0: libpng converts to sRGB
+      {png_chunk("gAMA", be32(45455))},
+      {png_chunk("sRGB", {0})},
+      {png_chunk("cHRM",
+                 [] {
+                   std::vector<std::uint8_t> data;
+                   for (std::uint32_t v : {31270u, 32900u, 64000u, 33000u, 30000u, 60000u, 15000u, 6000u}) {
+                     const auto b = be32(v);
+                     data.insert(data.end(), b.begin(), b.end());
+                   }
+                   return data;
+                 }())},
+      {png_chunk("sBIT", {5, 6, 5})},
+      {png_chunk("bKGD", {0, 255, 0, 255, 0, 255}), png_chunk("gAMA", be32(100000))},
+  };
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const std::vector<std::uint8_t> bytes = with_chunks(colour, variants[v]);
+    const Image expected = libpng_reference(bytes);
+    ASSERT_FALSE(expected.empty()) << v;
+    EXPECT_TRUE(same_pixels(decode(bytes), expected)) << "variant " << v;
+  }
+  // gamma 1.0 does change the pixels (so that the comparison above can fail).
+  EXPECT_FALSE(same_pixels(decode(with_chunks(colour, variants[0])), decode(with_chunks(colour, {}))));
+  // A chunk name that is not four letters, and an ancillary chunk before IHDR: refused, by libpng.
+  const std::vector<std::uint8_t> bad_name = with_chunks(colour, {png_chunk(std::string("a\x01"
+                                                                                        "bc"),
+                                                                            {1, 2})});
+  EXPECT_TRUE(libpng_reference(bad_name).empty());
+  EXPECT_NE(decode_error(bad_name).find("PNG"), std::string::npos) << decode_error(bad_name);
+  std::vector<std::uint8_t> text_first(colour.begin(), colour.begin() + 8);
+  const std::vector<std::uint8_t> text = png_chunk("tEXt", {'k', 0, 'v'});
+  text_first.insert(text_first.end(), text.begin(), text.end());
+  text_first.insert(text_first.end(), colour.begin() + 8, colour.end());
+  EXPECT_TRUE(libpng_reference(text_first).empty());
+  EXPECT_NE(decode_error(text_first).find("IHDR"), std::string::npos) << decode_error(text_first);
+}
+
+// `data` as a zlib stream of one stored (uncompressed) deflate block (RFC 1950, 1951).
+std::vector<std::uint8_t> zlib_stored(const std::vector<std::uint8_t>& data) {
+  const auto length = static_cast<std::uint16_t>(data.size());
+  const auto complement = static_cast<std::uint16_t>(~length);
+  std::vector<std::uint8_t> bytes = {0x78,
+                                     0x01,
+                                     0x01,
+                                     static_cast<std::uint8_t>(length & 0xFF),
+                                     static_cast<std::uint8_t>(length >> 8),
+                                     static_cast<std::uint8_t>(complement & 0xFF),
+                                     static_cast<std::uint8_t>(complement >> 8)};
+  bytes.insert(bytes.end(), data.begin(), data.end());
+  std::uint32_t a = 1, b = 0;
+  for (const std::uint8_t byte : data) {
+    a = (a + byte) % 65521;
+    b = (b + a) % 65521;
+  }
+  const auto adler = be32(b << 16 | a);
+  bytes.insert(bytes.end(), adler.begin(), adler.end());
+  return bytes;
+}
+
+// The one difference from libpng on the whole file, on purpose: an ICC profile is skipped (see
+// src/io/png.cpp). An invalid one (a 132-byte header without the 'acsp' signature) made libpng
+// ignore the gamma chunk after it.
+TEST(Png, AnIccProfileIsSkipped) {
+  const std::vector<std::uint8_t> colour = encode_png(gradient(24, 8, PixelFormat::rgb8).view());
+  const std::vector<std::uint8_t> gamma_one = with_chunks(colour, {png_chunk("gAMA", be32(100000))});
+  std::vector<std::uint8_t> header(132, 0);
+  header[3] = 132;                                  // the profile's length
+  std::vector<std::uint8_t> profile = {'x', 0, 0};  // its name, the name's end, compression method 0
+  const std::vector<std::uint8_t> compressed = zlib_stored(header);
+  profile.insert(profile.end(), compressed.begin(), compressed.end());
+  const std::vector<std::uint8_t> profile_then_gamma =
+      with_chunks(colour, {png_chunk("iCCP", profile), png_chunk("gAMA", be32(100000))});
+  EXPECT_TRUE(same_pixels(decode(profile_then_gamma), decode(gamma_one)));
+  EXPECT_FALSE(same_pixels(libpng_reference(profile_then_gamma), decode(gamma_one)));
+}
+
+// A stream that fails, and a file shorter than its size: a read error, and a truncated file.
+TEST(ReadImage, AReadErrorAndAShortFileAreToldApart) {
+  const std::vector<std::uint8_t> pgm = encode_pnm(test::noise_image(64, 64, 2).view());
+  cookie_io_functions_t failing{};
+  failing.read = [](void*, char*, std::size_t) -> ssize_t {
+    errno = EIO;
+    return -1;
+  };
+  std::FILE* broken = fopencookie(nullptr, "r", failing);
+  ASSERT_NE(broken, nullptr);
+  std::string message;
+  try {
+    detail::decode_image_stream(broken, pgm.size());
+  } catch (const ImageFileError& error) {
+    message = error.what();
+  }
+  std::fclose(broken);
+  EXPECT_EQ(message, "read error");
+  std::vector<std::uint8_t> copy(pgm.begin(), pgm.end() - 100);  // it lost its last 100 bytes
+  std::FILE* short_file = fmemopen(copy.data(), copy.size(), "rb");
+  ASSERT_NE(short_file, nullptr);
+  message.clear();
+  try {
+    detail::decode_image_stream(short_file, pgm.size());  // the size it had when examined
+  } catch (const ImageFileError& error) {
+    message = error.what();
+  }
+  std::fclose(short_file);
+  EXPECT_NE(message.find("truncated"), std::string::npos) << message;
 }
 
 // Defect 6: the encoders refuse a 0x0 image cleanly (no memset on a null pointer under UBSan).
