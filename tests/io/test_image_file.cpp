@@ -406,6 +406,35 @@ TEST(ReadImage, AFileDecodesAsItsBytesDoInMemory) {
   }
 }
 
+// A grey JPEG written with libjpeg's own encoder, for what TurboJPEG 2.1 cannot write (restart
+// markers, scan scripts): `configure` sets the compressor up after its defaults.
+template <typename Configure>
+std::vector<std::uint8_t> libjpeg_grey(const Image& grey, Configure configure) {
+  jpeg_compress_struct info{};
+  jpeg_error_mgr errors{};
+  info.err = jpeg_std_error(&errors);
+  jpeg_create_compress(&info);
+  unsigned char* out = nullptr;
+  unsigned long size = 0;
+  jpeg_mem_dest(&info, &out, &size);
+  info.image_width = static_cast<JDIMENSION>(grey.width());
+  info.image_height = static_cast<JDIMENSION>(grey.height());
+  info.input_components = 1;
+  info.in_color_space = JCS_GRAYSCALE;
+  jpeg_set_defaults(&info);
+  configure(info);
+  jpeg_start_compress(&info, TRUE);
+  for (int y = 0; y < grey.height(); ++y) {
+    JSAMPROW row = const_cast<JSAMPROW>(grey.row(y));
+    jpeg_write_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_compress(&info);
+  std::vector<std::uint8_t> bytes(out, out + size);
+  jpeg_destroy_compress(&info);
+  std::free(out);
+  return bytes;
+}
+
 // The libjpeg decoder that reads a buffer at a time gives TurboJPEG's pixels exactly (the same
 // DCT and upsampling), for every subsampling TurboJPEG names, grey, progressive, restart markers,
 // and sizes that are not whole blocks.
@@ -436,29 +465,8 @@ TEST(Jpeg, DecodesExactlyAsTurboJpegDoes) {
     }
   }
   // Restart markers every MCU (libjpeg's own encoder: TurboJPEG 2.1 cannot write them), 129x67.
-  const Image grey = test::noise_image(129, 67, 11);
-  jpeg_compress_struct info{};
-  jpeg_error_mgr errors{};
-  info.err = jpeg_std_error(&errors);
-  jpeg_create_compress(&info);
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
-  jpeg_mem_dest(&info, &out, &size);
-  info.image_width = 129;
-  info.image_height = 67;
-  info.input_components = 1;
-  info.in_color_space = JCS_GRAYSCALE;
-  jpeg_set_defaults(&info);
-  info.restart_interval = 1;
-  jpeg_start_compress(&info, TRUE);
-  for (int y = 0; y < 67; ++y) {
-    JSAMPROW row = const_cast<JSAMPROW>(grey.row(y));
-    jpeg_write_scanlines(&info, &row, 1);
-  }
-  jpeg_finish_compress(&info);
-  const std::vector<std::uint8_t> restarts(out, out + size);
-  jpeg_destroy_compress(&info);
-  std::free(out);
+  const std::vector<std::uint8_t> restarts =
+      libjpeg_grey(test::noise_image(129, 67, 11), [](jpeg_compress_struct& info) { info.restart_interval = 1; });
   const std::uint8_t first_restart[2] = {0xFF, 0xD0};
   ASSERT_NE(std::search(restarts.begin(), restarts.end(), first_restart, first_restart + 2), restarts.end());
   Image expected(129, 67, PixelFormat::grey8);
@@ -472,37 +480,16 @@ TEST(Jpeg, DecodesExactlyAsTurboJpegDoes) {
 // AC coefficients, each coefficient in its own scans (a valid progression): 1 + 63 * (1 +
 // refinements) scans. Written with libjpeg's own scan script.
 std::vector<std::uint8_t> many_scan_jpeg(int refinements) {
-  const Image grey = test::noise_image(16, 16, 3);
-  jpeg_compress_struct info{};
-  jpeg_error_mgr errors{};
-  info.err = jpeg_std_error(&errors);
-  jpeg_create_compress(&info);
-  unsigned char* out = nullptr;
-  unsigned long size = 0;
-  jpeg_mem_dest(&info, &out, &size);
-  info.image_width = 16;
-  info.image_height = 16;
-  info.input_components = 1;
-  info.in_color_space = JCS_GRAYSCALE;
-  jpeg_set_defaults(&info);
   std::vector<jpeg_scan_info> scans;
   scans.push_back({1, {0}, 0, 0, 0, 0});
   for (int k = 1; k < 64; ++k) {
     scans.push_back({1, {0}, k, k, 0, refinements});
     for (int a = refinements; a > 0; --a) scans.push_back({1, {0}, k, k, a, a - 1});
   }
-  info.scan_info = scans.data();
-  info.num_scans = static_cast<int>(scans.size());
-  jpeg_start_compress(&info, TRUE);
-  for (int y = 0; y < 16; ++y) {
-    JSAMPROW row = const_cast<JSAMPROW>(grey.row(y));
-    jpeg_write_scanlines(&info, &row, 1);
-  }
-  jpeg_finish_compress(&info);
-  std::vector<std::uint8_t> bytes(out, out + size);
-  jpeg_destroy_compress(&info);
-  std::free(out);
-  return bytes;
+  return libjpeg_grey(test::noise_image(16, 16, 3), [&](jpeg_compress_struct& info) {
+    info.scan_info = scans.data();
+    info.num_scans = static_cast<int>(scans.size());
+  });
 }
 
 // TurboJPEG's TJFLAG_LIMITSCANS, kept: a progressive file of more than 500 scans is refused (each
