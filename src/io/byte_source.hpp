@@ -12,6 +12,11 @@
 
 namespace fieldline::io::detail {
 
+/// Closes a FILE owned by a std::unique_ptr.
+struct FileClose {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+
 class ByteSource {
  public:
   /// The caller's bytes; nothing is copied.
@@ -22,9 +27,8 @@ class ByteSource {
 
   /// `size` bytes of an open file, from its current position, through a buffer of `buffer_bytes`
   /// (at least kMinBufferBytes; the fuzz target makes it small, so that every reader meets its
-  /// boundaries). A
-  /// file that holds fewer bytes than `size` (it shrank since its size was read) ends early: its
-  /// readers see a truncated file.
+  /// boundaries). A file that holds fewer bytes than `size` (it shrank since its size was read)
+  /// ends early: its readers see a truncated file.
   ByteSource(std::FILE* file, std::size_t size, std::size_t buffer_bytes = kFileBufferBytes);
 
   /// Every byte the source holds, read or not.

@@ -41,10 +41,7 @@ Image decode(detail::ByteSource& source) {
 // Far above any valid image: 64 Mpx of 16-bit RGB PPM is 384 MiB.
 constexpr long long kMaxFileBytes = 512LL << 20;
 
-struct FileClose {
-  void operator()(std::FILE* file) const { std::fclose(file); }
-};
-using FileHandle = std::unique_ptr<std::FILE, FileClose>;
+using FileHandle = std::unique_ptr<std::FILE, detail::FileClose>;
 
 // Opens a regular file for reading and gives its size; throws ImageFileError. The file is
 // opened first and then examined (fstat), so that what is read is what was checked; without

@@ -87,8 +87,9 @@ boolean fill_buffer(j_decompress_ptr info) {
   std::size_t taken = 0;
   const std::uint8_t* bytes = manager->source->take(std::numeric_limits<std::size_t>::max(), taken);
   if (taken == 0) {
-    // The data ends early: libjpeg's own sources insert an end-of-image marker and warn, and the
-    // warning is an error here.
+    // The data ends early. The warning is an error here (warn_or_trace), so WARNMS does not
+    // return; the end-of-image marker after it is what libjpeg's own sources give, should a
+    // warning ever be let through.
     static const JOCTET kEndOfImage[2] = {0xFF, JPEG_EOI};
     WARNMS(info, JWRN_JPEG_EOF);
     manager->library.next_input_byte = kEndOfImage;

@@ -35,8 +35,8 @@ namespace {
 // reads a profile whole (up to 8 MB) only to decide whether to trust the file's gamma. So an
 // invalid profile no longer makes libpng ignore a gAMA chunk after it, and a 16-bit file whose
 // only colour information is a known sRGB profile keeps its stored values (as one without any).
-// libpng would otherwise hold each text chunk whole, twice while it reads one (a 16x16 image with
-// a 50 MB tEXt chunk allocated 100 MB), against issue 13's bound of 4x the decoded size. Skipping
+// libpng would otherwise hold each text chunk whole (a 64x64 image with a 20 MiB tEXt chunk
+// allocates 21 MB: DecodeMemory.LibpngAloneHoldsATextChunkWhole), against issue 13's bound of 4x the decoded size. Skipping
 // ancillary chunks is what the PNG specification allows any decoder (they are "not strictly
 // necessary" to display the image).
 //
@@ -146,10 +146,6 @@ ssize_t read_filtered(void* cookie, char* out, std::size_t count) {
   return static_cast<ssize_t>(
       static_cast<PngChunkFilter*>(cookie)->produce(reinterpret_cast<std::uint8_t*>(out), count));
 }
-
-struct FileClose {
-  void operator()(std::FILE* file) const { std::fclose(file); }
-};
 
 // Deflate cannot expand data by more than 1032:1 (RFC 1951: a 258-byte match costs at least
 // two bits), and each PNG row holds a filter byte plus at least one bit per pixel. A header

@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <malloc.h>
+#include <png.h>
 #include <turbojpeg.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -232,6 +234,26 @@ TEST(DecodeMemory, EveryReaderAllocatesAtMostFourTimesTheDecodedSize) {
     // FILE streams' own small state).
     EXPECT_LE(from_file, from_memory + (64 << 10) + (16 << 10)) << c.name;
   }
+}
+
+// Why the PNG reader skips metadata chunks: libpng's simplified reader, given the whole file,
+// holds a text chunk whole. This measures libpng alone (no fieldline code), so that the figure
+// in docs/RELIABILITY.md has a command.
+TEST(DecodeMemory, LibpngAloneHoldsATextChunkWhole) {
+  const std::vector<std::uint8_t> png =
+      with_text_chunk(encode_png(pattern(64, 64, PixelFormat::grey8).view()), 20u << 20);
+  const long long libpng = peak_allocation([&] {
+    png_image image;
+    std::memset(&image, 0, sizeof image);
+    image.version = PNG_IMAGE_VERSION;
+    if (png_image_begin_read_from_memory(&image, png.data(), png.size())) png_image_free(&image);
+  });
+  const long long fieldline = peak_allocation([&] { decode_image(png.data(), png.size()); });
+  std::printf(
+      "64x64 PNG with a 20 MiB tEXt chunk: libpng's header read alone %lld B, fieldline's whole decode %lld B\n",
+      libpng, fieldline);
+  EXPECT_GE(libpng, 20LL << 20);
+  EXPECT_LT(fieldline, 1LL << 20);
 }
 
 // Small and thin images: what a decoder allocates whatever the size (libpng's and zlib's state
