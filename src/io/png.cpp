@@ -36,9 +36,9 @@ namespace {
 // invalid profile no longer makes libpng ignore a gAMA chunk after it, and a 16-bit file whose
 // only colour information is a known sRGB profile keeps its stored values (as one without any).
 // libpng would otherwise hold each text chunk whole (a 64x64 image with a 20 MiB tEXt chunk
-// allocates 21 MB: DecodeMemory.LibpngAloneHoldsATextChunkWhole), against issue 13's bound of 4x the decoded size. Skipping
-// ancillary chunks is what the PNG specification allows any decoder (they are "not strictly
-// necessary" to display the image).
+// allocates 21 MB: DecodeMemory.LibpngAloneHoldsATextChunkWhole), against issue 13's bound of 4x the decoded size.
+// Skipping ancillary chunks is what the PNG specification allows any decoder (they are "not strictly necessary" to
+// display the image).
 //
 // The walk goes by the chunk lengths, so it also tells whether the file has its IEND chunk:
 // libpng's simplified reader stops after the last image row and does not miss a lost one, and a
@@ -49,6 +49,9 @@ class PngChunkFilter {
   explicit PngChunkFilter(ByteSource& source) : source_(source) {}
 
   bool saw_iend() const { return saw_iend_; }
+  /// Whether the data ended while libpng still read (inside a chunk or before IEND's header):
+  /// libpng then reports only "Read Error".
+  bool cut_short() const { return cut_short_; }
 
   // Fills `out` with up to `count` bytes of the filtered stream; 0 at its end.
   std::size_t produce(std::uint8_t* out, std::size_t count) {
@@ -65,7 +68,7 @@ class PngChunkFilter {
         got = source_.read(out + done, wanted);
         if (got == 0) {  // the file ends inside a chunk
           pass_through_ = 0;
-          ended_ = true;
+          ended_ = cut_short_ = true;
           break;
         }
       }
@@ -109,8 +112,8 @@ class PngChunkFilter {
     for (;;) {
       pending_size_ = source_.read(pending_, 8);
       pending_at_ = 0;
-      if (pending_size_ < 8) {  // a partial header: passed on for libpng to refuse
-        ended_ = true;
+      if (pending_size_ < 8) {  // a partial header (or none): passed on for libpng to refuse
+        ended_ = cut_short_ = true;
         pass_through_ = pending_size_;
         return pass_through_ > 0;
       }
@@ -129,7 +132,7 @@ class PngChunkFilter {
         return true;
       }
       if (source_.skip(static_cast<std::size_t>(length) + 4) < static_cast<std::size_t>(length) + 4) {
-        ended_ = true;
+        ended_ = cut_short_ = true;
         return false;
       }
     }
@@ -140,6 +143,7 @@ class PngChunkFilter {
   std::size_t pending_size_ = 0, pending_at_ = 0;
   std::size_t pass_through_ = 0;  // bytes of the current chunk still to pass on, header included
   bool signature_done_ = false, seen_ihdr_ = false, in_iend_ = false, saw_iend_ = false, ended_ = false;
+  bool cut_short_ = false;
 };
 
 ssize_t read_filtered(void* cookie, char* out, std::size_t count) {
@@ -168,9 +172,12 @@ Image decode_png(ByteSource& source) {
   std::memset(&png, 0, sizeof png);
   png.version = PNG_IMAGE_VERSION;
   const std::unique_ptr<png_image, PngImageFree> guard(&png);
-  if (!png_image_begin_read_from_stdio(&png, stream.get())) {
-    throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
-  }
+  // libpng says "Read Error" when the stream ends: the file was cut short, which is said so.
+  const auto failure = [&] {
+    return ImageFileError(filter.cut_short() ? std::string("truncated PNG: the file ends inside a chunk")
+                                             : std::string("malformed or truncated PNG: ") + png.message);
+  };
+  if (!png_image_begin_read_from_stdio(&png, stream.get())) throw failure();
   check_decoded_size(png.width, png.height);
   if (!data_can_hold(png.width, png.height, source.size())) {
     throw ImageFileError("truncated PNG: header says " + std::to_string(png.width) + "x" + std::to_string(png.height) +
@@ -198,8 +205,7 @@ Image decode_png(ByteSource& source) {
   } else {
     ok = png_image_finish_read(&png, &black, image.data(), 0, nullptr) != 0;
   }
-  if (!ok) throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
-  if (PNG_IMAGE_FAILED(png)) throw ImageFileError(std::string("malformed or truncated PNG: ") + png.message);
+  if (!ok || PNG_IMAGE_FAILED(png)) throw failure();
   // The rest of the file, walked to its IEND chunk (the stream's own buffer is bypassed).
   std::uint8_t rest[4096];
   while (filter.produce(rest, sizeof rest) > 0) {

@@ -61,10 +61,12 @@ class CliTest : public ::testing::Test {
   void write_text(const std::string& name, const std::string& text) const { std::ofstream(dir_ / name) << text; }
 
   // Runs the command under `timeout`, so that a hang fails the test (exit 124) instead of the run.
+  // The command finishes its current input on SIGTERM (clean interruption), so a call blocked in
+  // the kernel would outlive it: SIGKILL follows 5 s later.
   CliRun run(const std::string& arguments, int timeout_seconds = 300) const {
     const std::filesystem::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = "timeout " + std::to_string(timeout_seconds) + " " + std::string(FIELDLINE_EXE) + " " +
-                                arguments + " > " + out.string() + " 2> " + err.string() + " < /dev/null";
+    const std::string command = "timeout -k 5 " + std::to_string(timeout_seconds) + " " + std::string(FIELDLINE_EXE) +
+                                " " + arguments + " > " + out.string() + " 2> " + err.string() + " < /dev/null";
     const auto start = std::chrono::steady_clock::now();
     const int status = std::system(command.c_str());
     CliRun result;

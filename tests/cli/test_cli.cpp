@@ -160,7 +160,7 @@ TEST_F(Cli, EveryBadImageIsAOneLineInputError) {
   expect_one_line_error("detect " + path("empty"), 2, "empty: no images");
   expect_one_line_error("detect " + path("empty.png"), 3, "empty.png: file is empty");
   expect_one_line_error("detect " + path("unknown.img"), 3, "unknown image format");
-  expect_one_line_error("detect " + path("cut.png"), 3, "cut.png: malformed or truncated PNG");
+  expect_one_line_error("detect " + path("cut.png"), 3, "cut.png: truncated PNG: the file ends inside a chunk");
   expect_one_line_error("detect " + path("cut.jpg"), 3, "cut.jpg: malformed or truncated JPEG");
   expect_one_line_error("detect " + path("cut.pgm"), 3, "cut.pgm: truncated PNM");
   expect_one_line_error("detect " + path("maxval0.pgm"), 3, "maxval 0");

@@ -3,6 +3,8 @@
 // code before its fix.
 
 #include <gtest/gtest.h>
+
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -201,6 +203,16 @@ TEST_F(Hardening, SuiteKeepDirThatIsAFileIsAnOutputError) {
   expect_one_line_error("eval --suite " + path("suite.yaml") + " --cmd '" + std::string(FIELDLINE_EXE) +
                             " detect {image}' --keep-dir " + path("a_file"),
                         5, "a_file");
+}
+
+// A FIFO (or any file that is not a regular one) among the inputs is refused at once: nothing
+// opens it and waits for a writer. The regular image beside it is still processed.
+TEST_F(Hardening, AFifoIsRefusedNotWaitedOn) {
+  ASSERT_EQ(::mkfifo(path("pipe.png").c_str(), 0600), 0);
+  const CliRun r = run("detect " + path("pipe.png") + " " + path("good.pgm") + " --json " + path("out.json"), 20);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("pipe.png: is not a regular file"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "out.json"));
 }
 
 // Defect 13 (first part): a pixel origin outside the image is a parameter error.

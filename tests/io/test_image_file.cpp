@@ -173,6 +173,9 @@ TEST(Png, TruncatedOrCorrupt) {
     const std::vector<std::uint8_t> cut(png.begin(), png.begin() + static_cast<std::ptrdiff_t>(keep));
     EXPECT_NE(decode_error(cut).find("PNG"), std::string::npos) << keep;
   }
+  // Cut inside the image data: said to be cut short, not libpng's bare "Read Error".
+  const std::vector<std::uint8_t> half(png.begin(), png.begin() + static_cast<std::ptrdiff_t>(png.size() / 2));
+  EXPECT_EQ(decode_error(half), "truncated PNG: the file ends inside a chunk");
 }
 
 TEST(Jpeg, RoundTripIsCloseAndTruncationIsAnError) {

@@ -218,6 +218,10 @@ bool is_video_input(const std::string& path) {
   for (const char* known : kVideoExtensions) {
     if (extension == known) return true;
   }
+  // Only a regular file is opened to look at its first bytes: opening a FIFO would wait for a
+  // writer. Anything else goes to the image reader, which refuses it.
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) return false;
   std::ifstream file(path, std::ios::binary);
   std::uint8_t head[4096];
   file.read(reinterpret_cast<char*>(head), sizeof head);
