@@ -41,24 +41,15 @@ bool png_reference(const std::uint8_t* data, std::size_t size, const fieldline::
   png.version = PNG_IMAGE_VERSION;
   const std::unique_ptr<png_image, void (*)(png_image*)> guard(&png, [](png_image* p) { png_image_free(p); });
   if (!png_image_begin_read_from_memory(&png, data, size)) return true;
-  const bool sixteen_bit = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0;
   const bool colour = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
-  png.format = colour ? (sixteen_bit ? PNG_FORMAT_LINEAR_RGB : PNG_FORMAT_RGB)
-                      : (sixteen_bit ? PNG_FORMAT_LINEAR_Y : PNG_FORMAT_GRAY);
+  png.flags |= PNG_IMAGE_FLAG_16BIT_sRGB;  // 16-bit samples without a colour chunk are sRGB, not linear
+  png.format = colour ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY;
   if (png.width != static_cast<png_uint_32>(image.width()) || png.height != static_cast<png_uint_32>(image.height())) {
     return false;
   }
   const png_color black{0, 0, 0};
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(image.stride()) * static_cast<std::size_t>(image.height()));
-  if (sixteen_bit) {
-    std::vector<std::uint16_t> wide(pixels.size());
-    if (png_image_finish_read(&png, &black, wide.data(), 0, nullptr) == 0) return true;
-    for (std::size_t s = 0; s < wide.size(); ++s) {
-      pixels[s] = static_cast<std::uint8_t>((wide[s] * 255u + 32767u) / 65535u);
-    }
-  } else if (png_image_finish_read(&png, &black, pixels.data(), 0, nullptr) == 0) {
-    return true;
-  }
+  if (png_image_finish_read(&png, &black, pixels.data(), 0, nullptr) == 0) return true;
   return same_pixels(image, pixels.data());
 }
 

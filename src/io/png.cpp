@@ -33,8 +33,7 @@ namespace {
 // bits). Every other ancillary chunk (text, ICC profiles, Exif, unknown ones) is skipped unread.
 // Skipping iCCP is the one difference in pixels: fieldline does not colour-manage, and libpng
 // reads a profile whole (up to 8 MB) only to decide whether to trust the file's gamma. So an
-// invalid profile no longer makes libpng ignore a gAMA chunk after it, and a 16-bit file whose
-// only colour information is a known sRGB profile keeps its stored values (as one without any).
+// invalid profile no longer makes libpng ignore a gAMA chunk after it.
 // libpng would otherwise hold each text chunk whole (a 64x64 image with a 20 MiB tEXt chunk
 // allocates 21 MB: DecodeMemory.LibpngAloneHoldsATextChunkWhole), against issue 13's bound of 4x the decoded size.
 // Skipping ancillary chunks is what the PNG specification allows any decoder (they are "not strictly necessary" to
@@ -185,26 +184,16 @@ Image decode_png(ByteSource& source) {
                          " bytes can hold at deflate's largest ratio (1032:1)");
   }
   const bool colour = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
-  // A 16-bit file is read as 16-bit linear samples (libpng's assumption for 16-bit data without
-  // a gAMA chunk, which keeps the stored values) and scaled to 8 bit here, like PNM; reading it
-  // straight into 8 bit would apply an sRGB curve.
-  const bool sixteen_bit = (png.format & PNG_FORMAT_FLAG_LINEAR) != 0;
-  png.format = colour ? (sixteen_bit ? PNG_FORMAT_LINEAR_RGB : PNG_FORMAT_RGB)
-                      : (sixteen_bit ? PNG_FORMAT_LINEAR_Y : PNG_FORMAT_GRAY);
+  // Every file is read straight into 8-bit sRGB, as fieldline's other readers give it. libpng
+  // takes 16-bit data without a gAMA or sRGB chunk to be linear unless told otherwise; told, it
+  // keeps the stored values (scaled to 8 bits as PNM's are), and a 16-bit file with an sRGB chunk
+  // is not linearised first. The flag is set after the header read, which resets the struct.
+  png.flags |= PNG_IMAGE_FLAG_16BIT_sRGB;
+  png.format = colour ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY;
   Image image(static_cast<int>(png.width), static_cast<int>(png.height),
               colour ? PixelFormat::rgb8 : PixelFormat::grey8);
   const png_color black{0, 0, 0};  // background for any alpha: composited onto black
-  bool ok = false;
-  if (sixteen_bit) {
-    const std::size_t samples = static_cast<std::size_t>(image.stride()) * image.height();
-    std::unique_ptr<std::uint16_t[]> wide(new std::uint16_t[samples]);
-    ok = png_image_finish_read(&png, &black, wide.get(), 0, nullptr) != 0;
-    for (std::size_t s = 0; ok && s < samples; ++s) {
-      image.data()[s] = static_cast<std::uint8_t>((wide[s] * 255u + 32767u) / 65535u);
-    }
-  } else {
-    ok = png_image_finish_read(&png, &black, image.data(), 0, nullptr) != 0;
-  }
+  const bool ok = png_image_finish_read(&png, &black, image.data(), 0, nullptr) != 0;
   if (!ok || PNG_IMAGE_FAILED(png)) throw failure();
   // The rest of the file, walked to its IEND chunk (the stream's own buffer is bypassed).
   std::uint8_t rest[4096];

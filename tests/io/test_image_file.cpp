@@ -542,14 +542,15 @@ std::vector<std::uint8_t> be32(std::uint32_t value) {
   return bytes;
 }
 
-// libpng's simplified reader on the whole file (no chunk filter), 8-bit grey or RGB as fieldline
-// reads 8-bit files.
+// libpng's simplified reader on the whole file (no chunk filter), into 8-bit grey or RGB as
+// fieldline reads every file.
 Image libpng_reference(const std::vector<std::uint8_t>& bytes) {
   png_image png;
   std::memset(&png, 0, sizeof png);
   png.version = PNG_IMAGE_VERSION;
   if (!png_image_begin_read_from_memory(&png, bytes.data(), bytes.size())) return {};
   const bool colour = (png.format & PNG_FORMAT_FLAG_COLOR) != 0;
+  png.flags |= PNG_IMAGE_FLAG_16BIT_sRGB;
   png.format = colour ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY;
   Image image(static_cast<int>(png.width), static_cast<int>(png.height),
               colour ? PixelFormat::rgb8 : PixelFormat::grey8);
@@ -612,7 +613,8 @@ std::vector<std::uint8_t> zlib_stored(const std::vector<std::uint8_t>& data) {
                                      static_cast<std::uint8_t>(length >> 8),
                                      static_cast<std::uint8_t>(complement & 0xFF),
                                      static_cast<std::uint8_t>(complement >> 8)};
-  bytes.insert(bytes.end(), data.begin(), data.end());
+  bytes.resize(bytes.size() + data.size());
+  std::copy(data.begin(), data.end(), bytes.end() - static_cast<std::ptrdiff_t>(data.size()));
   std::uint32_t a = 1, b = 0;
   for (const std::uint8_t byte : data) {
     a = (a + byte) % 65521;
@@ -638,6 +640,60 @@ TEST(Png, AnIccProfileIsSkipped) {
       with_chunks(colour, {png_chunk("iCCP", profile), png_chunk("gAMA", be32(100000))});
   EXPECT_TRUE(same_pixels(decode(profile_then_gamma), decode(gamma_one)));
   EXPECT_FALSE(same_pixels(libpng_reference(profile_then_gamma), decode(gamma_one)));
+}
+
+// A 16-bit PNG written by hand (libpng's simplified writer takes 16-bit data to be linear):
+// big-endian samples, rows unfiltered, in one stored deflate block, with `chunks` before IDAT.
+std::vector<std::uint8_t> sixteen_bit_png(int width, int height, bool colour, const std::vector<std::uint16_t>& samples,
+                                          const std::vector<std::vector<std::uint8_t>>& chunks) {
+  std::vector<std::uint8_t> bytes = {137, 80, 78, 71, 13, 10, 26, 10};
+  std::vector<std::uint8_t> header = be32(static_cast<std::uint32_t>(width));
+  const auto rows = be32(static_cast<std::uint32_t>(height));
+  header.insert(header.end(), rows.begin(), rows.end());
+  header.insert(header.end(), {16, static_cast<std::uint8_t>(colour ? 2 : 0), 0, 0, 0});
+  const auto ihdr = png_chunk("IHDR", header);
+  bytes.insert(bytes.end(), ihdr.begin(), ihdr.end());
+  for (const auto& chunk : chunks) bytes.insert(bytes.end(), chunk.begin(), chunk.end());
+  const std::size_t row_samples = static_cast<std::size_t>(width) * (colour ? 3 : 1);
+  std::vector<std::uint8_t> raw;
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    if (s % row_samples == 0) raw.push_back(0);  // filter type None
+    raw.push_back(static_cast<std::uint8_t>(samples[s] >> 8));
+    raw.push_back(static_cast<std::uint8_t>(samples[s] & 0xFF));
+  }
+  const auto idat = png_chunk("IDAT", zlib_stored(raw));
+  bytes.insert(bytes.end(), idat.begin(), idat.end());
+  const auto iend = png_chunk("IEND", {});
+  bytes.insert(bytes.end(), iend.begin(), iend.end());
+  return bytes;
+}
+
+// A 16-bit PNG decodes to its stored values scaled to 8 bits, as the same samples in a 16-bit PNM
+// do, whether it has no colour chunk or says it is sRGB. (libpng's linear reading made an sRGB
+// file's mid grey 32768 come out as 56, and a file without chunks read straight into 8 bits
+// takes its samples to be linear: 32768 became 186.) A file that says gamma 1.0 is converted to
+// sRGB, as an 8-bit one is.
+TEST(Png, SixteenBitFilesKeepTheirStoredValues) {
+  for (const bool colour : {false, true}) {
+    const int width = 64, height = 3;
+    std::vector<std::uint16_t> samples(static_cast<std::size_t>(width) * height * (colour ? 3 : 1));
+    for (std::size_t s = 0; s < samples.size(); ++s) samples[s] = static_cast<std::uint16_t>(s * 347 % 65536);
+    samples[0] = 32768;
+    std::vector<std::uint8_t> pnm = bytes_of(std::string(colour ? "P6 " : "P5 ") + std::to_string(width) + " " +
+                                             std::to_string(height) + " 65535\n");
+    for (const std::uint16_t sample : samples)
+      pnm.insert(pnm.end(), {static_cast<std::uint8_t>(sample >> 8), static_cast<std::uint8_t>(sample & 0xFF)});
+    const Image stored = decode(pnm);
+    ASSERT_EQ(stored.data()[0], 128);  // 32768 * 255 / 65535 = 127.50, rounded
+    for (const auto& chunks : std::vector<std::vector<std::vector<std::uint8_t>>>{
+             {}, {png_chunk("sRGB", {0})}, {png_chunk("gAMA", be32(45455))}}) {
+      const Image decoded = decode(sixteen_bit_png(width, height, colour, samples, chunks));
+      EXPECT_EQ(decoded.format(), colour ? PixelFormat::rgb8 : PixelFormat::grey8);
+      EXPECT_TRUE(same_pixels(decoded, stored)) << "colour " << colour << ", " << chunks.size() << " chunks";
+    }
+    const Image linear = decode(sixteen_bit_png(width, height, colour, samples, {png_chunk("gAMA", be32(100000))}));
+    EXPECT_GT(linear.data()[0], 180);  // linear 0.5 is sRGB 0.735
+  }
 }
 
 // A stream that fails, and a file shorter than its size: a read error, and a truncated file.
