@@ -5,9 +5,11 @@
 //    line, fitted to the line candidates along a chain of short, turning segments (Halir and
 //    Flusser's numerically stable direct least-squares ellipse fit), accepted only when the
 //    candidates' geometric residual (Sampson distance) is small and they cover enough of the
-//    ellipse's arc. The segments that were its chords are marked (RobustSegment::circle) so that
-//    nobody takes them for straight lines; they stay in the segment list, so that point-based
-//    localization still sees them.
+//    ellipse's arc. The segments that were its chords are replaced by short pieces along the
+//    fitted arc, over the runs of its candidates (FeatureParams::arc_pieces), marked
+//    (RobustSegment::circle) so that nobody takes them for straight lines; they stay in the
+//    segment list, so that point-based localization sees the circle where it was seen. Without
+//    arc_pieces the chords themselves stay, marked.
 //  - intersections: pairs of straight segments whose extensions meet within a small gap, at an
 //    angle, classified L (both end there), T (one ends on the other's interior) or X (both cross).
 //
@@ -44,6 +46,13 @@ struct FeatureParams {
   double max_axis_ratio = 25;        ///< accepted: semi-major / semi-minor at most this
   double max_axis_fraction = 2;      ///< accepted: semi-major at most this x the image diagonal
   double chord_px = 4;               ///< a segment is a chord when its ends and middle lie this close to it
+  /// Replace an ellipse's chords in the segment list by short pieces along its fitted arc, over
+  /// the runs of its candidates (a chord strays from the arc by its sagitta; a piece does not).
+  bool arc_pieces = true;
+  double arc_sagitta_px = 0.5;  ///< a piece's middle lies at most this far from the arc
+  double arc_gap_px = 32;       ///< a larger gap between neighbouring candidates along the arc ends a run
+  double arc_extend_px = 5;     ///< each run's ends go on this far along the arc (as grouping.extend_px)
+  int max_arc_pieces = 64;      ///< pieces per frame (cap), all ellipses together
   // Intersections.
   int max_intersections = 64;              ///< cap per frame
   double intersection_gap_px = 12;         ///< a segment's extension reaches this far beyond its end

@@ -275,6 +275,18 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"features", "chord_px", 0, 100, "px",
                   "a segment whose ends and middle are this close to an ellipse is its chord, not a line"},
         p.chord_px);
+  visit(ParamInfo{"features", "arc_pieces", 0, 0, "",
+                  "replace an ellipse's chords by short pieces along its fitted arc, where its candidates are"},
+        p.arc_pieces);
+  visit(ParamInfo{"features", "arc_sagitta_px", 0, 100, "px", "an arc piece's middle at most this far from the arc",
+                  true},
+        p.arc_sagitta_px);
+  visit(ParamInfo{"features", "arc_gap_px", 0, 1000, "px", "a larger gap between candidates along the arc ends a run",
+                  true},
+        p.arc_gap_px);
+  visit(ParamInfo{"features", "arc_extend_px", 0, 1000, "px", "each run's ends go on this far along the arc"},
+        p.arc_extend_px);
+  visit(ParamInfo{"features", "max_arc_pieces", 0, 4096, "segments", "arc pieces per frame (cap)"}, p.max_arc_pieces);
   visit(ParamInfo{"features", "max_intersections", 0, 4096, "intersections", "cap per frame"}, p.max_intersections);
   visit(ParamInfo{"features", "intersection_gap_px", 0, 1000, "px",
                   "segments' extensions meet at most this far beyond their ends; ends are this close"},

@@ -19,6 +19,10 @@ namespace fieldline {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+// An arc piece's confidence, as the grouping's for a segment: (1 - exp(-support / 8)) x
+// exp(-rms / 1.5 px), with the ellipse's residual.
+constexpr double kArcConfidenceSupport = 8.0;
+constexpr double kArcConfidenceRmsPx = 1.5;
 }  // namespace
 
 double FieldEllipse::coverage() const {
@@ -334,6 +338,8 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
 
   visited_.assign(n, 0);
   taken_.assign(candidates.size(), 0);
+  ellipse_members_.clear();
+  ellipse_begin_[0] = 0;
   chain_points_.clear();
   chain_members_.clear();
   chain_begin_.assign(1, 0);
@@ -466,6 +472,8 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
     }
     const int index = static_cast<int>(result.features.ellipses.size());
     for (std::uint32_t i : members_) taken_[i] = 1;
+    ellipse_members_.insert(ellipse_members_.end(), members_.begin(), members_.end());
+    ellipse_begin_[static_cast<std::size_t>(index) + 1] = ellipse_members_.size();
     // Chords: every segment whose ends and middle lie on the ellipse (the chain's and any other).
     for (std::size_t i = 0; i < n; ++i) {
       RobustSegment& segment = segments[i];
@@ -483,6 +491,7 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
   }
   // Best first: most candidates (an insertion sort of at most kMaxEllipses; chords follow their ellipse).
   std::vector<FieldEllipse>& found = result.features.ellipses;
+  for (std::size_t k = 0; k < found.size(); ++k) found_order_[k] = static_cast<int>(k);
   if (found.size() > 1) {
     std::array<int, kMaxEllipses> order{}, rank{};
     for (std::size_t k = 0; k < found.size(); ++k) {
@@ -497,9 +506,125 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
       sorted[r] = found[static_cast<std::size_t>(order[r])];
     }
     std::copy(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(found.size()), found.begin());
+    std::copy(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(found.size()), found_order_.begin());
     for (std::size_t k = 0; k < n; ++k) {
       if (segments[k].circle >= 0) segments[k].circle = rank[static_cast<std::size_t>(segments[k].circle)];
     }
+  }
+}
+
+namespace {
+// The length of the ellipse's arc from t0 to t1 (t1 >= t0), as chords of at most 5 degrees of t.
+double arc_length(const FieldEllipse& e, double t0, double t1) {
+  const int steps = std::clamp(static_cast<int>(std::ceil((t1 - t0) / (kPi / 36))), 1, 72);
+  double length = 0;
+  SubpixelPoint from = e.point_at(t0);
+  for (int k = 1; k <= steps; ++k) {
+    const SubpixelPoint to = e.point_at(t0 + (t1 - t0) * k / steps);
+    length += std::hypot(to.x - from.x, to.y - from.y);
+    from = to;
+  }
+  return length;
+}
+
+// How far the arc's point halfway (in t) between t0 and t1 lies from the chord between their points.
+double sagitta(const FieldEllipse& e, double t0, double t1) {
+  const SubpixelPoint a = e.point_at(t0), b = e.point_at(t1), m = e.point_at((t0 + t1) / 2);
+  const double dx = b.x - a.x, dy = b.y - a.y, length = std::hypot(dx, dy);
+  if (!(length > 0)) return std::hypot(m.x - a.x, m.y - a.y);
+  return std::abs((m.x - a.x) * -dy + (m.y - a.y) * dx) / length;
+}
+}  // namespace
+
+void FieldFeatureStage::replace_chords_by_arcs(const FeatureParams& params, RobustResult& result) {
+  std::vector<FieldEllipse>& ellipses = result.features.ellipses;
+  std::vector<RobustSegment>& segments = result.segments;
+  if (!params.arc_pieces || ellipses.empty()) return;
+  segments.erase(std::remove_if(segments.begin(), segments.end(), [](const RobustSegment& s) { return s.circle >= 0; }),
+                 segments.end());
+  const std::size_t straight = segments.size();
+  int pieces_left = params.max_arc_pieces;
+  const double right = result.width - 1, bottom = result.height - 1;
+  for (std::size_t r = 0; r < ellipses.size(); ++r) {
+    FieldEllipse& e = ellipses[r];
+    e.chords = 0;
+    const std::size_t found = static_cast<std::size_t>(found_order_[r]);
+    arc_.clear();
+    for (std::size_t m = ellipse_begin_[found]; m < ellipse_begin_[found + 1]; ++m) {
+      const LineCandidate& c = result.candidates[ellipse_members_[m]];
+      arc_.push_back({ellipse_parameter(e, c.at.x, c.at.y), c.width});
+    }
+    const std::size_t n = arc_.size();
+    if (n < 2) continue;
+    std::sort(arc_.begin(), arc_.end(), [](const ArcSample& a, const ArcSample& b) { return a.t < b.t; });
+    // Runs go round the ellipse from the sample after the widest gap in t (the wrap included).
+    const auto t_after = [&](std::size_t i) {  // the t of sample i + 1, unwrapped past sample i's
+      return i + 1 < n ? arc_[i + 1].t : arc_[0].t + 2 * kPi;
+    };
+    std::size_t first = 0;
+    double widest = -1;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (t_after(i) - arc_[i].t > widest) widest = t_after(i) - arc_[i].t, first = (i + 1) % n;
+    }
+    double offset = 0;  // added to t past the wrap, so that t grows along the run
+    std::size_t run_begin = 0;
+    for (std::size_t k = 0; k < n && pieces_left > 0; ++k) {
+      const std::size_t i = (first + k) % n;
+      if (k > 0 && i == 0) offset = 2 * kPi;
+      arc_[i].t += offset;  // unwrapped in place: each sample is visited once
+      const bool last = k + 1 == n;
+      const std::size_t next = (i + 1) % n;
+      const double t_next = last ? 0 : arc_[next].t + (next == 0 ? 2 * kPi : offset);
+      if (!last && arc_length(e, arc_[i].t, t_next) <= params.arc_gap_px) continue;
+      // The run is samples k = run_begin..k of the walk: ends extended, then cut into pieces
+      // whose sagitta is small, each with the candidates it spans.
+      const std::size_t a = (first + run_begin) % n;
+      const std::size_t run_size = k - run_begin + 1;
+      run_begin = k + 1;
+      if (run_size < 2) continue;
+      const auto speed = [&](double t) { return std::hypot(e.semi_major * std::sin(t), e.semi_minor * std::cos(t)); };
+      const double t0 = arc_[a].t - params.arc_extend_px / std::max(1e-9, speed(arc_[a].t));
+      const double t1 = arc_[i].t + params.arc_extend_px / std::max(1e-9, speed(arc_[i].t));
+      int pieces = 1;
+      for (;;) {
+        double worst = 0;
+        for (int p = 0; p < pieces; ++p) {
+          worst = std::max(worst, sagitta(e, t0 + (t1 - t0) * p / pieces, t0 + (t1 - t0) * (p + 1) / pieces));
+        }
+        if (worst <= params.arc_sagitta_px || pieces >= pieces_left) break;
+        pieces = std::min(2 * pieces, pieces_left);
+      }
+      widths_.clear();
+      for (std::size_t m = 0; m < run_size; ++m) widths_.push_back(arc_[(a + m) % n].width);
+      std::nth_element(widths_.begin(), widths_.begin() + static_cast<std::ptrdiff_t>(widths_.size() / 2),
+                       widths_.end());
+      const double width = widths_[widths_.size() / 2];
+      std::size_t m = 0;  // the run's samples, walked along with the pieces
+      for (int p = 0; p < pieces; ++p) {
+        const double ta = t0 + (t1 - t0) * p / pieces, tb = t0 + (t1 - t0) * (p + 1) / pieces;
+        int support = 0;
+        for (; m < run_size && arc_[(a + m) % n].t <= tb; ++m) ++support;
+        const SubpixelPoint from = e.point_at(ta), to = e.point_at(tb);
+        RobustSegment piece;
+        piece.start = {std::clamp(from.x, 0.0, right), std::clamp(from.y, 0.0, bottom)};
+        piece.end = {std::clamp(to.x, 0.0, right), std::clamp(to.y, 0.0, bottom)};
+        piece.width = width;
+        piece.support = support;
+        piece.confidence = (1 - std::exp(-support / kArcConfidenceSupport)) * std::exp(-e.rms_px / kArcConfidenceRmsPx);
+        piece.circle = static_cast<int>(r);
+        segments.push_back(piece);
+        ++e.chords;
+      }
+      pieces_left -= pieces;
+    }
+  }
+  // By support, highest first, as the grouping leaves them: the pieces (after the straight
+  // segments) are inserted in order, ties keeping theirs.
+  for (std::size_t i = straight; i < segments.size(); ++i) {
+    const RobustSegment moving = segments[i];
+    std::size_t j = i;
+    for (; j > 0 && segments[j - 1].support < moving.support; --j) segments[j] = segments[j - 1];
+    segments[j] = moving;
   }
 }
 
@@ -509,6 +634,7 @@ void FieldFeatureStage::run(const FeatureParams& params, RobustResult& result) {
   for (RobustSegment& segment : result.segments) segment.circle = -1;
   if (params.enabled) {
     find_ellipses(params, result);
+    replace_chords_by_arcs(params, result);
     find_intersections(result.segments, params, result.features.intersections);
   }
 }

@@ -2,6 +2,7 @@
 // Robust mode's stage 8: field features (fieldline/field_features.hpp) from the grouped segments
 // and the line candidates (private to the library; the tests use the free functions directly).
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -28,6 +29,8 @@ class FieldFeatureStage {
 
  private:
   void find_ellipses(const FeatureParams& params, RobustResult& result);
+  // Replaces each ellipse's chords by pieces along its arc (FeatureParams::arc_pieces).
+  void replace_chords_by_arcs(const FeatureParams& params, RobustResult& result);
   // Gathers the free candidates near `ellipse` into points_ (indices in members_).
   void gather_on_ellipse(const FeatureParams& params, const std::vector<LineCandidate>& candidates,
                          const FieldEllipse& ellipse);
@@ -35,17 +38,26 @@ class FieldFeatureStage {
   struct End {
     int segment = -1, end = 0;  // end 0: start, 1: end
   };
-  std::vector<End> neighbour_;                // per segment end (2 s + e): its mutual best chain neighbour
-  std::vector<std::uint8_t> visited_;         // per segment: already in a chain
-  std::vector<int> chain_;                    // one chain's segments in order
-  std::vector<std::uint8_t> chain_end_;       // the end of each through which the chain leaves it
-  std::vector<SubpixelPoint> chain_points_;   // every chain's candidates, chain after chain
-  std::vector<std::uint32_t> chain_members_;  // and their indices
-  std::vector<std::size_t> chain_begin_;      // chain c's are [chain_begin_[c], chain_begin_[c + 1])
-  std::vector<std::uint8_t> chain_used_;      // per chain: in a hypothesis already
-  std::vector<SubpixelPoint> points_;         // the points of the ellipse being fitted
-  std::vector<std::uint32_t> members_;        // their candidates
-  std::vector<std::uint8_t> taken_;           // per candidate: on an accepted ellipse
+  std::vector<End> neighbour_;                  // per segment end (2 s + e): its mutual best chain neighbour
+  std::vector<std::uint8_t> visited_;           // per segment: already in a chain
+  std::vector<int> chain_;                      // one chain's segments in order
+  std::vector<std::uint8_t> chain_end_;         // the end of each through which the chain leaves it
+  std::vector<SubpixelPoint> chain_points_;     // every chain's candidates, chain after chain
+  std::vector<std::uint32_t> chain_members_;    // and their indices
+  std::vector<std::size_t> chain_begin_;        // chain c's are [chain_begin_[c], chain_begin_[c + 1])
+  std::vector<std::uint8_t> chain_used_;        // per chain: in a hypothesis already
+  std::vector<SubpixelPoint> points_;           // the points of the ellipse being fitted
+  std::vector<std::uint32_t> members_;          // their candidates
+  std::vector<std::uint8_t> taken_;             // per candidate: on an accepted ellipse
+  std::vector<std::uint32_t> ellipse_members_;  // every accepted ellipse's candidates, ellipse after ellipse,
+  std::array<std::size_t, kMaxEllipses + 1> ellipse_begin_{};  // ellipse e's from ellipse_begin_[e] (found order)
+  std::array<int, kMaxEllipses> found_order_{};  // result.features.ellipses[r] was the found_order_[r]-th found
+  struct ArcSample {
+    double t;      // parametric angle on the ellipse
+    double width;  // the candidate's stripe width
+  };
+  std::vector<ArcSample> arc_;  // one ellipse's candidates, by t
+  std::vector<double> widths_;  // one run's widths (for the median)
 };
 
 }  // namespace fieldline::robust

@@ -226,6 +226,75 @@ TEST(FieldFeatures, RenderedCentreCircleIsAnEllipseNotChords) {
   EXPECT_GT(result.timing.features_us, 0);
 }
 
+// The circle's segments follow its arc (FeatureParams::arc_pieces): every piece's ends and middle
+// lie within arc_sagitta_px of the fitted ellipse, and within 2 px of the true one, where the
+// grouping's chords strayed by their sagitta; together they cover the arc where its candidates
+// are. The segment list stays ordered by support.
+TEST(FieldFeatures, TheCircleIsShortPiecesAlongItsArcNotChords) {
+  const Scene scene = centre_circle_scene();
+  const Image image = render_scene(scene);
+  const GroundTruth truth = ground_truth(scene);
+  const TruthEllipse* circle = nullptr;
+  for (const TruthEllipse& e : truth.features.ellipses)
+    if (e.arc == "centre circle") circle = &e;
+  ASSERT_NE(circle, nullptr);
+  const auto worst_middle = [](const RobustResult& r, const FieldEllipse& e, double& circle_length) {
+    double worst = 0;
+    circle_length = 0;
+    for (const RobustSegment& s : r.segments) {
+      if (s.circle != 0) continue;
+      worst = std::max(worst, ellipse_distance(e, (s.start.x + s.end.x) / 2, (s.start.y + s.end.y) / 2));
+      circle_length += std::hypot(s.end.x - s.start.x, s.end.y - s.start.y);
+    }
+    return worst;
+  };
+  RobustParams chords_kept;
+  chords_kept.features.arc_pieces = false;
+  RobustDetector with_chords(chords_kept);
+  RobustResult chords;
+  with_chords.detect(image.view(), chords);
+  RobustDetector detector;
+  RobustResult result;
+  detector.detect(image.view(), result);
+  ASSERT_FALSE(result.features.ellipses.empty());
+  const FieldEllipse& found = result.features.ellipses.front();
+  double chord_length = 0, piece_length = 0;
+  const double chord_worst = worst_middle(chords, chords.features.ellipses.front(), chord_length);
+  const double piece_worst = worst_middle(result, found, piece_length);
+  const FeatureParams defaults;
+  EXPECT_LE(piece_worst, defaults.arc_sagitta_px + 1e-9);
+  EXPECT_GT(chord_worst, 2 * defaults.arc_sagitta_px) << "the chords already followed the arc";
+  double perimeter = 0;
+  for (int k = 0; k < 360; ++k) {
+    const SubpixelPoint a = found.point_at(k * 2 * kPi / 360), b = found.point_at((k + 1) * 2 * kPi / 360);
+    perimeter += std::hypot(b.x - a.x, b.y - a.y);
+  }
+  EXPECT_GT(piece_length, 0.8 * perimeter);
+  EXPECT_GT(piece_length, chord_length);
+  int pieces = 0;
+  for (std::size_t i = 0; i < result.segments.size(); ++i) {
+    const RobustSegment& s = result.segments[i];
+    if (i > 0) {
+      EXPECT_GE(result.segments[i - 1].support, s.support);
+    }
+    if (s.circle < 0) continue;
+    ++pieces;
+    for (const SubpixelPoint& p :
+         {s.start, s.end, SubpixelPoint{(s.start.x + s.end.x) / 2, (s.start.y + s.end.y) / 2}}) {
+      EXPECT_LT(ellipse_distance(circle->ellipse, p.x, p.y), 2.0) << p.x << "," << p.y;
+    }
+  }
+  EXPECT_EQ(found.chords, pieces);
+  EXPECT_LE(pieces, defaults.max_arc_pieces);
+  // The cap holds: at most max_arc_pieces pieces, and none at 0.
+  RobustParams capped;
+  capped.features.max_arc_pieces = 0;
+  RobustDetector none(capped);
+  RobustResult without;
+  none.detect(image.view(), without);
+  for (const RobustSegment& s : without.segments) EXPECT_LT(s.circle, 0);
+}
+
 TEST(FieldFeatures, DisabledFindsNothingAndMarksNothing) {
   const Image image = render_scene(centre_circle_scene());
   RobustParams params;
