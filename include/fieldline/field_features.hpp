@@ -52,7 +52,9 @@ struct FeatureParams {
   double arc_sagitta_px = 0.5;  ///< a piece's middle lies at most this far from the arc
   double arc_gap_px = 32;       ///< a larger gap between neighbouring candidates along the arc ends a run
   double arc_extend_px = 5;     ///< each run's ends go on this far along the arc (as grouping.extend_px)
-  int max_arc_pieces = 64;      ///< pieces per frame (cap), all ellipses together
+  /// Pieces per frame (cap), all ellipses together, best ellipse first; one whose pieces do not fit
+  /// keeps its chords. The segment list can so hold grouping.max_segments + this many.
+  int max_arc_pieces = 64;
   // Intersections.
   int max_intersections = 64;              ///< cap per frame
   double intersection_gap_px = 12;         ///< a segment's extension reaches this far beyond its end
@@ -66,7 +68,7 @@ struct FieldEllipse {
   double angle = 0;                       ///< radians, of the major axis from +x towards +y (down), in (-pi/2, pi/2]
   double rms_px = 0;                      ///< RMS Sampson distance of its candidates, pixels
   int points = 0;                         ///< candidates on it
-  int chords = 0;                         ///< segments marked as its chords
+  int chords = 0;                         ///< segments marked as its (its arc pieces, or its chords if they stay)
   /// Which of kArcBins equal ranges of the parametric angle t (bin k: t in [k, k + 1) * 2 pi / kArcBins)
   /// hold candidates: bit k set. coverage = set bits / kArcBins.
   std::uint64_t arc_bins = 0;

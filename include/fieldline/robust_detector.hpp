@@ -230,7 +230,7 @@ struct RobustResult {
   std::vector<SubpixelPoint> field_boundary;  ///< polyline, left to right (empty without colour)
   std::vector<LineCandidate> candidates;      ///< accepted candidates
   std::vector<RejectedCandidate> rejected;    ///< with stripes.record_rejected: with reasons, capped like candidates
-  std::vector<RobustSegment> segments;        ///< by support, highest first
+  std::vector<RobustSegment> segments;        ///< by support, highest first (arc pieces have little each)
   FieldFeatures features;                     ///< ellipses and intersections (chords marked in segments)
   RobustTimings timing;
 };

@@ -527,98 +527,168 @@ double arc_length(const FieldEllipse& e, double t0, double t1) {
   return length;
 }
 
-// How far the arc's point halfway (in t) between t0 and t1 lies from the chord between their points.
+// |dP/dt| and the radius of curvature of the ellipse at parametric angle t.
+double arc_speed(const FieldEllipse& e, double t) {
+  return std::hypot(e.semi_major * std::sin(t), e.semi_minor * std::cos(t));
+}
+double curvature_radius(const FieldEllipse& e, double t) {
+  const double speed = arc_speed(e, t);
+  return speed * speed * speed / (e.semi_major * e.semi_minor);
+}
+
+// How far the chord between the points at t0 and t1 strays from the arc: the arc's point halfway
+// (in t) from the chord, or the chord's middle from the ellipse (ellipse_distance, which the
+// pieces are judged by), whichever is larger.
 double sagitta(const FieldEllipse& e, double t0, double t1) {
   const SubpixelPoint a = e.point_at(t0), b = e.point_at(t1), m = e.point_at((t0 + t1) / 2);
   const double dx = b.x - a.x, dy = b.y - a.y, length = std::hypot(dx, dy);
   if (!(length > 0)) return std::hypot(m.x - a.x, m.y - a.y);
-  return std::abs((m.x - a.x) * -dy + (m.y - a.y) * dx) / length;
+  return std::max(std::abs((m.x - a.x) * -dy + (m.y - a.y) * dx) / length,
+                  ellipse_distance(e, (a.x + b.x) / 2, (a.y + b.y) / 2));
+}
+
+// The parametric angle `length` px of arc beyond t (direction +1 or -1), in steps of at most
+// 2.5 degrees of t (a first-order step overshoots at the tips of a thin ellipse).
+double walk_arc(const FieldEllipse& e, double t, double length, int direction) {
+  for (int step = 0; step < 144 && length > 0; ++step) {
+    const double dt = std::min(kPi / 72, length / std::max(arc_speed(e, t), 1e-9));
+    const double next = t + direction * dt;
+    const SubpixelPoint a = e.point_at(t), b = e.point_at(next);
+    length -= std::hypot(b.x - a.x, b.y - a.y);
+    t = next;
+  }
+  return t;
+}
+
+// The part of segment a-b inside [0, right] x [0, bottom] (Liang-Barsky); false if none.
+bool clip_into(SubpixelPoint& a, SubpixelPoint& b, double right, double bottom) {
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  double t0 = 0, t1 = 1;
+  const auto cut = [&](double p, double q) {  // keep where p t <= q
+    if (p == 0) return q >= 0;
+    if (p < 0) {
+      t0 = std::max(t0, q / p);
+    } else {
+      t1 = std::min(t1, q / p);
+    }
+    return true;
+  };
+  if (!cut(-dx, a.x) || !cut(dx, right - a.x) || !cut(-dy, a.y) || !cut(dy, bottom - a.y) || t0 > t1) return false;
+  const SubpixelPoint from = a;
+  a = {std::clamp(from.x + t0 * dx, 0.0, right), std::clamp(from.y + t0 * dy, 0.0, bottom)};
+  b = {std::clamp(from.x + t1 * dx, 0.0, right), std::clamp(from.y + t1 * dy, 0.0, bottom)};
+  return true;
 }
 }  // namespace
+
+// One ellipse's pieces, appended to pieces_: its candidates by t, cut into runs at the gaps along
+// the arc wider than arc_gap_px (the widest gap is where the walk round the ellipse starts; with
+// none, the run is the closed ellipse), each run's ends extended along the arc, then walked in
+// pieces as long as the curvature allows for arc_sagitta_px. False if more than `budget` pieces
+// would be needed (the ellipse keeps its chords).
+bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustResult& result, std::size_t r,
+                                      std::size_t budget) {
+  const FieldEllipse& e = result.features.ellipses[r];
+  const std::size_t found = static_cast<std::size_t>(found_order_[r]);
+  arc_.clear();
+  for (std::size_t m = ellipse_begin_[found]; m < ellipse_begin_[found + 1]; ++m) {
+    const LineCandidate& c = result.candidates[ellipse_members_[m]];
+    arc_.push_back({ellipse_parameter(e, c.at.x, c.at.y), c.width});
+  }
+  const std::size_t n = arc_.size();
+  if (n < 2) return true;
+  std::sort(arc_.begin(), arc_.end(), [](const ArcSample& a, const ArcSample& b) { return a.t < b.t; });
+  // gaps_[i]: the arc from sample i to the next (the last to the first, round the wrap).
+  gaps_.resize(n);
+  std::size_t widest = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double next = i + 1 < n ? arc_[i + 1].t : arc_[0].t + 2 * kPi;
+    gaps_[i] = arc_length(e, arc_[i].t, next);
+    if (gaps_[i] > gaps_[widest]) widest = i;
+  }
+  const bool closed = gaps_[widest] <= params.arc_gap_px;
+  // Unwrapped: the walk starts after the widest gap, and t grows along it.
+  const std::size_t first = (widest + 1) % n;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = (first + k) % n;
+    if (i < first) arc_[i].t += 2 * kPi;
+  }
+  const double right = result.width - 1, bottom = result.height - 1;
+  const std::size_t before = pieces_.size();
+  std::size_t run_begin = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = (first + k) % n;
+    if (k + 1 < n && gaps_[i] <= params.arc_gap_px) continue;
+    const std::size_t run_size = k - run_begin + 1;
+    const std::size_t a = (first + run_begin) % n;
+    run_begin = k + 1;
+    if (run_size < 2 && !closed) continue;
+    double t0 = arc_[a].t, t1 = arc_[i].t;
+    if (closed) {
+      t1 = t0 + 2 * kPi;
+    } else {
+      t0 = walk_arc(e, t0, params.arc_extend_px, -1);
+      t1 = std::min(walk_arc(e, t1, params.arc_extend_px, +1), t0 + 2 * kPi);
+    }
+    widths_.clear();
+    for (std::size_t m = 0; m < run_size; ++m) widths_.push_back(arc_[(a + m) % n].width);
+    std::nth_element(widths_.begin(), widths_.begin() + static_cast<std::ptrdiff_t>(widths_.size() / 2), widths_.end());
+    const double width = widths_[widths_.size() / 2];
+    std::size_t m = 0;  // the run's samples, walked along with the pieces
+    for (double ta = t0; ta < t1;) {
+      if (pieces_.size() - before >= budget) return false;
+      // As long as the curvature allows (sagitta ~ L^2 / (8 rho)), checked and halved if not.
+      const double rho = std::min(curvature_radius(e, ta), curvature_radius(e, std::min(t1, ta + kPi / 36)));
+      double tb = std::min(t1, ta + std::sqrt(8 * rho * params.arc_sagitta_px) / std::max(arc_speed(e, ta), 1e-9));
+      for (int halving = 0; halving < 16 && sagitta(e, ta, tb) > params.arc_sagitta_px; ++halving) tb = (ta + tb) / 2;
+      if (!(tb > ta)) break;  // no progress (rounding): the run ends here
+      int support = 0;
+      for (; m < run_size && (arc_[(a + m) % n].t < tb || tb >= t1); ++m) ++support;
+      SubpixelPoint from = e.point_at(ta), to = e.point_at(tb);
+      ta = tb;
+      if (!clip_into(from, to, right, bottom) || std::hypot(to.x - from.x, to.y - from.y) < 1) continue;
+      RobustSegment piece;
+      piece.start = from;
+      piece.end = to;
+      piece.width = width;
+      piece.support = support;
+      piece.confidence = (1 - std::exp(-support / kArcConfidenceSupport)) * std::exp(-e.rms_px / kArcConfidenceRmsPx);
+      piece.circle = static_cast<int>(r);
+      pieces_.push_back(piece);
+    }
+  }
+  return true;
+}
 
 void FieldFeatureStage::replace_chords_by_arcs(const FeatureParams& params, RobustResult& result) {
   std::vector<FieldEllipse>& ellipses = result.features.ellipses;
   std::vector<RobustSegment>& segments = result.segments;
   if (!params.arc_pieces || ellipses.empty()) return;
-  segments.erase(std::remove_if(segments.begin(), segments.end(), [](const RobustSegment& s) { return s.circle >= 0; }),
-                 segments.end());
-  const std::size_t straight = segments.size();
-  int pieces_left = params.max_arc_pieces;
-  const double right = result.width - 1, bottom = result.height - 1;
+  // The best ellipse first: each takes its pieces from what is left of max_arc_pieces, or, if
+  // they do not fit, keeps its chords.
+  pieces_.clear();
+  std::array<bool, kMaxEllipses> replaced{};
+  std::size_t budget = static_cast<std::size_t>(params.max_arc_pieces);
   for (std::size_t r = 0; r < ellipses.size(); ++r) {
-    FieldEllipse& e = ellipses[r];
-    e.chords = 0;
-    const std::size_t found = static_cast<std::size_t>(found_order_[r]);
-    arc_.clear();
-    for (std::size_t m = ellipse_begin_[found]; m < ellipse_begin_[found + 1]; ++m) {
-      const LineCandidate& c = result.candidates[ellipse_members_[m]];
-      arc_.push_back({ellipse_parameter(e, c.at.x, c.at.y), c.width});
-    }
-    const std::size_t n = arc_.size();
-    if (n < 2) continue;
-    std::sort(arc_.begin(), arc_.end(), [](const ArcSample& a, const ArcSample& b) { return a.t < b.t; });
-    // Runs go round the ellipse from the sample after the widest gap in t (the wrap included).
-    const auto t_after = [&](std::size_t i) {  // the t of sample i + 1, unwrapped past sample i's
-      return i + 1 < n ? arc_[i + 1].t : arc_[0].t + 2 * kPi;
-    };
-    std::size_t first = 0;
-    double widest = -1;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (t_after(i) - arc_[i].t > widest) widest = t_after(i) - arc_[i].t, first = (i + 1) % n;
-    }
-    double offset = 0;  // added to t past the wrap, so that t grows along the run
-    std::size_t run_begin = 0;
-    for (std::size_t k = 0; k < n && pieces_left > 0; ++k) {
-      const std::size_t i = (first + k) % n;
-      if (k > 0 && i == 0) offset = 2 * kPi;
-      arc_[i].t += offset;  // unwrapped in place: each sample is visited once
-      const bool last = k + 1 == n;
-      const std::size_t next = (i + 1) % n;
-      const double t_next = last ? 0 : arc_[next].t + (next == 0 ? 2 * kPi : offset);
-      if (!last && arc_length(e, arc_[i].t, t_next) <= params.arc_gap_px) continue;
-      // The run is samples k = run_begin..k of the walk: ends extended, then cut into pieces
-      // whose sagitta is small, each with the candidates it spans.
-      const std::size_t a = (first + run_begin) % n;
-      const std::size_t run_size = k - run_begin + 1;
-      run_begin = k + 1;
-      if (run_size < 2) continue;
-      const auto speed = [&](double t) { return std::hypot(e.semi_major * std::sin(t), e.semi_minor * std::cos(t)); };
-      const double t0 = arc_[a].t - params.arc_extend_px / std::max(1e-9, speed(arc_[a].t));
-      const double t1 = arc_[i].t + params.arc_extend_px / std::max(1e-9, speed(arc_[i].t));
-      int pieces = 1;
-      for (;;) {
-        double worst = 0;
-        for (int p = 0; p < pieces; ++p) {
-          worst = std::max(worst, sagitta(e, t0 + (t1 - t0) * p / pieces, t0 + (t1 - t0) * (p + 1) / pieces));
-        }
-        if (worst <= params.arc_sagitta_px || pieces >= pieces_left) break;
-        pieces = std::min(2 * pieces, pieces_left);
-      }
-      widths_.clear();
-      for (std::size_t m = 0; m < run_size; ++m) widths_.push_back(arc_[(a + m) % n].width);
-      std::nth_element(widths_.begin(), widths_.begin() + static_cast<std::ptrdiff_t>(widths_.size() / 2),
-                       widths_.end());
-      const double width = widths_[widths_.size() / 2];
-      std::size_t m = 0;  // the run's samples, walked along with the pieces
-      for (int p = 0; p < pieces; ++p) {
-        const double ta = t0 + (t1 - t0) * p / pieces, tb = t0 + (t1 - t0) * (p + 1) / pieces;
-        int support = 0;
-        for (; m < run_size && arc_[(a + m) % n].t <= tb; ++m) ++support;
-        const SubpixelPoint from = e.point_at(ta), to = e.point_at(tb);
-        RobustSegment piece;
-        piece.start = {std::clamp(from.x, 0.0, right), std::clamp(from.y, 0.0, bottom)};
-        piece.end = {std::clamp(to.x, 0.0, right), std::clamp(to.y, 0.0, bottom)};
-        piece.width = width;
-        piece.support = support;
-        piece.confidence = (1 - std::exp(-support / kArcConfidenceSupport)) * std::exp(-e.rms_px / kArcConfidenceRmsPx);
-        piece.circle = static_cast<int>(r);
-        segments.push_back(piece);
-        ++e.chords;
-      }
-      pieces_left -= pieces;
-    }
+    const std::size_t before = pieces_.size();
+    replaced[r] = arc_pieces_of(params, result, r, budget);
+    if (!replaced[r]) pieces_.resize(before);
+    budget -= pieces_.size() - before;
   }
-  // By support, highest first, as the grouping leaves them: the pieces (after the straight
+  segments.erase(std::remove_if(segments.begin(), segments.end(),
+                                [&](const RobustSegment& s) {
+                                  return s.circle >= 0 && replaced[static_cast<std::size_t>(s.circle)];
+                                }),
+                 segments.end());
+  for (std::size_t r = 0; r < ellipses.size(); ++r) {
+    if (replaced[r]) ellipses[r].chords = 0;
+  }
+  const std::size_t straight = segments.size();
+  for (const RobustSegment& piece : pieces_) {
+    segments.push_back(piece);
+    ++ellipses[static_cast<std::size_t>(piece.circle)].chords;
+  }
+  // By support, highest first, as the grouping leaves them: the pieces (after the other
   // segments) are inserted in order, ties keeping theirs.
   for (std::size_t i = straight; i < segments.size(); ++i) {
     const RobustSegment moving = segments[i];

@@ -31,6 +31,7 @@ class FieldFeatureStage {
   void find_ellipses(const FeatureParams& params, RobustResult& result);
   // Replaces each ellipse's chords by pieces along its arc (FeatureParams::arc_pieces).
   void replace_chords_by_arcs(const FeatureParams& params, RobustResult& result);
+  bool arc_pieces_of(const FeatureParams& params, const RobustResult& result, std::size_t ellipse, std::size_t budget);
   // Gathers the free candidates near `ellipse` into points_ (indices in members_).
   void gather_on_ellipse(const FeatureParams& params, const std::vector<LineCandidate>& candidates,
                          const FieldEllipse& ellipse);
@@ -56,8 +57,10 @@ class FieldFeatureStage {
     double t;      // parametric angle on the ellipse
     double width;  // the candidate's stripe width
   };
-  std::vector<ArcSample> arc_;  // one ellipse's candidates, by t
-  std::vector<double> widths_;  // one run's widths (for the median)
+  std::vector<ArcSample> arc_;         // one ellipse's candidates, by t
+  std::vector<double> widths_;         // one run's widths (for the median)
+  std::vector<double> gaps_;           // the arc between neighbouring samples of one ellipse, px
+  std::vector<RobustSegment> pieces_;  // every ellipse's arc pieces, before they enter the segment list
 };
 
 }  // namespace fieldline::robust

@@ -381,7 +381,8 @@ void RobustDetector::detect(const ImageView& image, RobustResult& result) {
   timer.mark(RobustStage::merging);
   robust::clip_to_image(result.segments, image.width, image.height);
   timer.mark(RobustStage::clip_to_image);
-  // result.segments are final here: stages that use them follow, one call each.
+  // result.segments are final here but for the features stage, which replaces a fitted circle's
+  // chords by pieces along its arc (features.arc_pieces); stages that use them follow, one call each.
   st.features_.run(params_.features, result);  // marks the circle's chords in result.segments
   timer.mark(RobustStage::features);
   timer.finish();

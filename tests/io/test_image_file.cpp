@@ -672,7 +672,8 @@ std::vector<std::uint8_t> sixteen_bit_png(int width, int height, bool colour, co
 // do, whether it has no colour chunk or says it is sRGB. (libpng's linear reading made an sRGB
 // file's mid grey 32768 come out as 56, and a file without chunks read straight into 8 bits
 // takes its samples to be linear: 32768 became 186.) A file that says gamma 1.0 is converted to
-// sRGB, as an 8-bit one is.
+// sRGB, as an 8-bit one is. (With an alpha channel or tRNS, libpng composites 16-bit samples
+// through its gamma tables, and about 1 in 15 opaque values comes out 1 away from the scaling.)
 TEST(Png, SixteenBitFilesKeepTheirStoredValues) {
   for (const bool colour : {false, true}) {
     const int width = 64, height = 3;

@@ -2,8 +2,10 @@
 // the ellipse fit on exact and noisy points, and the centre circle of a rendered scene.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "field_features.hpp"  // src/robust: the stage's free functions
@@ -285,14 +287,208 @@ TEST(FieldFeatures, TheCircleIsShortPiecesAlongItsArcNotChords) {
     }
   }
   EXPECT_EQ(found.chords, pieces);
-  EXPECT_LE(pieces, defaults.max_arc_pieces);
-  // The cap holds: at most max_arc_pieces pieces, and none at 0.
+  EXPECT_LT(pieces, defaults.max_arc_pieces);
+  // With no pieces allowed, the circle keeps its chords, marked, as with arc_pieces off.
   RobustParams capped;
   capped.features.max_arc_pieces = 0;
   RobustDetector none(capped);
   RobustResult without;
   none.detect(image.view(), without);
-  for (const RobustSegment& s : without.segments) EXPECT_LT(s.circle, 0);
+  ASSERT_EQ(without.segments.size(), chords.segments.size());
+  for (std::size_t i = 0; i < without.segments.size(); ++i) {
+    EXPECT_EQ(without.segments[i].circle, chords.segments[i].circle);
+    EXPECT_EQ(without.segments[i].start.x, chords.segments[i].start.x);
+  }
+}
+
+// ---- Arc pieces on hand-made candidates (the stage alone) ---------------------------------
+
+// An ellipse's candidates every 2 px of arc over `ranges` of t (radians), those inside the image,
+// with their tangent directions, and the grouping's chords over them (about 24 px each), the
+// segment list by support as the grouping leaves it.
+void add_arc(RobustResult& r, const FieldEllipse& e, const std::vector<std::pair<double, double>>& ranges) {
+  for (const auto& [from, to] : ranges) {
+    std::vector<SubpixelPoint> run;
+    const auto close_chords = [&] {
+      for (std::size_t k = 0; k + 1 < run.size();) {
+        std::size_t j = k;
+        while (j + 1 < run.size() && std::hypot(run[j + 1].x - run[k].x, run[j + 1].y - run[k].y) <= 24) ++j;
+        if (j == k) break;
+        RobustSegment chord = segment(run[k].x, run[k].y, run[j].x, run[j].y);
+        chord.support = static_cast<int>(j - k + 1);
+        chord.width = 4;
+        r.segments.push_back(chord);
+        k = j;
+      }
+      run.clear();
+    };
+    for (double t = from; t <= to;) {
+      const SubpixelPoint p = e.point_at(t);
+      if (p.x >= 0 && p.y >= 0 && p.x <= r.width - 1 && p.y <= r.height - 1) {
+        LineCandidate c;
+        c.at = p;
+        c.width = 4;
+        const double du = -e.semi_major * std::sin(t), dv = e.semi_minor * std::cos(t);
+        const double gx = du * std::cos(e.angle) - dv * std::sin(e.angle),
+                     gy = du * std::sin(e.angle) + dv * std::cos(e.angle);
+        c.dx = gx / std::hypot(gx, gy), c.dy = gy / std::hypot(gx, gy);
+        r.candidates.push_back(c);
+        run.push_back(p);
+      } else {
+        close_chords();
+      }
+      t += 2 / std::hypot(e.semi_major * std::sin(t), e.semi_minor * std::cos(t));
+    }
+    close_chords();
+  }
+  std::stable_sort(r.segments.begin(), r.segments.end(),
+                   [](const RobustSegment& a, const RobustSegment& b) { return a.support > b.support; });
+}
+
+FieldEllipse ellipse_at(double x, double y, double a, double b, double angle) {
+  FieldEllipse e;
+  e.centre = {x, y};
+  e.semi_major = a, e.semi_minor = b, e.angle = angle;
+  return e;
+}
+
+RobustResult run_features(RobustResult r, const FeatureParams& params = {}) {
+  robust::FieldFeatureStage stage;
+  stage.run(params, r);
+  return r;
+}
+
+// Each piece's ends and middle within arc_sagitta_px of the ellipse (1e-6 for rounding).
+void expect_on_arc(const RobustResult& r, const FieldEllipse& e, int circle, double tolerance) {
+  for (const RobustSegment& s : r.segments) {
+    if (s.circle != circle) continue;
+    for (const SubpixelPoint& p :
+         {s.start, s.end, SubpixelPoint{(s.start.x + s.end.x) / 2, (s.start.y + s.end.y) / 2}}) {
+      EXPECT_LT(ellipse_distance(e, p.x, p.y), tolerance) << p.x << "," << p.y;
+    }
+    EXPECT_GE(std::hypot(s.end.x - s.start.x, s.end.y - s.start.y), 1.0);
+  }
+}
+
+// Two runs of 120 degrees, at 72 rotations, so that the runs and the gaps cross t = 0 in every
+// way: the pieces' supports add up to the ellipse's candidates, every piece lies on the arc, and
+// the pieces span the runs and their extensions, not the gaps.
+TEST(ArcPieces, RunsAcrossTheWrapAddUp) {
+  const FeatureParams params;
+  for (int rotation = 0; rotation < 72; ++rotation) {
+    const double start = rotation * 2 * kPi / 72;
+    RobustResult r;
+    r.width = 640, r.height = 480;
+    const FieldEllipse truth = ellipse_at(320, 240, 150, 90, 0.2);
+    add_arc(r, truth, {{start, start + 2 * kPi / 3}, {start + kPi, start + kPi + 2 * kPi / 3}});
+    const RobustResult out = run_features(r, params);
+    ASSERT_EQ(out.features.ellipses.size(), 1u) << rotation;
+    const FieldEllipse& e = out.features.ellipses[0];
+    int support = 0;
+    double length = 0;
+    for (const RobustSegment& s : out.segments) {
+      ASSERT_EQ(s.circle, 0) << "a chord was kept";
+      support += s.support;
+      length += std::hypot(s.end.x - s.start.x, s.end.y - s.start.y);
+      // Its middle's t lies in a run (extended by a little more than arc_extend_px in t).
+      const double t = ellipse_parameter(e, (s.start.x + s.end.x) / 2, (s.start.y + s.end.y) / 2);
+      const auto in = [&](double from) { return std::remainder(t - from - kPi / 3, 2 * kPi) <= kPi / 3 + 0.1; };
+      EXPECT_TRUE(in(start) || in(start + kPi)) << rotation << ": a piece in a gap at t " << t;
+    }
+    EXPECT_EQ(support, e.points) << rotation;
+    expect_on_arc(out, e, 0, params.arc_sagitta_px + 1e-6);
+    double runs = 0;
+    for (const double from : {start, start + kPi}) {
+      double t = from;
+      for (int k = 0; k < 600; ++k, t += 2 * kPi / 3 / 600) {
+        const SubpixelPoint a = e.point_at(t), b = e.point_at(t + 2 * kPi / 3 / 600);
+        runs += std::hypot(b.x - a.x, b.y - a.y);
+      }
+    }
+    // The runs' arcs, each end extended by arc_extend_px, as chords (a little shorter); the
+    // candidates' last sample may fall up to 2 px short of each run's end
+    // (measured: 0.8 to 4.5 px short over the 72 rotations), never longer (no piece twice).
+    EXPECT_LT(length, runs + 4 * params.arc_extend_px) << rotation;
+    EXPECT_GT(length, runs + 4 * params.arc_extend_px - 8.0) << rotation;
+  }
+}
+
+// A circle with one gap of 20 px (under arc_gap_px) is one closed run: once round, no piece
+// twice, none missing.
+TEST(ArcPieces, AClosedEllipseIsGoneRoundOnce) {
+  RobustResult r;
+  r.width = 320, r.height = 240;
+  const FieldEllipse truth = ellipse_at(160, 120, 80, 80, 0);
+  add_arc(r, truth, {{0.25, 2 * kPi}});  // 0.25 rad of 80 px: 20 px
+  const RobustResult out = run_features(r);
+  ASSERT_EQ(out.features.ellipses.size(), 1u);
+  double length = 0;
+  for (const RobustSegment& s : out.segments) {
+    ASSERT_EQ(s.circle, 0);
+    length += std::hypot(s.end.x - s.start.x, s.end.y - s.start.y);
+  }
+  EXPECT_NEAR(length, 2 * kPi * 80, 0.01 * 2 * kPi * 80);
+  for (int degree = 0; degree < 360; ++degree) {  // every point of the circle near a piece
+    const SubpixelPoint p = truth.point_at(degree * kPi / 180);
+    double nearest = 1e9;
+    for (const RobustSegment& s : out.segments) {
+      const double dx = s.end.x - s.start.x, dy = s.end.y - s.start.y;
+      const double t = std::clamp(((p.x - s.start.x) * dx + (p.y - s.start.y) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+      nearest = std::min(nearest, std::hypot(p.x - s.start.x - t * dx, p.y - s.start.y - t * dy));
+    }
+    EXPECT_LT(nearest, 1.0) << degree;
+  }
+}
+
+// The best ellipse takes its pieces first; one whose pieces do not fit in what is left of
+// max_arc_pieces keeps its chords (marked), rather than vanishing from the segment list.
+TEST(ArcPieces, AnEllipseLeftWithoutBudgetKeepsItsChords) {
+  RobustResult r;
+  r.width = 640, r.height = 480;
+  add_arc(r, ellipse_at(300, 240, 170, 170, 0), {{0, 2 * kPi}});
+  add_arc(r, ellipse_at(560, 400, 60, 40, 0), {{0, 2 * kPi}});
+  const std::vector<RobustSegment> chords = r.segments;
+  FeatureParams roomy;
+  roomy.max_arc_pieces = 4096;
+  const RobustResult all = run_features(r, roomy);
+  ASSERT_EQ(all.features.ellipses.size(), 2u);
+  const int first = all.features.ellipses[0].chords, second = all.features.ellipses[1].chords;
+  ASSERT_GT(first, 0);
+  ASSERT_GT(second, 0);
+  FeatureParams tight;
+  tight.max_arc_pieces = first + second - 1;
+  const RobustResult out = run_features(r, tight);
+  ASSERT_EQ(out.features.ellipses.size(), 2u);
+  EXPECT_EQ(out.features.ellipses[0].chords, first);
+  int kept = 0;
+  for (const RobustSegment& s : out.segments) {
+    if (s.circle != 1) continue;
+    ++kept;
+    const bool a_chord = std::any_of(chords.begin(), chords.end(), [&](const RobustSegment& c) {
+      return c.start.x == s.start.x && c.start.y == s.start.y && c.end.x == s.end.x && c.end.y == s.end.y;
+    });
+    EXPECT_TRUE(a_chord) << "the second ellipse's segment is not one of its chords";
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_EQ(out.features.ellipses[1].chords, kept);
+  expect_on_arc(out, out.features.ellipses[0], 0, FeatureParams{}.arc_sagitta_px + 1e-6);
+}
+
+// Pieces cut by the image border stay on the arc and inside the image (clipped, not clamped).
+TEST(ArcPieces, PiecesCutByTheBorderStayOnTheArc) {
+  for (const FieldEllipse& truth : {ellipse_at(40, 120, 80, 80, 0), ellipse_at(160, 235, 100, 40, 0)}) {
+    RobustResult r;
+    r.width = 320, r.height = 240;
+    add_arc(r, truth, {{0, 2 * kPi}});
+    const RobustResult out = run_features(r);
+    ASSERT_EQ(out.features.ellipses.size(), 1u);
+    expect_on_arc(out, out.features.ellipses[0], 0, FeatureParams{}.arc_sagitta_px + 1e-6);
+    for (const RobustSegment& s : out.segments) {
+      for (const SubpixelPoint& p : {s.start, s.end}) {
+        EXPECT_TRUE(p.x >= 0 && p.y >= 0 && p.x <= r.width - 1 && p.y <= r.height - 1) << p.x << "," << p.y;
+      }
+    }
+  }
 }
 
 TEST(FieldFeatures, DisabledFindsNothingAndMarksNothing) {
