@@ -181,13 +181,18 @@ Scene centre_circle_scene() {
   return scene;
 }
 
+// The truth's centre circle, or null.
+const TruthEllipse* centre_circle_of(const GroundTruth& truth) {
+  for (const TruthEllipse& e : truth.features.ellipses)
+    if (e.arc == "centre circle") return &e;
+  return nullptr;
+}
+
 TEST(FieldFeatures, RenderedCentreCircleIsAnEllipseNotChords) {
   const Scene scene = centre_circle_scene();
   const Image image = render_scene(scene);
   const GroundTruth truth = ground_truth(scene);
-  const TruthEllipse* circle = nullptr;
-  for (const TruthEllipse& e : truth.features.ellipses)
-    if (e.arc == "centre circle") circle = &e;
+  const TruthEllipse* circle = centre_circle_of(truth);
   ASSERT_NE(circle, nullptr);
   ASSERT_GT(circle->visible_fraction, 0.9);
 
@@ -236,9 +241,7 @@ TEST(FieldFeatures, TheCircleIsShortPiecesAlongItsArcNotChords) {
   const Scene scene = centre_circle_scene();
   const Image image = render_scene(scene);
   const GroundTruth truth = ground_truth(scene);
-  const TruthEllipse* circle = nullptr;
-  for (const TruthEllipse& e : truth.features.ellipses)
-    if (e.arc == "centre circle") circle = &e;
+  const TruthEllipse* circle = centre_circle_of(truth);
   ASSERT_NE(circle, nullptr);
   const auto worst_middle = [](const RobustResult& r, const FieldEllipse& e, double& circle_length) {
     double worst = 0;
