@@ -514,46 +514,68 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
 }
 
 namespace {
-// The length of the ellipse's arc from t0 to t1 (t1 >= t0), as chords of at most 5 degrees of t.
-double arc_length(const FieldEllipse& e, double t0, double t1) {
+// An ellipse with the sine and cosine of its angle worked out once: its points, distance and
+// parameter as FieldEllipse::point_at, ellipse_distance and ellipse_parameter give them, for the
+// arc pieces' many evaluations.
+struct EllipseGeometry {
+  explicit EllipseGeometry(const FieldEllipse& e)
+      : cx(e.centre.x), cy(e.centre.y), a(e.semi_major), b(e.semi_minor), c(std::cos(e.angle)), s(std::sin(e.angle)) {}
+  SubpixelPoint point(double t) const {
+    const double u = a * std::cos(t), v = b * std::sin(t);
+    return {cx + u * c - v * s, cy + u * s + v * c};
+  }
+  double distance(double x, double y) const {
+    const double u = (x - cx) * c + (y - cy) * s, v = -(x - cx) * s + (y - cy) * c;
+    const double a2 = a * a, b2 = b * b;
+    const double q = u * u / a2 + v * v / b2 - 1;
+    const double gradient = 2 * std::sqrt(u * u / (a2 * a2) + v * v / (b2 * b2));
+    return gradient > 1e-12 ? std::abs(q) / gradient : b;
+  }
+  double parameter(double x, double y) const {
+    const double u = (x - cx) * c + (y - cy) * s, v = -(x - cx) * s + (y - cy) * c;
+    const double t = std::atan2(v / b, u / a);
+    return t < 0 ? t + 2 * kPi : t;
+  }
+  // |dP/dt| and the radius of curvature at t.
+  double speed(double t) const { return std::hypot(a * std::sin(t), b * std::cos(t)); }
+  double curvature_radius(double t) const {
+    const double v = speed(t);
+    return v * v * v / (a * b);
+  }
+  double cx, cy, a, b, c, s;
+};
+
+// The length of the arc from t0 to t1 (t1 >= t0), as chords of at most 5 degrees of t.
+double arc_length(const EllipseGeometry& e, double t0, double t1) {
   const int steps = std::clamp(static_cast<int>(std::ceil((t1 - t0) / (kPi / 36))), 1, 72);
   double length = 0;
-  SubpixelPoint from = e.point_at(t0);
+  SubpixelPoint from = e.point(t0);
   for (int k = 1; k <= steps; ++k) {
-    const SubpixelPoint to = e.point_at(t0 + (t1 - t0) * k / steps);
+    const SubpixelPoint to = e.point(t0 + (t1 - t0) * k / steps);
     length += std::hypot(to.x - from.x, to.y - from.y);
     from = to;
   }
   return length;
 }
 
-// |dP/dt| and the radius of curvature of the ellipse at parametric angle t.
-double arc_speed(const FieldEllipse& e, double t) {
-  return std::hypot(e.semi_major * std::sin(t), e.semi_minor * std::cos(t));
-}
-double curvature_radius(const FieldEllipse& e, double t) {
-  const double speed = arc_speed(e, t);
-  return speed * speed * speed / (e.semi_major * e.semi_minor);
-}
-
 // How far the chord between the points at t0 and t1 strays from the arc: the arc's point halfway
 // (in t) from the chord, or the chord's middle from the ellipse (ellipse_distance, which the
 // pieces are judged by), whichever is larger.
-double sagitta(const FieldEllipse& e, double t0, double t1) {
-  const SubpixelPoint a = e.point_at(t0), b = e.point_at(t1), m = e.point_at((t0 + t1) / 2);
+double sagitta(const EllipseGeometry& e, double t0, double t1) {
+  const SubpixelPoint a = e.point(t0), b = e.point(t1), m = e.point((t0 + t1) / 2);
   const double dx = b.x - a.x, dy = b.y - a.y, length = std::hypot(dx, dy);
   if (!(length > 0)) return std::hypot(m.x - a.x, m.y - a.y);
   return std::max(std::abs((m.x - a.x) * -dy + (m.y - a.y) * dx) / length,
-                  ellipse_distance(e, (a.x + b.x) / 2, (a.y + b.y) / 2));
+                  e.distance((a.x + b.x) / 2, (a.y + b.y) / 2));
 }
 
 // The parametric angle `length` px of arc beyond t (direction +1 or -1), in steps of at most
 // 2.5 degrees of t (a first-order step overshoots at the tips of a thin ellipse).
-double walk_arc(const FieldEllipse& e, double t, double length, int direction) {
+double walk_arc(const EllipseGeometry& e, double t, double length, int direction) {
   for (int step = 0; step < 144 && length > 0; ++step) {
-    const double dt = std::min(kPi / 72, length / std::max(arc_speed(e, t), 1e-9));
+    const double dt = std::min(kPi / 72, length / std::max(e.speed(t), 1e-9));
     const double next = t + direction * dt;
-    const SubpixelPoint a = e.point_at(t), b = e.point_at(next);
+    const SubpixelPoint a = e.point(t), b = e.point(next);
     length -= std::hypot(b.x - a.x, b.y - a.y);
     t = next;
   }
@@ -588,12 +610,14 @@ bool clip_into(SubpixelPoint& a, SubpixelPoint& b, double right, double bottom) 
 // would be needed (the ellipse keeps its chords).
 bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustResult& result, std::size_t r,
                                       std::size_t budget) {
-  const FieldEllipse& e = result.features.ellipses[r];
+  const FieldEllipse& ellipse = result.features.ellipses[r];
+  const EllipseGeometry e(ellipse);
   const std::size_t found = static_cast<std::size_t>(found_order_[r]);
   arc_.clear();
   for (std::size_t m = ellipse_begin_[found]; m < ellipse_begin_[found + 1]; ++m) {
     const LineCandidate& c = result.candidates[ellipse_members_[m]];
-    arc_.push_back({ellipse_parameter(e, c.at.x, c.at.y), c.width});
+    const double t = e.parameter(c.at.x, c.at.y);
+    arc_.push_back({t, c.width, e.point(t)});
   }
   const std::size_t n = arc_.size();
   if (n < 2) return true;
@@ -602,8 +626,12 @@ bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustR
   gaps_.resize(n);
   std::size_t widest = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double next = i + 1 < n ? arc_[i + 1].t : arc_[0].t + 2 * kPi;
-    gaps_[i] = arc_length(e, arc_[i].t, next);
+    const std::size_t j = i + 1 < n ? i + 1 : 0;
+    const double next = j > 0 ? arc_[j].t : arc_[0].t + 2 * kPi;
+    // Neighbours within 5 degrees of t: the chord between their points on the ellipse is the arc.
+    gaps_[i] = next - arc_[i].t <= kPi / 36
+                   ? std::hypot(arc_[j].on_arc.x - arc_[i].on_arc.x, arc_[j].on_arc.y - arc_[i].on_arc.y)
+                   : arc_length(e, arc_[i].t, next);
     if (gaps_[i] > gaps_[widest]) widest = i;
   }
   const bool closed = gaps_[widest] <= params.arc_gap_px;
@@ -638,13 +666,13 @@ bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustR
     for (double ta = t0; ta < t1;) {
       if (pieces_.size() - before >= budget) return false;
       // As long as the curvature allows (sagitta ~ L^2 / (8 rho)), checked and halved if not.
-      const double rho = std::min(curvature_radius(e, ta), curvature_radius(e, std::min(t1, ta + kPi / 36)));
-      double tb = std::min(t1, ta + std::sqrt(8 * rho * params.arc_sagitta_px) / std::max(arc_speed(e, ta), 1e-9));
+      const double rho = std::min(e.curvature_radius(ta), e.curvature_radius(std::min(t1, ta + kPi / 36)));
+      double tb = std::min(t1, ta + std::sqrt(8 * rho * params.arc_sagitta_px) / std::max(e.speed(ta), 1e-9));
       for (int halving = 0; halving < 16 && sagitta(e, ta, tb) > params.arc_sagitta_px; ++halving) tb = (ta + tb) / 2;
       if (!(tb > ta)) break;  // no progress (rounding): the run ends here
       int support = 0;
       for (; m < run_size && (arc_[(a + m) % n].t < tb || tb >= t1); ++m) ++support;
-      SubpixelPoint from = e.point_at(ta), to = e.point_at(tb);
+      SubpixelPoint from = e.point(ta), to = e.point(tb);
       ta = tb;
       if (!clip_into(from, to, right, bottom) || std::hypot(to.x - from.x, to.y - from.y) < 1) continue;
       RobustSegment piece;
@@ -652,7 +680,8 @@ bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustR
       piece.end = to;
       piece.width = width;
       piece.support = support;
-      piece.confidence = (1 - std::exp(-support / kArcConfidenceSupport)) * std::exp(-e.rms_px / kArcConfidenceRmsPx);
+      piece.confidence =
+          (1 - std::exp(-support / kArcConfidenceSupport)) * std::exp(-ellipse.rms_px / kArcConfidenceRmsPx);
       piece.circle = static_cast<int>(r);
       pieces_.push_back(piece);
     }

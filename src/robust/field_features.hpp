@@ -54,8 +54,9 @@ class FieldFeatureStage {
   std::array<std::size_t, kMaxEllipses + 1> ellipse_begin_{};  // ellipse e's from ellipse_begin_[e] (found order)
   std::array<int, kMaxEllipses> found_order_{};  // result.features.ellipses[r] was the found_order_[r]-th found
   struct ArcSample {
-    double t;      // parametric angle on the ellipse
-    double width;  // the candidate's stripe width
+    double t;              // parametric angle on the ellipse
+    double width;          // the candidate's stripe width
+    SubpixelPoint on_arc;  // the ellipse's point at t
   };
   std::vector<ArcSample> arc_;         // one ellipse's candidates, by t
   std::vector<double> widths_;         // one run's widths (for the median)
