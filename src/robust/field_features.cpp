@@ -570,9 +570,12 @@ double sagitta(const EllipseGeometry& e, double t0, double t1) {
 }
 
 // The parametric angle `length` px of arc beyond t (direction +1 or -1), in steps of at most
-// 2.5 degrees of t (a first-order step overshoots at the tips of a thin ellipse).
+// 2.5 degrees of t (a first-order step overshoots at the tips of a thin ellipse), to within
+// kWalkTolerancePx (a chord is a little shorter than its arc, so what is left shrinks fast but
+// would never reach 0).
+constexpr double kWalkTolerancePx = 0.01;
 double walk_arc(const EllipseGeometry& e, double t, double length, int direction) {
-  for (int step = 0; step < 144 && length > 0; ++step) {
+  for (int step = 0; step < 144 && length > kWalkTolerancePx; ++step) {
     const double dt = std::min(kPi / 72, length / std::max(e.speed(t), 1e-9));
     const double next = t + direction * dt;
     const SubpixelPoint a = e.point(t), b = e.point(next);
