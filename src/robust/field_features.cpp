@@ -23,6 +23,8 @@ constexpr double kPi = 3.14159265358979323846;
 // exp(-rms / 1.5 px), with the ellipse's residual.
 constexpr double kArcConfidenceSupport = 8.0;
 constexpr double kArcConfidenceRmsPx = 1.5;
+// Steps of an arc run beyond twice the pieces allowed (steps whose piece lies outside the image).
+constexpr std::size_t kMaxArcStepsOutside = 64;
 }  // namespace
 
 double FieldEllipse::coverage() const {
@@ -623,7 +625,7 @@ bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustR
     arc_.push_back({t, c.width, e.point(t)});
   }
   const std::size_t n = arc_.size();
-  if (n < 2) return true;
+  if (n < 2) return false;
   std::sort(arc_.begin(), arc_.end(), [](const ArcSample& a, const ArcSample& b) { return a.t < b.t; });
   // gaps_[i]: the arc from sample i to the next (the last to the first, round the wrap).
   gaps_.resize(n);
@@ -666,8 +668,10 @@ bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustR
     std::nth_element(widths_.begin(), widths_.begin() + static_cast<std::ptrdiff_t>(widths_.size() / 2), widths_.end());
     const double width = widths_[widths_.size() / 2];
     std::size_t m = 0;  // the run's samples, walked along with the pieces
-    for (double ta = t0; ta < t1;) {
-      if (pieces_.size() - before >= budget) return false;
+    // Pieces wholly outside the image are not kept, so the steps are capped as well as the pieces.
+    std::size_t steps = 0;
+    for (double ta = t0; ta < t1; ++steps) {
+      if (pieces_.size() - before >= budget || steps > 2 * budget + kMaxArcStepsOutside) return false;
       // As long as the curvature allows (sagitta ~ L^2 / (8 rho)), checked and halved if not.
       const double rho = std::min(e.curvature_radius(ta), e.curvature_radius(std::min(t1, ta + kPi / 36)));
       double tb = std::min(t1, ta + std::sqrt(8 * rho * params.arc_sagitta_px) / std::max(e.speed(ta), 1e-9));
@@ -689,7 +693,7 @@ bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustR
       pieces_.push_back(piece);
     }
   }
-  return true;
+  return pieces_.size() > before;  // none (every run a single candidate): the chords stay
 }
 
 void FieldFeatureStage::replace_chords_by_arcs(const FeatureParams& params, RobustResult& result) {

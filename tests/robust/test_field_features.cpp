@@ -477,6 +477,22 @@ TEST(ArcPieces, AnEllipseLeftWithoutBudgetKeepsItsChords) {
   expect_on_arc(out, out.features.ellipses[0], 0, FeatureParams{}.arc_sagitta_px + 1e-6);
 }
 
+// An ellipse that yields no piece (here every candidate is its own run: arc_gap_px below their
+// 2 px spacing) keeps its chords rather than vanishing from the segment list.
+TEST(ArcPieces, AnEllipseWithoutPiecesKeepsItsChords) {
+  RobustResult r;
+  r.width = 320, r.height = 240;
+  add_arc(r, ellipse_at(160, 120, 80, 80, 0), {{0, 2 * kPi - 0.05}});  // no two samples closer than 2 px
+  const std::size_t chords = r.segments.size();
+  FeatureParams no_runs;
+  no_runs.arc_gap_px = 1;
+  const RobustResult out = run_features(r, no_runs);
+  ASSERT_EQ(out.features.ellipses.size(), 1u);
+  EXPECT_EQ(out.segments.size(), chords);
+  EXPECT_EQ(out.features.ellipses[0].chords, static_cast<int>(chords));
+  for (const RobustSegment& s : out.segments) EXPECT_EQ(s.circle, 0);
+}
+
 // Pieces cut by the image border stay on the arc and inside the image (clipped, not clamped).
 TEST(ArcPieces, PiecesCutByTheBorderStayOnTheArc) {
   for (const FieldEllipse& truth : {ellipse_at(40, 120, 80, 80, 0), ellipse_at(160, 235, 100, 40, 0)}) {
