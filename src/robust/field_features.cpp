@@ -14,6 +14,7 @@
 #include <limits>
 
 #include "intersection_classification.hpp"
+#include "robust_stages.hpp"
 
 namespace fieldline {
 
@@ -587,25 +588,6 @@ double walk_arc(const EllipseGeometry& e, double t, double length, int direction
   return t;
 }
 
-// The part of segment a-b inside [0, right] x [0, bottom] (Liang-Barsky); false if none.
-bool clip_into(SubpixelPoint& a, SubpixelPoint& b, double right, double bottom) {
-  const double dx = b.x - a.x, dy = b.y - a.y;
-  double t0 = 0, t1 = 1;
-  const auto cut = [&](double p, double q) {  // keep where p t <= q
-    if (p == 0) return q >= 0;
-    if (p < 0) {
-      t0 = std::max(t0, q / p);
-    } else {
-      t1 = std::min(t1, q / p);
-    }
-    return true;
-  };
-  if (!cut(-dx, a.x) || !cut(dx, right - a.x) || !cut(-dy, a.y) || !cut(dy, bottom - a.y) || t0 > t1) return false;
-  const SubpixelPoint from = a;
-  a = {std::clamp(from.x + t0 * dx, 0.0, right), std::clamp(from.y + t0 * dy, 0.0, bottom)};
-  b = {std::clamp(from.x + t1 * dx, 0.0, right), std::clamp(from.y + t1 * dy, 0.0, bottom)};
-  return true;
-}
 }  // namespace
 
 // One ellipse's pieces, appended to pieces_: its candidates by t, cut into runs at the gaps along
@@ -681,7 +663,7 @@ bool FieldFeatureStage::arc_pieces_of(const FeatureParams& params, const RobustR
       for (; m < run_size && (arc_[(a + m) % n].t < tb || tb >= t1); ++m) ++support;
       SubpixelPoint from = e.point(ta), to = e.point(tb);
       ta = tb;
-      if (!clip_into(from, to, right, bottom) || std::hypot(to.x - from.x, to.y - from.y) < 1) continue;
+      if (!clip_segment(from, to, right, bottom) || std::hypot(to.x - from.x, to.y - from.y) < 1) continue;
       RobustSegment piece;
       piece.start = from;
       piece.end = to;
@@ -726,12 +708,7 @@ void FieldFeatureStage::replace_chords_by_arcs(const FeatureParams& params, Robu
   }
   // By support, highest first, as the grouping leaves them: the pieces (after the other
   // segments) are inserted in order, ties keeping theirs.
-  for (std::size_t i = straight; i < segments.size(); ++i) {
-    const RobustSegment moving = segments[i];
-    std::size_t j = i;
-    for (; j > 0 && segments[j - 1].support < moving.support; --j) segments[j] = segments[j - 1];
-    segments[j] = moving;
-  }
+  insert_by_support(segments, straight);
 }
 
 // Timed by the detector (RobustStage::features).

@@ -302,10 +302,12 @@ void merge_collinear_pieces(const GroupingParams& params, GroupingBuffers& b, st
       }
     }
   }
-  // By support, highest first, ties keeping their order: an insertion sort (at most max_segments
-  // entries; std::stable_sort would allocate).
   segments.assign(b.pieces.begin(), b.pieces.end());
-  for (std::size_t i = 1; i < segments.size(); ++i) {
+  insert_by_support(segments, 1);
+}
+
+void insert_by_support(std::vector<RobustSegment>& segments, std::size_t first) {
+  for (std::size_t i = std::max<std::size_t>(first, 1); i < segments.size(); ++i) {
     const RobustSegment moving = segments[i];
     std::size_t j = i;
     for (; j > 0 && segments[j - 1].support < moving.support; --j) segments[j] = segments[j - 1];
@@ -313,32 +315,33 @@ void merge_collinear_pieces(const GroupingParams& params, GroupingBuffers& b, st
   }
 }
 
+bool clip_segment(SubpixelPoint& a, SubpixelPoint& b, double right, double bottom) {
+  // The segment is a + t (b - a), t in [0, 1]; each border cuts t.
+  const double dx = b.x - a.x, dy = b.y - a.y;
+  double t0 = 0, t1 = 1;
+  const auto cut = [&](double p, double q) {  // keep where p t <= q
+    if (p == 0) return q >= 0;
+    if (p < 0) {
+      t0 = std::max(t0, q / p);
+    } else {
+      t1 = std::min(t1, q / p);
+    }
+    return true;
+  };
+  if (!cut(-dx, a.x) || !cut(dx, right - a.x) || !cut(-dy, a.y) || !cut(dy, bottom - a.y) || t0 > t1) return false;
+  // Clamped as well: a + t dx can land a rounding error past the border (with fused multiply-adds,
+  // as on arm64, 199 + 3e-14 for a cut at x = 199).
+  const SubpixelPoint from = a;
+  a = {std::clamp(from.x + t0 * dx, 0.0, right), std::clamp(from.y + t0 * dy, 0.0, bottom)};
+  b = {std::clamp(from.x + t1 * dx, 0.0, right), std::clamp(from.y + t1 * dy, 0.0, bottom)};
+  return true;
+}
+
 void clip_to_image(std::vector<RobustSegment>& segments, int width, int height) {
   const double right = width - 1, bottom = height - 1;
-  for (RobustSegment& s : segments) {
-    // Liang-Barsky: the segment is start + t (end - start), t in [0, 1]; each border cuts t.
-    const double dx = s.end.x - s.start.x, dy = s.end.y - s.start.y;
-    double t0 = 0, t1 = 1;
-    bool inside = true;
-    const auto cut = [&](double p, double q) {  // keep where p t <= q
-      if (p == 0) {
-        inside = inside && q >= 0;
-      } else if (p < 0) {
-        t0 = std::max(t0, q / p);
-      } else {
-        t1 = std::min(t1, q / p);
-      }
-    };
-    cut(-dx, s.start.x), cut(dx, right - s.start.x), cut(-dy, s.start.y), cut(dy, bottom - s.start.y);
-    if (!inside || t0 > t1) continue;
-    const SubpixelPoint start = s.start;
-    // Clamped as well: start + t dx can land a rounding error past the border (with fused
-    // multiply-adds, as on arm64, 199 + 3e-14 for a cut at x = 199).
-    const auto inside_x = [&](double x) { return std::clamp(x, 0.0, right); };
-    const auto inside_y = [&](double y) { return std::clamp(y, 0.0, bottom); };
-    s.start = {inside_x(start.x + t0 * dx), inside_y(start.y + t0 * dy)};
-    s.end = {inside_x(start.x + t1 * dx), inside_y(start.y + t1 * dy)};
-  }
+  segments.erase(std::remove_if(segments.begin(), segments.end(),
+                                [&](RobustSegment& s) { return !clip_segment(s.start, s.end, right, bottom); }),
+                 segments.end());
 }
 
 void record_free_candidates(const std::vector<LineCandidate>& c, const std::vector<std::uint8_t>& used, std::size_t cap,

@@ -209,9 +209,18 @@ void group_into_pieces(const std::vector<LineCandidate>& candidates, int width, 
 void merge_collinear_pieces(const GroupingParams& params, GroupingBuffers& buffers,
                             std::vector<RobustSegment>& segments);
 
+/// Orders segments[first, end) into the already ordered segments[0, first) by support, highest
+/// first, ties keeping their order (an insertion sort: at most max_segments entries, and
+/// std::stable_sort would allocate). With first = 1 it orders the whole list.
+void insert_by_support(std::vector<RobustSegment>& segments, std::size_t first);
+
+/// Cuts segment a-b to the part inside [0, right] x [0, bottom] (Liang-Barsky); false, with a and b
+/// unchanged, if no part is inside.
+bool clip_segment(SubpixelPoint& a, SubpixelPoint& b, double right, double bottom);
+
 /// Clips each segment to the image's pixel centres, [0, width - 1] x [0, height - 1]: the end
 /// extension and the fit can carry an end past the border, where no line is seen. A segment with
-/// no part inside (its inliers are inside, so none has) is left as it is.
+/// no part inside is dropped (its inliers are inside, so from the grouping none is).
 void clip_to_image(std::vector<RobustSegment>& segments, int width, int height);
 
 /// Records the candidates that no piece took (`used[i] == 0`) as not_on_a_line, up to `cap`

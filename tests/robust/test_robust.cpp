@@ -609,6 +609,54 @@ TEST(RobustDetector, SegmentsEndInsideTheImage) {
   EXPECT_TRUE(reaches_bottom);
 }
 
+// Hand-computed cuts in a 20 x 20 image (pixel centres 0..19): through a border, through two, and
+// two segments with no part inside (one beyond the right border, one passing outside the corner at
+// (19, 19) on y = x + 20), which are dropped, the rest keeping their order.
+TEST(Grouping, ClipToImageCutsAtTheBordersAndDropsWhatIsWhollyOutside) {
+  const auto segment = [](double x0, double y0, double x1, double y1, int support) {
+    RobustSegment s;
+    s.start = {x0, y0};
+    s.end = {x1, y1};
+    s.support = support;
+    return s;
+  };
+  std::vector<RobustSegment> segments = {segment(-5, 5, 25, 5, 1), segment(30, 5, 40, 5, 2), segment(5, -5, 5, 25, 3),
+                                         segment(-10, 10, 30, 50, 4), segment(4, 4, 8, 9, 5)};
+  robust::clip_to_image(segments, 20, 20);
+  ASSERT_EQ(segments.size(), 3u);
+  const auto expect_at = [](const RobustSegment& s, double x0, double y0, double x1, double y1) {
+    EXPECT_DOUBLE_EQ(s.start.x, x0);
+    EXPECT_DOUBLE_EQ(s.start.y, y0);
+    EXPECT_DOUBLE_EQ(s.end.x, x1);
+    EXPECT_DOUBLE_EQ(s.end.y, y1);
+  };
+  EXPECT_EQ(segments[0].support, 1);
+  expect_at(segments[0], 0, 5, 19, 5);
+  EXPECT_EQ(segments[1].support, 3);
+  expect_at(segments[1], 5, 0, 5, 19);
+  EXPECT_EQ(segments[2].support, 5);
+  expect_at(segments[2], 4, 4, 8, 9);  // wholly inside: untouched
+}
+
+// Highest support first, ties in their order (told apart by start.x); from `first` on, entries are
+// inserted into the ordered head.
+TEST(Grouping, InsertBySupportIsStable) {
+  const auto order = [](std::vector<int> supports, std::size_t first) {
+    std::vector<RobustSegment> segments(supports.size());
+    for (std::size_t i = 0; i < supports.size(); ++i) {
+      segments[i].support = supports[i];
+      segments[i].start.x = static_cast<double>(i);
+    }
+    robust::insert_by_support(segments, first);
+    std::vector<int> tags;
+    for (const RobustSegment& s : segments) tags.push_back(static_cast<int>(s.start.x));
+    return tags;
+  };
+  EXPECT_EQ(order({5, 9, 9, 2, 7}, 1), (std::vector<int>{1, 2, 4, 0, 3}));
+  EXPECT_EQ(order({9, 5, 2, 7, 5}, 3), (std::vector<int>{0, 3, 1, 4, 2}));
+  EXPECT_EQ(order({}, 0), (std::vector<int>{}));
+}
+
 TEST(RobustDetector, RejectionsAreRecordedOnlyWhenAsked) {
   const Image image =
       field_image(160, 100, [](int, int y) { return std::max(coverage(y, 60.0, 20.0), coverage(y, 30.0, 2.0)); });
