@@ -47,8 +47,21 @@ Line fit(const std::vector<LineCandidate>& c, const std::vector<std::uint32_t>& 
     const double dx = c[i].at.x - mx, dy = c[i].at.y - my;
     sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
   }
-  const double angle = 0.5 * std::atan2(2 * sxy, sxx - syy);
-  Line line{mx, my, std::cos(angle), std::sin(angle)};
+  // The axis at half the angle of (sxx - syy, 2 sxy), by the half-angle formulas rather than atan2,
+  // cos and sin (a third of the fit's time): the larger of cos and sin from its square root, the
+  // other from sin 2a = 2 sin a cos a, for precision.
+  const double r = std::sqrt((sxx - syy) * (sxx - syy) + 4 * sxy * sxy);
+  Line line{mx, my, 1, 0};
+  if (r > 0) {
+    const double cos_2a = (sxx - syy) / r, half_sin_2a = sxy / r;
+    if (cos_2a >= 0) {
+      line.dx = std::sqrt((1 + cos_2a) / 2);
+      line.dy = half_sin_2a / line.dx;
+    } else {
+      line.dy = std::copysign(std::sqrt((1 - cos_2a) / 2), sxy);
+      line.dx = half_sin_2a / line.dy;
+    }
+  }
   double sum = 0;
   for (std::uint32_t i : members) {
     const double d = (c[i].at.x - mx) * -line.dy + (c[i].at.y - my) * line.dx;

@@ -42,7 +42,11 @@ template <typename ReadColour, typename WriteSignals>
 void read_column_rows(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
                       int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& signal,
                       ReadColour read_colour, WriteSignals write_signals) {
+  // Plain pointers: the byte stores below may alias anything, so the vectors' data would be
+  // reloaded for every sample.
   const std::size_t columns = first.size();
+  PixelColour* const colour_data = colours.data();
+  std::uint8_t* const signal_data = signal.data();
   const int h = image.height, step = lines.column_step;
   const std::ptrdiff_t row_bytes = static_cast<std::ptrdiff_t>(image.width) * bytes_per_pixel(image.format);
   // Rows are read bottom to top; the row a few steps ahead is fetched while this one is read,
@@ -54,11 +58,11 @@ void read_column_rows(const ImageView& image, const ScanLines& lines, const std:
       const std::uint8_t* ahead = image.row(h - 1 - (i + kPrefetchRows) * step);
       for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) FIELDLINE_PREFETCH(ahead + b);
     }
-    write_signals(row, signal.data() + i);
+    write_signals(row, signal_data + i);
     // Colour every few samples is enough for the boundary and the carpet's statistics.
     if (i % colour_every == 0) {
       const std::size_t samples = static_cast<std::size_t>((n + colour_every - 1) / colour_every);
-      PixelColour* colour_out = colours.data() + i / colour_every;
+      PixelColour* colour_out = colour_data + i / colour_every;
       for (std::size_t k = 0; k < columns; ++k) colour_out[k * samples] = read_colour(row, k);
     }
   }
@@ -68,10 +72,11 @@ template <typename ReadColour, typename ReadSignal>
 void read_columns_as(const ImageView& image, const ScanLines& lines, const std::vector<std::uint32_t>& first, int n,
                      int colour_every, std::vector<PixelColour>& colours, std::vector<std::uint8_t>& signal,
                      ReadColour read_colour, ReadSignal read_signal) {
-  read_column_rows(image, lines, first, n, colour_every, colours, signal, read_colour,
-                   [&](const std::uint8_t* row, std::uint8_t* out) {
-                     for (std::size_t k = 0; k < first.size(); ++k) out[first[k]] = read_signal(row, k);
-                   });
+  read_column_rows(
+      image, lines, first, n, colour_every, colours, signal, read_colour,
+      [columns = first.size(), first_sample = first.data(), read_signal](const std::uint8_t* row, std::uint8_t* out) {
+        for (std::size_t k = 0; k < columns; ++k) out[first_sample[k]] = read_signal(row, k);
+      });
 }
 
 // Three (or four, alpha last) bytes per pixel with red at byte `R` and blue at byte `2 - R` (rgb8,
@@ -124,6 +129,7 @@ void read_columns_422(const ImageView& image, const ScanLines& lines, const std:
   std::uint8_t* v = u + columns;
   offsets.resize(columns);
   std::int16_t* m = offsets.data();
+  const std::uint32_t* first_sample = first.data();
   read_column_rows(image, lines, first, n, colour_every, colours, out, colour,
                    [&](const std::uint8_t* row, std::uint8_t* signal_out) {
                      for (std::size_t k = 0; k < columns; ++k) {
@@ -132,7 +138,8 @@ void read_columns_422(const ImageView& image, const ScanLines& lines, const std:
                        v[k] = pair[V];
                      }
                      robust::yuv_min_offsets(u, v, m, static_cast<int>(columns));
-                     for (std::size_t k = 0; k < columns; ++k) signal_out[first[k]] = clamp_byte(row[at[k] + Y] + m[k]);
+                     for (std::size_t k = 0; k < columns; ++k)
+                       signal_out[first_sample[k]] = clamp_byte(row[at[k] + Y] + m[k]);
                    });
 }
 

@@ -67,6 +67,10 @@ inline double max_stripe_width(const StripeParams& params, int row, int height) 
   return params.max_width_top + (bottom - params.max_width_top) * row / std::max(1, height - 1);
 }
 
+/// `x` rounded to the nearest integer, halves away from zero, as std::lround (which is a call into
+/// libm on baseline x86-64, in the stripe search's inner loop); |x| below 2^31.
+inline int round_to_int(double x) { return static_cast<int>(x < 0 ? x - 0.5 : x + 0.5); }
+
 /// The median absolute deviation of normally distributed values times this is their standard
 /// deviation (1 / Phi^-1(3/4)).
 constexpr double kMadToSigma = 1.4826;

@@ -263,7 +263,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const std::vector<float>& boundary = *context.boundary_by_x;
   const auto above_boundary = [&](double x, double y_at) {
     if (boundary.empty()) return false;
-    const int column = std::clamp(static_cast<int>(std::lround(x)), 0, lines.width - 1);
+    const int column = std::clamp(round_to_int(x), 0, lines.width - 1);
     return y_at < boundary[static_cast<std::size_t>(column)] - context.boundary_margin;
   };
   const int margin = span + 1;  // gradient(i +- 1) reads y[i +- (span + 1)]
@@ -317,7 +317,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     }
     const double fall = j + parabola_offset(gradient(j - 1), gradient(j), gradient(j + 1));
     const double centre = (rise + fall) / 2;
-    const int middle = std::clamp(static_cast<int>(std::lround(centre)), 0, count - 1);
+    const int middle = std::clamp(round_to_int(centre), 0, count - 1);
     const int before = std::max(0, i - span - flank), after = std::min(count - 1, j + span + flank);
     // The stripe's brightness: the mean between its edges (a worn line shows grass through it).
     int inside = 0;
@@ -360,18 +360,18 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     // Direction: perpendicular to the gradient, from both edges (their gradients are opposite).
     const PixelPoint fall_pixel = lines.pixel_of(scan, j);
     double gx1, gy1, gx2, gy2;
-    const PixelPoint rise_pixel = lines.pixel_of(scan, static_cast<int>(std::lround(rise)));
+    const PixelPoint rise_pixel = lines.pixel_of(scan, round_to_int(rise));
     // The direction's scale follows the stripe's width: a quarter of it, 1..direction_scale_max.
     const int scale = std::clamp(static_cast<int>((fall - rise) * step / 4), 1, params.direction_scale_max);
     gradient_at(*context.image, rise_pixel.x, rise_pixel.y, scale, gx1, gy1);
     gradient_at(*context.image, fall_pixel.x, fall_pixel.y, scale, gx2, gy2);
     double gx = gx1 - gx2, gy = gy1 - gy2;
-    double norm = std::hypot(gx, gy);
-    if (norm < 1e-9) {  // no gradient: take the scan line's normal
+    double norm = std::sqrt(gx * gx + gy * gy);  // sums of bytes: no overflow for hypot to guard
+    if (norm < 1e-9) {                           // no gradient: take the scan line's normal
       const PixelPoint b = lines.pixel_of(scan, std::min(count - 1, middle + 1));
       gx = b.x - rise_pixel.x;
       gy = b.y - rise_pixel.y;
-      norm = std::hypot(gx, gy);
+      norm = std::sqrt(gx * gx + gy * gy);
     }
     LineCandidate candidate;
     candidate.at = where;
