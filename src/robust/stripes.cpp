@@ -240,6 +240,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
   const int trigger = carpet.trigger;
   // Pixels per sample along this scan line (columns may skip rows).
   const int step = lines.vertical[static_cast<std::size_t>(scan)] ? lines.column_step : 1;
+  const double samples_per_pixel = 1.0 / step;
   const int flank = std::max(step > 1 ? 1 : 0, params.flank_px / step);
   const int height = lines.height;
   const bool colour = carpet.colour && params.use_colour;
@@ -297,9 +298,10 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     int j = i + 1;
     // Without a camera model the falling edge is searched wide_search_factor times farther; a
     // stripe found beyond the rule's limit is kept aside (`wide`) for the frame's own width rule.
-    const int rule_limit = std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_width / step)) + 1);
+    const double max_samples = max_width * samples_per_pixel;
+    const int rule_limit = std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_samples)) + 1);
     const int limit =
-        wide ? std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_width * search_factor / step)) + 1)
+        wide ? std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_samples * search_factor)) + 1)
              : rule_limit;
     const int fall_trigger = std::max(trigger, static_cast<int>(params.fall_fraction * g));
     bool found = false;
@@ -499,7 +501,7 @@ void scan_direction(const ScanLines& lines, int scan, double& ux, double& uy) {
     const PixelPoint a = lines.pixels[lines.begin[s]], e = lines.pixels[lines.begin[s + 1] - 1];
     dx = e.x - a.x, dy = e.y - a.y;
   }
-  const double norm = std::hypot(dx, dy);
+  const double norm = std::sqrt(dx * dx + dy * dy);  // pixel steps: no overflow for hypot to guard
   ux = norm > 0 ? dx / norm : 1.0;
   uy = norm > 0 ? dy / norm : 0.0;
 }
