@@ -84,7 +84,7 @@ struct RobustOutput {
       rejected_points;
   py::array_t<std::int32_t> supports, candidate_contrasts;
   py::array_t<std::uint8_t> rejected_reasons;
-  py::dict rejected, timing_us;
+  py::dict rejected, timing_us, stage_us;
 };
 
 RobustOutput robust_output(const RobustResult& r) {
@@ -163,7 +163,10 @@ RobustOutput robust_output(const RobustResult& r) {
   o.timing_us = timing_dict({{"scan", r.timing.scan_us},
                              {"candidates", r.timing.candidates_us},
                              {"grouping", r.timing.grouping_us},
+                             {"features", r.timing.features_us},
                              {"total", r.timing.total_us}});
+  for (std::size_t stage = 0; stage < kRobustStageCount; ++stage)
+    o.stage_us[robust_stage_name(static_cast<RobustStage>(stage))] = r.timing.stage_us[stage];
   return o;
 }
 
@@ -325,7 +328,11 @@ void bind_detectors(py::module_& m) {
       .def_readonly("rejected_points", &RobustOutput::rejected_points, "J x 2 float32: rejected candidates")
       .def_readonly("rejected_reasons", &RobustOutput::rejected_reasons, "J uint8: index into fieldline.REJECT_REASONS")
       .def_readonly("rejected", &RobustOutput::rejected, "{reason: count}")
-      .def_readonly("timing_us", &RobustOutput::timing_us, "{scan, candidates, grouping, total} in microseconds")
+      .def_readonly("timing_us", &RobustOutput::timing_us,
+                    "{scan, candidates, grouping, features, total} in microseconds (as the command's --json)")
+      .def_readonly("stage_us", &RobustOutput::stage_us,
+                    "microseconds of each stage of RobustDetector::detect, by name, in the order they run "
+                    "(read_columns, field_boundary, ... features)")
       .def("__repr__", [](const RobustOutput& o) {
         return "<fieldline.RobustResult " + std::to_string(o.width) + "x" + std::to_string(o.height) + ", " +
                std::to_string(o.segments.shape(0)) + " segments, trigger " + std::to_string(o.trigger) + ">";

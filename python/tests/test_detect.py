@@ -25,7 +25,14 @@ def test_robust_segments_match_the_command(sample):
     assert len(result.candidates) == expected["candidates"]
     assert result.rejected == expected["rejected"]
     assert sum(result.rejected.values()) == len(result.rejected_points) == len(result.rejected_reasons)
-    assert set(result.timing_us) == {"scan", "candidates", "grouping", "total"}
+    assert set(result.timing_us) == {"scan", "candidates", "grouping", "features", "total"}
+    # Every stage, by name in the order detect() runs them; the groups above are sums of them.
+    assert list(result.stage_us) == [
+        "read_columns", "field_boundary", "carpet_statistics", "read_rows", "candidates", "width_rule",
+        "directions", "grouping", "merging", "clip_to_image", "features"]
+    assert all(us >= 0 for us in result.stage_us.values())
+    assert result.stage_us["features"] == result.timing_us["features"]
+    assert sum(result.stage_us.values()) == pytest.approx(result.timing_us["total"], rel=0.05, abs=5)
 
 
 def test_paper_segments_match_the_command(sample):

@@ -17,7 +17,7 @@ DENSE = {"scan": {"column_spacing": 1, "row_spacing": 1}}
 @functools.lru_cache(maxsize=None)
 def big_frame():
     image, _ = fieldline.render((-3.0, 1.0, 0.3), look="noisy", seed=3, supersampling=1)
-    frame = np.ascontiguousarray(np.tile(image, (4, 4, 1)))  # 2560 x 1920
+    frame = np.ascontiguousarray(np.tile(image, (6, 6, 1)))  # 3840 x 2880
     frame.setflags(write=False)
     return frame
 
