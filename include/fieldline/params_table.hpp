@@ -168,6 +168,9 @@ void for_each_param(P& p, Visit&& visit) {
   visit(ParamInfo{"stripes", "white_chroma_ratio", 0, 10, "",
                   "colour: the centre's chroma at most this ratio of the sides' mean chroma, plus 8"},
         p.white_chroma_ratio);
+  visit(ParamInfo{"stripes", "white_chroma_by_luma", 0, 0, "",
+                  "colour: that chroma test on the sides' chroma per luma, times the centre's luma"},
+        p.white_chroma_by_luma);
   visit(ParamInfo{"stripes", "white_greenness_ratio", 0, 10, "",
                   "colour: the centre's greenness at most this ratio of its greener side's, plus 4"},
         p.white_greenness_ratio);

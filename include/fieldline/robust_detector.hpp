@@ -88,6 +88,12 @@ struct StripeParams {
   /// of the sides' mean chroma, plus 8.
   double green_side_fraction = 0.3;
   double white_chroma_ratio = 1.2;
+  /// The sides' chroma scaled to the centre's luma first (each side's chroma / luma x the centre's
+  /// luma): coloured light (a warm sun band, a white balance off) tints white paint in proportion
+  /// to its brightness, so paint twice as bright as the carpet shows about twice its tint. Off by
+  /// default: on the randomised suite it gained 0.001-0.002 of F1 on the tuning split but lost
+  /// 0.003-0.004 on the held-out one (more false stripes), see docs/BENCHMARKS.md.
+  bool white_chroma_by_luma = false;
   /// And the centre at most this ratio of its greener side's greenness, plus 4: a band of the
   /// carpet that is lit by the sun or mowed the other way is brighter and so greener than the
   /// carpet beside it, while white paint mixed with grass is less green. (Saturation would not do:

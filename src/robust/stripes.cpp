@@ -344,9 +344,16 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
       }
       // Whitish: brighter than its sides without being more colourful (a white line's chroma is
       // at most the carpet's, mixed with grass at its edges; a sun patch is brighter and greener).
+      // The sides' chroma is taken per luma, at the centre's luma (white_chroma_by_luma): under a
+      // tinted light the paint's tint grows with its brightness.
       const PixelColour middle_colour = colour_at(middle);
-      if (middle_colour.chroma >
-          params.white_chroma_ratio * 0.5 * (side_a.chroma + side_b.chroma) + kWhiteChromaSlack) {
+      const auto chroma_per_luma = [](const PixelColour& c) {
+        return c.chroma / std::max(1.0, static_cast<double>(c.luma));
+      };
+      const double side_chroma = params.white_chroma_by_luma
+                                     ? 0.5 * middle_colour.luma * (chroma_per_luma(side_a) + chroma_per_luma(side_b))
+                                     : 0.5 * (side_a.chroma + side_b.chroma);
+      if (middle_colour.chroma > params.white_chroma_ratio * side_chroma + kWhiteChromaSlack) {
         reject(centre, RejectReason::not_white);
         continue;
       }

@@ -396,6 +396,39 @@ TEST(Stripes, TheGreennessTestComparesWithTheGreenerSide) {
   EXPECT_TRUE(rejected_near_row(shaded, RejectReason::not_white, 61));
 }
 
+TEST(Stripes, TheChromaTestFollowsATintedLight) {
+  // Warm light on a dark carpet: the carpet (36, 48, 24), chroma 24 at luma 42, and white paint
+  // (200, 170, 130), chroma 70 at luma 174. Per luma the paint is less colourful than the carpet
+  // (70 <= 1.2 x 24 / 42 x 174 + 8 = 127), so it is a line; by the sides' chroma alone it would be
+  // too colourful (70 > 1.2 x 24 + 8 = 36.8). A yellow stripe as bright, (230, 160, 40), chroma
+  // 190 at luma 167, stays not white (190 > 1.2 x 24 / 42 x 167 + 8 = 122).
+  const auto image_with = [](std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    Image image(200, 120, PixelFormat::rgb8);
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) {
+        std::uint8_t* p = image.row(y) + 3 * x;
+        const bool line = y >= 60 && y < 63;
+        p[0] = line ? r : 36;
+        p[1] = line ? g : 48;
+        p[2] = line ? b : 24;
+      }
+    return image;
+  };
+  const Image tinted_paint = image_with(200, 170, 130);
+  RobustParams per_luma;
+  per_luma.stripes.white_chroma_by_luma = true;
+  const RobustResult by_luma = detect(tinted_paint, per_luma);
+  ASSERT_EQ(by_luma.segments.size(), 1u);
+  EXPECT_NEAR(0.5 * (by_luma.segments[0].start.y + by_luma.segments[0].end.y), 61, 1.0);
+  EXPECT_GT(std::abs(by_luma.segments[0].end.x - by_luma.segments[0].start.x), 150);
+  const RobustResult by_chroma = detect(tinted_paint);  // the default: the sides' chroma as it is
+  EXPECT_TRUE(by_chroma.segments.empty());
+  EXPECT_TRUE(rejected_near_row(by_chroma, RejectReason::not_white, 61));
+  const RobustResult yellow = detect(image_with(230, 160, 40), per_luma);
+  EXPECT_TRUE(yellow.segments.empty());
+  EXPECT_TRUE(rejected_near_row(yellow, RejectReason::not_white, 61));
+}
+
 // A light-band test's candidate on row 50, numbered by its x (its index when added).
 void add_band_test_candidate(std::vector<LineCandidate>& candidates, double width, int contrast) {
   LineCandidate c;
