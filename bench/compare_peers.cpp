@@ -36,6 +36,9 @@
 
 namespace fieldline::bench {
 namespace {
+// The heading of the last section the speed and accuracy report writes (what follows it in an
+// existing report is kept).
+constexpr const char* kLastSection = "## Worst case: uniform noise";
 
 using Clock = std::chrono::steady_clock;
 
@@ -483,7 +486,9 @@ int main(int argc, char** argv) {
             "(`data/samples`, MIT), scored against their per-pixel line masks by `score_against_mask` (as "
             "`fieldline eval --mask` does); the same parameters as above, robust mode on RGB, the others on grey.\n\n"
          << torso.str();
-  report << "\n## Worst case: uniform noise\n\nEvery ray pixel is a transition and every cell the rays reach "
+  report << "\n"
+         << kLastSection
+         << "\n\nEvery ray pixel is a transition and every cell the rays reach "
             "keeps a point; `collinearity.max_search_points` (default 256) caps the cubic search, so no frame "
             "can take unbounded time. 200 runs over 8 noise frames per size.\n\n"
          << worst.str() << "\nCollinearity search on the kept points of the 320x200 noise frames (400 runs): fast "
@@ -492,16 +497,17 @@ int main(int argc, char** argv) {
          << " us: " << fixed(percentile(reference_times, 50) / percentile(fast_times, 50), 1) << "x faster, results "
          << (identical ? "identical" : "DIFFERENT (a bug)") << ".\n";
 
-  // Sections that other commands write (ARM64 instruction counts, localization) are kept: the
-  // report replaces the file up to the first of their headings.
+  // The sections after the report's own (the randomised suite, ARM64 instruction counts,
+  // localization: written by other commands or by hand) are kept: the report replaces the file up
+  // to the first heading after its last section.
   std::string kept;
   {
     std::ifstream existing(out_path);
     std::stringstream text;
     text << existing.rdbuf();
     const std::string old = text.str();
-    std::size_t first = std::string::npos;
-    for (const char* heading : {"\n## ARM64", "\n## Localization"}) first = std::min(first, old.find(heading));
+    const std::size_t last = old.find(std::string("\n") + kLastSection);
+    const std::size_t first = last == std::string::npos ? std::string::npos : old.find("\n## ", last + 1);
     if (first != std::string::npos) kept = old.substr(first);
   }
   std::ofstream file(out_path);
