@@ -507,7 +507,12 @@ int main(int argc, char** argv) {
     text << existing.rdbuf();
     const std::string old = text.str();
     const std::size_t last = old.find(std::string("\n") + kLastSection);
-    const std::size_t first = last == std::string::npos ? std::string::npos : old.find("\n## ", last + 1);
+    std::size_t first = last == std::string::npos ? std::string::npos : old.find("\n## ", last + 1);
+    // A report without kLastSection (older, or the heading renamed): the sections known to be others'.
+    if (last == std::string::npos) {
+      for (const char* heading : {"\n## Randomised suite", "\n## ARM64", "\n## Localization"})
+        first = std::min(first, old.find(heading));
+    }
     if (first != std::string::npos) kept = old.substr(first);
   }
   std::ofstream file(out_path);

@@ -352,9 +352,11 @@ bool clip_segment(SubpixelPoint& a, SubpixelPoint& b, double right, double botto
 
 void clip_to_image(std::vector<RobustSegment>& segments, int width, int height) {
   const double right = width - 1, bottom = height - 1;
-  segments.erase(std::remove_if(segments.begin(), segments.end(),
-                                [&](RobustSegment& s) { return !clip_segment(s.start, s.end, right, bottom); }),
-                 segments.end());
+  std::size_t kept = 0;  // a write index: remove_if's predicate may not change what it tests
+  for (RobustSegment& s : segments) {
+    if (clip_segment(s.start, s.end, right, bottom)) segments[kept++] = s;
+  }
+  segments.resize(kept);
 }
 
 void record_free_candidates(const std::vector<LineCandidate>& c, const std::vector<std::uint8_t>& used, std::size_t cap,

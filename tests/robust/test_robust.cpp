@@ -643,8 +643,9 @@ TEST(RobustDetector, SegmentsEndInsideTheImage) {
 }
 
 // Hand-computed cuts in a 20 x 20 image (pixel centres 0..19): through a border, through two, and
-// two segments with no part inside (one beyond the right border, one passing outside the corner at
-// (19, 19) on y = x + 20), which are dropped, the rest keeping their order.
+// three segments with no part inside (one beyond the right border, one parallel to the bottom
+// border below it, one on y = x + 20 passing 0.71 px outside the corner at (0, 19)), which are
+// dropped, the rest keeping their order.
 TEST(Grouping, ClipToImageCutsAtTheBordersAndDropsWhatIsWhollyOutside) {
   const auto segment = [](double x0, double y0, double x1, double y1, int support) {
     RobustSegment s;
@@ -653,8 +654,9 @@ TEST(Grouping, ClipToImageCutsAtTheBordersAndDropsWhatIsWhollyOutside) {
     s.support = support;
     return s;
   };
-  std::vector<RobustSegment> segments = {segment(-5, 5, 25, 5, 1), segment(30, 5, 40, 5, 2), segment(5, -5, 5, 25, 3),
-                                         segment(-10, 10, 30, 50, 4), segment(4, 4, 8, 9, 5)};
+  std::vector<RobustSegment> segments = {segment(-5, 5, 25, 5, 1), segment(30, 5, 40, 5, 2),
+                                         segment(5, -5, 5, 25, 3), segment(-10, 10, 30, 50, 4),
+                                         segment(4, 4, 8, 9, 5),   segment(5, 25, 10, 25, 6)};
   robust::clip_to_image(segments, 20, 20);
   ASSERT_EQ(segments.size(), 3u);
   const auto expect_at = [](const RobustSegment& s, double x0, double y0, double x1, double y1) {
