@@ -26,6 +26,37 @@ constexpr double kArcConfidenceSupport = 8.0;
 constexpr double kArcConfidenceRmsPx = 1.5;
 // Steps of an arc run beyond twice the pieces allowed (steps whose piece lies outside the image).
 constexpr std::size_t kMaxArcStepsOutside = 64;
+
+// An ellipse with the sine and cosine of its angle worked out once: FieldEllipse::point_at,
+// ellipse_distance and ellipse_parameter are its one-off uses, the arc pieces' many evaluations
+// keep one.
+struct EllipseGeometry {
+  explicit EllipseGeometry(const FieldEllipse& e)
+      : cx(e.centre.x), cy(e.centre.y), a(e.semi_major), b(e.semi_minor), c(std::cos(e.angle)), s(std::sin(e.angle)) {}
+  SubpixelPoint point(double t) const {
+    const double u = a * std::cos(t), v = b * std::sin(t);
+    return {cx + u * c - v * s, cy + u * s + v * c};
+  }
+  double distance(double x, double y) const {
+    const double u = (x - cx) * c + (y - cy) * s, v = -(x - cx) * s + (y - cy) * c;
+    const double a2 = a * a, b2 = b * b;
+    const double q = u * u / a2 + v * v / b2 - 1;
+    const double gradient = 2 * std::sqrt(u * u / (a2 * a2) + v * v / (b2 * b2));
+    return gradient > 1e-12 ? std::abs(q) / gradient : b;  // at the centre: as far as the nearest side
+  }
+  double parameter(double x, double y) const {
+    const double u = (x - cx) * c + (y - cy) * s, v = -(x - cx) * s + (y - cy) * c;
+    const double t = std::atan2(v / b, u / a);
+    return t < 0 ? t + 2 * kPi : t;
+  }
+  // |dP/dt| and the radius of curvature at t.
+  double speed(double t) const { return std::hypot(a * std::sin(t), b * std::cos(t)); }
+  double curvature_radius(double t) const {
+    const double v = speed(t);
+    return v * v * v / (a * b);
+  }
+  double cx, cy, a, b, c, s;
+};
 }  // namespace
 
 double FieldEllipse::coverage() const {
@@ -34,11 +65,7 @@ double FieldEllipse::coverage() const {
   return static_cast<double>(bins) / kArcBins;
 }
 
-SubpixelPoint FieldEllipse::point_at(double t) const {
-  const double c = std::cos(angle), s = std::sin(angle);
-  const double u = semi_major * std::cos(t), v = semi_minor * std::sin(t);
-  return {centre.x + u * c - v * s, centre.y + u * s + v * c};
-}
+SubpixelPoint FieldEllipse::point_at(double t) const { return EllipseGeometry(*this).point(t); }
 
 const char* intersection_type_name(IntersectionType type) {
   switch (type) {
@@ -200,23 +227,9 @@ bool fit_ellipse(const SubpixelPoint* points, std::size_t count, FieldEllipse& o
   return std::isfinite(out.semi_major) && std::isfinite(out.semi_minor) && out.semi_minor > 0;
 }
 
-double ellipse_distance(const FieldEllipse& e, double x, double y) {
-  const double c = std::cos(e.angle), s = std::sin(e.angle);
-  const double u = (x - e.centre.x) * c + (y - e.centre.y) * s, v = -(x - e.centre.x) * s + (y - e.centre.y) * c;
-  const double a2 = e.semi_major * e.semi_major, b2 = e.semi_minor * e.semi_minor;
-  const double q = u * u / a2 + v * v / b2 - 1;
-  const double gradient = 2 * std::sqrt(u * u / (a2 * a2) + v * v / (b2 * b2));
-  if (!(gradient > 1e-12)) return e.semi_minor;  // the centre: as far as the nearest side
-  return std::abs(q) / gradient;
-}
+double ellipse_distance(const FieldEllipse& e, double x, double y) { return EllipseGeometry(e).distance(x, y); }
 
-double ellipse_parameter(const FieldEllipse& e, double x, double y) {
-  const double c = std::cos(e.angle), s = std::sin(e.angle);
-  const double u = (x - e.centre.x) * c + (y - e.centre.y) * s, v = -(x - e.centre.x) * s + (y - e.centre.y) * c;
-  double t = std::atan2(v / e.semi_minor, u / e.semi_major);
-  if (t < 0) t += 2 * kPi;
-  return t;
-}
+double ellipse_parameter(const FieldEllipse& e, double x, double y) { return EllipseGeometry(e).parameter(x, y); }
 
 namespace robust {
 
@@ -517,37 +530,6 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
 }
 
 namespace {
-// An ellipse with the sine and cosine of its angle worked out once: its points, distance and
-// parameter as FieldEllipse::point_at, ellipse_distance and ellipse_parameter give them, for the
-// arc pieces' many evaluations.
-struct EllipseGeometry {
-  explicit EllipseGeometry(const FieldEllipse& e)
-      : cx(e.centre.x), cy(e.centre.y), a(e.semi_major), b(e.semi_minor), c(std::cos(e.angle)), s(std::sin(e.angle)) {}
-  SubpixelPoint point(double t) const {
-    const double u = a * std::cos(t), v = b * std::sin(t);
-    return {cx + u * c - v * s, cy + u * s + v * c};
-  }
-  double distance(double x, double y) const {
-    const double u = (x - cx) * c + (y - cy) * s, v = -(x - cx) * s + (y - cy) * c;
-    const double a2 = a * a, b2 = b * b;
-    const double q = u * u / a2 + v * v / b2 - 1;
-    const double gradient = 2 * std::sqrt(u * u / (a2 * a2) + v * v / (b2 * b2));
-    return gradient > 1e-12 ? std::abs(q) / gradient : b;
-  }
-  double parameter(double x, double y) const {
-    const double u = (x - cx) * c + (y - cy) * s, v = -(x - cx) * s + (y - cy) * c;
-    const double t = std::atan2(v / b, u / a);
-    return t < 0 ? t + 2 * kPi : t;
-  }
-  // |dP/dt| and the radius of curvature at t.
-  double speed(double t) const { return std::hypot(a * std::sin(t), b * std::cos(t)); }
-  double curvature_radius(double t) const {
-    const double v = speed(t);
-    return v * v * v / (a * b);
-  }
-  double cx, cy, a, b, c, s;
-};
-
 // The length of the arc from t0 to t1 (t1 >= t0), as chords of at most 5 degrees of t.
 double arc_length(const EllipseGeometry& e, double t0, double t1) {
   const int steps = std::clamp(static_cast<int>(std::ceil((t1 - t0) / (kPi / 36))), 1, 72);
