@@ -236,12 +236,12 @@ namespace robust {
 void measure_ellipse(const SubpixelPoint* points, std::size_t count, FieldEllipse& e) {
   double sum = 0;
   e.arc_bins = 0;
+  const EllipseGeometry geometry(e);
   for (std::size_t i = 0; i < count; ++i) {
-    const double d = ellipse_distance(e, points[i].x, points[i].y);
+    const double d = geometry.distance(points[i].x, points[i].y);
     sum += d * d;
-    const int bin =
-        std::min(FieldEllipse::kArcBins - 1,
-                 static_cast<int>(ellipse_parameter(e, points[i].x, points[i].y) / (2 * kPi) * FieldEllipse::kArcBins));
+    const int bin = std::min(FieldEllipse::kArcBins - 1, static_cast<int>(geometry.parameter(points[i].x, points[i].y) /
+                                                                          (2 * kPi) * FieldEllipse::kArcBins));
     e.arc_bins |= std::uint64_t{1} << bin;
   }
   e.rms_px = count ? std::sqrt(sum / static_cast<double>(count)) : 0;
@@ -294,13 +294,14 @@ void FieldFeatureStage::gather_on_ellipse(const FeatureParams& params, const std
   members_.clear();
   const double reach = e.semi_major + params.inlier_px;
   const double cos_agree = std::cos(20 * kPi / 180);  // the grouping's own direction tolerance, a bit wider
-  const double c = std::cos(e.angle), s = std::sin(e.angle);
+  const EllipseGeometry geometry(e);
+  const double c = geometry.c, s = geometry.s;
   for (std::uint32_t i = 0; i < candidates.size() && points_.size() < static_cast<std::size_t>(params.max_points);
        ++i) {
     if (taken_[i]) continue;
     const LineCandidate& k = candidates[i];
     if (std::abs(k.at.x - e.centre.x) > reach || std::abs(k.at.y - e.centre.y) > reach) continue;
-    if (ellipse_distance(e, k.at.x, k.at.y) > params.inlier_px) continue;
+    if (geometry.distance(k.at.x, k.at.y) > params.inlier_px) continue;
     // The tangent at the candidate: perpendicular to the conic's gradient.
     const double u = (k.at.x - e.centre.x) * c + (k.at.y - e.centre.y) * s;
     const double v = -(k.at.x - e.centre.x) * s + (k.at.y - e.centre.y) * c;
@@ -434,8 +435,9 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
   };
   const auto rms_of = [&](const FieldEllipse& e) {
     double sum = 0;
+    const EllipseGeometry geometry(e);
     for (const SubpixelPoint& p : points_) {
-      const double d = ellipse_distance(e, p.x, p.y);
+      const double d = geometry.distance(p.x, p.y);
       sum += d * d;
     }
     return points_.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(points_.size()));
@@ -491,13 +493,14 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
     ellipse_members_.insert(ellipse_members_.end(), members_.begin(), members_.end());
     ellipse_begin_[static_cast<std::size_t>(index) + 1] = ellipse_members_.size();
     // Chords: every segment whose ends and middle lie on the ellipse (the chain's and any other).
+    const EllipseGeometry geometry(ellipse);
     for (std::size_t i = 0; i < n; ++i) {
       RobustSegment& segment = segments[i];
       if (segment.circle >= 0) continue;
       const double mx = (segment.start.x + segment.end.x) / 2, my = (segment.start.y + segment.end.y) / 2;
-      if (ellipse_distance(ellipse, segment.start.x, segment.start.y) <= params.chord_px &&
-          ellipse_distance(ellipse, segment.end.x, segment.end.y) <= params.chord_px &&
-          ellipse_distance(ellipse, mx, my) <= params.chord_px) {
+      if (geometry.distance(segment.start.x, segment.start.y) <= params.chord_px &&
+          geometry.distance(segment.end.x, segment.end.y) <= params.chord_px &&
+          geometry.distance(mx, my) <= params.chord_px) {
         segment.circle = index;
         ++ellipse.chords;
       }
