@@ -38,14 +38,20 @@ struct FeatureParams {
   double chain_turn_max_deg = 50;    ///< and at most this much (a field corner turns 90)
   double chain_spread_min_deg = 20;  ///< a chain turns by at least this much in all
   int chain_min_segments = 3;        ///< chords per chain
-  int min_points = 12;               ///< candidates on an ellipse
-  int max_points = 1024;             ///< candidates gathered per ellipse (cap)
-  double inlier_px = 2.5;            ///< candidates this close (Sampson distance) belong to the ellipse
-  double max_rms_px = 1.2;           ///< accepted: residual RMS of its candidates at most this
-  double min_coverage = 0.3;         ///< accepted: share of its arc (36 bins of the parametric angle) covered
-  double max_axis_ratio = 25;        ///< accepted: semi-major / semi-minor at most this
-  double max_axis_fraction = 2;      ///< accepted: semi-major at most this x the image diagonal
-  double chord_px = 4;               ///< a segment is a chord when its ends and middle lie this close to it
+  /// A hypothesis then takes single segments near its fit, nearest first, each kept if the joint
+  /// fit stays within max_rms_px (a far circle's chords, parted by occluders, worn paint or the
+  /// halfway line, form no chain): a segment is near when its ends and middle lie within this
+  /// fraction of the fit's semi-minor axis plus chord_px. 0: no segment is added.
+  double grow_gate_fraction = 0.25;
+  int max_grow_segments = 16;    ///< segments tried per hypothesis (cap)
+  int min_points = 12;           ///< candidates on an ellipse
+  int max_points = 1024;         ///< candidates gathered per ellipse (cap)
+  double inlier_px = 2.5;        ///< candidates this close (Sampson distance) belong to the ellipse
+  double max_rms_px = 1.2;       ///< accepted: residual RMS of its candidates at most this
+  double min_coverage = 0.3;     ///< accepted: share of its arc (36 bins of the parametric angle) covered
+  double max_axis_ratio = 25;    ///< accepted: semi-major / semi-minor at most this
+  double max_axis_fraction = 2;  ///< accepted: semi-major at most this x the image diagonal
+  double chord_px = 4;           ///< a segment is a chord when its ends and middle lie this close to it
   /// Replace an ellipse's chords in the segment list by short pieces along its fitted arc, over
   /// the runs of its candidates (a chord strays from the arc by its sagitta; a piece does not).
   bool arc_pieces = true;

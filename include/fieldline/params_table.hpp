@@ -262,6 +262,13 @@ void for_each_param(P& p, Visit&& visit) {
         p.chain_spread_min_deg);
   visit(ParamInfo{"features", "chain_min_segments", 2, 1000, "segments", "fewest chords in a chain"},
         p.chain_min_segments);
+  visit(
+      ParamInfo{
+          "features", "grow_gate_fraction", 0, 10, "of the semi-minor axis",
+          "a hypothesis takes single segments this close to its fit (plus chord_px) if the joint fit holds; 0: none"},
+      p.grow_gate_fraction);
+  visit(ParamInfo{"features", "max_grow_segments", 0, 4096, "segments", "single segments tried per hypothesis (cap)"},
+        p.max_grow_segments);
   visit(ParamInfo{"features", "min_points", 6, 1 << 20, "candidates", "fewest candidates on an ellipse"}, p.min_points);
   visit(ParamInfo{"features", "max_points", 6, 1 << 20, "candidates", "candidates gathered per ellipse (cap)"},
         p.max_points);

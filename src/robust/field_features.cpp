@@ -132,6 +132,13 @@ SegmentLine line_of(const RobustSegment& s) {
 
 const SubpixelPoint& end_point(const RobustSegment& s, int end) { return end == 0 ? s.start : s.end; }
 
+// Within `reach` of the segment and of the stretch between its ends (each extended by `reach`).
+bool near_segment(const SegmentLine& line, const SubpixelPoint& at, double reach) {
+  const double along = (at.x - line.x0) * line.ux + (at.y - line.y0) * line.uy;
+  if (along < -reach || along > line.length + reach) return false;
+  return std::abs((at.x - line.x0) * -line.uy + (at.y - line.y0) * line.ux) <= reach;
+}
+
 }  // namespace
 
 bool fit_ellipse(const SubpixelPoint* points, std::size_t count, FieldEllipse& out) {
@@ -313,6 +320,68 @@ void FieldFeatureStage::gather_on_ellipse(const FeatureParams& params, const std
   }
 }
 
+double FieldFeatureStage::points_rms(const FieldEllipse& e) const {
+  double sum = 0;
+  const EllipseGeometry geometry(e);
+  for (const SubpixelPoint& p : points_) {
+    const double d = geometry.distance(p.x, p.y);
+    sum += d * d;
+  }
+  return points_.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(points_.size()));
+}
+
+void FieldFeatureStage::append_segment_candidates(const FeatureParams& params, const RobustResult& result,
+                                                  std::size_t index, std::vector<SubpixelPoint>& points,
+                                                  std::vector<std::uint32_t>& members) const {
+  const SegmentLine line = line_of(result.segments[index]);
+  for (std::uint32_t i = 0; i < result.candidates.size() && points.size() < static_cast<std::size_t>(params.max_points);
+       ++i) {
+    if (taken_[i]) continue;
+    const SubpixelPoint& at = result.candidates[i].at;
+    if (!near_segment(line, at, params.chord_px)) continue;
+    points.push_back(at);
+    members.push_back(i);
+  }
+}
+
+void FieldFeatureStage::grow_by_segments(const FeatureParams& params, const RobustResult& result, std::size_t n,
+                                         FieldEllipse& ellipse) {
+  if (params.grow_gate_fraction <= 0) return;
+  // The chains' segments are in already.
+  in_hypothesis_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int chain = segment_chain_[i];
+    if (result.segments[i].circle >= 0 || (chain >= 0 && chain_used_[static_cast<std::size_t>(chain)]))
+      in_hypothesis_[i] = 1;
+  }
+  for (int tried = 0; tried < params.max_grow_segments; ++tried) {
+    if (ellipse.semi_major > params.max_axis_fraction * std::hypot(result.width, result.height)) return;
+    const EllipseGeometry geometry(ellipse);
+    const double gate = params.grow_gate_fraction * ellipse.semi_minor + params.chord_px;
+    std::size_t nearest = n;
+    double nearest_distance = gate;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (in_hypothesis_[i]) continue;
+      const RobustSegment& s = result.segments[i];
+      const double distance = std::max({geometry.distance(s.start.x, s.start.y), geometry.distance(s.end.x, s.end.y),
+                                        geometry.distance((s.start.x + s.end.x) / 2, (s.start.y + s.end.y) / 2)});
+      if (distance <= nearest_distance) nearest_distance = distance, nearest = i;
+    }
+    if (nearest == n) return;
+    in_hypothesis_[nearest] = 1;
+    const std::size_t before = points_.size();
+    append_segment_candidates(params, result, nearest, points_, members_);
+    FieldEllipse joint;
+    if (points_.size() > before && fit_ellipse(points_.data(), points_.size(), joint) &&
+        points_rms(joint) <= params.max_rms_px) {
+      ellipse = joint;
+    } else {
+      points_.resize(before);
+      members_.resize(before);
+    }
+  }
+}
+
 void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult& result) {
   std::vector<RobustSegment>& segments = result.segments;
   const std::vector<LineCandidate>& candidates = result.candidates;
@@ -354,6 +423,7 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
   }
 
   visited_.assign(n, 0);
+  segment_chain_.assign(n, -1);
   taken_.assign(candidates.size(), 0);
   ellipse_members_.clear();
   ellipse_begin_[0] = 0;
@@ -407,15 +477,14 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
          ++i) {
       const LineCandidate& k = candidates[i];
       for (int index : chain_) {
-        const SegmentLine line = line_of(segments[static_cast<std::size_t>(index)]);
-        const double along = (k.at.x - line.x0) * line.ux + (k.at.y - line.y0) * line.uy;
-        if (along < -params.chord_px || along > line.length + params.chord_px) continue;
-        if (std::abs((k.at.x - line.x0) * -line.uy + (k.at.y - line.y0) * line.ux) > params.chord_px) continue;
+        if (!near_segment(line_of(segments[static_cast<std::size_t>(index)]), k.at, params.chord_px)) continue;
         chain_points_.push_back(k.at);
         chain_members_.push_back(i);
         break;
       }
     }
+    for (int index : chain_)
+      segment_chain_[static_cast<std::size_t>(index)] = static_cast<int>(chain_begin_.size() - 1);
     chain_begin_.push_back(chain_points_.size());
   }
 
@@ -432,15 +501,6 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
       points_.push_back(chain_points_[k]);
       members_.push_back(chain_members_[k]);
     }
-  };
-  const auto rms_of = [&](const FieldEllipse& e) {
-    double sum = 0;
-    const EllipseGeometry geometry(e);
-    for (const SubpixelPoint& p : points_) {
-      const double d = geometry.distance(p.x, p.y);
-      sum += d * d;
-    }
-    return points_.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(points_.size()));
   };
   for (std::size_t attempt = 0; attempt < chains; ++attempt) {
     std::size_t seed_chain = chains;
@@ -461,7 +521,7 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
         append_chain(c);
         FieldEllipse joint;
         if (points_.size() > before && fit_ellipse(points_.data(), points_.size(), joint) &&
-            rms_of(joint) <= params.max_rms_px) {
+            points_rms(joint) <= params.max_rms_px) {
           chain_used_[c] = 1;
           grown = true;
         } else {
@@ -472,6 +532,9 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
     }
     FieldEllipse ellipse;
     if (!fit_ellipse(points_.data(), points_.size(), ellipse)) continue;
+    // A chain over a short arc fixes the ellipse poorly, and the refit below only gathers near
+    // that fit: the single chords near it, nearest first, extend it where no chain reaches.
+    grow_by_segments(params, result, n, ellipse);
     // Refit on every free candidate near the fit (twice: the chain's chords miss the arc's ends).
     bool fitted = true;
     for (int round = 0; round < 2 && fitted; ++round) {

@@ -32,6 +32,14 @@ class FieldFeatureStage {
   // Replaces each ellipse's chords by pieces along its arc (FeatureParams::arc_pieces).
   void replace_chords_by_arcs(const FeatureParams& params, RobustResult& result);
   bool arc_pieces_of(const FeatureParams& params, const RobustResult& result, std::size_t ellipse, std::size_t budget);
+  // The RMS distance of points_ from `ellipse`.
+  double points_rms(const FieldEllipse& ellipse) const;
+  // Adds to points_ the free candidates within chord_px of segment `index`.
+  void append_segment_candidates(const FeatureParams& params, const RobustResult& result, std::size_t index,
+                                 std::vector<SubpixelPoint>& points, std::vector<std::uint32_t>& members) const;
+  // Takes into points_ the single segments near `ellipse` whose candidates keep the joint fit
+  // within max_rms_px, nearest first, refitting `ellipse` after each.
+  void grow_by_segments(const FeatureParams& params, const RobustResult& result, std::size_t n, FieldEllipse& ellipse);
   // Gathers the free candidates near `ellipse` into points_ (indices in members_).
   void gather_on_ellipse(const FeatureParams& params, const std::vector<LineCandidate>& candidates,
                          const FieldEllipse& ellipse);
@@ -47,6 +55,8 @@ class FieldFeatureStage {
   std::vector<std::uint32_t> chain_members_;    // and their indices
   std::vector<std::size_t> chain_begin_;        // chain c's are [chain_begin_[c], chain_begin_[c + 1])
   std::vector<std::uint8_t> chain_used_;        // per chain: in a hypothesis already
+  std::vector<int> segment_chain_;              // per segment: its chain, or -1
+  std::vector<std::uint8_t> in_hypothesis_;     // per segment: its candidates are in points_, or it was tried
   std::vector<SubpixelPoint> points_;           // the points of the ellipse being fitted
   std::vector<std::uint32_t> members_;          // their candidates
   std::vector<std::uint8_t> taken_;             // per candidate: on an accepted ellipse

@@ -510,6 +510,43 @@ TEST(ArcPieces, PiecesCutByTheBorderStayOnTheArc) {
   }
 }
 
+// A far circle's chords parted by occluders: one chain over a short arc (too flat to fix the
+// ellipse alone: its fit misses the rest of the arc) and single chords beyond chain_gap_px of each
+// other. The hypothesis takes the single chords near its fit (grow_gate_fraction) and finds the
+// ellipse; without them it finds none, or a small one round the tip.
+TEST(FieldFeatures, APartedCircleGrowsFromItsChainByTheSingleChords) {
+  RobustResult r;
+  r.width = 640, r.height = 480;
+  const FieldEllipse truth = ellipse_at(320, 250, 240, 110, 0.1);
+  // The chain round the tip of the major axis (about 150 px of arc), single chords beyond.
+  std::vector<std::pair<double, double>> runs = {{-0.7, 0.7}};
+  for (double t = 1.0; t < 2 * kPi - 1.0; t += 0.42) runs.push_back({t, t + 0.1});
+  add_arc(r, truth, runs);
+  // The candidates off the arc by a stripe's centre noise (fixed seed), across the line.
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0, 0.7);
+  for (LineCandidate& c : r.candidates) {
+    const double off = noise(random);
+    c.at.x += -c.dy * off, c.at.y += c.dx * off;
+  }
+  // No two single chords within chain_gap_px of each other or of the chain (else they would chain).
+  FeatureParams no_gate, no_tries;
+  no_gate.grow_gate_fraction = 0;
+  no_tries.max_grow_segments = 0;
+  for (const FeatureParams& without : {no_gate, no_tries}) {
+    for (const FieldEllipse& e : run_features(r, without).features.ellipses)  // the tip's own ellipse, if any
+      EXPECT_GT(std::abs(e.semi_major - truth.semi_major), 50) << "found without the single chords";
+  }
+  const RobustResult out = run_features(r);
+  ASSERT_EQ(out.features.ellipses.size(), 1u);
+  const FieldEllipse& e = out.features.ellipses[0];
+  EXPECT_NEAR(e.centre.x, truth.centre.x, 0.5);
+  EXPECT_NEAR(e.centre.y, truth.centre.y, 0.5);
+  EXPECT_NEAR(e.semi_major, truth.semi_major, 0.5);
+  EXPECT_NEAR(e.semi_minor, truth.semi_minor, 0.5);
+  EXPECT_GE(e.coverage(), 0.5);
+}
+
 TEST(FieldFeatures, DisabledFindsNothingAndMarksNothing) {
   const Image image = render_scene(centre_circle_scene());
   RobustParams params;
