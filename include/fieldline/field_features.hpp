@@ -63,7 +63,7 @@ struct FeatureParams {
   int max_arc_pieces = 64;
   // Intersections.
   int max_intersections = 64;              ///< cap per frame
-  double intersection_gap_px = 12;         ///< a segment's extension reaches this far beyond its end
+  double intersection_gap_px = 28;         ///< a segment's extension reaches this far beyond its end
   double intersection_min_angle_deg = 25;  ///< nearer to parallel: no intersection
 };
 

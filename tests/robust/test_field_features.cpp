@@ -11,6 +11,7 @@
 #include "field_features.hpp"  // src/robust: the stage's free functions
 #include "fieldline/field_features.hpp"
 #include "fieldline/robust_detector.hpp"
+#include "fieldline/truth/feature_scoring.hpp"
 #include "fieldline/truth/renderer.hpp"
 #include "fieldline/truth/scene.hpp"
 
@@ -231,6 +232,36 @@ TEST(FieldFeatures, RenderedCentreCircleIsAnEllipseNotChords) {
     EXPECT_LT(result.segments[static_cast<std::size_t>(x.second)].circle, 0);
   }
   EXPECT_GT(result.timing.features_us, 0);
+}
+
+// At a junction the crossing line's paint breaks a line's stripes short of it, by more as the
+// lines widen: on rendered 640x480 scenes (the default camera, seeded poses with junctions in
+// view) the segments' ends fall 13 to 25 px short of many true junctions, which the default
+// intersection_gap_px (28) reaches and 12 px does not. Scored as the eval does (score_features).
+TEST(FieldFeatures, RenderedJunctionsAreFoundWhereTheStripesStopShort) {
+  const FieldModel field = field_preset("msl");
+  const PinholeCamera camera{PinholeIntrinsics{}, CameraMount{}};
+  FeatureScore near_gap, default_gap;
+  const RobotPose poses[] = {{5.5, 2.5, 0.2},   {5.5, -2.5, -0.2}, {6.0, 0.0, 0.0},   {-5.5, 2.0, 3.0},
+                             {0.0, -3.5, -1.4}, {-1.0, 3.5, 1.7},  {6.5, -4.0, -0.6}, {-6.0, -3.0, -2.6}};
+  for (int k = 0; k < 8; ++k) {
+    const Scene scene = make_scene(field, camera, poses[k], Look::clean, 100 + static_cast<std::uint64_t>(k));
+    const Image image = render_scene(scene);
+    const GroundTruth truth = ground_truth(scene);
+    RobustParams twelve;
+    twelve.features.intersection_gap_px = 12;
+    for (auto [params, score] : {std::pair{RobustParams{}, &default_gap}, std::pair{twelve, &near_gap}}) {
+      RobustDetector detector(params);
+      RobustResult result;
+      detector.detect(image.view(), result);
+      *score += score_features(truth, result.features);
+    }
+  }
+  // Measured: 15 complete true junctions; 12 px finds 3 of its 9, the default 6 of its 10.
+  EXPECT_EQ(default_gap.true_intersections, 15);
+  EXPECT_GE(default_gap.intersection_hits, 2 * near_gap.intersection_hits);
+  EXPECT_GE(default_gap.intersection_hits, 6);
+  EXPECT_GE(default_gap.intersection_precision(), near_gap.intersection_precision());
 }
 
 // The circle's segments follow its arc (FeatureParams::arc_pieces): every piece's ends and middle
