@@ -175,11 +175,13 @@ void for_each_param(P& p, Visit&& visit) {
                   "colour: the centre's greenness at most this ratio of its greener side's, plus 4"},
         p.white_greenness_ratio);
   visit(ParamInfo{"stripes", "light_band_width_fraction", 0, 1, "of the width rule",
-                  "colour: a stripe wider than this at its row that is also faint is a band of light"},
+                  "a stripe wider than this across at its row that is also faint is a band of light"},
         p.light_band_width_fraction);
   visit(ParamInfo{"stripes", "light_band_contrast_ratio", 0, 1, "",
                   "faint: contrast below this ratio of the frame's upper-quartile stripe contrast (0: off)"},
         p.light_band_contrast_ratio);
+  visit(ParamInfo{"stripes", "light_band_grey", 0, 0, "", "the band test on grey input too (and with use_colour off)"},
+        p.light_band_grey);
   visit(ParamInfo{"stripes", "use_colour", 0, 0, "", "apply the colour tests to colour input"}, p.use_colour);
   visit(ParamInfo{"stripes", "max_candidates", 1, 1 << 20, "candidates", "cap per frame"}, p.max_candidates);
   visit(ParamInfo{"stripes", "record_rejected", 0, 0, "",

@@ -100,13 +100,17 @@ struct StripeParams {
   /// cameras and JPEG subsample chroma, so a thin line's centre has the carpet's chroma at a
   /// higher luma; an added luma leaves G - max(R, B) as it was.)
   double white_greenness_ratio = 1.05;
-  /// And bands of light (colour input only): a stripe wider than light_band_width_fraction of the
-  /// width rule at its row whose contrast is below light_band_contrast_ratio of the frame's
+  /// And bands of light: a stripe wider than light_band_width_fraction of the width rule at its
+  /// row, measured across the stripe (its width along the scan line times the sine of the angle
+  /// at which it crosses it), whose contrast is below light_band_contrast_ratio of the frame's
   /// upper-quartile stripe contrast. Sunlight through a window is a band of the carpet, brighter
   /// and washed out to a light green as whitish as paint mixed with grass, but 0.3 m wide or more
   /// and far fainter than paint; a line as wide as that is near and bright. 0: off.
   double light_band_width_fraction = 0.6;
   double light_band_contrast_ratio = 0.5;
+  /// The band test on grey input too (and on colour with use_colour off), where no colour test
+  /// has removed a band or a mowing stripe before it.
+  bool light_band_grey = true;
   bool use_colour = true;
   int max_candidates = 4096;  ///< cap per frame
   /// Keep the rejected candidates with their reasons in RobustResult::rejected (debug figures,

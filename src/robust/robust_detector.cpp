@@ -623,11 +623,12 @@ void RobustDetector::State::find_candidates(const ImageView& image, const Robust
 // Stage 6. The stripes wider than the linear rule that the frame's own widths admit.
 void RobustDetector::State::fit_width_rule(const ImageView& image, const RobustParams& params, RobustResult& result) {
   robust::admit_wide_stripes(wide_, image.height, params.stripes, width_samples_, result.candidates, result.rejected);
-  // Only with colour: the band's tell is its whitish colour between green sides, which grey input
-  // cannot check, and on grey omnidirectional frames the mirror's vignetting makes the outer
-  // lines as faint (two cnc-msl calibration images lose real rings to it).
-  if (carpet_.colour && params.stripes.use_colour) {
-    robust::reject_light_bands(image.height, params.stripes, contrast_scratch_, result.candidates, result.rejected);
+  // With colour, the colour tests have let through only whitish stripes between green sides. Grey
+  // input (light_band_grey) has nothing else against the bands: sun bands and mowing stripes
+  // widen the frame's width rule, then pass as lines.
+  if ((carpet_.colour && params.stripes.use_colour) || params.stripes.light_band_grey) {
+    robust::reject_light_bands(lines_, image.height, params.stripes, contrast_scratch_, result.candidates,
+                               result.rejected);
   }
 }
 

@@ -156,12 +156,13 @@ void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, cons
                         std::vector<RejectedCandidate>& rejected);
 
 /// Bands of light (StripeParams::light_band_*): each candidate wider than light_band_width_fraction
-/// of max_stripe_width at its row whose contrast is below light_band_contrast_ratio of the
+/// of max_stripe_width at its row, across the stripe (its width along scan line `lines` x the sine
+/// of its direction's angle to it), whose contrast is below light_band_contrast_ratio of the
 /// candidates' upper-quartile contrast is removed from `candidates` (order kept) and rejected as
 /// light_band. Needs kLightBandMinCandidates for the quartile; `scratch` holds the contrasts
 /// (reserved by the caller, so that no frame allocates).
 constexpr std::size_t kLightBandMinCandidates = 8;
-void reject_light_bands(int height, const StripeParams& params, std::vector<int>& scratch,
+void reject_light_bands(const ScanLines& lines, int height, const StripeParams& params, std::vector<int>& scratch,
                         std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
 
 /// Each candidate whose neighbouring scan lines (same orientation, one each side) hold a stripe of

@@ -59,6 +59,19 @@ constexpr int kWhiteChromaSlack = 8;
 // The greenness test's slack, for sensor noise and JPEG's blocks on a line's centre.
 constexpr int kWhiteGreennessSlack = 4;
 
+// A scan line's unit direction (grid lines from their step, rays from their end pixels).
+void scan_direction(const ScanLines& lines, int scan, double& ux, double& uy) {
+  const auto s = static_cast<std::size_t>(scan);
+  double dx = lines.step[s].x, dy = lines.step[s].y;
+  if (dx == 0 && dy == 0) {
+    const PixelPoint a = lines.pixels[lines.begin[s]], e = lines.pixels[lines.begin[s + 1] - 1];
+    dx = e.x - a.x, dy = e.y - a.y;
+  }
+  const double norm = std::sqrt(dx * dx + dy * dy);  // pixel steps: no overflow for hypot to guard
+  ux = norm > 0 ? dx / norm : 1.0;
+  uy = norm > 0 ? dy / norm : 0.0;
+}
+
 // Sub-pixel offset of a peak from the parabola through three samples.
 double parabola_offset(int left, int centre, int right) {
   const double denominator = left - 2.0 * centre + right;
@@ -468,7 +481,7 @@ void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, cons
   }
 }
 
-void reject_light_bands(int height, const StripeParams& params, std::vector<int>& scratch,
+void reject_light_bands(const ScanLines& lines, int height, const StripeParams& params, std::vector<int>& scratch,
                         std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected) {
   if (params.light_band_contrast_ratio <= 0 || candidates.size() < kLightBandMinCandidates) return;
   // The frame's paint: the contrast at kLightBandPaintQuantile (lines give many candidates each, a
@@ -483,7 +496,11 @@ void reject_light_bands(int height, const StripeParams& params, std::vector<int>
   std::size_t kept = 0;
   for (const LineCandidate& c : candidates) {
     const int row = std::clamp(static_cast<int>(c.at.y), 0, height - 1);
-    const bool wide = c.width > params.light_band_width_fraction * max_stripe_width(params, row, height);
+    // Across the stripe: a line crossing the scan line at a grazing angle is long along it.
+    double ux, uy;
+    scan_direction(lines, c.scan, ux, uy);
+    const double across = c.width * std::abs(ux * c.dy - uy * c.dx);
+    const bool wide = across > params.light_band_width_fraction * max_stripe_width(params, row, height);
     if (wide && c.contrast < faint) {
       if (params.record_rejected && rejected.size() < cap) rejected.push_back({c.at, RejectReason::light_band});
     } else {
@@ -500,18 +517,6 @@ namespace fieldline::robust {
 namespace {
 constexpr double kDegree = 3.14159265358979323846 / 180;
 
-// A scan line's unit direction (grid lines from their step, rays from their end pixels).
-void scan_direction(const ScanLines& lines, int scan, double& ux, double& uy) {
-  const auto s = static_cast<std::size_t>(scan);
-  double dx = lines.step[s].x, dy = lines.step[s].y;
-  if (dx == 0 && dy == 0) {
-    const PixelPoint a = lines.pixels[lines.begin[s]], e = lines.pixels[lines.begin[s + 1] - 1];
-    dx = e.x - a.x, dy = e.y - a.y;
-  }
-  const double norm = std::sqrt(dx * dx + dy * dy);  // pixel steps: no overflow for hypot to guard
-  ux = norm > 0 ? dx / norm : 1.0;
-  uy = norm > 0 ? dy / norm : 0.0;
-}
 }  // namespace
 
 void directions_from_neighbours(const ScanLines& lines, const StripeParams& params, NeighbourScratch& scratch,

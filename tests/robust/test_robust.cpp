@@ -430,6 +430,21 @@ TEST(Stripes, TheChromaTestFollowsATintedLight) {
 }
 
 // A light-band test's candidate on row 50, numbered by its x (its index when added).
+// One column, bottom to top, 100 rows: the band tests' candidates lie on it, crossing it at right
+// angles (LineCandidate's default direction) unless a test says otherwise.
+const ScanLines& band_test_lines() {
+  static const ScanLines lines = [] {
+    Image image(2, 100, PixelFormat::grey8);
+    ScanLineParams params;
+    params.column_spacing = 2;
+    params.row_spacing = 1000;
+    ScanLines made;
+    make_scan_lines(image.view(), params, made);
+    return made;
+  }();
+  return lines;
+}
+
 void add_band_test_candidate(std::vector<LineCandidate>& candidates, double width, int contrast) {
   LineCandidate c;
   c.at = {static_cast<double>(candidates.size()), 50.0};
@@ -457,7 +472,7 @@ TEST(Stripes, RejectLightBandsByHand) {
   std::vector<int> scratch;
   scratch.reserve(candidates.size());
   std::vector<RejectedCandidate> rejected;
-  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  robust::reject_light_bands(band_test_lines(), 100, params, scratch, candidates, rejected);
   std::vector<double> kept;
   for (const LineCandidate& c : candidates) kept.push_back(c.at.x);
   EXPECT_EQ(kept, (std::vector<double>{0, 1, 2, 3, 5, 6, 7, 9, 10, 11}));  // in their order
@@ -470,14 +485,31 @@ TEST(Stripes, RejectLightBandsByHand) {
   candidates.push_back(candidates[0]);
   candidates.back().at.x = 4, candidates.back().width = 8, candidates.back().contrast = 30;
   params.light_band_contrast_ratio = 0;
-  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  robust::reject_light_bands(band_test_lines(), 100, params, scratch, candidates, rejected);
   EXPECT_EQ(candidates.size(), 11u);
   EXPECT_EQ(rejected.size(), 2u);
   params.light_band_contrast_ratio = 0.5;
   candidates.resize(robust::kLightBandMinCandidates - 1);
   candidates[0].width = 8, candidates[0].contrast = 1;
-  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  robust::reject_light_bands(band_test_lines(), 100, params, scratch, candidates, rejected);
   EXPECT_EQ(candidates.size(), robust::kLightBandMinCandidates - 1);
+}
+
+// "Wide" is across the stripe: 8 px along the column is 8 px across a stripe that crosses it at
+// right angles (wide: over 6.01 px at row 50, as above), but 8 x sin 30 = 4 px across one that
+// crosses it at 30 degrees (a line seen at a grazing angle), which is kept.
+TEST(Stripes, RejectLightBandsMeasuresTheWidthAcrossTheStripe) {
+  StripeParams params;
+  std::vector<LineCandidate> candidates;
+  for (int i = 0; i < 10; ++i) add_band_test_candidate(candidates, 3, 100);
+  add_band_test_candidate(candidates, 8, 30);  // index 10: crossing at right angles
+  add_band_test_candidate(candidates, 8, 30);  // index 11: at 30 degrees to the column
+  candidates[11].dx = std::sin(kPi / 6), candidates[11].dy = std::cos(kPi / 6);
+  std::vector<int> scratch;
+  std::vector<RejectedCandidate> rejected;
+  robust::reject_light_bands(band_test_lines(), 100, params, scratch, candidates, rejected);
+  ASSERT_EQ(candidates.size(), 11u);
+  EXPECT_EQ(candidates.back().at.x, 11);
 }
 
 TEST(Stripes, RejectLightBandsTakesThePaintAtTheUpperQuartile) {
@@ -493,7 +525,7 @@ TEST(Stripes, RejectLightBandsTakesThePaintAtTheUpperQuartile) {
   for (const int contrast : {20, 20, 20, 60, 100, 100, 100, 140, 140, 140}) add(3, contrast);
   std::vector<int> scratch;
   std::vector<RejectedCandidate> rejected;
-  robust::reject_light_bands(100, params, scratch, candidates, rejected);
+  robust::reject_light_bands(band_test_lines(), 100, params, scratch, candidates, rejected);
   ASSERT_EQ(rejected.size(), 1u);
   EXPECT_EQ(rejected[0].at.x, 0);
   EXPECT_EQ(candidates.size(), 11u);
@@ -518,10 +550,15 @@ TEST(Stripes, AWideFaintBandOfLightIsNotALineButABrightLineIs) {
   RobustParams off;
   off.stripes.light_band_contrast_ratio = 0;
   EXPECT_EQ(segment_rows(detect(image, off)), (std::vector<int>{31, 84}));
-  // Grey input has no test for it (its sides cannot be checked for green): the band stays.
+  // Grey input: the band goes too (light_band_grey), and stays without it.
   Image grey;
   to_grey(image.view(), grey);
-  EXPECT_EQ(segment_rows(detect(grey)).size(), 2u);
+  const RobustResult grey_result = detect(grey);
+  EXPECT_EQ(segment_rows(grey_result), std::vector<int>{31});
+  EXPECT_TRUE(rejected_near_row(grey_result, RejectReason::light_band, 83.5));
+  RobustParams grey_off;
+  grey_off.stripes.light_band_grey = false;
+  EXPECT_EQ(segment_rows(detect(grey, grey_off)), (std::vector<int>{31, 84}));
 }
 
 TEST(AdaptiveTrigger, SameSegmentsAtFullAndFortyPercentContrast) {
