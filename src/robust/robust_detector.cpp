@@ -30,7 +30,13 @@ namespace {
 
 // The columns' colours, read row by row (memory order) rather than column by column, with the
 // pixel format and the scan signal fixed outside the loops.
-constexpr int kColourStep = 4;  // column pixels between two colour samples
+// Column pixels between two colour samples: a sixtieth of the height, 4 to 8 rows. The boundary
+// and the carpet's greenness need no more (at 640x480 every 4 rows and every 8 give the same
+// segments on the tuning split; the read is 7 % faster), and the boundary's step stays under 2 %
+// of the height. Grey input's boundary follows the mean grey level over kGreyLevelStep rows,
+// whose noise it was tuned for.
+constexpr int kColourStepMin = 4, kColourStepMax = 8, kColourStepsPerHeight = 60;
+constexpr int kGreyLevelStep = 4;
 
 // Column k's i-th sample from the bottom is pixel row h - 1 - i * step; its scan signal goes to
 // signal[first[k] + i] and, every `colour_every` samples, its colour to
@@ -418,7 +424,8 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
     column_runs_.back().end = i + 1;
   }
   // The columns: their scan lines, first samples, byte offsets within a row and sample count
-  // (every column_step rows), and room for a colour sample every kColourStep rows.
+  // (every column_step rows), and room for a colour sample every few rows (grey input: a mean
+  // grey level every kGreyLevelStep rows).
   column_index_.clear();
   for (int s = 0; s < lines_.count(); ++s) {
     if (lines_.vertical[static_cast<std::size_t>(s)]) column_index_.push_back(s);
@@ -433,7 +440,10 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   }
   column_samples_ =
       columns ? static_cast<int>(lines_.begin[static_cast<std::size_t>(column_index_[0]) + 1] - column_first_[0]) : 0;
-  colour_every_ = std::max(1, kColourStep / lines_.column_step);
+  const int colour_step = image.format == PixelFormat::grey8
+                              ? kGreyLevelStep
+                              : std::clamp(image.height / kColourStepsPerHeight, kColourStepMin, kColourStepMax);
+  colour_every_ = std::max(1, colour_step / lines_.column_step);
   colour_samples_ = (column_samples_ + colour_every_ - 1) / colour_every_;
   colours_.resize(columns * static_cast<std::size_t>(colour_samples_));
   column_top_.resize(columns);

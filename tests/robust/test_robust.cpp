@@ -916,6 +916,20 @@ TEST(RobustDetector, FieldBoundaryIgnoresWhatIsAboveTheCarpet) {
   EXPECT_TRUE(above);
 }
 
+// The colour samples are a sixtieth of the height apart (4 to 8 rows): at 640x480 every 8 rows,
+// and the boundary lies within those 8 rows above the carpet's top (row 100 here), never below it.
+TEST(RobustDetector, FieldBoundaryWithinOneColourStepOfTheCarpetsTop) {
+  Image image = field_image(640, 480, [](int, int y) { return std::abs(y - 300) <= 3 ? 1.0 : 0.0; });
+  paint_grey(image, 0, 640, 0, 100, 110);
+  const RobustResult result = detect(image);
+  ASSERT_FALSE(result.field_boundary.empty());
+  for (const SubpixelPoint& p : result.field_boundary) {
+    EXPECT_GE(p.y, 100 - 8) << p.x;
+    EXPECT_LE(p.y, 100) << p.x;
+  }
+  ASSERT_EQ(result.segments.size(), 1u);
+}
+
 TEST(RobustDetector, AShadowedStripOfCarpetDoesNotEndTheFieldInColour) {
   // A line at row 30 beyond a shadowed strip of carpet at rows 70..89 (dark and colourless: not
   // green, not white). 20 rows are 0.17 of the height: longer than grey input's run
