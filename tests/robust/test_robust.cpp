@@ -917,16 +917,15 @@ TEST(RobustDetector, FieldBoundaryIgnoresWhatIsAboveTheCarpet) {
 }
 
 // The colour samples are a sixtieth of the height apart (4 to 8 rows): at 640x480 every 8 rows,
-// and the boundary lies within those 8 rows above the carpet's top (row 100 here), never below it.
+// and the boundary lies within those 8 rows above the carpet's top (row 106 here), never below it.
+// The samples from the bottom row, 479, every 8 rows: the last on the carpet is row 111, so the
+// boundary is the row above the 8 it stands for, 104. Every 16 rows it would be 96.
 TEST(RobustDetector, FieldBoundaryWithinOneColourStepOfTheCarpetsTop) {
   Image image = field_image(640, 480, [](int, int y) { return std::abs(y - 300) <= 3 ? 1.0 : 0.0; });
-  paint_grey(image, 0, 640, 0, 100, 110);
+  paint_grey(image, 0, 640, 0, 106, 110);
   const RobustResult result = detect(image);
   ASSERT_FALSE(result.field_boundary.empty());
-  for (const SubpixelPoint& p : result.field_boundary) {
-    EXPECT_GE(p.y, 100 - 8) << p.x;
-    EXPECT_LE(p.y, 100) << p.x;
-  }
+  for (const SubpixelPoint& p : result.field_boundary) EXPECT_EQ(p.y, 104) << p.x;
   ASSERT_EQ(result.segments.size(), 1u);
 }
 
