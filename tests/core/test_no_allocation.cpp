@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "fieldline/paper_detector.hpp"
@@ -89,9 +90,22 @@ TEST(NoAllocation, RobustModeFramesAfterTheFirstAllocateNothing) {
       }
     frames.push_back(std::move(frame));
   }
+  // And a ring (the centre circle seen from above): chains of chords, an ellipse hypothesis, its
+  // growth by single chords and the arc pieces size the features stage's buffers.
+  Image ring(320, 200, PixelFormat::rgb8);
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 320; ++x) {
+      std::uint8_t* p = ring.row(y) + 3 * x;
+      const double u = (x - 160.0) / 110, v = (y - 100.0) / 70;
+      const bool line = std::abs(std::sqrt(u * u + v * v) - 1) * 80 <= 2;
+      p[0] = line ? 230 : 40, p[1] = line ? 230 : 130, p[2] = line ? 230 : 45;
+    }
   Image noise = test::noise_image(320, 200, 5);
   RobustDetector detector;
   RobustResult result;
+  detector.detect(ring.view(), result);
+  ASSERT_EQ(result.features.ellipses.size(), 1u);  // else the features stage's buffers go untested
+  frames.push_back(std::move(ring));
   for (const Image& frame : frames) detector.detect(frame.view(), result);
   detector.detect(noise.view(), result);
   for (const Image& frame : frames) detector.detect(frame.view(), result);  // back to colour
