@@ -345,7 +345,7 @@ void FieldFeatureStage::append_segment_candidates(const FeatureParams& params, c
 }
 
 void FieldFeatureStage::grow_by_segments(const FeatureParams& params, const RobustResult& result, std::size_t n,
-                                         FieldEllipse& ellipse) {
+                                         double diagonal, FieldEllipse& ellipse) {
   if (params.grow_gate_fraction <= 0) return;
   // The chains' segments are in already.
   in_hypothesis_.assign(n, 0);
@@ -355,7 +355,7 @@ void FieldFeatureStage::grow_by_segments(const FeatureParams& params, const Robu
       in_hypothesis_[i] = 1;
   }
   for (int tried = 0; tried < params.max_grow_segments; ++tried) {
-    if (ellipse.semi_major > params.max_axis_fraction * std::hypot(result.width, result.height)) return;
+    if (ellipse.semi_major > params.max_axis_fraction * diagonal) return;
     const EllipseGeometry geometry(ellipse);
     const double gate = params.grow_gate_fraction * ellipse.semi_minor + params.chord_px;
     std::size_t nearest = n;
@@ -534,7 +534,7 @@ void FieldFeatureStage::find_ellipses(const FeatureParams& params, RobustResult&
     if (!fit_ellipse(points_.data(), points_.size(), ellipse)) continue;
     // A chain over a short arc fixes the ellipse poorly, and the refit below only gathers near
     // that fit: the single chords near it, nearest first, extend it where no chain reaches.
-    grow_by_segments(params, result, n, ellipse);
+    grow_by_segments(params, result, n, diagonal, ellipse);
     // Refit on every free candidate near the fit (twice: the chain's chords miss the arc's ends).
     bool fitted = true;
     for (int round = 0; round < 2 && fitted; ++round) {

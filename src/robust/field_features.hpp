@@ -39,7 +39,9 @@ class FieldFeatureStage {
                                  std::vector<SubpixelPoint>& points, std::vector<std::uint32_t>& members) const;
   // Takes into points_ the single segments near `ellipse` whose candidates keep the joint fit
   // within max_rms_px, nearest first, refitting `ellipse` after each.
-  void grow_by_segments(const FeatureParams& params, const RobustResult& result, std::size_t n, FieldEllipse& ellipse);
+  // (at most max_axis_fraction x `diagonal`, the image's).
+  void grow_by_segments(const FeatureParams& params, const RobustResult& result, std::size_t n, double diagonal,
+                        FieldEllipse& ellipse);
   // Gathers the free candidates near `ellipse` into points_ (indices in members_).
   void gather_on_ellipse(const FeatureParams& params, const std::vector<LineCandidate>& candidates,
                          const FieldEllipse& ellipse);
