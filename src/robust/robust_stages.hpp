@@ -187,6 +187,11 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* lu
 /// hot loop of the stripe search (SSE2 where available; the scalar loop is its oracle).
 /// Requires from >= span and reads y[from - span, end + span).
 int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int trigger);
+/// The first j in [from, end) whose gradient y[j + span] - y[j - span] is below -fall_trigger or
+/// above `rise`, or `end` if none: the falling-edge search's skip (vectorised as next_rising_edge,
+/// with the scalar loop as its oracle). Thresholds are clamped to 0..255 (the stripe search's are in it).
+/// Reads y[from - span, end + span).
+int next_fall_or_stronger_rise(const std::uint8_t* y, int from, int end, int span, int fall_trigger, int rise);
 
 /// Reads one scan line's scan signal into `out` (whole rows of packed pixels are vectorised).
 void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanSignal signal, std::uint8_t* out);

@@ -17,6 +17,9 @@ namespace fieldline::robust {
 
 int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int trigger) {
   int i = from;
+  // An edge's gradient stays above the trigger for a few positions before its peak, and the
+  // search resumes at the next one: that position is tested alone, before sixteen are loaded.
+  if (i<end&& int{y[i + span]} - int{y[i - span]}> trigger) return i;
 #if defined(__SSE2__)
   // Sixteen positions at a time: max(0, y[i + span] - y[i - span]) - trigger, saturated, is
   // non-zero exactly where the scalar test below fires. Loads stay inside y[0, end + span).
@@ -45,6 +48,46 @@ int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int tri
 #endif
   for (; i < end; ++i)
     if (int{y[i + span]} - int{y[i - span]} > trigger) return i;
+  return end;
+}
+
+int next_fall_or_stronger_rise(const std::uint8_t* y, int from, int end, int span, int fall_trigger, int rise) {
+  int j = from;
+  // Both thresholds in 0..255, where the saturated differences below compare exactly.
+  fall_trigger = std::clamp(fall_trigger, 0, 255);
+  rise = std::clamp(rise, 0, 255);
+#if defined(__SSE2__)
+  // Sixteen positions at a time, as next_rising_edge: max(0, behind - ahead) - fall_trigger is
+  // non-zero where the gradient falls below -fall_trigger, max(0, ahead - behind) - rise where it
+  // rises above `rise`.
+  const __m128i fall_threshold = _mm_set1_epi8(static_cast<char>(fall_trigger));
+  const __m128i rise_threshold = _mm_set1_epi8(static_cast<char>(rise));
+  const __m128i zero = _mm_setzero_si128();
+  for (; j + 16 <= end; j += 16) {
+    const __m128i ahead = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + j + span));
+    const __m128i behind = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + j - span));
+    const __m128i falls = _mm_subs_epu8(_mm_subs_epu8(behind, ahead), fall_threshold);
+    const __m128i rises = _mm_subs_epu8(_mm_subs_epu8(ahead, behind), rise_threshold);
+    const int quiet = _mm_movemask_epi8(_mm_cmpeq_epi8(_mm_or_si128(falls, rises), zero));
+    if (quiet != 0xFFFF) return j + __builtin_ctz(static_cast<unsigned>(~quiet & 0xFFFF));
+  }
+#elif defined(FIELDLINE_EDGE_SKIP_NEON)
+  const uint8x16_t fall_threshold = vdupq_n_u8(static_cast<std::uint8_t>(fall_trigger));
+  const uint8x16_t rise_threshold = vdupq_n_u8(static_cast<std::uint8_t>(rise));
+  for (; j + 16 <= end; j += 16) {
+    const uint8x16_t ahead = vld1q_u8(y + j + span);
+    const uint8x16_t behind = vld1q_u8(y + j - span);
+    const uint8x16_t any = vorrq_u8(vqsubq_u8(vqsubq_u8(behind, ahead), fall_threshold),
+                                    vqsubq_u8(vqsubq_u8(ahead, behind), rise_threshold));
+    if (vmaxvq_u8(any) == 0) continue;
+    const uint8x8_t nibbles = vshrn_n_u16(vreinterpretq_u16_u8(vtstq_u8(any, any)), 4);
+    return j + __builtin_ctzll(vget_lane_u64(vreinterpret_u64_u8(nibbles), 0)) / 4;
+  }
+#endif
+  for (; j < end; ++j) {
+    const int g = int{y[j + span]} - int{y[j - span]};
+    if (g < -fall_trigger || g > rise) return j;
+  }
   return end;
 }
 
@@ -319,12 +362,16 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const int fall_trigger = std::max(trigger, static_cast<int>(params.fall_fraction * g));
     bool found = false;
     for (; j <= limit; ++j) {
+      // Only a fall below -fall_trigger or a rise above this one's decides (most of a wide
+      // search's positions are neither): skipped sixteen at a time.
+      j = next_fall_or_stronger_rise(y, j, limit + 1, span, fall_trigger, g);
+      if (j > limit) break;
       const int f = gradient(j);
-      if (f < -fall_trigger && f <= gradient(j - 1) && f < gradient(j + 1)) {
+      if (f > g) break;  // a stronger rise first: this one was a step, not a stripe
+      if (f <= gradient(j - 1) && f < gradient(j + 1)) {
         found = true;
         break;
       }
-      if (f > gradient(i)) break;  // a stronger rise first: this one was a step, not a stripe
     }
     if (!found) {
       if (j > limit) reject(rise, RejectReason::too_wide);

@@ -122,6 +122,33 @@ TEST(Stripes, VectorisedEdgeSkipMatchesTheScalarLoop) {
   }
 }
 
+TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
+  // next_fall_or_stronger_rise, the falling-edge search's skip, against the plain loop: random
+  // lines (fixed seed), every span, thresholds inside, at and beyond 0..255, ragged ends.
+  std::mt19937 random(29);
+  std::vector<std::uint8_t> y(300);
+  int hits = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int spread = 1 + static_cast<int>(random() % 255);
+    for (std::uint8_t& v : y) v = static_cast<std::uint8_t>(128 + static_cast<int>(random() % spread) - spread / 2);
+    const int span = 1 + static_cast<int>(random() % 4);
+    const int fall_trigger = static_cast<int>(random() % 300) - 10;
+    const int rise = static_cast<int>(random() % 300) - 10;
+    const int from = span + static_cast<int>(random() % 40);
+    const int end = from + static_cast<int>(random() % (y.size() - 2 * span - from));
+    int expected = from;
+    const auto gradient = [&](int j) { return int{y[j + span]} - int{y[j - span]}; };
+    while (expected < end && gradient(expected) >= -std::max(0, fall_trigger) &&
+           gradient(expected) <= std::max(0, rise))
+      ++expected;
+    hits += expected < end;
+    ASSERT_EQ(robust::next_fall_or_stronger_rise(y.data(), from, end, span, fall_trigger, rise), expected)
+        << "trial " << trial << " span " << span << " fall " << fall_trigger << " rise " << rise;
+  }
+  EXPECT_GT(hits, 1000);  // both outcomes are exercised
+  EXPECT_LT(hits, 3900);
+}
+
 TEST(Smoothing, BoxMeanByHand) {
   // Radius 1 on the first five samples, 0 (unchanged) on the rest; windows are cut at the ends.
   std::vector<std::uint8_t> y = {0, 0, 0, 90, 0, 0, 90, 10};
