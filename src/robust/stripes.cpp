@@ -56,6 +56,12 @@ int next_fall_or_stronger_rise(const std::uint8_t* y, int from, int end, int spa
   // Both thresholds in 0..255, where the saturated differences below compare exactly.
   fall_trigger = std::clamp(fall_trigger, 0, 255);
   rise = std::clamp(rise, 0, 255);
+  // A falling edge stays below -fall_trigger for a few positions before its valley, and the
+  // search resumes at the next one: tested alone first, as in next_rising_edge.
+  if (j < end) {
+    const int g = int{y[j + span]} - int{y[j - span]};
+    if (g < -fall_trigger || g > rise) return j;
+  }
 #if defined(__SSE2__)
   // Sixteen positions at a time, as next_rising_edge: max(0, behind - ahead) - fall_trigger is
   // non-zero where the gradient falls below -fall_trigger, max(0, ahead - behind) - rise where it
