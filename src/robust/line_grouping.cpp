@@ -86,16 +86,25 @@ class Grouping {
         cos_angle_(std::cos(params.angle_deg * kPi / 180)),
         min_support_(static_cast<std::size_t>(params.min_support)) {}
 
-  // The grid: candidates by cell (counting sort); none used yet.
+  // The grid: candidates by cell (counting sorts), cells row by row and column by column, so that
+  // the cells a line's band crosses in one column (or row) of cells are one range; none used yet.
   void index_by_cell() {
     const std::size_t n = c_.size();
     const std::size_t cells = static_cast<std::size_t>(columns_) * rows_;
-    b_.cell_start.assign(cells + 1, 0);
-    for (const LineCandidate& k : c_) ++b_.cell_start[cell_of(k.at.x, k.at.y) + 1];
-    for (std::size_t i = 0; i < cells; ++i) b_.cell_start[i + 1] += b_.cell_start[i];
-    b_.cell_items.resize(n);
-    b_.run.assign(b_.cell_start.begin(), b_.cell_start.end() - 1);  // fill positions
-    for (std::uint32_t i = 0; i < n; ++i) b_.cell_items[b_.run[cell_of(c_[i].at.x, c_[i].at.y)]++] = i;
+    const auto sort_into = [&](std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items, auto cell) {
+      start.assign(cells + 1, 0);
+      for (const LineCandidate& k : c_) ++start[cell(k) + 1];
+      for (std::size_t i = 0; i < cells; ++i) start[i + 1] += start[i];
+      items.resize(n);
+      b_.run.assign(start.begin(), start.end() - 1);  // fill positions
+      for (std::uint32_t i = 0; i < n; ++i) items[b_.run[cell(c_[i])]++] = i;
+    };
+    sort_into(b_.cell_start, b_.cell_items, [&](const LineCandidate& k) { return cell_of(k.at.x, k.at.y); });
+    sort_into(b_.column_start, b_.column_items, [&](const LineCandidate& k) {
+      const std::size_t cell = cell_of(k.at.x, k.at.y);
+      return (cell % static_cast<std::size_t>(columns_)) * static_cast<std::size_t>(rows_) +
+             cell / static_cast<std::size_t>(columns_);
+    });
     b_.used.assign(n, 0);
     // The band around a line that holds every possible inlier: the largest tolerance of any candidate.
     band_ = p_.distance_px;
@@ -145,14 +154,13 @@ class Grouping {
     const int cy = std::clamp(static_cast<int>(c_[seed].at.y) / kGridCell, 0, rows_ - 1);
     const int reach = kSeedNeighbourhoodCells;
     std::size_t near = 0;
+    const int first = std::max(0, cx - reach), last = std::min(columns_ - 1, cx + reach);
     for (int oy = std::max(0, cy - reach); oy <= std::min(rows_ - 1, cy + reach) && near + 1 < min_support_; ++oy) {
-      for (int ox = std::max(0, cx - reach); ox <= std::min(columns_ - 1, cx + reach); ++ox) {
-        const std::size_t cell = static_cast<std::size_t>(oy) * columns_ + ox;
-        for (std::uint32_t k = b_.cell_start[cell]; k < b_.cell_start[cell + 1]; ++k) {
-          const std::uint32_t i = b_.cell_items[k];
-          if (i == seed || b_.used[i]) continue;
-          if (agrees(i, line)) ++near;
-        }
+      const std::size_t row = static_cast<std::size_t>(oy) * columns_;
+      for (std::uint32_t k = b_.cell_start[row + first]; k < b_.cell_start[row + last + 1]; ++k) {
+        const std::uint32_t i = b_.cell_items[k];
+        if (i == seed || b_.used[i]) continue;
+        if (agrees(i, line)) ++near;
       }
     }
     return near + 1 >= std::min(min_support_, kSeedNeighbourhoodSupport);
@@ -161,16 +169,12 @@ class Grouping {
   // All free candidates near `line` that agree with its direction, in `b_.inliers`, in index order.
   void gather(const Line& line) {
     b_.inliers.clear();
-    const auto visit = [&](int cx, int cy) {
-      const std::size_t cell = static_cast<std::size_t>(cy) * columns_ + cx;
-      for (std::uint32_t k = b_.cell_start[cell]; k < b_.cell_start[cell + 1]; ++k) {
-        const std::uint32_t i = b_.cell_items[k];
-        if (!b_.used[i] && agrees(i, line)) b_.inliers.push_back(i);
-      }
-    };
     // Along the line's main axis, cell by cell: in each column (or row) of cells, the cells that
-    // the band crosses there. Each cell is visited at most once.
+    // the band crosses there, one range of the index by columns (or rows). Each cell is visited
+    // at most once.
     const bool along_x = std::abs(line.dx) >= std::abs(line.dy);
+    const std::uint32_t* start = along_x ? b_.column_start.data() : b_.cell_start.data();
+    const std::uint32_t* items = along_x ? b_.column_items.data() : b_.cell_items.data();
     const double slope = along_x ? line.dy / line.dx : line.dx / line.dy;
     const double p_main = along_x ? line.px : line.py, p_cross = along_x ? line.py : line.px;
     const int main_cells = along_x ? columns_ : rows_, cross_cells = along_x ? rows_ : columns_;
@@ -183,7 +187,11 @@ class Grouping {
       if (hi < 0 || lo > cross_limit) continue;
       const int first = std::clamp(static_cast<int>(std::floor(lo / kGridCell)), 0, cross_cells - 1);
       const int last = std::clamp(static_cast<int>(std::floor(hi / kGridCell)), 0, cross_cells - 1);
-      for (int k = first; k <= last; ++k) along_x ? visit(m, k) : visit(k, m);
+      const std::size_t base = static_cast<std::size_t>(m) * static_cast<std::size_t>(cross_cells);
+      for (std::uint32_t k = start[base + first]; k < start[base + last + 1]; ++k) {
+        const std::uint32_t i = items[k];
+        if (!b_.used[i] && agrees(i, line)) b_.inliers.push_back(i);
+      }
     }
     std::sort(b_.inliers.begin(), b_.inliers.end());
   }

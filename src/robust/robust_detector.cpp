@@ -309,8 +309,9 @@ struct RobustDetector::State {
   std::vector<std::uint32_t> greenness_histogram_;
   std::vector<SubpixelPoint> boundary_points_;
   std::vector<float> boundary_by_x_;
-  std::vector<double> boundary_ys_;  // the columns' tops before the outlier test
-  std::vector<std::uint32_t> cell_start_, cell_items_;
+  std::vector<double> boundary_ys_;                         // the columns' tops before the outlier test
+  std::vector<std::uint32_t> cell_start_, cell_items_;      // the grouping's grid, row by row
+  std::vector<std::uint32_t> column_start_, column_items_;  // and column by column
   std::vector<std::uint32_t> order_, inliers_, run_;
   std::vector<std::uint8_t> used_;
   std::vector<double> projections_;
@@ -339,7 +340,8 @@ struct RobustDetector::State {
   void smooth_row_or_ray(const StripeParams& params, int scan, std::uint8_t* y, int count);
   void read_and_smooth(const ImageView& image, const StripeParams& params, int scan);
   robust::GroupingBuffers grouping_buffers() {
-    return {cell_start_, cell_items_, order_, inliers_, run_, used_, projections_, pieces_};
+    return {cell_start_, cell_items_, column_start_, column_items_, order_,
+            inliers_,    run_,        used_,         projections_,  pieces_};
   }
 };
 

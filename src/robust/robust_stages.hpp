@@ -198,8 +198,12 @@ void read_signal(const ImageView& image, const ScanLines& lines, int scan, ScanS
 
 /// Grouping's buffers, kept by the detector across frames.
 struct GroupingBuffers {
+  /// The candidates by grid cell, cells row by row (cell_items[cell_start[c], cell_start[c + 1])
+  /// are cell c's) and column by column: a row or column of cells is one range of items.
   std::vector<std::uint32_t>& cell_start;
   std::vector<std::uint32_t>& cell_items;
+  std::vector<std::uint32_t>& column_start;
+  std::vector<std::uint32_t>& column_items;
   std::vector<std::uint32_t>& order;
   std::vector<std::uint32_t>& inliers;
   std::vector<std::uint32_t>& run;
