@@ -183,12 +183,13 @@ void directions_from_neighbours(const ScanLines& lines, const StripeParams& para
 void find_stripes(const StripeContext& context, int scan, const std::uint8_t* luma, int count,
                   std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
 
-/// The first i in [from, end) with y[i + span] - y[i - span] > trigger, or `end` if none: the
-/// hot loop of the stripe search (SSE2 where available; the scalar loop is its oracle).
-/// Requires from >= span and reads y[from - span, end + span).
-int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int trigger);
+/// The first i in [from, end) whose gradient g(i) = y[i + span] - y[i - span] is above `trigger`
+/// and a peak (g(i) >= g(i - 1), g(i) > g(i + 1)), or `end` if none: the stripe search's rising
+/// edges (SSE2 or NEON where available, sixteen positions at a time; the scalar loop is its oracle). Reads y[from -
+/// span - 1, end + span].
+int next_rising_peak(const std::uint8_t* y, int from, int end, int span, int trigger);
 /// The first j in [from, end) whose gradient y[j + span] - y[j - span] is below -fall_trigger or
-/// above `rise`, or `end` if none: the falling-edge search's skip (vectorised as next_rising_edge,
+/// above `rise`, or `end` if none: the falling-edge search's skip (vectorised as next_rising_peak,
 /// with the scalar loop as its oracle). Thresholds are clamped to 0..255 (the stripe search's are in it).
 /// Reads y[from - span, end + span).
 int next_fall_or_stronger_rise(const std::uint8_t* y, int from, int end, int span, int fall_trigger, int rise);

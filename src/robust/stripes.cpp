@@ -15,39 +15,79 @@
 
 namespace fieldline::robust {
 
-int next_rising_edge(const std::uint8_t* y, int from, int end, int span, int trigger) {
+int next_rising_peak(const std::uint8_t* y, int from, int end, int span, int trigger) {
+  const auto gradient = [&](int i) { return int{y[i + span]} - int{y[i - span]}; };
   int i = from;
-  // An edge's gradient stays above the trigger for a few positions before its peak, and the
-  // search resumes at the next one: that position is tested alone, before sixteen are loaded.
-  if (i<end&& int{y[i + span]} - int{y[i - span]}> trigger) return i;
+  // On a noisy carpet a few percent of the positions are above the trigger, most of them not at a
+  // peak: sixteen positions are tested at once against the trigger, and only where one is above
+  // it, the peak test in 16-bit lanes, so that the caller sees peaks only. The trigger test:
+  // max(0, y[i + span] - y[i - span]) - trigger in saturated bytes is non-zero exactly where the
+  // gradient is above it, for a trigger of 0..255. Loads stay inside y[from - span - 1, end + span].
 #if defined(__SSE2__)
-  // Sixteen positions at a time: max(0, y[i + span] - y[i - span]) - trigger, saturated, is
-  // non-zero exactly where the scalar test below fires. Loads stay inside y[0, end + span).
-  const __m128i threshold = _mm_set1_epi8(static_cast<char>(std::clamp(trigger, 0, 255)));
-  const __m128i zero = _mm_setzero_si128();
-  for (; i + 16 <= end; i += 16) {
-    const __m128i ahead = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i + span));
-    const __m128i behind = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i - span));
-    const __m128i over = _mm_subs_epu8(_mm_subs_epu8(ahead, behind), threshold);
-    const int quiet = _mm_movemask_epi8(_mm_cmpeq_epi8(over, zero));
-    if (quiet != 0xFFFF) return i + __builtin_ctz(static_cast<unsigned>(~quiet & 0xFFFF));
+  if (trigger >= 0 && trigger <= 255) {
+    const __m128i threshold = _mm_set1_epi8(static_cast<char>(trigger));
+    const __m128i trigger16 = _mm_set1_epi16(static_cast<short>(trigger));
+    const __m128i zero = _mm_setzero_si128();
+    // Gradients at the sixteen positions from `at`, as two halves of 16-bit lanes.
+    const auto gradients = [&](int at, __m128i& low, __m128i& high) {
+      const __m128i ahead = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + at + span));
+      const __m128i behind = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + at - span));
+      low = _mm_sub_epi16(_mm_unpacklo_epi8(ahead, zero), _mm_unpacklo_epi8(behind, zero));
+      high = _mm_sub_epi16(_mm_unpackhi_epi8(ahead, zero), _mm_unpackhi_epi8(behind, zero));
+    };
+    for (; i + 16 <= end; i += 16) {
+      const __m128i ahead = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i + span));
+      const __m128i behind = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i - span));
+      const __m128i over = _mm_subs_epu8(_mm_subs_epu8(ahead, behind), threshold);
+      if (_mm_movemask_epi8(_mm_cmpeq_epi8(over, zero)) == 0xFFFF) continue;
+      __m128i g_low, g_high, before_low, before_high, after_low, after_high;
+      gradients(i, g_low, g_high);
+      gradients(i - 1, before_low, before_high);
+      gradients(i + 1, after_low, after_high);
+      const auto peaks = [&](__m128i g, __m128i before, __m128i after) {
+        // g > trigger, g >= before (not before > g), g > after
+        return _mm_andnot_si128(_mm_cmpgt_epi16(before, g),
+                                _mm_and_si128(_mm_cmpgt_epi16(g, trigger16), _mm_cmpgt_epi16(g, after)));
+      };
+      const int mask = _mm_movemask_epi8(
+          _mm_packs_epi16(peaks(g_low, before_low, after_low), peaks(g_high, before_high, after_high)));
+      if (mask != 0) return i + __builtin_ctz(static_cast<unsigned>(mask));
+    }
   }
 #elif defined(FIELDLINE_EDGE_SKIP_NEON)
-  // The same saturated test as SSE2 above. NEON has no movemask: narrowing each 16-bit pair of
-  // lane flags by a shift of 4 leaves one nibble per lane in 64 bits, whose lowest set bit / 4 is
-  // the first lane that fires.
-  const uint8x16_t threshold = vdupq_n_u8(static_cast<std::uint8_t>(std::clamp(trigger, 0, 255)));
-  for (; i + 16 <= end; i += 16) {
-    const uint8x16_t ahead = vld1q_u8(y + i + span);
-    const uint8x16_t behind = vld1q_u8(y + i - span);
-    const uint8x16_t over = vqsubq_u8(vqsubq_u8(ahead, behind), threshold);
-    if (vmaxvq_u8(over) == 0) continue;
-    const uint8x8_t nibbles = vshrn_n_u16(vreinterpretq_u16_u8(vtstq_u8(over, over)), 4);
-    return i + __builtin_ctzll(vget_lane_u64(vreinterpret_u64_u8(nibbles), 0)) / 4;
+  if (trigger >= 0 && trigger <= 255) {
+    const uint8x16_t threshold = vdupq_n_u8(static_cast<std::uint8_t>(trigger));
+    const int16x8_t trigger16 = vdupq_n_s16(static_cast<std::int16_t>(trigger));
+    const auto gradients = [&](int at, int16x8_t& low, int16x8_t& high) {
+      const uint8x16_t ahead = vld1q_u8(y + at + span);
+      const uint8x16_t behind = vld1q_u8(y + at - span);
+      // Widening differences wrap in 16 bits; read as signed they are exact (|difference| < 256).
+      low = vreinterpretq_s16_u16(vsubl_u8(vget_low_u8(ahead), vget_low_u8(behind)));
+      high = vreinterpretq_s16_u16(vsubl_u8(vget_high_u8(ahead), vget_high_u8(behind)));
+    };
+    // As SSE2 above. NEON has no movemask: narrowing each 16-bit pair of lane flags by a shift of
+    // 4 leaves one nibble per lane in 64 bits, whose lowest set bit / 4 is the first peak.
+    for (; i + 16 <= end; i += 16) {
+      const uint8x16_t over = vqsubq_u8(vqsubq_u8(vld1q_u8(y + i + span), vld1q_u8(y + i - span)), threshold);
+      if (vmaxvq_u8(over) == 0) continue;
+      int16x8_t g_low, g_high, before_low, before_high, after_low, after_high;
+      gradients(i, g_low, g_high);
+      gradients(i - 1, before_low, before_high);
+      gradients(i + 1, after_low, after_high);
+      const auto peaks = [&](int16x8_t g, int16x8_t before, int16x8_t after) {
+        return vmovn_u16(vandq_u16(vandq_u16(vcgtq_s16(g, trigger16), vcgeq_s16(g, before)), vcgtq_s16(g, after)));
+      };
+      const uint8x16_t any = vcombine_u8(peaks(g_low, before_low, after_low), peaks(g_high, before_high, after_high));
+      if (vmaxvq_u8(any) == 0) continue;
+      const uint8x8_t nibbles = vshrn_n_u16(vreinterpretq_u16_u8(any), 4);
+      return i + __builtin_ctzll(vget_lane_u64(vreinterpret_u64_u8(nibbles), 0)) / 4;
+    }
   }
 #endif
-  for (; i < end; ++i)
-    if (int{y[i + span]} - int{y[i - span]} > trigger) return i;
+  for (; i < end; ++i) {
+    const int g = gradient(i);
+    if (g > trigger && g >= gradient(i - 1) && g > gradient(i + 1)) return i;
+  }
   return end;
 }
 
@@ -57,13 +97,13 @@ int next_fall_or_stronger_rise(const std::uint8_t* y, int from, int end, int spa
   fall_trigger = std::clamp(fall_trigger, 0, 255);
   rise = std::clamp(rise, 0, 255);
   // A falling edge stays below -fall_trigger for a few positions before its valley, and the
-  // search resumes at the next one: tested alone first, as in next_rising_edge.
+  // search resumes at the next one: that position is tested alone, before sixteen are loaded.
   if (j < end) {
     const int g = int{y[j + span]} - int{y[j - span]};
     if (g < -fall_trigger || g > rise) return j;
   }
 #if defined(__SSE2__)
-  // Sixteen positions at a time, as next_rising_edge: max(0, behind - ahead) - fall_trigger is
+  // Sixteen positions at a time, as next_rising_peak: max(0, behind - ahead) - fall_trigger is
   // non-zero where the gradient falls below -fall_trigger, max(0, ahead - behind) - rise where it
   // rises above `rise`.
   const __m128i fall_threshold = _mm_set1_epi8(static_cast<char>(fall_trigger));
@@ -340,11 +380,11 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     end = std::clamp(static_cast<int>(std::ceil((bottom.y - top_y) / step)) + margin + 1, 0, count);
   }
   for (int i = margin; i + margin < end; ++i) {
-    // The hot path: skip to the next gradient above the trigger (almost every pixel is skipped).
-    i = next_rising_edge(y, i, end - margin, span, trigger);
+    // The hot path: skip to the next rising edge's peak above the trigger (almost every pixel is
+    // skipped).
+    i = next_rising_peak(y, i, end - margin, span, trigger);
     if (i + margin >= end) break;
     const int g = int{y[i + span]} - int{y[i - span]};
-    if (g < gradient(i - 1) || g <= gradient(i + 1)) continue;  // not a rising edge's peak
     if (candidates.size() >= cap) break;
     const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
     const PixelPoint at = lines.pixel_of(scan, i);

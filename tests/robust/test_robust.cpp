@@ -103,23 +103,35 @@ TEST(Stripes, WidthAndSubPixelCentreOfAHorizontalLine) {
   EXPECT_LE(s.confidence, 1.0);
 }
 
-TEST(Stripes, VectorisedEdgeSkipMatchesTheScalarLoop) {
-  // next_rising_edge skips sixteen positions at a time; the plain loop is its oracle, on random
-  // lines (fixed seed) with every span, triggers at and around the values' range, and ragged ends.
+TEST(Stripes, VectorisedPeakSkipMatchesTheScalarLoop) {
+  // next_rising_peak tests sixteen positions at a time; the plain loop is its oracle, on random
+  // lines (fixed seed) with every span, triggers around and beyond the bytes' range (negative ones
+  // take the scalar loop), flat runs (ties between neighbours) and ragged ends.
   std::mt19937 random(17);
   std::vector<std::uint8_t> y(300);
-  for (int trial = 0; trial < 2000; ++trial) {
+  int hits = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
     const int spread = 1 + static_cast<int>(random() % 255);
-    for (std::uint8_t& v : y) v = static_cast<std::uint8_t>(100 + static_cast<int>(random() % spread) - spread / 2);
+    const int run = 1 + static_cast<int>(random() % 3);  // values repeat in runs: equal gradients
+    for (std::size_t k = 0; k < y.size(); ++k)
+      y[k] = k % static_cast<std::size_t>(run) == 0
+                 ? static_cast<std::uint8_t>(128 + static_cast<int>(random() % spread) - spread / 2)
+                 : y[k - 1];
     const int span = 1 + static_cast<int>(random() % 4);
-    const int trigger = static_cast<int>(random() % 80);
-    const int from = span + static_cast<int>(random() % 40);
-    const int end = from + static_cast<int>(random() % (y.size() - 2 * span - from));
+    const int trigger = static_cast<int>(random() % 120) - 10 + (trial % 50 == 0 ? 200 : 0);
+    const int from = span + 1 + static_cast<int>(random() % 40);
+    const int end = from + static_cast<int>(random() % (y.size() - 2 * span - 2 - from));
+    const auto gradient = [&](int i) { return int{y[i + span]} - int{y[i - span]}; };
     int expected = from;
-    while (expected < end && int{y[expected + span]} - int{y[expected - span]} <= trigger) ++expected;
-    ASSERT_EQ(robust::next_rising_edge(y.data(), from, end, span, trigger), expected)
+    while (expected < end && !(gradient(expected) > trigger && gradient(expected) >= gradient(expected - 1) &&
+                               gradient(expected) > gradient(expected + 1)))
+      ++expected;
+    hits += expected < end;
+    ASSERT_EQ(robust::next_rising_peak(y.data(), from, end, span, trigger), expected)
         << "trial " << trial << " span " << span << " trigger " << trigger;
   }
+  EXPECT_GT(hits, 1000);  // both outcomes are exercised
+  EXPECT_LT(hits, 3900);
 }
 
 TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
