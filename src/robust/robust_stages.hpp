@@ -70,6 +70,16 @@ inline double max_stripe_width(const StripeParams& params, int row, int height) 
 /// `x` rounded to the nearest integer, halves away from zero, as std::lround (which is a call into
 /// libm on baseline x86-64, in the stripe search's inner loop); |x| below 2^31.
 inline int round_to_int(double x) { return static_cast<int>(x < 0 ? x - 0.5 : x + 0.5); }
+/// floor(x) and ceil(x) as integers, for |x| below 2^31: std::floor and std::ceil are calls into
+/// libm on baseline x86-64 too (roundsd needs SSE4.1), once or twice per stripe.
+inline int floor_to_int(double x) {
+  const int t = static_cast<int>(x);  // towards zero
+  return t - (x < t ? 1 : 0);
+}
+inline int ceil_to_int(double x) {
+  const int t = static_cast<int>(x);
+  return t + (x > t ? 1 : 0);
+}
 
 /// The median absolute deviation of normally distributed values times this is their standard
 /// deviation (1 / Phi^-1(3/4)).

@@ -170,7 +170,7 @@ double parabola_offset(int left, int centre, int right) {
 
 // Position along the scan line (fractional index) to image coordinates.
 SubpixelPoint position_of(const ScanLines& lines, int scan, int count, double index) {
-  const int i = std::clamp(static_cast<int>(std::floor(index)), 0, count - 1);
+  const int i = std::clamp(floor_to_int(index), 0, count - 1);
   const int j = std::min(i + 1, count - 1);
   const double f = std::clamp(index - i, 0.0, 1.0);
   const PixelPoint a = lines.pixel_of(scan, i);
@@ -377,7 +377,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     const PixelPoint bottom = lines.pixel_of(scan, 0);
     const double top_y = boundary[static_cast<std::size_t>(std::clamp(bottom.x, 0, lines.width - 1))] -
                          context.boundary_margin - params.max_width_top;
-    end = std::clamp(static_cast<int>(std::ceil((bottom.y - top_y) / step)) + margin + 1, 0, count);
+    end = std::clamp(ceil_to_int((bottom.y - top_y) / step) + margin + 1, 0, count);
   }
   for (int i = margin; i + margin < end; ++i) {
     // The hot path: skip to the next rising edge's peak above the trigger (almost every pixel is
@@ -401,10 +401,9 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     // Without a camera model the falling edge is searched wide_search_factor times farther; a
     // stripe found beyond the rule's limit is kept aside (`wide`) for the frame's own width rule.
     const double max_samples = max_width * samples_per_pixel;
-    const int rule_limit = std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_samples)) + 1);
+    const int rule_limit = std::min(count - 1 - margin, i + ceil_to_int(max_samples) + 1);
     const int limit =
-        wide ? std::min(count - 1 - margin, i + static_cast<int>(std::ceil(max_samples * search_factor)) + 1)
-             : rule_limit;
+        wide ? std::min(count - 1 - margin, i + ceil_to_int(max_samples * search_factor) + 1) : rule_limit;
     const int fall_trigger = std::max(trigger, static_cast<int>(params.fall_fraction * g));
     bool found = false;
     for (; j <= limit; ++j) {

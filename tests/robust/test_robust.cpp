@@ -161,6 +161,24 @@ TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
   EXPECT_LT(hits, 3900);
 }
 
+TEST(Stripes, FloorAndCeilToIntAreTheLibrarys) {
+  // By hand: halves, integers, and both sides of zero.
+  EXPECT_EQ(robust::floor_to_int(2.0), 2);
+  EXPECT_EQ(robust::ceil_to_int(2.0), 2);
+  EXPECT_EQ(robust::floor_to_int(2.3), 2);
+  EXPECT_EQ(robust::ceil_to_int(2.3), 3);
+  EXPECT_EQ(robust::floor_to_int(-0.3), -1);
+  EXPECT_EQ(robust::ceil_to_int(-0.3), 0);
+  EXPECT_EQ(robust::floor_to_int(-1.0), -1);
+  EXPECT_EQ(robust::ceil_to_int(-1.5), -1);
+  // And std::floor / std::ceil as the oracle on a sweep through fractions near the integers.
+  for (int k = -4000; k <= 4000; ++k) {
+    const double x = k * 0.0625 + (k % 3) * 1e-9;
+    ASSERT_EQ(robust::floor_to_int(x), static_cast<int>(std::floor(x))) << x;
+    ASSERT_EQ(robust::ceil_to_int(x), static_cast<int>(std::ceil(x))) << x;
+  }
+}
+
 TEST(Smoothing, BoxMeanByHand) {
   // Radius 1 on the first five samples, 0 (unchanged) on the rest; windows are cut at the ends.
   std::vector<std::uint8_t> y = {0, 0, 0, 90, 0, 0, 90, 10};
