@@ -25,7 +25,7 @@ for variant in neon scalar; do
 done
 
 # The kernels and their callers (which may inline them), by parts of their mangled names.
-kernels='next_rising_edge|18CollinearitySearch3run|12find_stripes|12rgb_row_luma|15row_min_channel|8box_mean|10smooth_121'
+kernels='next_rising_peak|next_fall_or_stronger_rise|18CollinearitySearch3run|12find_stripes|12rgb_row_luma|15row_min_channel|8box_mean|10smooth_121'
 
 # trace BINARY ARGS...: "PC COUNT" lines of the executed guest instructions.
 trace() {
