@@ -190,6 +190,8 @@ void directions_from_neighbours(const ScanLines& lines, const StripeParams& para
                                 std::vector<LineCandidate>& candidates);
 
 /// `luma` holds the scan line's `count` pixels' luma; colour is read from the image where needed.
+/// The carpet's trigger is at least 1 (stripes.trigger_min's range): with a trigger below 0 a
+/// rise could also be a fall, and the falling-edge search's order of tests would decide.
 void find_stripes(const StripeContext& context, int scan, const std::uint8_t* luma, int count,
                   std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
 

@@ -109,7 +109,7 @@ TEST(Stripes, VectorisedPeakSkipMatchesTheScalarLoop) {
   // take the scalar loop), flat runs (ties between neighbours) and ragged ends.
   std::mt19937 random(17);
   std::vector<std::uint8_t> y(300);
-  int hits = 0;
+  int hits = 0, beyond_first_block = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const int spread = 1 + static_cast<int>(random() % 255);
     const int run = 1 + static_cast<int>(random() % 3);  // values repeat in runs: equal gradients
@@ -127,11 +127,16 @@ TEST(Stripes, VectorisedPeakSkipMatchesTheScalarLoop) {
                                gradient(expected) > gradient(expected + 1)))
       ++expected;
     hits += expected < end;
-    ASSERT_EQ(robust::next_rising_peak(y.data(), from, end, span, trigger), expected)
+    beyond_first_block += expected < end && expected >= from + 16;
+    // On a copy of exactly the documented extent, y[0, end + span]: the sanitizer build catches
+    // a read past it.
+    const std::vector<std::uint8_t> exact(y.begin(), y.begin() + end + span + 1);
+    ASSERT_EQ(robust::next_rising_peak(exact.data(), from, end, span, trigger), expected)
         << "trial " << trial << " span " << span << " trigger " << trigger;
   }
   EXPECT_GT(hits, 1000);  // both outcomes are exercised
   EXPECT_LT(hits, 3900);
+  EXPECT_GT(beyond_first_block, 300);  // and peaks after the first sixteen positions (393)
 }
 
 TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
@@ -139,7 +144,7 @@ TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
   // lines (fixed seed), every span, thresholds inside, at and beyond 0..255, ragged ends.
   std::mt19937 random(29);
   std::vector<std::uint8_t> y(300);
-  int hits = 0;
+  int hits = 0, beyond_first_block = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const int spread = 1 + static_cast<int>(random() % 255);
     for (std::uint8_t& v : y) v = static_cast<std::uint8_t>(128 + static_cast<int>(random() % spread) - spread / 2);
@@ -154,10 +159,14 @@ TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
            gradient(expected) <= std::max(0, rise))
       ++expected;
     hits += expected < end;
-    ASSERT_EQ(robust::next_fall_or_stronger_rise(y.data(), from, end, span, fall_trigger, rise), expected)
+    beyond_first_block += expected < end && expected >= from + 16;
+    // On a copy of exactly the documented extent, y[0, end + span).
+    const std::vector<std::uint8_t> exact(y.begin(), y.begin() + end + span);
+    ASSERT_EQ(robust::next_fall_or_stronger_rise(exact.data(), from, end, span, fall_trigger, rise), expected)
         << "trial " << trial << " span " << span << " fall " << fall_trigger << " rise " << rise;
   }
-  EXPECT_GT(hits, 1000);  // both outcomes are exercised
+  EXPECT_GT(beyond_first_block, 200);  // and after the first sixteen positions (310)
+  EXPECT_GT(hits, 1000);               // both outcomes are exercised
   EXPECT_LT(hits, 3900);
 }
 
