@@ -170,6 +170,56 @@ TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
   EXPECT_LT(hits, 3900);
 }
 
+TEST(Stripes, AStripeEndingAtTheSearchLimitIsFoundOnePastItIsTooWide) {
+  // find_stripes on one row of a grey image with a vertical stripe of grey 200 on 50, no
+  // smoothing. By hand, with edge span 2: the rising edge's peak is at i = 21 (the last of the
+  // plateau g = 150 at 18..21 for a step at x = 20) and the falling edge's valley at 21 + w for a
+  // stripe of w pixels. A width rule of 10 px (no wide search) puts the search limit at
+  // i + ceil(10) + 1 = 32: w = 11 ends there and is found with width 11; w = 12 ends one past it.
+  // w = 16 with a notch of 195 at x = 34 has a weak valley (g = -5, above -trigger) exactly at
+  // the limit: not a falling edge, so still too wide.
+  struct Case {
+    int width, notch;
+  };
+  for (const Case c : {Case{11, -1}, Case{12, -1}, Case{16, 34}}) {
+    Image image(64, 8, PixelFormat::grey8, 50);
+    for (int y = 0; y < 8; ++y) {
+      for (int x = 20; x < 20 + c.width; ++x) image.row(y)[x] = 200;
+      if (c.notch >= 0) image.row(y)[c.notch] = 195;
+    }
+    ScanLineParams scan;
+    scan.row_spacing = 4;
+    ScanLines lines;
+    make_scan_lines(image.view(), scan, lines);
+    int row_scan = 0;
+    while (lines.vertical[static_cast<std::size_t>(row_scan)]) ++row_scan;
+    ASSERT_EQ(lines.begin[static_cast<std::size_t>(row_scan) + 1] - lines.begin[static_cast<std::size_t>(row_scan)],
+              64u);
+    const int row = lines.start[static_cast<std::size_t>(row_scan)].y;
+    StripeParams params;
+    params.edge_span = 2;
+    params.max_width_by_row.assign(8, 10.0);
+    params.record_rejected = true;
+    robust::CarpetStats carpet;
+    carpet.trigger = 20;
+    const std::vector<float> no_boundary;
+    const ImageView view = image.view();
+    const robust::StripeContext context{&view, &lines, &params, &carpet, &no_boundary, 0.0, nullptr};
+    std::vector<LineCandidate> candidates;
+    std::vector<RejectedCandidate> rejected;
+    robust::find_stripes(context, row_scan, image.row(row), 64, candidates, rejected);
+    if (c.width == 11) {
+      ASSERT_EQ(candidates.size(), 1u);
+      EXPECT_DOUBLE_EQ(candidates[0].width, 11.0);  // parabola offsets of -0.5 at both plateaus
+      EXPECT_TRUE(rejected.empty());
+    } else {
+      EXPECT_TRUE(candidates.empty()) << "width " << c.width;
+      ASSERT_EQ(rejected.size(), 1u) << "width " << c.width;
+      EXPECT_EQ(rejected[0].reason, RejectReason::too_wide);
+    }
+  }
+}
+
 TEST(Stripes, FloorAndCeilToIntAreTheLibrarys) {
   // By hand: halves, integers, and both sides of zero.
   EXPECT_EQ(robust::floor_to_int(2.0), 2);
