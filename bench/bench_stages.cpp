@@ -94,7 +94,7 @@ void BM_PaperFrameColour(benchmark::State& state) {
 // Robust mode on the suite's colour frames, with the detector's per-stage medians; with
 // `cold_cache`, the data caches are flushed before every frame (64 MB written, untimed), as when a
 // camera frame has just arrived and other tasks ran in between.
-void robust_frames(benchmark::State& state, bool cold_cache) {
+void robust_frames(benchmark::State& state, bool cold_cache, bool warm_frame = false) {
   const auto inputs = of_size(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   RobustDetector detector;
   RobustResult result;
@@ -109,7 +109,20 @@ void robust_frames(benchmark::State& state, bool cold_cache) {
     grouping.push_back(result.timing.grouping_us);
     for (std::size_t s = 0; s < kRobustStageCount; ++s) by_stage[s].push_back(result.timing.stage_us[s]);
   };
-  if (cold_cache) {
+  if (cold_cache && warm_frame) {
+    // The caches flushed, then every line of the frame read again: only the code and the
+    // detector's own buffers are cold, which tells their share of a cold frame from the frame's.
+    CacheFlush flush;
+    unsigned sum = 0;
+    run_frames(state, inputs.size(), frame, [&](std::size_t i) {
+      flush(i);
+      const ImageView view = inputs[i]->colour.view();
+      const std::ptrdiff_t row_bytes = static_cast<std::ptrdiff_t>(view.width) * 3;
+      for (int y = 0; y < view.height; ++y)
+        for (std::ptrdiff_t b = 0; b < row_bytes; b += 64) sum += view.row(y)[b];
+      benchmark::DoNotOptimize(sum);
+    });
+  } else if (cold_cache) {
     run_frames(state, inputs.size(), frame, CacheFlush());
   } else {
     run_frames(state, inputs.size(), frame);
@@ -128,6 +141,7 @@ void robust_frames(benchmark::State& state, bool cold_cache) {
 
 void BM_RobustFrameColour(benchmark::State& state) { robust_frames(state, false); }
 void BM_RobustFrameColourColdCache(benchmark::State& state) { robust_frames(state, true); }
+void BM_RobustFrameColourColdCodeWarmFrame(benchmark::State& state) { robust_frames(state, true, true); }
 
 // The memory floor of a cold frame: one byte of every cache line of the colour frame read, rows
 // bottom to top with the rows four ahead prefetched, as robust mode's column read does (it touches
@@ -434,6 +448,7 @@ BENCHMARK(BM_PaperFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PaperFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColour)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFrameColourColdCache)->Apply(sizes)->Unit(benchmark::kMicrosecond)->Iterations(600);
+BENCHMARK(BM_RobustFrameColourColdCodeWarmFrame)->Apply(sizes)->Unit(benchmark::kMicrosecond)->Iterations(600);
 BENCHMARK(BM_TouchFrameColdCache)->Apply(sizes)->Unit(benchmark::kMicrosecond)->Iterations(600);
 BENCHMARK(BM_RobustFrameYuyv)->Apply(sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RobustFormat_rgb8)->Apply(sizes)->Unit(benchmark::kMicrosecond);

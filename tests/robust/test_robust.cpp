@@ -103,6 +103,15 @@ TEST(Stripes, WidthAndSubPixelCentreOfAHorizontalLine) {
   EXPECT_LE(s.confidence, 1.0);
 }
 
+// The SIMD skips' oracle lines: values within `spread` of 128, each repeated `run` times (equal
+// neighbours give equal gradients, the ties of the peak test).
+void fill_random_line(std::mt19937& random, int spread, int run, std::vector<std::uint8_t>& y) {
+  for (std::size_t k = 0; k < y.size(); ++k)
+    y[k] = k % static_cast<std::size_t>(run) == 0
+               ? static_cast<std::uint8_t>(128 + static_cast<int>(random() % spread) - spread / 2)
+               : y[k - 1];
+}
+
 TEST(Stripes, VectorisedPeakSkipMatchesTheScalarLoop) {
   // next_rising_peak tests sixteen positions at a time; the plain loop is its oracle, on random
   // lines (fixed seed) with every span, triggers around and beyond the bytes' range (negative ones
@@ -113,10 +122,7 @@ TEST(Stripes, VectorisedPeakSkipMatchesTheScalarLoop) {
   for (int trial = 0; trial < 4000; ++trial) {
     const int spread = 1 + static_cast<int>(random() % 255);
     const int run = 1 + static_cast<int>(random() % 3);  // values repeat in runs: equal gradients
-    for (std::size_t k = 0; k < y.size(); ++k)
-      y[k] = k % static_cast<std::size_t>(run) == 0
-                 ? static_cast<std::uint8_t>(128 + static_cast<int>(random() % spread) - spread / 2)
-                 : y[k - 1];
+    fill_random_line(random, spread, run, y);
     const int span = 1 + static_cast<int>(random() % 4);
     const int trigger = static_cast<int>(random() % 120) - 10 + (trial % 50 == 0 ? 200 : 0);
     const int from = span + 1 + static_cast<int>(random() % 40);
@@ -147,7 +153,7 @@ TEST(Stripes, VectorisedFallSkipMatchesTheScalarLoop) {
   int hits = 0, beyond_first_block = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const int spread = 1 + static_cast<int>(random() % 255);
-    for (std::uint8_t& v : y) v = static_cast<std::uint8_t>(128 + static_cast<int>(random() % spread) - spread / 2);
+    fill_random_line(random, spread, 1, y);
     const int span = 1 + static_cast<int>(random() % 4);
     const int fall_trigger = static_cast<int>(random() % 300) - 10;
     const int rise = static_cast<int>(random() % 300) - 10;
