@@ -634,7 +634,8 @@ void RobustDetector::State::find_candidates(const ImageView& image, const Robust
 
 // Stage 6. The stripes wider than the linear rule that the frame's own widths admit.
 void RobustDetector::State::fit_width_rule(const ImageView& image, const RobustParams& params, RobustResult& result) {
-  robust::admit_wide_stripes(wide_, image.height, params.stripes, width_samples_, result.candidates, result.rejected);
+  robust::admit_wide_stripes(lines_, wide_, image.height, params.stripes, width_samples_, result.candidates,
+                             result.rejected);
   // With colour, the colour tests have let through only whitish stripes between green sides. Grey
   // input (light_band_grey) has nothing else against the bands: sun bands and mowing stripes
   // widen the frame's width rule, then pass as lines.

@@ -152,18 +152,20 @@ struct StripeContext {
 };
 /// The frame's own width rule from its stripes (StripeParams::wide_search_factor): `wide` stripes
 /// that are at most width_fit_slack times the width a robust fit of width against row gives at
-/// their row are appended to `candidates`; the others are rejected as too_wide. The fit is a
-/// Theil-Sen line through the median widths of kWidthFitBins bands of rows, over `candidates`
-/// and `wide` together. `scratch` holds (row band, width) pairs; `rejected` gets too_wide entries
-/// up to `cap` in all when `record` is set.
+/// their row are appended to `candidates`; the others are rejected as too_wide. Widths are taken
+/// across the line (a stripe's width along its scan line of `lines` times the sine of its
+/// direction's angle to it, at least kWidthFitMinCrossingSine in stripes.cpp). The fit is a
+/// Theil-Sen line through the upper-quartile widths of kWidthFitBins bands of rows, over
+/// `candidates` and `wide` together. `scratch` holds (row band, width) pairs; `rejected` gets
+/// too_wide entries up to `cap` in all when `record` is set.
 constexpr int kWidthFitBins = 16;
 struct WidthSample {
   int bin;
   float width;
 };
-void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, const StripeParams& params,
-                        std::vector<WidthSample>& scratch, std::vector<LineCandidate>& candidates,
-                        std::vector<RejectedCandidate>& rejected);
+void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>& wide, int height,
+                        const StripeParams& params, std::vector<WidthSample>& scratch,
+                        std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
 
 /// Bands of light (StripeParams::light_band_*): each candidate wider than light_band_width_fraction
 /// of max_stripe_width at its row, across the stripe (its width along scan line `lines` x the sine

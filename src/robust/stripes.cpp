@@ -512,6 +512,12 @@ namespace {
 // (narrower), and the rule must admit the wider.
 constexpr std::size_t kWidthFitMinSamples = 3;
 constexpr double kWidthFitQuantile = 0.75;
+// The fit takes widths across the line: along the scan line times the sine of the angle between
+// the scan line and the line's direction, so that a line crossing a scan line obliquely is not
+// called too wide for its row. The sine is taken as at least this, because a stripe seen nearly
+// along its line has a noisy direction (any floor from 0.1 to 0.4 gives the same F1 on the
+// tuning split).
+constexpr double kWidthFitMinCrossingSine = 0.2;
 // The quantile of the stripes' contrasts that the light-band test takes for the frame's paint.
 constexpr double kLightBandPaintQuantile = 0.75;
 
@@ -523,17 +529,22 @@ double median_of(std::array<double, N>& values, std::size_t count) {
 }
 }  // namespace
 
-void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, const StripeParams& params,
-                        std::vector<WidthSample>& scratch, std::vector<LineCandidate>& candidates,
-                        std::vector<RejectedCandidate>& rejected) {
+void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>& wide, int height,
+                        const StripeParams& params, std::vector<WidthSample>& scratch,
+                        std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected) {
   if (wide.empty()) return;
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
   const auto bin_of = [&](double y) {
     return std::clamp(static_cast<int>(y * kWidthFitBins / height), 0, kWidthFitBins - 1);
   };
+  const auto width_across = [&](const LineCandidate& c) {
+    double ux, uy;
+    scan_direction(lines, c.scan, ux, uy);
+    return c.width * std::max(kWidthFitMinCrossingSine, std::abs(ux * c.dy - uy * c.dx));
+  };
   scratch.clear();
-  for (const LineCandidate& c : candidates) scratch.push_back({bin_of(c.at.y), static_cast<float>(c.width)});
-  for (const LineCandidate& c : wide) scratch.push_back({bin_of(c.at.y), static_cast<float>(c.width)});
+  for (const LineCandidate& c : candidates) scratch.push_back({bin_of(c.at.y), static_cast<float>(width_across(c))});
+  for (const LineCandidate& c : wide) scratch.push_back({bin_of(c.at.y), static_cast<float>(width_across(c))});
   std::sort(scratch.begin(), scratch.end(), [](const WidthSample& a, const WidthSample& b) {
     return a.bin != b.bin ? a.bin < b.bin : a.width < b.width;
   });
@@ -564,7 +575,7 @@ void admit_wide_stripes(const std::vector<LineCandidate>& wide, int height, cons
     intercept = median_of(offsets, bands);
   }
   for (const LineCandidate& c : wide) {
-    const bool fits = bands > 0 && c.width <= params.width_fit_slack * (intercept + slope * c.at.y);
+    const bool fits = bands > 0 && width_across(c) <= params.width_fit_slack * (intercept + slope * c.at.y);
     if (fits && candidates.size() < cap) {
       candidates.push_back(c);
     } else if (params.record_rejected && rejected.size() < cap) {

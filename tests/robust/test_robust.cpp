@@ -930,6 +930,40 @@ TEST(Stripes, TheFramesOwnWidthsStillRejectABandTooWideForItsRow) {
   EXPECT_GE(result.segments.size(), 3u);
 }
 
+TEST(Stripes, TheFramesWidthFitTakesWidthsAcrossTheLine) {
+  // band_test_lines' column (bottom to top). Four 4 px stripes crossing it at right angles in
+  // each of five row bands: the fit is 4 px at every row (no slope), and width_fit_slack 1.5
+  // admits up to 6 px across. Each wide stripe is in a band of those four, where it does not
+  // move the upper quartile.
+  StripeParams params;
+  params.record_rejected = true;
+  std::vector<LineCandidate> candidates, wide;
+  const auto stripe = [](double row, double width, double sine) {
+    LineCandidate c;
+    c.at = {1.0, row};
+    c.width = width;
+    c.dx = sine;  // |scan (0, -1) x direction| = |dx|
+    c.dy = std::sqrt(1 - sine * sine);
+    return c;
+  };
+  for (double row : {10.0, 30.0, 50.0, 70.0, 90.0})
+    for (int i = 0; i < 4; ++i) candidates.push_back(stripe(row, 4, 1));
+  wide.push_back(stripe(30, 10, 0.5));   // 10 px along, at 30 degrees: 5 px across, a line
+  wide.push_back(stripe(50, 10, 1));     // 10 px across: too wide
+  wide.push_back(stripe(70, 40, 0.05));  // grazing: the sine's floor 0.2 makes it 8 px, too wide
+  wide.push_back(stripe(90, 29, 0.2));   // 5.8 px across at the floor: a line
+  std::vector<robust::WidthSample> scratch;
+  std::vector<RejectedCandidate> rejected;
+  robust::admit_wide_stripes(band_test_lines(), wide, 100, params, scratch, candidates, rejected);
+  ASSERT_EQ(candidates.size(), 22u);
+  EXPECT_EQ(candidates[20].at.y, 30);
+  EXPECT_EQ(candidates[21].at.y, 90);
+  ASSERT_EQ(rejected.size(), 2u);
+  EXPECT_EQ(rejected[0].at.y, 50);
+  EXPECT_EQ(rejected[1].at.y, 70);
+  for (const RejectedCandidate& r : rejected) EXPECT_EQ(r.reason, RejectReason::too_wide);
+}
+
 TEST(Grouping, TwoCrossingLines) {
   // y = 0.5 x + 20 and y = -0.8 x + 150, 5 px wide, crossing near (100, 70).
   const Image image = field_image(200, 140, [](int x, int y) {
