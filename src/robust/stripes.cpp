@@ -161,6 +161,15 @@ void scan_direction(const ScanLines& lines, int scan, double& ux, double& uy) {
   uy = norm > 0 ? dy / norm : 0.0;
 }
 
+// A stripe's width across its line: its width along its scan line times the sine of the angle
+// between the scan line and the stripe's direction (a line crossing a scan line obliquely is long
+// along it), the sine taken as at least `min_sine`.
+double width_across(const ScanLines& lines, const LineCandidate& c, double min_sine = 0.0) {
+  double ux, uy;
+  scan_direction(lines, c.scan, ux, uy);
+  return c.width * std::max(min_sine, std::abs(ux * c.dy - uy * c.dx));
+}
+
 // Sub-pixel offset of a peak from the parabola through three samples.
 double parabola_offset(int left, int centre, int right) {
   const double denominator = left - 2.0 * centre + right;
@@ -537,14 +546,10 @@ void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>
   const auto bin_of = [&](double y) {
     return std::clamp(static_cast<int>(y * kWidthFitBins / height), 0, kWidthFitBins - 1);
   };
-  const auto width_across = [&](const LineCandidate& c) {
-    double ux, uy;
-    scan_direction(lines, c.scan, ux, uy);
-    return c.width * std::max(kWidthFitMinCrossingSine, std::abs(ux * c.dy - uy * c.dx));
-  };
+  const auto fit_width = [&](const LineCandidate& c) { return width_across(lines, c, kWidthFitMinCrossingSine); };
   scratch.clear();
-  for (const LineCandidate& c : candidates) scratch.push_back({bin_of(c.at.y), static_cast<float>(width_across(c))});
-  for (const LineCandidate& c : wide) scratch.push_back({bin_of(c.at.y), static_cast<float>(width_across(c))});
+  for (const LineCandidate& c : candidates) scratch.push_back({bin_of(c.at.y), static_cast<float>(fit_width(c))});
+  for (const LineCandidate& c : wide) scratch.push_back({bin_of(c.at.y), static_cast<float>(fit_width(c))});
   std::sort(scratch.begin(), scratch.end(), [](const WidthSample& a, const WidthSample& b) {
     return a.bin != b.bin ? a.bin < b.bin : a.width < b.width;
   });
@@ -575,7 +580,7 @@ void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>
     intercept = median_of(offsets, bands);
   }
   for (const LineCandidate& c : wide) {
-    const bool fits = bands > 0 && width_across(c) <= params.width_fit_slack * (intercept + slope * c.at.y);
+    const bool fits = bands > 0 && fit_width(c) <= params.width_fit_slack * (intercept + slope * c.at.y);
     if (fits && candidates.size() < cap) {
       candidates.push_back(c);
     } else if (params.record_rejected && rejected.size() < cap) {
@@ -599,11 +604,7 @@ void reject_light_bands(const ScanLines& lines, int height, const StripeParams& 
   std::size_t kept = 0;
   for (const LineCandidate& c : candidates) {
     const int row = std::clamp(static_cast<int>(c.at.y), 0, height - 1);
-    // Across the stripe: a line crossing the scan line at a grazing angle is long along it.
-    double ux, uy;
-    scan_direction(lines, c.scan, ux, uy);
-    const double across = c.width * std::abs(ux * c.dy - uy * c.dx);
-    const bool wide = across > params.light_band_width_fraction * max_stripe_width(params, row, height);
+    const bool wide = width_across(lines, c) > params.light_band_width_fraction * max_stripe_width(params, row, height);
     if (wide && c.contrast < faint) {
       if (params.record_rejected && rejected.size() < cap) rejected.push_back({c.at, RejectReason::light_band});
     } else {
