@@ -56,7 +56,7 @@ void read_column_rows(const ImageView& image, const ScanLines& lines, const std:
   const int h = image.height, step = lines.column_step;
   const std::ptrdiff_t row_bytes = static_cast<std::ptrdiff_t>(image.width) * bytes_per_pixel(image.format);
   // A column's samples run bottom to top, but its rows are read top to bottom: in rising memory
-  // order, which the hardware prefetchers follow (a cold 640x480 frame's read takes about 10 us
+  // order, which the hardware prefetchers follow (a cold 640x480 frame's read takes about 7 us
   // less than bottom to top). The row a few steps ahead is fetched while this one is read, because
   // a camera frame arrives in memory, not in the cache.
   constexpr int kPrefetchRows = 4;

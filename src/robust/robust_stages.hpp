@@ -156,8 +156,9 @@ struct StripeContext {
 /// across the line (a stripe's width along its scan line of `lines` times the sine of its
 /// direction's angle to it, at least kWidthFitMinCrossingSine in stripes.cpp). The fit is a
 /// Theil-Sen line through the upper-quartile widths of kWidthFitBins bands of rows, over
-/// `candidates` and `wide` together. `scratch` holds (row band, width) pairs; `rejected` gets
-/// too_wide entries up to `cap` in all when `record` is set.
+/// `candidates` and `wide` together (bands of at least three stripes; the slope not below 0).
+/// `scratch` holds (row band, width) pairs; `candidates` grows to at most params.max_candidates,
+/// and `rejected` gets too_wide entries up to that many in all when params.record_rejected is set.
 constexpr int kWidthFitBins = 16;
 struct WidthSample {
   int bin;

@@ -931,10 +931,10 @@ TEST(Stripes, TheFramesOwnWidthsStillRejectABandTooWideForItsRow) {
 }
 
 TEST(Stripes, TheFramesWidthFitTakesWidthsAcrossTheLine) {
-  // band_test_lines' column (bottom to top). Four 4 px stripes crossing it at right angles in
-  // each of five row bands: the fit is 4 px at every row (no slope), and width_fit_slack 1.5
-  // admits up to 6 px across. Each wide stripe is in a band of those four, where it does not
-  // move the upper quartile.
+  // band_test_lines' column (bottom to top). Four stripes 8 px along it, crossing it at 30
+  // degrees (4 px across), in each of five row bands: the fit is 4 px across at every row (no
+  // slope; 8 px if it took the widths along), and width_fit_slack 1.5 admits up to 6 px across.
+  // Each wide stripe is in a band of those four, where it does not move the upper quartile.
   StripeParams params;
   params.record_rejected = true;
   std::vector<LineCandidate> candidates, wide;
@@ -947,7 +947,7 @@ TEST(Stripes, TheFramesWidthFitTakesWidthsAcrossTheLine) {
     return c;
   };
   for (double row : {10.0, 30.0, 50.0, 70.0, 90.0})
-    for (int i = 0; i < 4; ++i) candidates.push_back(stripe(row, 4, 1));
+    for (int i = 0; i < 4; ++i) candidates.push_back(stripe(row, 8, 0.5));
   wide.push_back(stripe(30, 10, 0.5));   // 10 px along, at 30 degrees: 5 px across, a line
   wide.push_back(stripe(50, 10, 1));     // 10 px across: too wide
   wide.push_back(stripe(70, 40, 0.05));  // grazing: the sine's floor 0.2 makes it 8 px, too wide
