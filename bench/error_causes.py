@@ -9,7 +9,10 @@ aims at the largest part:
   occluder bridged), or elsewhere on the carpet (bands of light, nets, robots);
 - missed length (truth pieces at least 2 px wide, as the scorer requires, not covered by a segment
   within half their width plus 3 px and 15 degrees), by the piece's width and by whether accepted
-  candidates lie on it (found but not grouped) or none do (never found, or rejected).
+  candidates lie on it (found but not grouped) or none do (never found, or rejected); and, for
+  those with none, by the reason most of the rejected stripes within half their width plus 8 px
+  of the piece's middle were rejected for (`stripes.record_rejected` is turned on for this; it
+  changes no detection).
 Both are approximations of `fieldline eval`'s scorer, for diagnosis, not for reporting.
 
 Run (the tuning split's seeds; never the held-out ones):
@@ -92,7 +95,12 @@ def width_class(width):
     return "2-3 px" if width < 3 else "3-5 px" if width < 5 else "5-10 px" if width < 10 else "10+ px"
 
 
-def missed_causes(truth, segments, candidates, into):
+def nearest_rejection(mu, mv, half, rejected):
+    reasons = collections.Counter(reason for x, y, reason in rejected if math.hypot(x - mu, y - mv) < half + 8)
+    return reasons.most_common(1)[0][0] if reasons else "none near"
+
+
+def missed_causes(truth, segments, candidates, rejected, into, by_rejection):
     for line in truth["lines"]:
         samples = line["samples"]
         for a, b in zip(samples, samples[1:]):
@@ -109,6 +117,8 @@ def missed_causes(truth, segments, candidates, into):
                         distance_to_segment(cu, cv, a[0] - 5 * du, a[1] - 5 * dv, b[0] + 5 * du, b[1] + 5 * dv) < half + 3
                         for cu, cv in candidates)
             into[(width_class(2 * half), "candidates on it, no segment" if on_it else "no candidate")] += length
+            if not on_it:
+                by_rejection[(width_class(2 * half), nearest_rejection(mu, mv, half, rejected))] += length
 
 
 def main():
@@ -116,8 +126,10 @@ def main():
     parser.add_argument("scenes", help="a folder of NAME.png with NAME.truth.json beside each")
     parser.add_argument("--config", help="a YAML file of robust-mode parameters, as the command's --config")
     args = parser.parse_args()
-    detector = fieldline.RobustDetector(args.config)
-    false_length, missed_length = collections.Counter(), collections.Counter()
+    params = fieldline.RobustDetector(args.config).params
+    params["stripes"]["record_rejected"] = True
+    detector = fieldline.RobustDetector(params)
+    false_length, missed_length, missed_by_rejection = collections.Counter(), collections.Counter(), collections.Counter()
     false_by_scene = collections.Counter()
     detected = truth_length = 0.0
     for image in sorted(glob.glob(os.path.join(args.scenes, "*.png"))):
@@ -126,13 +138,15 @@ def main():
         result = detector.detect(fieldline.read_image(image))
         segments = [tuple(map(float, s)) for s in result.segments]
         candidates = [tuple(map(float, c)) for c in result.candidates]
+        rejected = [(float(x), float(y), fieldline.REJECT_REASONS[int(reason)])
+                    for (x, y), reason in zip(result.rejected_points, result.rejected_reasons)]
         detected += sum(math.hypot(s[2] - s[0], s[3] - s[1]) for s in segments)
         truth_length += sum(math.hypot(b[0] - a[0], b[1] - a[1]) for line in truth["lines"]
                             for a, b in zip(line["samples"], line["samples"][1:]) if a[2] + b[2] >= 2)
         before = sum(false_length.values())
         false_causes(segments, TruthIndex(truth), false_length)
         false_by_scene[os.path.basename(image)] += sum(false_length.values()) - before
-        missed_causes(truth, segments, candidates, missed_length)
+        missed_causes(truth, segments, candidates, rejected, missed_length, missed_by_rejection)
     print(f"detected {detected:.0f} px; false length by cause (px, share of the detected length):")
     for cause, length in false_length.most_common():
         print(f"  {cause}: {length:.0f} ({length / max(detected, 1):.1%})")
@@ -140,6 +154,9 @@ def main():
     print(f"truth {truth_length:.0f} px (pieces at least 2 px wide); missed length by width and cause:")
     for (width, cause), length in sorted(missed_length.items()):
         print(f"  {width}, {cause}: {length:.0f} ({length / max(truth_length, 1):.1%})")
+    print("missed length with no candidate, by the nearest rejected stripes' reason:")
+    for (width, reason), length in sorted(missed_by_rejection.items()):
+        print(f"  {width}, {reason}: {length:.0f} ({length / max(truth_length, 1):.1%})")
 
 
 if __name__ == "__main__":
