@@ -200,8 +200,8 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* lu
 
 /// The first i in [from, end) whose gradient g(i) = y[i + span] - y[i - span] is above `trigger`
 /// and a peak (g(i) >= g(i - 1), g(i) > g(i + 1)), or `end` if none: the stripe search's rising
-/// edges (SSE2 or NEON where available, sixteen positions at a time; the scalar loop is its oracle). Reads y[from -
-/// span - 1, end + span].
+/// edges (SSE2 or NEON where available, sixteen positions at a time; the scalar loop is its
+/// oracle). Reads y[from - span - 1, end + span].
 int next_rising_peak(const std::uint8_t* y, int from, int end, int span, int trigger);
 /// The first j in [from, end) whose gradient y[j + span] - y[j - span] is below -fall_trigger or
 /// above `rise`, or `end` if none: the falling-edge search's skip (vectorised as next_rising_peak,

@@ -393,7 +393,7 @@ void find_stripes(const StripeContext& context, int scan, const std::uint8_t* y,
     // skipped).
     i = next_rising_peak(y, i, end - margin, span, trigger);
     if (i + margin >= end) break;
-    const int g = int{y[i + span]} - int{y[i - span]};
+    const int g = gradient(i);
     if (candidates.size() >= cap) break;
     const double rise = i + parabola_offset(gradient(i - 1), g, gradient(i + 1));
     const PixelPoint at = lines.pixel_of(scan, i);
