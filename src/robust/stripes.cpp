@@ -524,8 +524,8 @@ constexpr double kWidthFitQuantile = 0.75;
 // The fit takes widths across the line: along the scan line times the sine of the angle between
 // the scan line and the line's direction, so that a line crossing a scan line obliquely is not
 // called too wide for its row. The sine is taken as at least this, because a stripe seen nearly
-// along its line has a noisy direction (any floor from 0.1 to 0.4 gives the same F1 on the
-// tuning split).
+// along its line has a noisy direction (in a scratch build, floors from 0.1 to 0.4 gave the same
+// F1 on the tuning split).
 constexpr double kWidthFitMinCrossingSine = 0.2;
 // The quantile of the stripes' contrasts that the light-band test takes for the frame's paint.
 constexpr double kLightBandPaintQuantile = 0.75;
