@@ -131,6 +131,7 @@ def main():
     detector = fieldline.RobustDetector(params)
     false_length, missed_length, missed_by_rejection = collections.Counter(), collections.Counter(), collections.Counter()
     false_by_scene = collections.Counter()
+    missed_by_scene = collections.defaultdict(collections.Counter)  # (width, cause or reason) -> scene -> px
     detected = truth_length = 0.0
     for image in sorted(glob.glob(os.path.join(args.scenes, "*.png"))):
         with open(os.path.splitext(image)[0] + ".truth.json") as f:
@@ -146,7 +147,13 @@ def main():
         before = sum(false_length.values())
         false_causes(segments, TruthIndex(truth), false_length)
         false_by_scene[os.path.basename(image)] += sum(false_length.values()) - before
-        missed_causes(truth, segments, candidates, rejected, missed_length, missed_by_rejection)
+        scene = os.path.basename(image)
+        missed_here, rejection_here = collections.Counter(), collections.Counter()
+        missed_causes(truth, segments, candidates, rejected, missed_here, rejection_here)
+        missed_length.update(missed_here)
+        missed_by_rejection.update(rejection_here)
+        for key, length in list(missed_here.items()) + list(rejection_here.items()):
+            missed_by_scene[key][scene] += length
     print(f"detected {detected:.0f} px; false length by cause (px, share of the detected length):")
     for cause, length in false_length.most_common():
         print(f"  {cause}: {length:.0f} ({length / max(detected, 1):.1%})")
@@ -157,6 +164,12 @@ def main():
     print("missed length with no candidate, by the nearest rejected stripes' reason:")
     for (width, reason), length in sorted(missed_by_rejection.items()):
         print(f"  {width}, {reason}: {length:.0f} ({length / max(truth_length, 1):.1%})")
+    print("the largest missed classes (at least 1 % of the truth), most in:")
+    for key in sorted(missed_by_scene):
+        total = sum(missed_by_scene[key].values())
+        if total >= 0.01 * truth_length:
+            scenes = ", ".join(f"{scene} {length:.0f}" for scene, length in missed_by_scene[key].most_common(8))
+            print(f"  {key[0]}, {key[1]}: {scenes}")
 
 
 if __name__ == "__main__":

@@ -321,7 +321,7 @@ struct RobustDetector::State {
   robust::FieldFeatureStage features_;  // the features stage's buffers
   std::vector<LineCandidate> wide_;     // stripes beyond the width rule, for the frame's own rule
   std::vector<int> contrast_scratch_;   // the candidates' contrasts, for the light-band test
-  std::vector<robust::WidthSample> width_samples_;
+  robust::WidthFitScratch width_fit_;
   robust::NeighbourScratch neighbour_scratch_;
   robust::CarpetStats carpet_;
   bool use_boundary_ = false;  // this frame: colour input and params.boundary.enabled
@@ -455,7 +455,9 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   column_top_colour_.resize(columns);
   // Bounded by max_candidates: reserved once, so that no frame allocates.
   wide_.reserve(static_cast<std::size_t>(params.stripes.max_candidates));
-  width_samples_.reserve(2 * static_cast<std::size_t>(params.stripes.max_candidates));
+  width_fit_.samples.reserve(2 * static_cast<std::size_t>(params.stripes.max_candidates));
+  width_fit_.by_scan.reserve(2 * static_cast<std::size_t>(params.stripes.max_candidates));
+  width_fit_.scan_begin.reserve(static_cast<std::size_t>(lines_.count()) + 1);
   contrast_scratch_.reserve(static_cast<std::size_t>(params.stripes.max_candidates));
   gradient_histogram_.resize(256);
   greenness_histogram_.resize(256);
@@ -636,7 +638,7 @@ void RobustDetector::State::find_candidates(const ImageView& image, const Robust
 
 // Stage 6. The stripes wider than the linear rule that the frame's own widths admit.
 void RobustDetector::State::fit_width_rule(const ImageView& image, const RobustParams& params, RobustResult& result) {
-  robust::admit_wide_stripes(lines_, wide_, image.height, params.stripes, width_samples_, result.candidates,
+  robust::admit_wide_stripes(lines_, wide_, image.height, params.stripes, width_fit_, result.candidates,
                              result.rejected);
   // With colour, the colour tests have let through only whitish stripes between green sides. Grey
   // input (light_band_grey) has nothing else against the bands: sun bands and mowing stripes

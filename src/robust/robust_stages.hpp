@@ -155,18 +155,26 @@ struct StripeContext {
 /// their row are appended to `candidates`; the others are rejected as too_wide. Widths are taken
 /// across the line (a stripe's width along its scan line of `lines` times the sine of its
 /// direction's angle to it, at least kWidthFitMinCrossingSine in stripes.cpp). The fit is a
-/// Theil-Sen line through the upper-quartile widths of kWidthFitBins bands of rows, over
-/// `candidates` and `wide` together (bands of at least three stripes; the slope not below 0).
-/// `scratch` holds (row band, width) pairs; `candidates` grows to at most params.max_candidates,
-/// and `rejected` gets too_wide entries up to that many in all when params.record_rejected is set.
+/// Theil-Sen line through the upper-quartile widths of kWidthFitBins bands of rows, over the
+/// stripes of `candidates` and `wide` that a neighbouring scan line confirms (a stripe of a similar
+/// width on the scan line before or after it, along its direction: see stripes.cpp), or over all of
+/// them when those fill no band (bands of at least three stripes; the slope not below 0).
+/// `scratch` holds the stripes by scan line and the (row band, width) pairs; `candidates` grows to
+/// at most params.max_candidates, and `rejected` gets too_wide entries up to that many in all when
+/// params.record_rejected is set.
 constexpr int kWidthFitBins = 16;
 struct WidthSample {
   int bin;
   float width;
 };
+struct WidthFitScratch {
+  std::vector<WidthSample> samples;
+  std::vector<std::uint32_t> scan_begin;  ///< count() + 1 offsets into by_scan
+  std::vector<std::uint32_t> by_scan;     ///< stripe indices by scan line: candidates, then wide
+};
 void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>& wide, int height,
-                        const StripeParams& params, std::vector<WidthSample>& scratch,
-                        std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected);
+                        const StripeParams& params, WidthFitScratch& scratch, std::vector<LineCandidate>& candidates,
+                        std::vector<RejectedCandidate>& rejected);
 
 /// Bands of light (StripeParams::light_band_*): each candidate wider than light_band_width_fraction
 /// of max_stripe_width at its row, across the stripe (its width along scan line `lines` x the sine

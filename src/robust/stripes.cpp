@@ -527,6 +527,23 @@ constexpr double kWidthFitQuantile = 0.75;
 // along its line has a noisy direction (in a scratch build, floors from 0.1 to 0.4 gave the same
 // F1 on the tuning split).
 constexpr double kWidthFitMinCrossingSine = 0.2;
+// A stripe takes part in the fit only when a neighbouring scan line confirms it: a line's stripes
+// repeat from one scan line to the next, while noise (salt and pepper, the carpet's grain, JPEG
+// blocks) gives isolated narrow stripes. In a frame with one wide near line those outnumber the
+// line's stripes in every band of rows and pull the band's upper quartile below the line's width.
+// The confirming stripe lies on the scan line before or after, within kNeighbourReach times the
+// gap between the two scan lines at the stripe, and off the line through the stripe along its
+// direction by at most kNeighbourOffsetPx plus kNeighbourOffsetPerWidth of its width across plus
+// kNeighbourOffsetPerDistance of the distance (a direction error of about 0.15 rad); the two
+// widths along the scan lines differ by at most kNeighbourWidthRatio. On the tuning split and a
+// second split of seeds (3000-3199, rendered for this check), reaches of 2 to 5, base offsets of 1
+// to 6 px, per-width shares of 0.25 to 0.5, per-distance shares of 0.05 to 0.3 and ratios of 1.5
+// to 3 gave F1 within 0.001 of one another.
+constexpr double kNeighbourReach = 3;
+constexpr double kNeighbourOffsetPx = 2;
+constexpr double kNeighbourOffsetPerWidth = 0.25;
+constexpr double kNeighbourOffsetPerDistance = 0.15;
+constexpr double kNeighbourWidthRatio = 2;
 // The quantile of the stripes' contrasts that the light-band test takes for the frame's paint.
 constexpr double kLightBandPaintQuantile = 0.75;
 
@@ -538,33 +555,101 @@ double median_of(std::array<double, N>& values, std::size_t count) {
 }
 }  // namespace
 
+// Distance from `at` to scan line `scan` taken as straight (a grid line is; a ray nearly is).
+double distance_to_scan_line(const ScanLines& lines, int scan, SubpixelPoint at) {
+  const auto s = static_cast<std::size_t>(scan);
+  const PixelPoint a = lines.pixels[lines.begin[s]];
+  double ux, uy;
+  scan_direction(lines, scan, ux, uy);
+  return std::abs((at.x - a.x) * uy - (at.y - a.y) * ux);
+}
+
+// Whether stripe `c` has a confirming stripe on a neighbouring scan line (kNeighbour*); `stripe(k)`
+// gives the k-th stripe of `by_scan`.
+template <typename StripeAt>
+bool confirmed_by_a_neighbour(const ScanLines& lines, const LineCandidate& c, const WidthFitScratch& scratch,
+                              const StripeAt& stripe) {
+  const auto s = static_cast<std::size_t>(c.scan);
+  const double offset_allowed =
+      kNeighbourOffsetPx + kNeighbourOffsetPerWidth * width_across(lines, c, kWidthFitMinCrossingSine);
+  for (const int n : {c.scan - 1, c.scan + 1}) {
+    if (n < 0 || n >= lines.count() || lines.vertical[static_cast<std::size_t>(n)] != lines.vertical[s]) continue;
+    const double reach = kNeighbourReach * std::max(1.0, distance_to_scan_line(lines, n, c.at));
+    for (std::uint32_t k = scratch.scan_begin[static_cast<std::size_t>(n)];
+         k < scratch.scan_begin[static_cast<std::size_t>(n) + 1]; ++k) {
+      const LineCandidate& m = stripe(scratch.by_scan[k]);
+      const double vx = m.at.x - c.at.x, vy = m.at.y - c.at.y;
+      const double distance = std::sqrt(vx * vx + vy * vy);  // pixel distances: hypot's guard not needed
+      if (distance > reach) continue;
+      if (std::abs(vx * c.dy - vy * c.dx) > offset_allowed + kNeighbourOffsetPerDistance * distance) continue;
+      if (std::max(m.width, c.width) > kNeighbourWidthRatio * std::min(m.width, c.width)) continue;
+      return true;
+    }
+  }
+  return false;
+}
+
+// The fit's bands from scratch.samples (sorted here): each band's upper-quartile width at its
+// middle row. Returns the number of bands.
+std::size_t width_bands(std::vector<WidthSample>& samples, int height, std::array<double, kWidthFitBins>& rows,
+                        std::array<double, kWidthFitBins>& widths) {
+  std::sort(samples.begin(), samples.end(), [](const WidthSample& a, const WidthSample& b) {
+    return a.bin != b.bin ? a.bin < b.bin : a.width < b.width;
+  });
+  std::size_t bands = 0;
+  for (std::size_t a = 0; a < samples.size();) {
+    std::size_t e = a;
+    while (e < samples.size() && samples[e].bin == samples[a].bin) ++e;
+    if (e - a >= kWidthFitMinSamples) {
+      rows[bands] = (samples[a].bin + 0.5) * height / kWidthFitBins;
+      widths[bands] = samples[a + static_cast<std::size_t>(kWidthFitQuantile * static_cast<double>(e - a - 1))].width;
+      ++bands;
+    }
+    a = e;
+  }
+  return bands;
+}
+
 void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>& wide, int height,
-                        const StripeParams& params, std::vector<WidthSample>& scratch,
-                        std::vector<LineCandidate>& candidates, std::vector<RejectedCandidate>& rejected) {
+                        const StripeParams& params, WidthFitScratch& scratch, std::vector<LineCandidate>& candidates,
+                        std::vector<RejectedCandidate>& rejected) {
   if (wide.empty()) return;
   const std::size_t cap = static_cast<std::size_t>(params.max_candidates);
   const auto bin_of = [&](double y) {
     return std::clamp(static_cast<int>(y * kWidthFitBins / height), 0, kWidthFitBins - 1);
   };
   const auto fit_width = [&](const LineCandidate& c) { return width_across(lines, c, kWidthFitMinCrossingSine); };
-  scratch.clear();
-  for (const LineCandidate& c : candidates) scratch.push_back({bin_of(c.at.y), static_cast<float>(fit_width(c))});
-  for (const LineCandidate& c : wide) scratch.push_back({bin_of(c.at.y), static_cast<float>(fit_width(c))});
-  std::sort(scratch.begin(), scratch.end(), [](const WidthSample& a, const WidthSample& b) {
-    return a.bin != b.bin ? a.bin < b.bin : a.width < b.width;
-  });
-  // Each band's upper-quartile width at its middle row.
+  // Both lists' stripes by scan line, by a counting sort (no order is assumed): count each scan
+  // line's stripes at scan_begin[s + 1], sum them up to each line's end, then place the stripes
+  // from the last, counting each line's end down to its start.
+  const std::uint32_t accepted = static_cast<std::uint32_t>(candidates.size());
+  const auto total = static_cast<std::uint32_t>(candidates.size() + wide.size());
+  const auto stripe = [&](std::uint32_t k) -> const LineCandidate& {
+    return k < accepted ? candidates[k] : wide[k - accepted];
+  };
+  scratch.scan_begin.assign(static_cast<std::size_t>(lines.count()) + 1, 0);
+  for (std::uint32_t k = 0; k < total; ++k) ++scratch.scan_begin[static_cast<std::size_t>(stripe(k).scan) + 1];
+  for (std::size_t s = 1; s < scratch.scan_begin.size(); ++s) scratch.scan_begin[s] += scratch.scan_begin[s - 1];
+  scratch.by_scan.resize(total);
+  for (std::uint32_t k = total; k-- > 0;)
+    scratch.by_scan[--scratch.scan_begin[static_cast<std::size_t>(stripe(k).scan) + 1]] = k;
+  // scan_begin[s + 1] now holds scan line s's start: shift them down by one.
+  for (std::size_t s = 0; s + 1 < scratch.scan_begin.size(); ++s) scratch.scan_begin[s] = scratch.scan_begin[s + 1];
+  scratch.scan_begin.back() = total;
+
   std::array<double, kWidthFitBins> rows{}, widths{};
-  std::size_t bands = 0;
-  for (std::size_t a = 0; a < scratch.size();) {
-    std::size_t e = a;
-    while (e < scratch.size() && scratch[e].bin == scratch[a].bin) ++e;
-    if (e - a >= kWidthFitMinSamples) {
-      rows[bands] = (scratch[a].bin + 0.5) * height / kWidthFitBins;
-      widths[bands] = scratch[a + static_cast<std::size_t>(kWidthFitQuantile * static_cast<double>(e - a - 1))].width;
-      ++bands;
-    }
-    a = e;
+  scratch.samples.clear();
+  for (std::uint32_t k = 0; k < total; ++k) {
+    const LineCandidate& c = stripe(k);
+    if (confirmed_by_a_neighbour(lines, c, scratch, stripe))
+      scratch.samples.push_back({bin_of(c.at.y), static_cast<float>(fit_width(c))});
+  }
+  std::size_t bands = width_bands(scratch.samples, height, rows, widths);
+  if (bands == 0) {  // too few confirmed stripes (a frame of short lines, or one scan line): all
+    scratch.samples.clear();
+    for (std::uint32_t k = 0; k < total; ++k)
+      scratch.samples.push_back({bin_of(stripe(k).at.y), static_cast<float>(fit_width(stripe(k)))});
+    bands = width_bands(scratch.samples, height, rows, widths);
   }
   // Theil-Sen: the median of the bands' pairwise slopes (not below 0: a line is never narrower
   // nearer the camera), then the median intercept.

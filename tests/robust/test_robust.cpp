@@ -952,8 +952,9 @@ TEST(Stripes, TheFramesWidthFitTakesWidthsAcrossTheLine) {
   wide.push_back(stripe(50, 10, 1));     // 10 px across: too wide
   wide.push_back(stripe(70, 40, 0.05));  // grazing: the sine's floor 0.2 makes it 8 px, too wide
   wide.push_back(stripe(90, 29, 0.2));   // 5.8 px across at the floor: a line
-  std::vector<robust::WidthSample> scratch;
+  robust::WidthFitScratch scratch;
   std::vector<RejectedCandidate> rejected;
+  // One scan line: no stripe has a neighbour to confirm it, so the fit takes all of them.
   robust::admit_wide_stripes(band_test_lines(), wide, 100, params, scratch, candidates, rejected);
   ASSERT_EQ(candidates.size(), 22u);
   EXPECT_EQ(candidates[20].at.y, 30);
@@ -962,6 +963,111 @@ TEST(Stripes, TheFramesWidthFitTakesWidthsAcrossTheLine) {
   EXPECT_EQ(rejected[0].at.y, 50);
   EXPECT_EQ(rejected[1].at.y, 70);
   for (const RejectedCandidate& r : rejected) EXPECT_EQ(r.reason, RejectReason::too_wide);
+}
+
+// The width fit's neighbour test. Ten columns 4 px apart (x = 2, 6, ..., 38; scan lines 0 to 9),
+// 100 rows; the fit is told the frame is 2000 rows high, so that every stripe here falls in its
+// first band of rows (125 rows) and the fit is that band's upper-quartile width across.
+const ScanLines& neighbour_test_lines() {
+  static const ScanLines lines = [] {
+    Image image(40, 100, PixelFormat::grey8);
+    ScanLineParams params;
+    params.column_spacing = 4;
+    params.row_spacing = 1000;
+    ScanLines made;
+    make_scan_lines(image.view(), params, made);
+    return made;
+  }();
+  return lines;
+}
+
+LineCandidate stripe_on_column(int scan, double row, double width, double dx = 1, double dy = 0) {
+  LineCandidate c;
+  c.at = {2.0 + 4 * scan, row};
+  c.scan = scan;
+  c.width = width;
+  const double norm = std::hypot(dx, dy);
+  c.dx = dx / norm;
+  c.dy = dy / norm;
+  return c;
+}
+
+// Sixteen isolated noise stripes, 2 px, on columns 6 and 8 (no stripe on 5, 7 or 9 to confirm
+// them), plus `line`; whether the wide stripes `wide` are admitted, in order.
+std::vector<bool> admitted_beside_noise(std::vector<LineCandidate> line, const std::vector<LineCandidate>& wide) {
+  StripeParams params;
+  params.record_rejected = true;
+  std::vector<LineCandidate> candidates = std::move(line);
+  for (int i = 0; i < 8; ++i) {
+    candidates.push_back(stripe_on_column(6, 12 + 5 * i, 2));
+    candidates.push_back(stripe_on_column(8, 14.5 + 5 * i, 2));
+  }
+  const std::size_t before = candidates.size();
+  robust::WidthFitScratch scratch;
+  std::vector<RejectedCandidate> rejected;
+  robust::admit_wide_stripes(neighbour_test_lines(), wide, 2000, params, scratch, candidates, rejected);
+  std::vector<bool> admitted;
+  for (const LineCandidate& w : wide) {
+    bool found = false;
+    for (std::size_t k = before; k < candidates.size(); ++k)
+      found = found || (candidates[k].at.x == w.at.x && candidates[k].at.y == w.at.y);
+    admitted.push_back(found);
+  }
+  EXPECT_EQ(candidates.size() - before + rejected.size(), wide.size());
+  return admitted;
+}
+
+TEST(Stripes, TheWidthFitTakesOnlyStripesANeighbourConfirms) {
+  // A line across columns 0 to 3 at row 30, 6 px wide, and a wide stripe of it on column 4, 8 px;
+  // a 12 px stripe on column 5, far from the others. Confirmed: the line's four and the 8 px one
+  // (its neighbour on column 3 is 4 px away, on its direction, width ratio 1.33), so the fit is
+  // the upper quartile of {6, 6, 6, 6, 8}, index 0.75 x 4 = 3: 6 px; width_fit_slack 1.5 admits up
+  // to 9 px. With the noise stripes in the fit (21 stripes, index 15 of the sorted widths: a noise
+  // stripe's 2 px) it would admit only 3 px, and the line would be rejected.
+  std::vector<LineCandidate> line;
+  for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 30, 6));
+  const std::vector<bool> admitted =
+      admitted_beside_noise(line, {stripe_on_column(4, 30, 8), stripe_on_column(5, 45, 12)});
+  EXPECT_TRUE(admitted[0]);
+  EXPECT_FALSE(admitted[1]);
+}
+
+TEST(Stripes, ANeighbourConfirmsOnlyAlongTheStripesDirection) {
+  // A staircase: the stripes step down 6 rows per column. Said to run across the columns
+  // (horizontal), each lies 6 px off its neighbour's direction, over the 2 + 0.25 x 6 + 0.15 x 7.2
+  // = 4.6 px allowed: nothing is confirmed, the fit takes all stripes (noise's 2 px) and the 8 px
+  // stripe is rejected. Said to run along the staircase, (4, 6): confirmed, 6 x sine 0.55 = 3.3 px
+  // across, the 8 px stripe 4.4 px across, under 1.5 x 3.3 = 5.0: admitted.
+  for (const bool along : {false, true}) {
+    const double dy = along ? 6 : 0;
+    std::vector<LineCandidate> line;
+    for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 30 + 6 * scan, 6, 4, dy));
+    EXPECT_EQ(admitted_beside_noise(line, {stripe_on_column(4, 54, 8, 4, dy)})[0], along) << "along " << along;
+  }
+}
+
+TEST(Stripes, ANeighbourConfirmsOnlyASimilarWidth) {
+  // The line's widths alternate 6 and 2.5 px (ratio 2.4, over kNeighbourWidthRatio 2), and the
+  // 8 px stripe's neighbour is a 2.5 (ratio 3.2): nothing is confirmed, the fit takes all stripes
+  // and the 8 px stripe is rejected. (Confirmed, the fit would be the quartile of {2.5, 2.5, 6, 6,
+  // 8}: 6 px, admitting it.)
+  std::vector<LineCandidate> line;
+  for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 30, scan % 2 == 0 ? 6 : 2.5));
+  EXPECT_FALSE(admitted_beside_noise(line, {stripe_on_column(4, 30, 8)})[0]);
+}
+
+TEST(Stripes, ANeighbourConfirmsOnlyWithinItsReach) {
+  // A steep line, along (4, rise) per column: the neighbours are hypot(4, rise) apart, against a
+  // reach of kNeighbourReach 3 x the 4 px between columns = 12 px. The stripes are 20 px along the
+  // columns (x sine 4 / hypot(4, rise), about 5.9 px across), the wide one 27 px (about 7.9 px).
+  // Rise 11 (11.7 px apart): confirmed, the fit about 5.9 px admits up to 8.8: admitted. Rise 13
+  // (13.6 px apart): nothing confirmed, the noise's 2 px sets the fit: rejected.
+  for (const double rise : {11.0, 13.0}) {
+    std::vector<LineCandidate> line;
+    for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 10 + rise * scan, 20, 4, rise));
+    EXPECT_EQ(admitted_beside_noise(line, {stripe_on_column(4, 10 + 4 * rise, 27, 4, rise)})[0], rise < 12)
+        << "rise " << rise;
+  }
 }
 
 TEST(Grouping, TwoCrossingLines) {
