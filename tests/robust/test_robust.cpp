@@ -554,16 +554,19 @@ TEST(Stripes, TheChromaTestFollowsATintedLight) {
 // A light-band test's candidate on row 50, numbered by its x (its index when added).
 // One column, bottom to top, 100 rows: the band tests' candidates lie on it, crossing it at right
 // angles (LineCandidate's default direction) unless a test says otherwise.
+// Columns only (the rows' spacing is past the image), `spacing` px apart, the first at spacing / 2.
+ScanLines columns_only(int width, int height, int spacing) {
+  Image image(width, height, PixelFormat::grey8);
+  ScanLineParams params;
+  params.column_spacing = spacing;
+  params.row_spacing = 1000;
+  ScanLines made;
+  make_scan_lines(image.view(), params, made);
+  return made;
+}
+
 const ScanLines& band_test_lines() {
-  static const ScanLines lines = [] {
-    Image image(2, 100, PixelFormat::grey8);
-    ScanLineParams params;
-    params.column_spacing = 2;
-    params.row_spacing = 1000;
-    ScanLines made;
-    make_scan_lines(image.view(), params, made);
-    return made;
-  }();
+  static const ScanLines lines = columns_only(2, 100, 2);
   return lines;
 }
 
@@ -969,15 +972,7 @@ TEST(Stripes, TheFramesWidthFitTakesWidthsAcrossTheLine) {
 // 100 rows; the fit is told the frame is 2000 rows high, so that every stripe here falls in its
 // first band of rows (125 rows) and the fit is that band's upper-quartile width across.
 const ScanLines& neighbour_test_lines() {
-  static const ScanLines lines = [] {
-    Image image(40, 100, PixelFormat::grey8);
-    ScanLineParams params;
-    params.column_spacing = 4;
-    params.row_spacing = 1000;
-    ScanLines made;
-    make_scan_lines(image.view(), params, made);
-    return made;
-  }();
+  static const ScanLines lines = columns_only(40, 100, 4);
   return lines;
 }
 
