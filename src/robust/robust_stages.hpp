@@ -170,7 +170,12 @@ struct WidthSample {
 struct WidthFitScratch {
   std::vector<WidthSample> samples;
   std::vector<std::uint32_t> scan_begin;  ///< count() + 1 offsets into by_scan
-  std::vector<std::uint32_t> by_scan;     ///< stripe indices by scan line: candidates, then wide
+  /// Stripe indices, by scan line and along it: k < candidates.size() is candidates[k], a larger k
+  /// is wide[k - candidates.size()].
+  std::vector<std::uint32_t> by_scan;
+  std::vector<double> along;             ///< per stripe index: its position along its scan line
+  std::vector<std::uint32_t> run_split;  ///< per scan line: where its wide stripes start in by_scan
+  std::vector<SubpixelPoint> unit;       ///< per scan line: its unit direction
 };
 void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>& wide, int height,
                         const StripeParams& params, WidthFitScratch& scratch, std::vector<LineCandidate>& candidates,

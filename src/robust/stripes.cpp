@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 
 #if defined(__SSE2__)
@@ -532,18 +533,19 @@ constexpr double kWidthFitMinCrossingSine = 0.2;
 // blocks) gives isolated narrow stripes. In a frame with one wide near line those outnumber the
 // line's stripes in every band of rows and pull the band's upper quartile below the line's width.
 // The confirming stripe lies on the scan line before or after, within kNeighbourReach times the
-// gap between the two scan lines at the stripe, and off the line through the stripe along its
+// gap between the two scan lines at the stripe (at least 1 px), and off the line through the stripe along its
 // direction by at most kNeighbourOffsetPx plus kNeighbourOffsetPerWidth of its width across plus
 // kNeighbourOffsetPerDistance of the distance (a direction error of about 0.15 rad); the two
 // widths along the scan lines differ by at most kNeighbourWidthRatio. On the tuning split and a
 // second split of seeds (3000-3199, rendered for this check), reaches of 2 to 5, base offsets of 1
 // to 6 px, per-width shares of 0.25 to 0.5, per-distance shares of 0.05 to 0.3 and ratios of 1.5
-// to 3 gave F1 within 0.001 of one another.
+// to 3 gave F1 within 0.001 of one another, except one case at 0.004 (measured in a scratch build).
 constexpr double kNeighbourReach = 3;
 constexpr double kNeighbourOffsetPx = 2;
 constexpr double kNeighbourOffsetPerWidth = 0.25;
 constexpr double kNeighbourOffsetPerDistance = 0.15;
 constexpr double kNeighbourWidthRatio = 2;
+constexpr std::ptrdiff_t kNeighbourLinearRun = 16;
 // The quantile of the stripes' contrasts that the light-band test takes for the frame's paint.
 constexpr double kLightBandPaintQuantile = 0.75;
 
@@ -553,37 +555,76 @@ double median_of(std::array<double, N>& values, std::size_t count) {
                    values.begin() + static_cast<std::ptrdiff_t>(count));
   return values[count / 2];
 }
-}  // namespace
 
-// Distance from `at` to scan line `scan` taken as straight (a grid line is; a ray nearly is).
-double distance_to_scan_line(const ScanLines& lines, int scan, SubpixelPoint at) {
-  const auto s = static_cast<std::size_t>(scan);
-  const PixelPoint a = lines.pixels[lines.begin[s]];
-  double ux, uy;
-  scan_direction(lines, scan, ux, uy);
-  return std::abs((at.x - a.x) * uy - (at.y - a.y) * ux);
+// Where `at` lies from scan line `scan` taken as straight (a grid line is; a ray is within half a
+// pixel): its signed distance across the line (its cross product with the line's unit direction)
+// and its position along it from the line's first pixel.
+// scratch.unit holds each scan line's unit direction.
+struct ScanLinePosition {
+  double side, along;
+};
+ScanLinePosition position_on_scan_line(const ScanLines& lines, const WidthFitScratch& scratch, int scan,
+                                       SubpixelPoint at) {
+  const PixelPoint first = lines.pixels[lines.begin[static_cast<std::size_t>(scan)]];
+  const SubpixelPoint u = scratch.unit[static_cast<std::size_t>(scan)];
+  const double dx = at.x - first.x, dy = at.y - first.y;
+  return {dx * u.y - dy * u.x, dx * u.x + dy * u.y};
 }
 
-// Whether stripe `c` has a confirming stripe on a neighbouring scan line (kNeighbour*); `stripe(k)`
-// gives the k-th stripe of `by_scan`.
+// Whether stripe `c` has a confirming stripe on a neighbouring scan line (kNeighbour*). `stripe(k)`
+// gives stripe k of scratch.by_scan, whose scan lines' ranges are sorted by scratch.along. Only the
+// stripes that can pass are looked at: those within the reach along the neighbour, and within the
+// offset allowed of where the line through `c` along its direction crosses the neighbour. A line
+// crossing at right angles leaves a window of about twice the offset allowed; one crossing at a
+// shallow angle, one up to twice the reach.
 template <typename StripeAt>
 bool confirmed_by_a_neighbour(const ScanLines& lines, const LineCandidate& c, const WidthFitScratch& scratch,
                               const StripeAt& stripe) {
-  const auto s = static_cast<std::size_t>(c.scan);
+  const auto scan = static_cast<std::size_t>(c.scan);
   const double offset_allowed =
       kNeighbourOffsetPx + kNeighbourOffsetPerWidth * width_across(lines, c, kWidthFitMinCrossingSine);
-  for (const int n : {c.scan - 1, c.scan + 1}) {
-    if (n < 0 || n >= lines.count() || lines.vertical[static_cast<std::size_t>(n)] != lines.vertical[s]) continue;
-    const double reach = kNeighbourReach * std::max(1.0, distance_to_scan_line(lines, n, c.at));
-    for (std::uint32_t k = scratch.scan_begin[static_cast<std::size_t>(n)];
-         k < scratch.scan_begin[static_cast<std::size_t>(n) + 1]; ++k) {
-      const LineCandidate& m = stripe(scratch.by_scan[k]);
-      const double vx = m.at.x - c.at.x, vy = m.at.y - c.at.y;
-      const double distance = std::sqrt(vx * vx + vy * vy);  // pixel distances: hypot's guard not needed
-      if (distance > reach) continue;
-      if (std::abs(vx * c.dy - vy * c.dx) > offset_allowed + kNeighbourOffsetPerDistance * distance) continue;
-      if (std::max(m.width, c.width) > kNeighbourWidthRatio * std::min(m.width, c.width)) continue;
-      return true;
+  for (const int neighbour : {c.scan - 1, c.scan + 1}) {
+    const auto n = static_cast<std::size_t>(neighbour);
+    if (neighbour < 0 || neighbour >= lines.count() || lines.vertical[n] != lines.vertical[scan]) continue;
+    const ScanLinePosition here = position_on_scan_line(lines, scratch, neighbour, c.at);
+    const double reach = kNeighbourReach * std::max(1.0, std::abs(here.side));
+    double low = here.along - reach, high = here.along + reach;
+    // c's line (direction d) crosses the neighbour (unit direction u) where its side is 0: at
+    // here.along - here.side x (d . u) / (d x u). A stripe at `along` on the neighbour is off c's
+    // line by |along - crossing| x |d x u|, within half a pixel (a ray's pixels), and may be off it
+    // by at most offset_allowed plus the per-distance share of the reach.
+    const double ux = scratch.unit[n].x, uy = scratch.unit[n].y;
+    const double cross = c.dx * uy - c.dy * ux;
+    const double offset_reachable = offset_allowed + kNeighbourOffsetPerDistance * reach + 0.5;
+    if (offset_reachable < reach * std::abs(cross)) {  // the window is narrower than the reach's
+      const double crossing = here.along - here.side * (c.dx * ux + c.dy * uy) / cross;
+      const double window = offset_reachable / std::abs(cross);
+      low = std::max(low, crossing - window);
+      high = std::min(high, crossing + window);
+    }
+    // The neighbour's two runs, candidates then wide stripes, each sorted along it.
+    const std::uint32_t* runs[3] = {scratch.by_scan.data() + scratch.scan_begin[n],
+                                    scratch.by_scan.data() + scratch.run_split[n],
+                                    scratch.by_scan.data() + scratch.scan_begin[n + 1]};
+    for (int run = 0; run < 2; ++run) {
+      // A short run is walked from its start (most are a few stripes), a long one entered by a
+      // binary search.
+      const std::uint32_t* k = runs[run];
+      if (runs[run + 1] - k > kNeighbourLinearRun)
+        k = std::lower_bound(k, runs[run + 1], low,
+                             [&](std::uint32_t index, double along) { return scratch.along[index] < along; });
+      for (; k < runs[run + 1]; ++k) {
+        const double along = scratch.along[*k];
+        if (along < low) continue;
+        if (along > high) break;
+        const LineCandidate& other = stripe(*k);
+        const double vx = other.at.x - c.at.x, vy = other.at.y - c.at.y;
+        const double distance = std::sqrt(vx * vx + vy * vy);  // pixel distances: hypot's guard not needed
+        if (distance > reach) continue;
+        if (std::abs(vx * c.dy - vy * c.dx) > offset_allowed + kNeighbourOffsetPerDistance * distance) continue;
+        if (std::max(other.width, c.width) > kNeighbourWidthRatio * std::min(other.width, c.width)) continue;
+        return true;
+      }
     }
   }
   return false;
@@ -609,6 +650,7 @@ std::size_t width_bands(std::vector<WidthSample>& samples, int height, std::arra
   }
   return bands;
 }
+}  // namespace
 
 void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>& wide, int height,
                         const StripeParams& params, WidthFitScratch& scratch, std::vector<LineCandidate>& candidates,
@@ -621,14 +663,26 @@ void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>
   const auto fit_width = [&](const LineCandidate& c) { return width_across(lines, c, kWidthFitMinCrossingSine); };
   // Both lists' stripes by scan line, by a counting sort (no order is assumed): count each scan
   // line's stripes at scan_begin[s + 1], sum them up to each line's end, then place the stripes
-  // from the last, counting each line's end down to its start.
-  const std::uint32_t accepted = static_cast<std::uint32_t>(candidates.size());
+  // from the last, counting each line's end down to its start. Then each line's range by the
+  // stripes' positions along it.
+  const auto candidate_count = static_cast<std::uint32_t>(candidates.size());
   const auto total = static_cast<std::uint32_t>(candidates.size() + wide.size());
   const auto stripe = [&](std::uint32_t k) -> const LineCandidate& {
-    return k < accepted ? candidates[k] : wide[k - accepted];
+    return k < candidate_count ? candidates[k] : wide[k - candidate_count];
   };
   scratch.scan_begin.assign(static_cast<std::size_t>(lines.count()) + 1, 0);
-  for (std::uint32_t k = 0; k < total; ++k) ++scratch.scan_begin[static_cast<std::size_t>(stripe(k).scan) + 1];
+  scratch.unit.resize(static_cast<std::size_t>(lines.count()));
+  for (int s = 0; s < lines.count(); ++s) {
+    SubpixelPoint& u = scratch.unit[static_cast<std::size_t>(s)];
+    scan_direction(lines, s, u.x, u.y);
+  }
+  scratch.along.resize(total);
+  for (std::uint32_t k = 0; k < total; ++k) {
+    const LineCandidate& c = stripe(k);
+    assert(c.scan >= 0 && c.scan < lines.count());
+    ++scratch.scan_begin[static_cast<std::size_t>(c.scan) + 1];
+    scratch.along[k] = position_on_scan_line(lines, scratch, c.scan, c.at).along;
+  }
   for (std::size_t s = 1; s < scratch.scan_begin.size(); ++s) scratch.scan_begin[s] += scratch.scan_begin[s - 1];
   scratch.by_scan.resize(total);
   for (std::uint32_t k = total; k-- > 0;)
@@ -636,6 +690,21 @@ void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>
   // scan_begin[s + 1] now holds scan line s's start: shift them down by one.
   for (std::size_t s = 0; s + 1 < scratch.scan_begin.size(); ++s) scratch.scan_begin[s] = scratch.scan_begin[s + 1];
   scratch.scan_begin.back() = total;
+  // Each line's range holds its candidates, then its wide stripes (the sort is stable), each run
+  // along the line as find_stripes appends them; a run in another order (a caller's own lists) is
+  // sorted here.
+  scratch.run_split.resize(scratch.scan_begin.size() - 1);
+  const auto by_along = [&](std::uint32_t a, std::uint32_t b) {
+    return scratch.along[a] != scratch.along[b] ? scratch.along[a] < scratch.along[b] : a < b;
+  };
+  for (std::size_t s = 0; s + 1 < scratch.scan_begin.size(); ++s) {
+    const auto first = scratch.by_scan.begin() + scratch.scan_begin[s],
+               last = scratch.by_scan.begin() + scratch.scan_begin[s + 1];
+    const auto split = std::partition_point(first, last, [&](std::uint32_t k) { return k < candidate_count; });
+    scratch.run_split[s] = static_cast<std::uint32_t>(split - scratch.by_scan.begin());
+    if (!std::is_sorted(first, split, by_along)) std::sort(first, split, by_along);
+    if (!std::is_sorted(split, last, by_along)) std::sort(split, last, by_along);
+  }
 
   std::array<double, kWidthFitBins> rows{}, widths{};
   scratch.samples.clear();

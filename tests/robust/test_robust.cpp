@@ -551,9 +551,6 @@ TEST(Stripes, TheChromaTestFollowsATintedLight) {
   EXPECT_TRUE(rejected_near_row(yellow, RejectReason::not_white, 61));
 }
 
-// A light-band test's candidate on row 50, numbered by its x (its index when added).
-// One column, bottom to top, 100 rows: the band tests' candidates lie on it, crossing it at right
-// angles (LineCandidate's default direction) unless a test says otherwise.
 // Columns only (the rows' spacing is past the image), `spacing` px apart, the first at spacing / 2.
 ScanLines columns_only(int width, int height, int spacing) {
   Image image(width, height, PixelFormat::grey8);
@@ -565,10 +562,14 @@ ScanLines columns_only(int width, int height, int spacing) {
   return made;
 }
 
+// One column, bottom to top, 100 rows: the band tests' candidates lie on it, crossing it at right
+// angles (LineCandidate's default direction) unless a test says otherwise.
 const ScanLines& band_test_lines() {
   static const ScanLines lines = columns_only(2, 100, 2);
   return lines;
 }
+
+// A light-band test's candidate on row 50, numbered by its x (its index when added).
 
 void add_band_test_candidate(std::vector<LineCandidate>& candidates, double width, int contrast) {
   LineCandidate c;
@@ -987,9 +988,11 @@ LineCandidate stripe_on_column(int scan, double row, double width, double dx = 1
   return c;
 }
 
-// Sixteen isolated noise stripes, 2 px, on columns 6 and 8 (no stripe on 5, 7 or 9 to confirm
-// them), plus `line`; whether the wide stripes `wide` are admitted, in order.
-std::vector<bool> admitted_beside_noise(std::vector<LineCandidate> line, const std::vector<LineCandidate>& wide) {
+// Sixteen isolated noise stripes, 2 px, on scan lines 6 and 8 (x = 26 and 34; 7 and 9 hold no
+// stripe, and a test's stripe on 5 is too far from them or too wide to confirm them), plus `line`;
+// whether the wide stripes `wide` are admitted, in order. "Column k" below is scan line k.
+std::vector<bool> admitted_beside_noise(std::vector<LineCandidate> line, const std::vector<LineCandidate>& wide,
+                                        const ScanLines& lines = neighbour_test_lines()) {
   StripeParams params;
   params.record_rejected = true;
   std::vector<LineCandidate> candidates = std::move(line);
@@ -1000,7 +1003,7 @@ std::vector<bool> admitted_beside_noise(std::vector<LineCandidate> line, const s
   const std::size_t before = candidates.size();
   robust::WidthFitScratch scratch;
   std::vector<RejectedCandidate> rejected;
-  robust::admit_wide_stripes(neighbour_test_lines(), wide, 2000, params, scratch, candidates, rejected);
+  robust::admit_wide_stripes(lines, wide, 2000, params, scratch, candidates, rejected);
   std::vector<bool> admitted;
   for (const LineCandidate& w : wide) {
     bool found = false;
@@ -1017,8 +1020,8 @@ TEST(Stripes, TheWidthFitTakesOnlyStripesANeighbourConfirms) {
   // a 12 px stripe on column 5, far from the others. Confirmed: the line's four and the 8 px one
   // (its neighbour on column 3 is 4 px away, on its direction, width ratio 1.33), so the fit is
   // the upper quartile of {6, 6, 6, 6, 8}, index 0.75 x 4 = 3: 6 px; width_fit_slack 1.5 admits up
-  // to 9 px. With the noise stripes in the fit (21 stripes, index 15 of the sorted widths: a noise
-  // stripe's 2 px) it would admit only 3 px, and the line would be rejected.
+  // to 9 px. With the noise stripes in the fit (22 stripes, index 0.75 x 21 = 15 of the sorted
+  // widths: a noise stripe's 2 px) it would admit only 3 px, and the line would be rejected.
   std::vector<LineCandidate> line;
   for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 30, 6));
   const std::vector<bool> admitted =
@@ -1045,18 +1048,57 @@ TEST(Stripes, ANeighbourConfirmsOnlyASimilarWidth) {
   // The line's widths alternate 6 and 2.5 px (ratio 2.4, over kNeighbourWidthRatio 2), and the
   // 8 px stripe's neighbour is a 2.5 (ratio 3.2): nothing is confirmed, the fit takes all stripes
   // and the 8 px stripe is rejected. (Confirmed, the fit would be the quartile of {2.5, 2.5, 6, 6,
-  // 8}: 6 px, admitting it.)
+  // 8}: 6 px, admitting it.) Alternating 6 and 4 px (ratio 1.5), the 8 px stripe beside a 4 (ratio
+  // 2): all confirmed, the quartile of {4, 4, 6, 6, 8} is 6 px, and 8 is admitted.
+  for (const double other : {2.5, 4.0}) {
+    std::vector<LineCandidate> line;
+    for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 30, scan % 2 == 0 ? 6 : other));
+    EXPECT_EQ(admitted_beside_noise(line, {stripe_on_column(4, 30, 8)})[0], other == 4.0) << "other " << other;
+  }
+}
+
+TEST(Stripes, ANeighbourIsAScanLineOfTheSameOrientation) {
+  // neighbour_test_lines' ten columns, then rows from y = 95 up: scan line 10 is row 95, next to
+  // column 9 (x = 38) in the scan lines' order. A line's two stripes on columns 8 and 9 at row 95
+  // confirm each other, two samples: no band. The 8 px stripe on row 95 at x = 36, crossing it
+  // upright, is 2 px from column 9's stripe, on its direction, ratio 1.33: if a row could confirm
+  // from a column, three samples would fill a band, the fit would be 6 px and admit it. It cannot:
+  // the fit takes all stripes (the noise's 2 px) and rejects it.
+  static const ScanLines lines = [] {
+    Image image(40, 100, PixelFormat::grey8);
+    ScanLineParams params;
+    params.column_spacing = 4;
+    params.row_spacing = 8;
+    ScanLines made;
+    make_scan_lines(image.view(), params, made);
+    return made;
+  }();
+  ASSERT_FALSE(lines.vertical[10]);
+  ASSERT_EQ(lines.start[10].y, 95);
+  std::vector<LineCandidate> line{stripe_on_column(8, 95, 6), stripe_on_column(9, 95, 6)};
+  LineCandidate upright = stripe_on_column(0, 95, 8, 0, 1);
+  upright.at.x = 36;
+  upright.scan = 10;
+  EXPECT_FALSE(admitted_beside_noise(line, {upright}, lines)[0]);
+}
+
+TEST(Stripes, ANeighboursOffsetMayGrowWithItsDistance) {
+  // A staircase of 4 rows per column, said to run across the columns: each stripe is 4 px off its
+  // neighbour's line, 5.66 px away. The line's stripes (6 px) may be 2 + 0.25 x 6 = 3.5 px off
+  // plus 0.15 x 5.66 = 0.85 for the distance: 4.35, so they are confirmed, and the 8 px stripe
+  // (allowed 4 + 0.85) too: the fit is 6 px and admits it. Without the distance's share only the
+  // 8 px stripe (4 <= 4) would be, a band of one: the fit would take all stripes and reject it.
   std::vector<LineCandidate> line;
-  for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 30, scan % 2 == 0 ? 6 : 2.5));
-  EXPECT_FALSE(admitted_beside_noise(line, {stripe_on_column(4, 30, 8)})[0]);
+  for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 30 + 4 * scan, 6));
+  EXPECT_TRUE(admitted_beside_noise(line, {stripe_on_column(4, 46, 8)})[0]);
 }
 
 TEST(Stripes, ANeighbourConfirmsOnlyWithinItsReach) {
   // A steep line, along (4, rise) per column: the neighbours are hypot(4, rise) apart, against a
   // reach of kNeighbourReach 3 x the 4 px between columns = 12 px. The stripes are 20 px along the
-  // columns (x sine 4 / hypot(4, rise), about 5.9 px across), the wide one 27 px (about 7.9 px).
-  // Rise 11 (11.7 px apart): confirmed, the fit about 5.9 px admits up to 8.8: admitted. Rise 13
-  // (13.6 px apart): nothing confirmed, the noise's 2 px sets the fit: rejected.
+  // columns, the wide one 27 px; across (x sine 4 / hypot(4, rise)) at rise 11 (sine 0.342) they
+  // are 6.8 and 9.2 px. Rise 11 (11.7 px apart): confirmed, the fit 6.8 px admits up to 10.3:
+  // admitted. Rise 13 (13.6 px apart): nothing confirmed, the noise's 2 px sets the fit: rejected.
   for (const double rise : {11.0, 13.0}) {
     std::vector<LineCandidate> line;
     for (int scan = 0; scan < 4; ++scan) line.push_back(stripe_on_column(scan, 10 + rise * scan, 20, 4, rise));
