@@ -460,7 +460,6 @@ void RobustDetector::State::prepare_layout(const ImageView& image, const RobustP
   width_fit_.along.reserve(2 * static_cast<std::size_t>(params.stripes.max_candidates));
   width_fit_.scan_begin.reserve(static_cast<std::size_t>(lines_.count()) + 1);
   width_fit_.run_split.reserve(static_cast<std::size_t>(lines_.count()));
-  width_fit_.unit.reserve(static_cast<std::size_t>(lines_.count()));
   contrast_scratch_.reserve(static_cast<std::size_t>(params.stripes.max_candidates));
   gradient_histogram_.resize(256);
   greenness_histogram_.resize(256);

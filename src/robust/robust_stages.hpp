@@ -175,7 +175,6 @@ struct WidthFitScratch {
   std::vector<std::uint32_t> by_scan;
   std::vector<double> along;             ///< per stripe index: its position along its scan line
   std::vector<std::uint32_t> run_split;  ///< per scan line: where its wide stripes start in by_scan
-  std::vector<SubpixelPoint> unit;       ///< per scan line: its unit direction
 };
 void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>& wide, int height,
                         const StripeParams& params, WidthFitScratch& scratch, std::vector<LineCandidate>& candidates,

@@ -9,6 +9,7 @@
 #include "fieldline/detection_lines.hpp"
 #include "fieldline/image.hpp"
 #include "fieldline/robust/scan_lines.hpp"
+#include "fieldline/subpixel_point.hpp"
 
 namespace fieldline {
 
@@ -25,6 +26,9 @@ struct ScanLines {
   /// the radial pattern's rays). Per-frame code computes a grid line's pixels from these rather
   /// than reading `pixels` and `offsets`, which are large and, in a frame's cold cache, slow.
   std::vector<PixelPoint> start, step;
+  /// Per scan line: its unit direction (a grid line's from its step, a ray's from its end pixels;
+  /// (1, 0) for a line of one pixel).
+  std::vector<SubpixelPoint> unit;
   int column_step = 1;  ///< pixels between two samples of a column
   int count() const { return static_cast<int>(vertical.size()); }
   /// Pixel i of scan line `scan`, and its byte offset in the layout.

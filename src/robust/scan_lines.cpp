@@ -26,6 +26,7 @@ void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanL
   lines.vertical.clear();
   lines.start.clear();
   lines.step.clear();
+  lines.unit.clear();
   lines.column_step = params.pattern == ScanPattern::grid ? params.column_step : 1;
   const auto close_line = [&](bool vertical, PixelPoint step) {
     lines.vertical.push_back(vertical ? 1 : 0);
@@ -57,6 +58,15 @@ void make_scan_lines(const ImageView& image, const ScanLineParams& params, ScanL
       const double t = h > 1 ? y / (h - 1) : 1.0;
       y -= std::max(1.0, bottom * (params.top_row_spacing_fraction + (1 - params.top_row_spacing_fraction) * t));
     }
+  }
+  for (std::size_t s = 0; s < lines.vertical.size(); ++s) {
+    double dx = lines.step[s].x, dy = lines.step[s].y;
+    if (dx == 0 && dy == 0) {
+      const PixelPoint a = lines.pixels[lines.begin[s]], e = lines.pixels[lines.begin[s + 1] - 1];
+      dx = e.x - a.x, dy = e.y - a.y;
+    }
+    const double norm = std::sqrt(dx * dx + dy * dy);  // pixel steps: no overflow for hypot to guard
+    lines.unit.push_back(norm > 0 ? SubpixelPoint{dx / norm, dy / norm} : SubpixelPoint{1.0, 0.0});
   }
   const std::ptrdiff_t bpp = bytes_per_pixel(image.format);
   lines.offsets.resize(lines.pixels.size());

@@ -149,17 +149,11 @@ constexpr int kWhiteChromaSlack = 8;
 // The greenness test's slack, for sensor noise and JPEG's blocks on a line's centre.
 constexpr int kWhiteGreennessSlack = 4;
 
-// A scan line's unit direction (grid lines from their step, rays from their end pixels).
+// A scan line's unit direction (ScanLines::unit, made with the layout).
 void scan_direction(const ScanLines& lines, int scan, double& ux, double& uy) {
-  const auto s = static_cast<std::size_t>(scan);
-  double dx = lines.step[s].x, dy = lines.step[s].y;
-  if (dx == 0 && dy == 0) {
-    const PixelPoint a = lines.pixels[lines.begin[s]], e = lines.pixels[lines.begin[s + 1] - 1];
-    dx = e.x - a.x, dy = e.y - a.y;
-  }
-  const double norm = std::sqrt(dx * dx + dy * dy);  // pixel steps: no overflow for hypot to guard
-  ux = norm > 0 ? dx / norm : 1.0;
-  uy = norm > 0 ? dy / norm : 0.0;
+  const SubpixelPoint u = lines.unit[static_cast<std::size_t>(scan)];
+  ux = u.x;
+  uy = u.y;
 }
 
 // A stripe's width across its line: its width along its scan line times the sine of the angle
@@ -545,6 +539,8 @@ constexpr double kNeighbourOffsetPx = 2;
 constexpr double kNeighbourOffsetPerWidth = 0.25;
 constexpr double kNeighbourOffsetPerDistance = 0.15;
 constexpr double kNeighbourWidthRatio = 2;
+// A neighbour's run of stripes longer than this is entered by a binary search; a shorter one (most
+// are a few stripes) is walked from its start, which costs fewer instructions.
 constexpr std::ptrdiff_t kNeighbourLinearRun = 16;
 // The quantile of the stripes' contrasts that the light-band test takes for the frame's paint.
 constexpr double kLightBandPaintQuantile = 0.75;
@@ -559,14 +555,12 @@ double median_of(std::array<double, N>& values, std::size_t count) {
 // Where `at` lies from scan line `scan` taken as straight (a grid line is; a ray is within half a
 // pixel): its signed distance across the line (its cross product with the line's unit direction)
 // and its position along it from the line's first pixel.
-// scratch.unit holds each scan line's unit direction.
 struct ScanLinePosition {
   double side, along;
 };
-ScanLinePosition position_on_scan_line(const ScanLines& lines, const WidthFitScratch& scratch, int scan,
-                                       SubpixelPoint at) {
+ScanLinePosition position_on_scan_line(const ScanLines& lines, int scan, SubpixelPoint at) {
   const PixelPoint first = lines.pixels[lines.begin[static_cast<std::size_t>(scan)]];
-  const SubpixelPoint u = scratch.unit[static_cast<std::size_t>(scan)];
+  const SubpixelPoint u = lines.unit[static_cast<std::size_t>(scan)];
   const double dx = at.x - first.x, dy = at.y - first.y;
   return {dx * u.y - dy * u.x, dx * u.x + dy * u.y};
 }
@@ -586,14 +580,14 @@ bool confirmed_by_a_neighbour(const ScanLines& lines, const LineCandidate& c, co
   for (const int neighbour : {c.scan - 1, c.scan + 1}) {
     const auto n = static_cast<std::size_t>(neighbour);
     if (neighbour < 0 || neighbour >= lines.count() || lines.vertical[n] != lines.vertical[scan]) continue;
-    const ScanLinePosition here = position_on_scan_line(lines, scratch, neighbour, c.at);
+    const ScanLinePosition here = position_on_scan_line(lines, neighbour, c.at);
     const double reach = kNeighbourReach * std::max(1.0, std::abs(here.side));
     double low = here.along - reach, high = here.along + reach;
     // c's line (direction d) crosses the neighbour (unit direction u) where its side is 0: at
     // here.along - here.side x (d . u) / (d x u). A stripe at `along` on the neighbour is off c's
     // line by |along - crossing| x |d x u|, within half a pixel (a ray's pixels), and may be off it
     // by at most offset_allowed plus the per-distance share of the reach.
-    const double ux = scratch.unit[n].x, uy = scratch.unit[n].y;
+    const double ux = lines.unit[n].x, uy = lines.unit[n].y;
     const double cross = c.dx * uy - c.dy * ux;
     const double offset_reachable = offset_allowed + kNeighbourOffsetPerDistance * reach + 0.5;
     if (offset_reachable < reach * std::abs(cross)) {  // the window is narrower than the reach's
@@ -607,8 +601,6 @@ bool confirmed_by_a_neighbour(const ScanLines& lines, const LineCandidate& c, co
                                     scratch.by_scan.data() + scratch.run_split[n],
                                     scratch.by_scan.data() + scratch.scan_begin[n + 1]};
     for (int run = 0; run < 2; ++run) {
-      // A short run is walked from its start (most are a few stripes), a long one entered by a
-      // binary search.
       const std::uint32_t* k = runs[run];
       if (runs[run + 1] - k > kNeighbourLinearRun)
         k = std::lower_bound(k, runs[run + 1], low,
@@ -671,17 +663,12 @@ void admit_wide_stripes(const ScanLines& lines, const std::vector<LineCandidate>
     return k < candidate_count ? candidates[k] : wide[k - candidate_count];
   };
   scratch.scan_begin.assign(static_cast<std::size_t>(lines.count()) + 1, 0);
-  scratch.unit.resize(static_cast<std::size_t>(lines.count()));
-  for (int s = 0; s < lines.count(); ++s) {
-    SubpixelPoint& u = scratch.unit[static_cast<std::size_t>(s)];
-    scan_direction(lines, s, u.x, u.y);
-  }
   scratch.along.resize(total);
   for (std::uint32_t k = 0; k < total; ++k) {
     const LineCandidate& c = stripe(k);
     assert(c.scan >= 0 && c.scan < lines.count());
     ++scratch.scan_begin[static_cast<std::size_t>(c.scan) + 1];
-    scratch.along[k] = position_on_scan_line(lines, scratch, c.scan, c.at).along;
+    scratch.along[k] = position_on_scan_line(lines, c.scan, c.at).along;
   }
   for (std::size_t s = 1; s < scratch.scan_begin.size(); ++s) scratch.scan_begin[s] += scratch.scan_begin[s - 1];
   scratch.by_scan.resize(total);
